@@ -1,0 +1,60 @@
+# The full study at the papers' sizes (the default config of the workflow).
+# Validated against workflow/schemas/config.schema.yaml; every value the schema would
+# default is written out here, each with where it comes from:
+#   paper    = [GROM] papers/grom-vs-ml-vaginal-deformation.txt
+#   STUDY.md = /work/shared/STUDY.md, our documented reading or choice for the scene
+#   ours     = an implementation choice of rombench, not in either paper
+# Units: mm, N, MPa (material), kPa (pressure), degrees (fibre angles).
+
+study: paper                              # ours: outputs go to results/paper/
+
+scenes:
+  torn_spheroid:
+    methods: [pod, grom, ml, podml]       # paper: POD, G-ROM, ML and POD-ML (sec. 2.2-2.4)
+
+    geometry:
+      axial_semi_axis_mm: 10.0            # STUDY.md (paper gives it only in Fig. 1)
+      equatorial_semi_axis_mm: 4.5        # STUDY.md (paper gives it only in Fig. 1)
+      wall_thickness_mm: 0.6              # STUDY.md (paper gives it only in Fig. 1)
+      truncation: 0.8                     # STUDY.md: ends cut at 80 % of the axial semi-axis
+      tear_length_mm: 5.0                 # paper sec. 2.1: elliptical tear 5 mm long (axial)
+      tear_width_mm: 1.08                 # paper sec. 2.1: 1.08 mm wide at mid-span (hoop)
+
+    mesh:
+      h_mm: 1.0                           # paper sec. 2.1: converged mesh size h = 1 mm
+      cell_type: hexahedron20             # paper: C3D20 quadratic hexahedra
+      layers: 1                           # STUDY.md: one element through the wall thickness
+      intorder: 4                         # STUDY.md: 27 Gauss points per element, like C3D20
+
+    material:                             # compressible HGO, Abaqus form (STUDY.md)
+      C10_mpa: 0.006                      # paper: c = 6 kPa
+      k1_mpa: 15.0                        # paper: k1 = 15 MPa
+      k2: 15.0                            # paper: k2 = 15
+      D_per_mpa: 0.05                     # paper: D = 0.05 (unit MPa^-1 is STUDY.md's reading)
+      kappa: 0.25                         # paper: kappa = 0.25
+
+    parameter_sets:                       # paper Table 1: (beta_d, beta_m, beta_p) in degrees
+      mu1: [35, 35, 55]
+      mu2: [35, 35, 65]
+      mu3: [25, 25, 65]
+      mu4: [35, 25, 55]
+      mu5: [25, 35, 55]
+      mu6: [35, 25, 65]
+      mu7: [25, 35, 65]
+      mu8: [25, 25, 55]
+
+    # paper sec. 2.1: p1 = 2.5 kPa to p30 = 75 kPa in steps of 2.5 kPa (8 x 30 = 240 snapshots)
+    pressures_kpa: [2.5, 5.0, 7.5, 10.0, 12.5, 15.0, 17.5, 20.0, 22.5, 25.0,
+                    27.5, 30.0, 32.5, 35.0, 37.5, 40.0, 42.5, 45.0, 47.5, 50.0,
+                    52.5, 55.0, 57.5, 60.0, 62.5, 65.0, 67.5, 70.0, 72.5, 75.0]
+
+    newton:                               # paper: Newton-Raphson (Abaqus); settings are ours
+      rtol: 1.0e-10                       # ours: residual norm relative to the first iterate
+      max_iterations: 30                  # ours
+      max_bisections: 8                   # ours: load-step halvings when Newton fails
+      line_search: true                   # ours
+
+    mesh_convergence:                     # paper sec. 2.1 and Fig. 2
+      parameter_set: mu1                  # paper: mu1 only
+      pressure_kpa: 75.0                  # paper: p30 = 75 kPa
+      h_mm: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]  # paper: 2 mm down to 1 mm in steps of 0.2 mm

@@ -1,0 +1,25 @@
+# Smoke study: the torn_spheroid pipeline end to end on a coarse mesh and a short sweep,
+# for CI (.ci/run) and a first look. Outputs go to results/smoke/. Values not listed here
+# take the schema defaults (workflow/schemas/config.schema.yaml), which are the paper's.
+
+study: smoke
+
+scenes:
+  torn_spheroid:
+    methods: [pod, grom, ml, podml]
+
+    mesh:
+      h_mm: 2.0                           # coarse: about 1/4 of the paper's mesh size in cells
+      intorder: 4                         # as the paper study (27 points, like C3D20)
+
+    parameter_sets:                       # first three of paper Table 1
+      mu1: [35, 35, 55]
+      mu2: [35, 35, 65]
+      mu3: [25, 25, 65]
+
+    pressures_kpa: [12.5, 25.0, 37.5, 50.0, 62.5, 75.0]
+
+    mesh_convergence:
+      parameter_set: mu1
+      pressure_kpa: 75.0
+      h_mm: [2.4, 2.0]

@@ -1,0 +1,269 @@
+"""Study configuration: load, validate against the JSON Schema, fill defaults, hash.
+
+The schema lives in ``workflow/schemas/config.schema.yaml`` (one file for Snakemake and
+the library). :func:`validate_config` returns a new, complete config: every ``default`` of
+the schema filled in, numbers normalised to the schema's types (``75`` -> ``75.0`` where
+the schema says ``number``) so that :func:`config_hash` does not depend on how a value was
+spelt, and the semantic checks JSON Schema cannot express applied. Any problem raises
+:class:`ConfigError` naming the key path, e.g.
+``scenes.torn_spheroid.mesh.h_mm: -1.0 is less than or equal to the minimum of 0``.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from collections.abc import Iterable, Mapping
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import numpy as np
+import yaml
+from jsonschema import validators
+
+SCHEMA_PATH = (
+    Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+)
+
+#: Methods that need the scene's POD basis, hence ``pod`` in the same ``methods`` list.
+METHODS_NEEDING_POD = ("grom", "podml", "podrbf", "nirom")
+
+
+class ConfigError(ValueError):
+    """A study configuration is invalid; the message names the key path(s)."""
+
+
+# --------------------------------------------------------------------------- loading
+
+
+def load_config(path: str | Path) -> dict:
+    """Read a YAML config file into a dict (not yet validated; see :func:`validate_config`)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: config file does not exist")
+    try:
+        with path.open(encoding="utf-8") as fh:
+            data = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: top level must be a mapping, got {type(data).__name__}")
+    return data
+
+
+@lru_cache(maxsize=4)
+def _load_schema(path: Path) -> dict:
+    if not path.is_file():
+        raise ConfigError(
+            f"config schema not found at {path}: rombench expects to run from its source "
+            "tree (pip install -e .), with workflow/schemas/ beside src/"
+        )
+    with path.open(encoding="utf-8") as fh:
+        schema = yaml.safe_load(fh)
+    jsonschema.validators.validator_for(schema).check_schema(schema)
+    return schema
+
+
+def load_schema(path: str | Path | None = None) -> dict:
+    """Return the config JSON Schema (a fresh copy), from ``path`` or :data:`SCHEMA_PATH`."""
+    return copy.deepcopy(_load_schema(Path(path) if path is not None else SCHEMA_PATH))
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def _extend_with_defaults(validator_class: type) -> type:
+    """A validator class whose ``properties`` keyword also fills missing defaults.
+
+    Defaults are deep-copied, so filling one config never mutates the schema, and are
+    filled before the sub-validation, so nested defaults (``newton: {}`` -> its members)
+    are filled too.
+    """
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def properties_with_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for name, subschema in properties.items():
+                if isinstance(subschema, dict) and "default" in subschema:
+                    instance.setdefault(name, copy.deepcopy(subschema["default"]))
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return validators.extend(validator_class, {"properties": properties_with_defaults})
+
+
+def _key_path(path: Iterable[Any]) -> str:
+    """``['scenes', 'torn_spheroid', 'pressures_kpa', 3]`` -> ``scenes.torn_spheroid.pressures_kpa[3]``."""
+    text = ""
+    for part in path:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += f".{part}" if text else str(part)
+    return text or "<root>"
+
+
+def _describe(error: jsonschema.ValidationError) -> str:
+    """One line for a schema violation: key path, then what is wrong."""
+    where = _key_path(error.absolute_path)
+    if error.validator == "additionalProperties" and error.validator_value is False:
+        known = set(error.schema.get("properties", {}))
+        unknown = sorted(k for k in error.instance if k not in known)
+        keys = ", ".join(repr(k) for k in unknown)
+        allowed = ", ".join(sorted(known)) or "none"
+        noun = "key" if len(unknown) == 1 else "keys"
+        return f"{where}: unknown {noun} {keys} (allowed: {allowed})"
+    if "propertyNames" in error.relative_schema_path:
+        return f"{where}: invalid key {error.instance!r}: {error.message}"
+    return f"{where}: {error.message}"
+
+
+def _resolve(schema: dict, root: dict) -> dict:
+    """Follow local ``$ref``s (``#/$defs/...``), merging sibling keywords over the target."""
+    while isinstance(schema, dict) and "$ref" in schema:
+        ref = schema["$ref"]
+        if not ref.startswith("#/"):
+            raise ConfigError(f"config schema: only local $ref supported, got {ref!r}")
+        target: Any = root
+        for part in ref[2:].split("/"):
+            target = target[part]
+        merged = {**target, **{k: v for k, v in schema.items() if k != "$ref"}}
+        schema = merged
+    return schema
+
+
+def _normalise_numbers(instance: Any, schema: dict, root: dict) -> Any:
+    """Return ``instance`` with ints as floats where the schema says ``number``, and
+    integral floats as ints where it says ``integer`` (a validated instance only)."""
+    schema = _resolve(schema, root)
+    kind = schema.get("type")
+    if isinstance(instance, bool):
+        return instance
+    if kind == "number" and isinstance(instance, int):
+        return float(instance)
+    if kind == "integer" and isinstance(instance, float):
+        return int(instance)
+    if isinstance(instance, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        out = {}
+        for key, value in instance.items():
+            sub = props.get(key, extra if isinstance(extra, dict) else {})
+            out[key] = _normalise_numbers(value, sub, root)
+        return out
+    if isinstance(instance, list):
+        items = schema.get("items", {})
+        return [_normalise_numbers(v, items if isinstance(items, dict) else {}, root)
+                for v in instance]
+    return instance
+
+
+def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
+    """Checks on a (schema-valid) torn_spheroid block that JSON Schema cannot express."""
+    errors = []
+    pressures = scene["pressures_kpa"]
+    for i in range(1, len(pressures)):
+        if not pressures[i] > pressures[i - 1]:
+            errors.append(
+                f"{where}.pressures_kpa[{i}]: pressures must be strictly increasing, "
+                f"got {pressures[i]} after {pressures[i - 1]}"
+            )
+            break
+    sets = scene["parameter_sets"]
+    seen: dict[tuple, str] = {}
+    for name, angles in sets.items():
+        key = tuple(float(a) for a in angles)
+        if key in seen:
+            errors.append(
+                f"{where}.parameter_sets.{name}: same angles {list(angles)} as "
+                f"parameter set {seen[key]!r} (duplicate snapshots)"
+            )
+        seen.setdefault(key, name)
+    conv = scene["mesh_convergence"]
+    if conv["parameter_set"] not in sets:
+        errors.append(
+            f"{where}.mesh_convergence.parameter_set: {conv['parameter_set']!r} is not one of "
+            f"the parameter sets ({', '.join(sets)})"
+        )
+    h = [float(x) for x in conv["h_mm"]]
+    duplicates = sorted({x for x in h if h.count(x) > 1})
+    if duplicates:
+        errors.append(
+            f"{where}.mesh_convergence.h_mm: mesh sizes must be distinct, "
+            f"{', '.join(repr(x) for x in duplicates)} repeated"
+        )
+    missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
+    if missing_pod and "pod" not in scene["methods"]:
+        errors.append(
+            f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'"
+        )
+    return errors
+
+
+#: Scene name -> semantic checks of its block (adding a scene adds one entry here).
+SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid}
+
+
+def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:
+    """Validate a study config and return a complete copy with the defaults filled in.
+
+    Raises :class:`ConfigError` listing every problem found, one per line, each starting
+    with its key path. The input is not modified.
+    """
+    if not isinstance(config, Mapping):
+        raise ConfigError(f"<root>: config must be a mapping, got {type(config).__name__}")
+    schema = load_schema(schema_path)
+    filled = copy.deepcopy(dict(config))
+    validator_class = _extend_with_defaults(validators.validator_for(schema))
+    validator = validator_class(schema)
+    errors = sorted(validator.iter_errors(filled), key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        lines = list(dict.fromkeys(_describe(e) for e in errors))
+        raise ConfigError("invalid config:\n  " + "\n  ".join(lines))
+    filled = _normalise_numbers(filled, schema, schema)
+    semantic = []
+    for name, scene in filled["scenes"].items():
+        check = SEMANTIC_CHECKS.get(name)
+        if check is not None:
+            semantic.extend(check(scene, f"scenes.{name}"))
+    if semantic:
+        raise ConfigError("invalid config:\n  " + "\n  ".join(semantic))
+    return filled
+
+
+def load_and_validate(path: str | Path) -> dict:
+    """:func:`load_config` then :func:`validate_config`, errors prefixed with the file."""
+    try:
+        return validate_config(load_config(path))
+    except ConfigError as exc:
+        message = str(exc)
+        prefix = f"{path}: "
+        raise ConfigError(message if message.startswith(str(path)) else prefix + message) from None
+
+
+# --------------------------------------------------------------------------- hashing
+
+
+def _to_jsonable(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"config_hash: {type(obj).__name__} is not JSON-serialisable")
+
+
+def canonical_json(obj: Any) -> str:
+    """Canonical JSON: sorted keys, no whitespace, no NaN/inf (they raise ValueError)."""
+    return json.dumps(
+        obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False,
+        default=_to_jsonable,
+    )
+
+
+def config_hash(obj: Any) -> str:
+    """SHA-256 hex digest of :func:`canonical_json` of ``obj`` (ties outputs to configs)."""
+    return hashlib.sha256(canonical_json(obj).encode("utf-8")).hexdigest()

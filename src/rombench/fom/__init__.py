@@ -1,0 +1,1 @@
+"""Full-order finite-element model of the torn spheroid."""

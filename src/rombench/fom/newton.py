@@ -1,0 +1,179 @@
+"""Newton-Raphson with load continuation, bisection of failed increments and a line search.
+
+For a load path ``lambda_1 < lambda_2 < ...`` each level is reached from the previous
+converged state; an increment whose Newton iteration fails (no convergence within the
+iteration limit, no acceptable line-search step, or a non-physical state such as
+det F <= 0) is halved, up to ``max_bisections`` times. Convergence is measured on the
+relative residual ``||R_free|| / ||f_ext,free|| <= rtol``.
+
+The tangent returned with a converged state is the one evaluated *at* that state (the
+iteration that detects convergence computes it), so ``K(u_n) du = -R(u_n)`` holds for
+the recorded pair.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from rombench.fom.hgo import NonPhysicalStateError
+
+
+class NonlinearSystem(Protocol):
+    """What the solver needs: the free dofs and R, K (restricted to them) at (u, load)."""
+
+    free: np.ndarray
+
+    def residual_and_tangent(
+        self, u: np.ndarray, load: float
+    ) -> tuple[np.ndarray, sp.csr_matrix, float]:
+        """Return R_free, K_free (dR/du) and the reference norm ||f_ext,free||."""
+        ...
+
+
+@dataclass(frozen=True)
+class NewtonSettings:
+    rtol: float = 1e-10
+    max_iterations: int = 30
+    max_bisections: int = 8
+    line_search: bool = True
+    max_line_search: int = 10
+
+    def __post_init__(self) -> None:
+        if not 0 < self.rtol < 1:
+            raise ValueError(f"newton.rtol must lie in (0, 1), got {self.rtol}")
+        if self.max_iterations < 1 or self.max_bisections < 0:
+            raise ValueError("newton.max_iterations must be >= 1 and max_bisections >= 0")
+
+
+class ConvergenceError(RuntimeError):
+    """Newton did not reach a load level even after all bisections."""
+
+
+@dataclass
+class LevelRecord:
+    """Newton history of one requested load level (all its sub-increments)."""
+
+    load: float
+    substeps: int = 0
+    iterations: int = 0
+    residuals: list[float] = field(default_factory=list)  # relative residual, every iterate
+    failed_attempts: int = 0
+
+
+@dataclass
+class _State:
+    u: np.ndarray
+    R: np.ndarray | None = None
+    K: sp.csr_matrix | None = None
+    ref: float = np.nan
+
+
+def _evaluate(system: NonlinearSystem, u: np.ndarray, load: float) -> _State | None:
+    try:
+        R, K, ref = system.residual_and_tangent(u, load)
+    except NonPhysicalStateError:
+        return None
+    if not np.all(np.isfinite(R)):
+        return None
+    return _State(u, R, K, ref)
+
+
+def _newton(
+    system: NonlinearSystem, u0: np.ndarray, load: float, s: NewtonSettings, record: LevelRecord
+) -> _State | None:
+    """Newton iterations at one load level, logged into ``record``; None if they fail."""
+    state = _evaluate(system, u0, load)
+    if state is None:
+        return None
+    for iteration in range(s.max_iterations + 1):
+        norm = np.linalg.norm(state.R)
+        record.residuals.append(norm / state.ref if state.ref > 0 else norm)
+        if norm <= s.rtol * state.ref:
+            return state
+        if iteration == s.max_iterations:
+            return None
+        record.iterations += 1
+        try:
+            du = spla.splu(state.K.tocsc()).solve(-state.R)
+        except RuntimeError:  # exactly singular factor
+            return None
+        if not np.all(np.isfinite(du)):
+            return None
+        state = _line_search(system, state, du, load, s)
+        if state is None:
+            return None
+    return None
+
+
+def _line_search(
+    system: NonlinearSystem, state: _State, du: np.ndarray, load: float, s: NewtonSettings
+) -> _State | None:
+    """Backtracking on the residual norm (Armijo-type sufficient decrease)."""
+    norm, alpha = np.linalg.norm(state.R), 1.0
+    for _ in range(s.max_line_search if s.line_search else 1):
+        u = state.u.copy()
+        u[system.free] += alpha * du
+        trial = _evaluate(system, u, load)
+        if trial is not None and (
+            not s.line_search or np.linalg.norm(trial.R) <= (1 - 1e-4 * alpha) * norm
+        ):
+            return trial
+        alpha *= 0.5
+    return None
+
+
+def solve_load_path(
+    system: NonlinearSystem,
+    loads: np.ndarray,
+    settings: NewtonSettings = NewtonSettings(),
+    u0: np.ndarray | None = None,
+    start_load: float = 0.0,
+    n_dofs: int | None = None,
+) -> tuple[list[np.ndarray], list[sp.csr_matrix], list[LevelRecord]]:
+    """Solve R(u, lambda) = 0 at each load in ``loads`` (strictly increasing).
+
+    Returns the converged full displacement vectors, the free-dof tangents at them, and
+    one ``LevelRecord`` per load. Raises ``ConvergenceError`` naming the load and the
+    smallest increment tried if a level cannot be reached.
+    """
+    loads = np.asarray(loads, dtype=float)
+    if loads.ndim != 1 or loads.size == 0 or np.any(np.diff(loads) <= 0) or loads[0] <= start_load:
+        raise ValueError(f"loads must be a non-empty strictly increasing list > {start_load}")
+    if u0 is None:
+        if n_dofs is None:
+            raise ValueError("give u0 or n_dofs")
+        u0 = np.zeros(n_dofs)
+    u, lam = u0.copy(), start_load
+    us, Ks, records = [], [], []
+    for target in loads:
+        rec = LevelRecord(load=float(target))
+        step, depth = target - lam, 0
+        while lam < target:
+            goal = min(lam + step, target)
+            if target - goal < 1e-12 * abs(target):
+                goal = target
+            state = _newton(system, u, goal, settings, rec)
+            if state is None:
+                rec.failed_attempts += 1
+                depth += 1
+                if depth > settings.max_bisections:
+                    raise ConvergenceError(
+                        f"Newton failed to reach load {target:g} from {lam:g} after "
+                        f"{settings.max_bisections} bisections (last increment {step:.3e}, "
+                        f"relative residuals of the last attempt: "
+                        f"{', '.join(f'{r:.2e}' for r in rec.residuals[-5:])})"
+                    )
+                step *= 0.5
+                continue
+            u, lam = state.u, goal
+            rec.substeps += 1
+            last = state
+        us.append(u.copy())
+        Ks.append(last.K)
+        records.append(rec)
+    return us, Ks, records

@@ -1,0 +1,77 @@
+# Full-order models. One job per parameter set (or mesh size), gathered afterwards.
+
+TS = f"{RESULTS}/torn_spheroid"
+
+
+wildcard_constraints:
+    pset=r"mu[0-9]+",
+    h=r"[0-9]+(\.[0-9]+)?",
+
+
+rule fom_torn_spheroid_run:
+    output:
+        f"{TS}/fom/runs/{{pset}}.h5",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    log:
+        f"{RESULTS}/logs/fom_torn_spheroid_run/{{pset}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fom_torn_spheroid_run/{{pset}}.tsv"
+    script:
+        "../scripts/fom_torn_spheroid_run.py"
+
+
+rule fom_torn_spheroid_gather:
+    input:
+        runs=lambda wc: expand(
+            f"{TS}/fom/runs/{{pset}}.h5", pset=list(scene_cfg("torn_spheroid")["parameter_sets"])
+        ),
+    output:
+        f"{TS}/fom/snapshots.h5",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+        names=lambda wc: list(scene_cfg("torn_spheroid")["parameter_sets"]),
+    threads: 1
+    log:
+        f"{RESULTS}/logs/fom_torn_spheroid_gather.log",
+    script:
+        "../scripts/fom_torn_spheroid_gather.py"
+
+
+rule mesh_convergence_run:
+    output:
+        f"{TS}/fom/mesh_convergence/h{{h}}.h5",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        f"{RESULTS}/logs/mesh_convergence_run/h{{h}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/mesh_convergence_run/h{{h}}.tsv"
+    script:
+        "../scripts/mesh_convergence_run.py"
+
+
+rule mesh_convergence_gather:
+    input:
+        runs=lambda wc: [
+            f"{TS}/fom/mesh_convergence/h{fmt_h(h)}.h5"
+            for h in scene_cfg("torn_spheroid")["mesh_convergence"]["h_mm"]
+        ],
+    output:
+        csv=f"{TS}/fom/mesh_convergence.csv",
+        png=f"{TS}/figures/mesh_convergence.png",
+        pdf=f"{TS}/figures/mesh_convergence.pdf",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    log:
+        f"{RESULTS}/logs/mesh_convergence_gather.log",
+    script:
+        "../scripts/mesh_convergence_gather.py"

@@ -1,0 +1,206 @@
+# JSON Schema of the rombench study configuration (config/config.yaml, config/smoke.yaml).
+#
+# Validated at start-up by rombench.config.validate_config, which also fills every
+# `default` below into the config (so a config may omit e.g. `newton`) and runs the checks
+# JSON Schema cannot express (pressures strictly increasing, mesh_convergence naming an
+# existing parameter set, distinct mesh sizes). Every object has additionalProperties:
+# false, so a misspelt key fails instead of being silently ignored.
+#
+# Units: mm, N, MPa (material), kPa (luminal pressure), degrees (fibre angles).
+# Adding a scene = adding one property block under `scenes` (and its $defs entry).
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "https://rombench.invalid/schemas/config.schema.yaml"
+title: rombench study configuration
+type: object
+additionalProperties: false
+required: [study, scenes]
+properties:
+  study:
+    description: Name of the study; outputs go to results/{study}/.
+    type: string
+    pattern: "^[a-z0-9_]+$"
+  scenes:
+    description: One entry per scene to run; a scene not listed is not run.
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    properties:
+      torn_spheroid:
+        $ref: "#/$defs/torn_spheroid"
+
+$defs:
+  positive_number:
+    type: number
+    exclusiveMinimum: 0
+
+  torn_spheroid:
+    description: >-
+      Inflation of a torn hollow prolate spheroid, HGO material ([GROM], STUDY.md scene
+      torn_spheroid).
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        description: Reduction methods run on this scene.
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, grom, ml, podml, podrbf, nirom]
+        default: [pod, grom, ml, podml]
+
+      geometry:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          axial_semi_axis_mm:
+            $ref: "#/$defs/positive_number"
+            default: 10.0
+          equatorial_semi_axis_mm:
+            $ref: "#/$defs/positive_number"
+            default: 4.5
+          wall_thickness_mm:
+            $ref: "#/$defs/positive_number"
+            default: 0.6
+          truncation:
+            description: Ends cut at +-truncation * axial semi-axis.
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.8
+          tear_length_mm:
+            $ref: "#/$defs/positive_number"
+            default: 5.0
+          tear_width_mm:
+            description: Hoop width of the tear at mid-span; 0 means an intact wall.
+            type: number
+            minimum: 0
+            default: 1.08
+
+      mesh:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          h_mm:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          cell_type:
+            enum: [hexahedron20, hexahedron27]
+            default: hexahedron20
+          layers:
+            description: Elements through the wall thickness.
+            type: integer
+            minimum: 1
+            default: 1
+          intorder:
+            description: Quadrature order (4 gives 27 points per hexahedron, like C3D20).
+            type: integer
+            minimum: 2
+            maximum: 8
+            default: 4
+
+      material:
+        description: Compressible HGO, Abaqus form (STUDY.md); MPa, MPa^-1.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          C10_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 0.006
+          k1_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 15.0
+          k2:
+            type: number
+            minimum: 0
+            default: 15.0
+          D_per_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 0.05
+          kappa:
+            description: Fibre dispersion, 0 (aligned) to 1/3 (isotropic).
+            type: number
+            minimum: 0
+            maximum: 0.3333333333333333
+            default: 0.25
+
+      parameter_sets:
+        description: >-
+          Fibre angles (beta_d, beta_m, beta_p) in degrees, measured from the hoop
+          direction, for the distal, mid and proximal thirds.
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^mu[0-9]+$"
+        additionalProperties:
+          type: array
+          minItems: 3
+          maxItems: 3
+          items:
+            type: number
+            minimum: 0
+            maximum: 90
+        default:
+          mu1: [35, 35, 55]
+          mu2: [35, 35, 65]
+          mu3: [25, 25, 65]
+          mu4: [35, 25, 55]
+          mu5: [25, 35, 55]
+          mu6: [35, 25, 65]
+          mu7: [25, 35, 65]
+          mu8: [25, 25, 55]
+
+      pressures_kpa:
+        description: Luminal pressures of the load continuation, strictly increasing.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [2.5, 5.0, 7.5, 10.0, 12.5, 15.0, 17.5, 20.0, 22.5, 25.0,
+                  27.5, 30.0, 32.5, 35.0, 37.5, 40.0, 42.5, 45.0, 47.5, 50.0,
+                  52.5, 55.0, 57.5, 60.0, 62.5, 65.0, 67.5, 70.0, 72.5, 75.0]
+
+      newton:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          rtol:
+            description: Residual norm relative to the first iterate's.
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-10
+          max_iterations:
+            type: integer
+            minimum: 1
+            default: 30
+          max_bisections:
+            description: Load-step halvings allowed when Newton fails.
+            type: integer
+            minimum: 0
+            default: 8
+          line_search:
+            type: boolean
+            default: true
+
+      mesh_convergence:
+        description: Paper Fig. 2 - one parameter set at one pressure on a sequence of meshes.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          parameter_set:
+            type: string
+            pattern: "^mu[0-9]+$"
+            default: mu1
+          pressure_kpa:
+            $ref: "#/$defs/positive_number"
+            default: 75.0
+          h_mm:
+            type: array
+            minItems: 2
+            items:
+              $ref: "#/$defs/positive_number"
+            default: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]
