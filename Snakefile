@@ -3,7 +3,12 @@
 #      snakemake --configfile config/smoke.yaml --cores 2   (the reduced smoke study)
 from rombench.config import validate_config
 
-configfile: "config/config.yaml"
+# The paper study is the default; a --configfile replaces it (rather than being merged
+# into it, which would leave e.g. the paper's parameter sets in the smoke study).
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
+
 
 # Validate at start-up (unknown keys, wrong types, bad values fail here, naming the key),
 # and fill in the schema's defaults.

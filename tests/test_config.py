@@ -76,8 +76,11 @@ def test_smoke_config_values():
     assert ts["mesh"]["h_mm"] == 2.0
     assert list(ts["parameter_sets"]) == ["mu1", "mu2", "mu3"]
     assert ts["pressures_kpa"] == [12.5, 25.0, 37.5, 50.0, 62.5, 75.0]
-    assert ts["mesh_convergence"] == {"parameter_set": "mu1", "pressure_kpa": 75.0,
-                                      "h_mm": [2.4, 2.0]}
+    assert ts["mesh_convergence"] == {
+        "parameter_set": "mu1",
+        "pressure_kpa": 75.0,
+        "h_mm": [2.4, 2.0],
+    }
 
 
 def test_defaults_filled_when_newton_omitted():
@@ -85,7 +88,10 @@ def test_defaults_filled_when_newton_omitted():
     scene(config).pop("newton", None)
     filled = validate_config(config)
     assert scene(filled)["newton"] == {
-        "rtol": 1e-10, "max_iterations": 30, "max_bisections": 8, "line_search": True,
+        "rtol": 1e-10,
+        "max_iterations": 30,
+        "max_bisections": 8,
+        "line_search": True,
     }
     assert "newton" not in scene(config), "the input must not be modified"
 

@@ -212,8 +212,8 @@ def test_affine_element_volume(cell_type: str, intorder: int) -> None:
     perm = rng.permutation(2 * len(nodes))
     points = np.empty((2 * len(nodes), 3))
     points[perm[: len(nodes)]] = nodes
-    points[perm[len(nodes):]] = 2.0 * nodes
-    cells = np.vstack([perm[: len(nodes)], perm[len(nodes):]])
+    points[perm[len(nodes) :]] = 2.0 * nodes
+    cells = np.vstack([perm[: len(nodes)], perm[len(nodes) :]])
     b = volume_basis(cell_type, intorder)
     J = jacobians(points, cells, b)
     assert J.shape == (2, len(b.weights), 3, 3)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import h5py
 import numpy as np
@@ -80,7 +81,9 @@ def test_round_trip(snap_file):
     assert snaps.rombench_version == rombench.__version__
     assert snaps.created.endswith("+00:00")
     assert set(snaps.extra) == {"newton/iterations", "newton/residuals", "converged"}
-    np.testing.assert_array_equal(snaps.extra["newton/residuals"], data["extra"]["newton/residuals"])
+    np.testing.assert_array_equal(
+        snaps.extra["newton/residuals"], data["extra"]["newton/residuals"]
+    )
     assert snaps.extra["converged"].dtype == bool
     assert snaps.n_snapshots == N_SNAP and snaps.n_points == N_POINTS
 
@@ -98,7 +101,11 @@ def test_file_layout_matches_design(snap_file):
     with h5py.File(snap_file) as h5:
         assert h5["fields/displacement"].attrs["components"] == 3
         assert list(h5["params"].attrs["names"].astype(str)) == [
-            "beta_d", "beta_m", "beta_p", "pressure_kpa"]
+            "beta_d",
+            "beta_m",
+            "beta_p",
+            "pressure_kpa",
+        ]
         assert h5["mesh/cells"].attrs["cell_type"] == "tetra"
         assert h5["run"].dtype.kind == "i"
         assert json.loads(h5.attrs["config"]) == CONFIG
@@ -135,7 +142,6 @@ def test_inf_refused_on_write_in_any_array(tmp_path, target):
         kwargs["extra"]["newton/residuals"][1, 2] = np.inf
         expected = "/extra/newton/residuals"
     else:
-        kwargs[target][..., 1] = np.inf if kwargs[target].ndim == 1 else kwargs[target][..., 1]
         kwargs[target].flat[1] = np.inf
         expected = {"params": "/params", "time": "/time", "mesh_points": "/mesh/points"}[target]
     with pytest.raises(SnapshotError, match=expected):
@@ -154,9 +160,14 @@ def test_nan_refused_on_read_after_tampering(snap_file):
 @pytest.mark.parametrize(
     ("change", "fragment"),
     [
-        (lambda k: k["fields"].update(pressure=np.zeros((N_SNAP, N_POINTS + 1))), "/fields/pressure"),
-        (lambda k: k["fields"].update(displacement=np.zeros((N_SNAP, 3 * N_POINTS - 1))),
-         "n_points * components"),
+        (
+            lambda k: k["fields"].update(pressure=np.zeros((N_SNAP, N_POINTS + 1))),
+            "/fields/pressure",
+        ),
+        (
+            lambda k: k["fields"].update(displacement=np.zeros((N_SNAP, 3 * N_POINTS - 1))),
+            "n_points * components",
+        ),
         (lambda k: k["fields"].update(pressure=np.zeros((N_SNAP - 1, N_POINTS))), "snapshots"),
         (lambda k: k.update(params=np.zeros((N_SNAP + 1, 4))), "/params"),
         (lambda k: k.update(param_names=["a", "b", "c"]), "/params names"),
@@ -253,9 +264,16 @@ def test_crash_mid_overwrite_keeps_old_file(snap_file, monkeypatch):
     assert sorted(p.name for p in snap_file.parent.iterdir()) == ["snapshots.h5"]
 
 
-def test_written_file_is_world_readable_by_umask(snap_file):
-    assert snap_file.stat().st_mode & 0o044 or True  # mode follows umask; at least owner rw
-    assert snap_file.stat().st_mode & 0o600 == 0o600
+def test_written_file_mode_follows_umask(tmp_path):
+    """mkstemp creates 0600 files; the final file gets the usual 0666 & ~umask."""
+    old = os.umask(0o022)
+    try:
+        rio._umask.cache_clear()
+        path = write_arrays_h5(tmp_path / "m.h5", {"a": np.zeros(1)})
+    finally:
+        os.umask(old)
+        rio._umask.cache_clear()
+    assert path.stat().st_mode & 0o777 == 0o644
 
 
 def test_arrays_round_trip_nested_names(tmp_path):
@@ -268,8 +286,14 @@ def test_arrays_round_trip_nested_names(tmp_path):
         "mask": np.array([True, False]),
         "scalar": np.float64(3.5),
     }
-    attrs = {"centering": "mean", "n_modes": 4, "energy": 0.9999, "names": ["u", "v"],
-             "flag": True, "weights": np.array([1.0, 2.0])}
+    attrs = {
+        "centering": "mean",
+        "n_modes": 4,
+        "energy": 0.9999,
+        "names": ["u", "v"],
+        "flag": True,
+        "weights": np.array([1.0, 2.0]),
+    }
     path = write_arrays_h5(tmp_path / "pod" / "displacement_mean.h5", arrays, attrs)
     got, got_attrs = read_arrays_h5(path)
     assert set(got) == set(arrays)

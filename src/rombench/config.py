@@ -24,9 +24,7 @@ import numpy as np
 import yaml
 from jsonschema import validators
 
-SCHEMA_PATH = (
-    Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
-)
+SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
 
 #: Methods that need the scene's POD basis, hence ``pod`` in the same ``methods`` list.
 METHODS_NEEDING_POD = ("grom", "podml", "podrbf", "nirom")
@@ -155,8 +153,9 @@ def _normalise_numbers(instance: Any, schema: dict, root: dict) -> Any:
         return out
     if isinstance(instance, list):
         items = schema.get("items", {})
-        return [_normalise_numbers(v, items if isinstance(items, dict) else {}, root)
-                for v in instance]
+        return [
+            _normalise_numbers(v, items if isinstance(items, dict) else {}, root) for v in instance
+        ]
     return instance
 
 
@@ -196,9 +195,7 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
         )
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
-        errors.append(
-            f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'"
-        )
+        errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")
     return errors
 
 
@@ -259,7 +256,11 @@ def _to_jsonable(obj: Any) -> Any:
 def canonical_json(obj: Any) -> str:
     """Canonical JSON: sorted keys, no whitespace, no NaN/inf (they raise ValueError)."""
     return json.dumps(
-        obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False,
+        obj,
+        sort_keys=True,
+        separators=(",", ":"),
+        ensure_ascii=True,
+        allow_nan=False,
         default=_to_jsonable,
     )
 

@@ -42,9 +42,22 @@ from rombench.config import canonical_json, config_hash
 
 #: Nodes per cell of the meshio cell types we know; other types are not size-checked.
 CELL_NODES = {
-    "vertex": 1, "line": 2, "line3": 3, "triangle": 3, "triangle6": 6, "quad": 4,
-    "quad8": 8, "quad9": 9, "tetra": 4, "tetra10": 10, "hexahedron": 8,
-    "hexahedron20": 20, "hexahedron27": 27, "wedge": 6, "wedge15": 15, "pyramid": 5,
+    "vertex": 1,
+    "line": 2,
+    "line3": 3,
+    "triangle": 3,
+    "triangle6": 6,
+    "quad": 4,
+    "quad8": 8,
+    "quad9": 9,
+    "tetra": 4,
+    "tetra10": 10,
+    "hexahedron": 8,
+    "hexahedron20": 20,
+    "hexahedron27": 27,
+    "wedge": 6,
+    "wedge15": 15,
+    "pyramid": 5,
 }
 
 
@@ -62,7 +75,10 @@ def git_commit() -> str | None:
     try:
         out = subprocess.run(
             ["git", "-C", str(here), "rev-parse", "HEAD"],
-            capture_output=True, text=True, timeout=10, check=False,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=False,
         )
     except (OSError, subprocess.SubprocessError):
         return None
@@ -126,9 +142,7 @@ def _as_float_array(name: str, value: Any, ndim: int) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise SnapshotError(f"dataset '{name}': not a numeric array ({exc})") from None
     if array.ndim != ndim:
-        raise SnapshotError(
-            f"dataset '{name}': expected {ndim}-D array, got shape {array.shape}"
-        )
+        raise SnapshotError(f"dataset '{name}': expected {ndim}-D array, got shape {array.shape}")
     _check_finite(name, array)
     return array
 
@@ -143,9 +157,7 @@ def _as_int_array(name: str, value: Any, ndim: int) -> np.ndarray:
     elif array.dtype.kind not in "iub":
         raise SnapshotError(f"dataset '{name}': expected integers, got dtype {array.dtype}")
     if array.ndim != ndim:
-        raise SnapshotError(
-            f"dataset '{name}': expected {ndim}-D array, got shape {array.shape}"
-        )
+        raise SnapshotError(f"dataset '{name}': expected {ndim}-D array, got shape {array.shape}")
     return np.ascontiguousarray(array, dtype=np.int64)
 
 
@@ -155,9 +167,7 @@ def _check_name(name: str) -> None:
         raise SnapshotError(f"dataset name {name!r}: must be a non-empty string")
     parts = name.split("/")
     if any(p in ("", ".", "..") for p in parts):
-        raise SnapshotError(
-            f"dataset name {name!r}: empty, '.' or '..' segment (use 'group/name')"
-        )
+        raise SnapshotError(f"dataset name {name!r}: empty, '.' or '..' segment (use 'group/name')")
 
 
 def _check_no_prefix_clash(names: list[str], where: str) -> None:
@@ -243,7 +253,9 @@ def _check_snapshot_content(
     points = _as_float_array("/mesh/points", mesh_points, 2)
     n_points = points.shape[0]
     if n_points == 0 or not 1 <= points.shape[1] <= 3:
-        raise SnapshotError(f"dataset '/mesh/points': expected (n_points, 1..3), got {points.shape}")
+        raise SnapshotError(
+            f"dataset '/mesh/points': expected (n_points, 1..3), got {points.shape}"
+        )
     cells = _as_int_array("/mesh/cells", mesh_cells, 2)
     expected_nodes = CELL_NODES.get(cell_type)
     if expected_nodes is not None and cells.shape[1] != expected_nodes:
@@ -265,7 +277,9 @@ def _check_snapshot_content(
         values = _as_float_array(f"/fields/{name}", fields[name], 2)
         comps = components[name]
         if isinstance(comps, bool) or not isinstance(comps, (int, np.integer)) or comps < 1:
-            raise SnapshotError(f"/fields/{name} components: expected an integer >= 1, got {comps!r}")
+            raise SnapshotError(
+                f"/fields/{name} components: expected an integer >= 1, got {comps!r}"
+            )
         comps = int(comps)
         if values.shape[1] % comps or values.shape[1] != n_points * comps:
             raise SnapshotError(
@@ -310,9 +324,17 @@ def _check_snapshot_content(
             )
     out_extra = _check_arrays(extra or {}, prefix="/extra/")
     return {
-        "fields": out_fields, "components": out_components, "params": params_arr,
-        "param_names": names, "run": run_arr, "mesh_points": points, "mesh_cells": cells,
-        "cell_type": cell_type, "scene": scene, "units": dict(units), "time": time_arr,
+        "fields": out_fields,
+        "components": out_components,
+        "params": params_arr,
+        "param_names": names,
+        "run": run_arr,
+        "mesh_points": points,
+        "mesh_cells": cells,
+        "cell_type": cell_type,
+        "scene": scene,
+        "units": dict(units),
+        "time": time_arr,
         "extra": out_extra,
     }
 
@@ -366,20 +388,32 @@ def write_snapshots(
     path = Path(path)
     try:
         data = _check_snapshot_content(
-            fields, components, params, param_names, run, mesh_points, mesh_cells,
-            cell_type, scene, units, time, extra,
+            fields,
+            components,
+            params,
+            param_names,
+            run,
+            mesh_points,
+            mesh_cells,
+            cell_type,
+            scene,
+            units,
+            time,
+            extra,
         )
         config_json = canonical_json(config)
     except SnapshotError as exc:
         raise SnapshotError(f"{path}: {exc}") from None
     except (TypeError, ValueError) as exc:
-        raise SnapshotError(f"{path}: config is not JSON-serialisable ({exc})") from None
+        raise SnapshotError(f"{path}: config cannot be stored as canonical JSON ({exc})") from None
     str_dtype = h5py.string_dtype()
     with _atomic_target(path) as tmp, h5py.File(tmp, "w") as h5:
         for name, values in data["fields"].items():
             _write_dataset(h5, f"fields/{name}", values, components=data["components"][name])
         _write_dataset(
-            h5, "params", data["params"],
+            h5,
+            "params",
+            data["params"],
             names=np.array(data["param_names"], dtype=str_dtype),
         )
         if data["time"] is not None:
@@ -458,8 +492,10 @@ def read_snapshots(path: str | Path, expect_config_hash: str | None = None) -> S
     path = Path(path)
     try:
         with _open_h5(path) as h5:
-            if "fields" not in h5 or not isinstance(h5["fields"], h5py.Group) or not len(
-                h5["fields"]
+            if (
+                "fields" not in h5
+                or not isinstance(h5["fields"], h5py.Group)
+                or not len(h5["fields"])
             ):
                 raise SnapshotError("missing group '/fields' (or it holds no field)")
             fields = {}
@@ -483,14 +519,29 @@ def read_snapshots(path: str | Path, expect_config_hash: str | None = None) -> S
             }
             meta = {
                 key: _require_attr(h5, key, "/")
-                for key in ("scene", "config", "config_hash", "units", "rombench_version",
-                            "created")
+                for key in (
+                    "scene",
+                    "config",
+                    "config_hash",
+                    "units",
+                    "rombench_version",
+                    "created",
+                )
             }
             commit = _attr_value(h5.attrs["git_commit"]) if "git_commit" in h5.attrs else None
         data = _check_snapshot_content(
-            fields, components, raw["params"], raw["param_names"], raw["run"],
-            raw["mesh_points"], raw["mesh_cells"], raw["cell_type"], meta["scene"],
-            json.loads(meta["units"]), raw["time"], raw["extra"],
+            fields,
+            components,
+            raw["params"],
+            raw["param_names"],
+            raw["run"],
+            raw["mesh_points"],
+            raw["mesh_cells"],
+            raw["cell_type"],
+            meta["scene"],
+            json.loads(meta["units"]),
+            raw["time"],
+            raw["extra"],
         )
         config = json.loads(meta["config"])
         stored_hash = meta["config_hash"]
@@ -512,8 +563,11 @@ def read_snapshots(path: str | Path, expect_config_hash: str | None = None) -> S
     except (json.JSONDecodeError, KeyError, OSError) as exc:
         raise SnapshotError(f"{path}: unreadable content ({exc})") from None
     return Snapshots(
-        **data, config=config, config_hash=stored_hash,
-        rombench_version=str(meta["rombench_version"]), git_commit=commit,
+        **data,
+        config=config,
+        config_hash=stored_hash,
+        rombench_version=str(meta["rombench_version"]),
+        git_commit=commit,
         created=str(meta["created"]),
     )
 

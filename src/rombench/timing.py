@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, TypeVar
+from typing import Any, Self, TypeVar
 
 from threadpoolctl import threadpool_info, threadpool_limits
 
@@ -110,8 +110,10 @@ def time_call(
             cpu.append(cpu1 - cpu0)
             wall.append(wall1 - wall0)
     timing = Timing(
-        cpu_s=statistics.median(cpu), wall_s=statistics.median(wall),
-        repeats=repeats, threads=threads,
+        cpu_s=statistics.median(cpu),
+        wall_s=statistics.median(wall),
+        repeats=repeats,
+        threads=threads,
     )
     return result, timing
 
@@ -132,7 +134,7 @@ class Stopwatch:
         self._stop: tuple[float, float] | None = None
         self._threads_used: int | None = None
 
-    def __enter__(self) -> Stopwatch:
+    def __enter__(self) -> Self:
         if self.threads is not None:
             self._limits = fixed_threads(self.threads)
             self._limits.__enter__()
@@ -170,5 +172,6 @@ class Stopwatch:
 
     def timing(self) -> Timing:
         """The measurement as a :class:`Timing` with ``repeats=1``."""
-        return Timing(cpu_s=self.cpu_s, wall_s=self.wall_s, repeats=1,
-                      threads=int(self._threads_used or 1))
+        return Timing(
+            cpu_s=self.cpu_s, wall_s=self.wall_s, repeats=1, threads=int(self._threads_used or 1)
+        )

@@ -41,7 +41,7 @@ class NewtonSettings:
     max_iterations: int = 30
     max_bisections: int = 8
     line_search: bool = True
-    max_line_search: int = 10
+    max_line_search: int = 8
 
     def __post_init__(self) -> None:
         if not 0 < self.rtol < 1:
@@ -83,6 +83,24 @@ def _evaluate(system: NonlinearSystem, u: np.ndarray, load: float) -> _State | N
     return _State(u, R, K, ref)
 
 
+def linear_solve(K: sp.spmatrix, b: np.ndarray) -> np.ndarray:
+    """Sparse LU solve of K x = b (SuperLU).
+
+    The tangent is structurally symmetric and nearly symmetric (only the follower-pressure
+    part is not), so a minimum-degree ordering of K + K^T with preference for diagonal
+    pivots (SuperLU's symmetric mode; partial pivoting still acts below a threshold)
+    gives several times less fill than the default column ordering: 0.24 s instead of
+    1.4 s for the 10908-dof mesh at h = 1 mm on one core.
+    """
+    lu = spla.splu(
+        K.tocsc(),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=0.1,
+        options={"SymmetricMode": True},
+    )
+    return lu.solve(b)
+
+
 def _newton(
     system: NonlinearSystem, u0: np.ndarray, load: float, s: NewtonSettings, record: LevelRecord
 ) -> _State | None:
@@ -99,7 +117,7 @@ def _newton(
             return None
         record.iterations += 1
         try:
-            du = spla.splu(state.K.tocsc()).solve(-state.R)
+            du = linear_solve(state.K, -state.R)
         except RuntimeError:  # exactly singular factor
             return None
         if not np.all(np.isfinite(du)):
@@ -113,18 +131,50 @@ def _newton(
 def _line_search(
     system: NonlinearSystem, state: _State, du: np.ndarray, load: float, s: NewtonSettings
 ) -> _State | None:
-    """Backtracking on the residual norm (Armijo-type sufficient decrease)."""
-    norm, alpha = np.linalg.norm(state.R), 1.0
-    for _ in range(s.max_line_search if s.line_search else 1):
+    """Line search on the directional residual ``g(alpha) = du . R(u + alpha du)``.
+
+    For a potential problem ``g`` is the derivative of the total energy along ``du``, and
+    Newton's direction has ``g(0) = -du . K du < 0``; the step is accepted once
+    ``|g(alpha)| <= 1/2 |g(0)|`` (Crisfield, "Non-linear Finite Element Analysis of Solids
+    and Structures", vol. 1, sec. 9.3), bracketing the root of ``g`` by regula falsi and
+    halving where the trial state is non-physical. This matters near the undeformed state,
+    where fibres switch on and off (the Macaulay bracket) around a very soft matrix: a
+    residual-norm merit function there accepts only tiny steps (over 200 iterations at the
+    first load level at h = 1 mm, against 15 with this search). If no trial meets the
+    criterion the best one found is taken; if every trial is non-physical, the step fails.
+    """
+    def trial_at(alpha: float) -> _State | None:
         u = state.u.copy()
         u[system.free] += alpha * du
-        trial = _evaluate(system, u, load)
-        if trial is not None and (
-            not s.line_search or np.linalg.norm(trial.R) <= (1 - 1e-4 * alpha) * norm
-        ):
-            return trial
-        alpha *= 0.5
-    return None
+        return _evaluate(system, u, load)
+
+    if not s.line_search:
+        return trial_at(1.0)
+    g0 = float(du @ state.R)
+    lo, g_lo, hi, g_hi = 0.0, g0, None, None
+    alpha, best, best_g = 1.0, None, np.inf
+    for _ in range(s.max_line_search):
+        trial = trial_at(alpha)
+        if trial is None:  # non-physical: shorten
+            hi, g_hi = alpha, None
+            alpha = 0.5 * (lo + alpha)
+            continue
+        g = float(du @ trial.R)
+        if abs(g) < best_g:
+            best, best_g = trial, abs(g)
+        if abs(g) <= 0.5 * abs(g0) or (g < 0 and hi is None):
+            return trial  # converged search, or the full step still descends
+        if g < 0:
+            lo, g_lo = alpha, g
+        else:
+            hi, g_hi = alpha, g
+        if g_hi is None:
+            alpha = 0.5 * (lo + hi)
+            continue
+        width = hi - lo
+        alpha = lo - g_lo * width / (g_hi - g_lo)
+        alpha = min(max(alpha, lo + 0.1 * width), hi - 0.1 * width)
+    return best
 
 
 def solve_load_path(
@@ -149,6 +199,7 @@ def solve_load_path(
             raise ValueError("give u0 or n_dofs")
         u0 = np.zeros(n_dofs)
     u, lam = u0.copy(), start_load
+    previous: tuple[np.ndarray, float] | None = None  # last converged state before (u, lam)
     us, Ks, records = [], [], []
     for target in loads:
         rec = LevelRecord(load=float(target))
@@ -157,7 +208,15 @@ def solve_load_path(
             goal = min(lam + step, target)
             if target - goal < 1e-12 * abs(target):
                 goal = target
-            state = _newton(system, u, goal, settings, rec)
+            state = None
+            # secant predictor from the last two converged states (not from the unloaded
+            # state: the response is too nonlinear there for the secant to help)
+            if previous is not None and previous[1] > start_load:
+                u_prev, lam_prev = previous
+                guess = u + (goal - lam) / (lam - lam_prev) * (u - u_prev)
+                state = _newton(system, guess, goal, settings, rec)
+            if state is None:
+                state = _newton(system, u, goal, settings, rec)
             if state is None:
                 rec.failed_attempts += 1
                 depth += 1
@@ -170,6 +229,7 @@ def solve_load_path(
                     )
                 step *= 0.5
                 continue
+            previous = (u, lam)
             u, lam = state.u, goal
             rec.substeps += 1
             last = state

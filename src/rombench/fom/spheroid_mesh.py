@@ -23,7 +23,7 @@ Construction
    z = -/+ c a).  Mid-edge and cell-centre nodes sit at the parameter mid-point (theta, z) of
    their edge / cell.
 2. Around the tear, a rectangular patch of grid cells, symmetric about (0, 0), is removed:
-   the smallest patch leaving at least 0.9 grid spacing of material between the ellipse and
+   the smallest patch leaving at least 0.85 grid spacing of material between the ellipse and
    the patch edge in the hoop and in the axial direction.  It is replaced by an O-grid of
    ``K`` rings of quads between the patch boundary (its existing nodes, vertices and mid-edge
    nodes) and the ellipse.  In the metric plane, the ellipse vertex matched to a rectangle
@@ -35,7 +35,11 @@ Construction
    parameter v in [0, 1] (0 rectangle, 1 ellipse), every O-grid node is at the transfinite
    blend (1 - v) R(u) + v E(u), with ring levels v_k = k / (2 K), so O-grid mid-edge and
    centre nodes are at mid-parameters (u, v) of their edge / cell.  ``K`` is the rounded mean
-   spoke length over the grid spacing (at least 1).
+   spoke length over the grid spacing (at least 1).  A patch of M_h x M_a cells gives
+   P = 2 (M_h + M_a) ellipse vertices and P ellipse mid-edge nodes per node level, i.e.
+   (n_layers + 1) 2P + n_layers P hole nodes for hexahedron20 and (2 n_layers + 1) 2P for
+   hexahedron27.  (Arc-length matching instead of the normalised angle, and other ring
+   counts, gave equal or lower minimum scaled Jacobians.)
 3. Extrusion through the thickness in ``n_layers`` layers with node levels
    s = -1/2 + l / (2 n_layers), every node placed by the exact surface map above.  In every
    hexahedron the local (xi, eta, zeta) directions are (hoop-like, axial-like, radial
@@ -46,24 +50,41 @@ Construction
 Mesh sizes (``hexahedron20``, one layer; the paper's mesh at h = 1 has 576 elements, 3419
 nodes, 10257 DOFs):
 
-=====  ========  =====  =====
-h      elements  nodes  DOFs
-=====  ========  =====  =====
-2.0    tbd
-=====  ========  =====  =====
+=====  ========  =====  =====  ==============
+h      elements  nodes  DOFs   min scaled |J|
+=====  ========  =====  =====  ==============
+2.0    128       1013   3039   0.486
+1.8    160       1242   3726   0.659
+1.6    196       1509   4527   0.552
+1.4    256       1939   5817   0.644
+1.2    352       2631   7893   0.660
+1.0    492       3636   10908  0.648
+=====  ========  =====  =====  ==============
+
+At h = 1 that is -15 % elements, +6 % nodes and DOFs relative to the paper.  The scaled
+Jacobian det J / (|J e_1| |J e_2| |J e_3|) is the minimum over the nodes and the 8- and
+27-point Gauss points of all cells; the worst cells sit at the corners of the O-grid patch.
+The quadrature volume of the h = 1 mesh is within 1e-5 of the exact wall volume.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SpheroidGeometry", "SpheroidMesh", "spheroid_mesh", "surface_coordinates"]
+__all__ = [
+    "SpheroidGeometry",
+    "SpheroidMesh",
+    "mid_radius",
+    "spheroid_mesh",
+    "surface_coordinates",
+    "surface_map",
+]
 
 _VERTEX, _EDGE, _CENTRE = 0, 1, 2
 # margin between the ellipse and the O-grid patch boundary, in grid spacings
-_PATCH_MARGIN = 0.9
+_PATCH_MARGIN = 0.85
 
 
 @dataclass(frozen=True)
@@ -95,8 +116,8 @@ class SpheroidMesh:
     proximal_nodes: np.ndarray  # nodes on z = -truncation * a
     distal_nodes: np.ndarray  # nodes on z = +truncation * a
     hole_nodes: np.ndarray  # nodes on the tear boundary
-    geometry: SpheroidGeometry = field(default_factory=SpheroidGeometry)
-    h: float = 1.0
+    geometry: SpheroidGeometry
+    h: float
 
 
 # ----------------------------------------------------------------------------- surface map
@@ -119,29 +140,31 @@ def surface_coordinates(points: np.ndarray, geometry: SpheroidGeometry) -> np.nd
     """Inverse of the surface map: (theta in (-pi, pi], z, s) of each point, shape (n, 3)."""
     x, y, z = np.asarray(points, dtype=float).T
     theta = np.arctan2(y, x)
+    theta = np.where(theta <= -np.pi, theta + 2.0 * np.pi, theta)  # (-pi, pi]
     s = (np.hypot(x, y) - mid_radius(z, geometry)) / geometry.wall_thickness
     return np.column_stack([theta, z, s])
 
 
-def _meridian_rows(n_axial: int, geometry: SpheroidGeometry) -> np.ndarray:
-    """z of n_axial + 1 rows at equal arc length of the mid-surface meridian r = mid_radius(z)."""
+def _meridian_arc(geometry: SpheroidGeometry, n: int = 8001) -> tuple[np.ndarray, np.ndarray]:
+    """Samples z and cumulative arc length of the mid-surface meridian r = mid_radius(z).
+
+    ds/dz = sqrt(1 + r'(z)^2), r'(z) = -b z / (a^2 sqrt(1 - z^2/a^2)); trapezoidal rule.
+    """
     a, b, ze = geometry.axial_semi_axis, geometry.equatorial_semi_axis, geometry.z_end
-    z = np.linspace(-ze, ze, 8001)
+    z = np.linspace(-ze, ze, n)
     drdz = -b * z / (a * a * np.sqrt(1.0 - (z / a) ** 2))
     f = np.sqrt(1.0 + drdz**2)
     arc = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(z))])
+    return z, arc
+
+
+def _meridian_rows(n_axial: int, geometry: SpheroidGeometry) -> np.ndarray:
+    """z of n_axial + 1 rows at equal arc length of the mid-surface meridian."""
+    z, arc = _meridian_arc(geometry)
     rows = np.interp(np.linspace(0.0, arc[-1], n_axial + 1), arc, z)
-    rows = 0.5 * (rows - rows[::-1])  # exactly antisymmetric
-    rows[0], rows[-1] = -ze, ze
+    rows = 0.5 * (rows - rows[::-1])  # exactly antisymmetric about z = 0
+    rows[0], rows[-1] = -geometry.z_end, geometry.z_end
     return rows
-
-
-def _meridian_length(geometry: SpheroidGeometry) -> float:
-    rows = _meridian_rows(1, geometry)  # end points only; recompute the length directly
-    a, b = geometry.axial_semi_axis, geometry.equatorial_semi_axis
-    z = np.linspace(rows[0], rows[-1], 8001)
-    f = np.sqrt(1.0 + (b * z / (a * a * np.sqrt(1.0 - (z / a) ** 2))) ** 2)
-    return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(z)))
 
 
 # ----------------------------------------------------------------------------- 2-D mesh
@@ -200,7 +223,7 @@ def _lattice_kind(big_i: np.ndarray, big_j: np.ndarray) -> np.ndarray:
 def _quad_mesh(h: float, geometry: SpheroidGeometry) -> _QuadMesh:
     b = geometry.equatorial_semi_axis
     n_hoop = max(4, 2 * round(np.pi * b / h))
-    length = _meridian_length(geometry)
+    length = float(_meridian_arc(geometry)[1][-1])
     n_axial = max(1, round(length / h))
     rows = _meridian_rows(n_axial, geometry)
     lat_theta, lat_z = _grid_params(n_hoop, rows)
@@ -367,7 +390,7 @@ def _extrude(
 
 def spheroid_mesh(
     h: float,
-    geometry: SpheroidGeometry = SpheroidGeometry(),  # noqa: B008 (frozen, immutable default)
+    geometry: SpheroidGeometry = SpheroidGeometry(),
     cell_type: str = "hexahedron20",
     n_layers: int = 1,
 ) -> SpheroidMesh:

@@ -1,0 +1,5 @@
+import sys
+
+from rombench.cli import main
+
+sys.exit(main())

@@ -1,0 +1,73 @@
+"""``python -m rombench``: run one stage of the study without Snakemake.
+
+Each subcommand takes the study config file, validates it, and calls the same function
+as the Snakemake rule of that stage, e.g.::
+
+    python -m rombench fom-run config/smoke.yaml mu1 results/smoke/torn_spheroid/fom/runs/mu1.h5
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rombench import stages
+from rombench.config import ConfigError, load_and_validate
+from rombench.logs import setup_logging
+
+
+def _scene(path: str, scene: str = "torn_spheroid") -> dict:
+    config = load_and_validate(path)
+    if scene not in config["scenes"]:
+        raise ConfigError(f"{path}: scenes.{scene} is not configured")
+    return config["scenes"][scene]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rombench", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="stage", required=True, metavar="STAGE")
+
+    p = sub.add_parser("validate", help="validate a config file and print it with defaults")
+    p.add_argument("config")
+
+    p = sub.add_parser("fom-run", help="torn_spheroid FOM: solve one parameter set")
+    p.add_argument("config")
+    p.add_argument("parameter_set")
+    p.add_argument("out")
+
+    p = sub.add_parser("fom-gather", help="torn_spheroid FOM: gather runs into snapshots.h5")
+    p.add_argument("config")
+    p.add_argument("out")
+    p.add_argument("runs", nargs="+", help="NAME=FILE for every parameter set")
+
+    p = sub.add_parser("mesh-convergence-run", help="torn_spheroid: mesh energy at one h")
+    p.add_argument("config")
+    p.add_argument("h", type=float)
+    p.add_argument("out")
+
+    p = sub.add_parser("mesh-convergence-gather", help="torn_spheroid: Fig. 2 table and figure")
+    p.add_argument("config")
+    p.add_argument("csv")
+    p.add_argument("figure")
+    p.add_argument("runs", nargs="+")
+
+    args = parser.parse_args(argv)
+    setup_logging()
+    try:
+        if args.stage == "validate":
+            import yaml
+
+            print(yaml.safe_dump(load_and_validate(args.config), sort_keys=False))
+        elif args.stage == "fom-run":
+            stages.fom_torn_spheroid_run(_scene(args.config), args.parameter_set, args.out)
+        elif args.stage == "fom-gather":
+            runs = dict(item.split("=", 1) for item in args.runs)
+            stages.fom_torn_spheroid_gather(_scene(args.config), runs, args.out)
+        elif args.stage == "mesh-convergence-run":
+            stages.mesh_convergence_run(_scene(args.config), args.h, args.out)
+        elif args.stage == "mesh-convergence-gather":
+            stages.mesh_convergence_gather(_scene(args.config), args.runs, args.csv, args.figure)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
