@@ -57,7 +57,9 @@ def test_tangent_is_derivative_of_stress(name):
         for L in range(3):
             d = np.zeros((3, 3))
             d[k, L] = eps
-            AA_fd[:, :, k, L] = (first_elasticity(F + d, a, MAT)[0] - first_elasticity(F - d, a, MAT)[0]) / (2 * eps)
+            AA_fd[:, :, k, L] = (
+                first_elasticity(F + d, a, MAT)[0] - first_elasticity(F - d, a, MAT)[0]
+            ) / (2 * eps)
     assert np.abs(AA - AA_fd).max() <= 1e-7 * np.abs(AA).max()
 
 
@@ -96,9 +98,10 @@ def test_macaulay_bracket_switches_compressed_fibres_off():
     assert np.allclose(first_elasticity(F, a, MAT)[0], first_elasticity(F, a, matrix_only)[0])
     # ... while a stretched fibre family stiffens the response
     F = np.diag([0.9, 1.1, 1.0 / 0.99])
-    assert np.abs(first_elasticity(F, a, MAT)[0]).max() > 10 * np.abs(
-        first_elasticity(F, a, matrix_only)[0]
-    ).max()
+    assert (
+        np.abs(first_elasticity(F, a, MAT)[0]).max()
+        > 10 * np.abs(first_elasticity(F, a, matrix_only)[0]).max()
+    )
 
 
 def test_uniaxial_neo_hookean_limit_against_closed_form():

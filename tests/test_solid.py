@@ -50,11 +50,14 @@ def test_tangent_matches_finite_difference_of_residual(cell_type):
     fib = fibre_field(disc.wdetJ.shape)
     mat = HGOParameters()
     u = 0.03 * rng.standard_normal(disc.n_dofs)
-    R, K = residual(disc, u, fib, mat, 0.05)
+    _R, K = residual(disc, u, fib, mat, 0.05)
     for _ in range(3):
         d = rng.standard_normal(disc.n_dofs)
         eps = 1e-6
-        dR = (residual(disc, u + eps * d, fib, mat, 0.05)[0] - residual(disc, u - eps * d, fib, mat, 0.05)[0]) / (2 * eps)
+        dR = (
+            residual(disc, u + eps * d, fib, mat, 0.05)[0]
+            - residual(disc, u - eps * d, fib, mat, 0.05)[0]
+        ) / (2 * eps)
         assert np.linalg.norm(K @ d - dR) <= 1e-7 * np.linalg.norm(dR)
 
 
@@ -63,7 +66,7 @@ def test_pressure_stiffness_is_not_symmetric_and_matches_fd():
     pts, cells = two_cells("hexahedron20", rng)
     disc = solid.discretise(pts, cells, "hexahedron20", 4, pressure_cells=np.array([0]))
     u = 0.05 * rng.standard_normal(disc.n_dofs)
-    f, K = solid.follower_pressure_elements(disc, u, 0.7)
+    _f, K = solid.follower_pressure_elements(disc, u, 0.7)
     assert not np.allclose(K[0], K[0].T)
     d = rng.standard_normal(disc.n_dofs)
     eps = 1e-6

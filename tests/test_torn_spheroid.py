@@ -47,7 +47,10 @@ def test_follower_pressure_stiffness_is_in_the_tangent(problem, solution):
     d = np.zeros(problem.n_dofs)
     d[problem.free] = rng.standard_normal(problem.free.size) * 1e-3
     eps = 1e-4
-    fd = (problem.residual_and_tangent(u + eps * d, 60.0)[0] - problem.residual_and_tangent(u - eps * d, 60.0)[0]) / (2 * eps)
+    fd = (
+        problem.residual_and_tangent(u + eps * d, 60.0)[0]
+        - problem.residual_and_tangent(u - eps * d, 60.0)[0]
+    ) / (2 * eps)
     assert np.linalg.norm(K0 @ d[problem.free] - fd) > 1e-4 * np.linalg.norm(fd)
     assert abs(K - K.T).max() > 1e-8 * abs(K).max()  # follower load: not symmetric
 
@@ -89,7 +92,9 @@ def test_reactions_balance_the_applied_loads(problem, solution):
         scale = np.abs(f_ext).sum()
         assert np.allclose(reactions.reshape(-1, 3).sum(axis=0), -total_load, atol=1e-9 * scale)
         # the free dofs are in equilibrium
-        assert np.linalg.norm((f_int - f_ext)[problem.free]) <= 1e-9 * np.linalg.norm(f_ext[problem.free])
+        assert np.linalg.norm((f_int - f_ext)[problem.free]) <= 1e-9 * np.linalg.norm(
+            f_ext[problem.free]
+        )
 
 
 def test_untorn_tube_reaction_equals_end_cap_force():
@@ -104,7 +109,10 @@ def test_untorn_tube_reaction_equals_end_cap_force():
     r = np.zeros(problem.n_dofs)
     r[problem.fixed] = (f_int - f_ext)[problem.fixed]
     zt = geometry.truncation * geometry.axial_semi_axis
-    r_i = geometry.equatorial_semi_axis * np.sqrt(1 - (zt / geometry.axial_semi_axis) ** 2) - geometry.wall_thickness / 2
+    r_i = (
+        geometry.equatorial_semi_axis * np.sqrt(1 - (zt / geometry.axial_semi_axis) ** 2)
+        - geometry.wall_thickness / 2
+    )
     cap = p * 1e-3 * np.pi * r_i**2
     prox = r.reshape(-1, 3)[problem.mesh.proximal_nodes].sum(axis=0)
     assert np.allclose(prox, [0.0, 0.0, -cap], atol=1e-4 * cap)

@@ -8,7 +8,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 
 def _save(fig, path: str | Path) -> None:
@@ -32,7 +32,11 @@ def mesh_convergence_figure(df, path: str | Path) -> None:
         ax.plot(paper["h_mm"], paper["paper_rel_diff_pct"], "s--", label="paper (Abaqus)")
     ax.set_xlabel("element size h (mm)")
     ax.set_ylabel(r"$|E_h - E_{h_{min}}| / E_{h_{min}}$ (%)")
-    ax.set_title(f"Mesh convergence, mu1 at 75 kPa (finest h = {df['h_mm'].min():g} mm)")
+    first = df.iloc[0]
+    ax.set_title(
+        f"Mesh convergence, {first['parameter_set']} at {first['pressure_kpa']:g} kPa "
+        f"(finest h = {df['h_mm'].min():g} mm)"
+    )
     ax.invert_xaxis()
     ax.grid(alpha=0.3)
     ax.legend()

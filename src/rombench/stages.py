@@ -38,10 +38,18 @@ def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) 
         result = ts.solve(problem, scene_cfg["pressures_kpa"], ts.newton_from_config(scene_cfg))
     hist, offsets = _flat_histories(result.records)
     reactions = np.array(
-        [_reaction_resultant(problem, u, p) for u, p in zip(result.displacement, result.pressures_kpa)]
+        [
+            _reaction_resultant(problem, u, p)
+            for u, p in zip(result.displacement, result.pressures_kpa)
+        ]
     )
-    log.info("%s: %d levels, %d Newton iterations, %.1f s CPU", parameter_set,
-             len(result.records), sum(r.iterations for r in result.records), sw.cpu_s)
+    log.info(
+        "%s: %d levels, %d Newton iterations, %.1f s CPU",
+        parameter_set,
+        len(result.records),
+        sum(r.iterations for r in result.records),
+        sw.cpu_s,
+    )
     return io.write_arrays_h5(
         out,
         {
@@ -161,11 +169,15 @@ def mesh_convergence_gather(
     rows = []
     for f in run_files:
         arrays, _ = io.read_arrays_h5(f)
-        rows.append({k: float(v) for k, v in arrays.items()})
+        rows.append({k: np.asarray(v).item() for k, v in arrays.items()})
     df = pd.DataFrame(rows).sort_values("h_mm", ascending=False)
     finest = df.loc[df["h_mm"].idxmin(), "energy"]
     df["rel_diff_pct"] = 100 * (df["energy"] - finest).abs() / abs(finest)
-    df["paper_rel_diff_pct"] = [PAPER_MESH_CONVERGENCE_PCT.get(round(h, 3), np.nan) for h in df["h_mm"]]
+    df["paper_rel_diff_pct"] = [
+        PAPER_MESH_CONVERGENCE_PCT.get(round(h, 3), np.nan) for h in df["h_mm"]
+    ]
+    mc = scene_cfg["mesh_convergence"]
+    df["parameter_set"], df["pressure_kpa"] = mc["parameter_set"], mc["pressure_kpa"]
     for c in ("n_cells", "n_nodes", "n_dofs", "n_free_dofs", "newton_iterations"):
         df[c] = df[c].astype(int)
     if not np.all(np.isfinite(df["energy"])):

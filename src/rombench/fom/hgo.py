@@ -145,9 +145,7 @@ def second_piola_kirchhoff(F: np.ndarray, fibres: np.ndarray, mat: HGOParameters
 
 def _sym_product(X: np.ndarray) -> np.ndarray:
     """(X (.) X)_IJKL = (X_IK X_JL + X_IL X_JK) / 2."""
-    return 0.5 * (
-        np.einsum("...ik,...jl->...ijkl", X, X) + np.einsum("...il,...jk->...ijkl", X, X)
-    )
+    return 0.5 * (np.einsum("...ik,...jl->...ijkl", X, X) + np.einsum("...il,...jk->...ijkl", X, X))
 
 
 def _dG_dC(B: np.ndarray, IB: np.ndarray, kin: _Kinematics, CiCi: np.ndarray, CiSym: np.ndarray):
@@ -155,7 +153,10 @@ def _dG_dC(B: np.ndarray, IB: np.ndarray, kin: _Kinematics, CiCi: np.ndarray, Ci
     Jm = kin.Jm[..., None, None, None, None]
     IB4 = IB[..., None, None, None, None]
     return Jm * (
-        -(np.einsum("...ij,...kl->...ijkl", B, kin.Ci) + np.einsum("...ij,...kl->...ijkl", kin.Ci, B))
+        -(
+            np.einsum("...ij,...kl->...ijkl", B, kin.Ci)
+            + np.einsum("...ij,...kl->...ijkl", kin.Ci, B)
+        )
         / 3.0
         + IB4 / 9.0 * CiCi
         + IB4 / 3.0 * CiSym

@@ -143,6 +143,7 @@ def _line_search(
     first load level at h = 1 mm, against 15 with this search). If no trial meets the
     criterion the best one found is taken; if every trial is non-physical, the step fails.
     """
+
     def trial_at(alpha: float) -> _State | None:
         u = state.u.copy()
         u[system.free] += alpha * du
