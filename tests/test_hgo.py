@@ -125,3 +125,8 @@ def test_bad_parameters_are_refused():
         HGOParameters(kappa=0.5)
     with pytest.raises(ValueError, match="D"):
         HGOParameters(D=0.0)
+
+
+def test_overflowing_fibre_exponential_is_refused_not_nan():
+    with pytest.raises(NonPhysicalStateError, match="overflow"):
+        first_elasticity(np.diag([1.0, 20.0, 1.0]), fibres(0.0), MAT)

@@ -19,8 +19,6 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
-
 from rombench.config import load_and_validate
 from rombench.fom import torn_spheroid as ts
 from rombench.fom.newton import linear_solve
@@ -48,10 +46,9 @@ def main() -> None:
     rows = []
     for h in sorted({cfg["mesh"]["h_mm"], 2.0}):
         problem = ts.build_from_config(cfg, "mu1", h=h)
-        u = np.zeros(problem.n_dofs)
-        # a deformed state: one Newton step at 10 kPa from rest
+        # a deformed state: the converged solution at 10 kPa
+        u = ts.solve(problem, [10.0], ts.newton_from_config(cfg)).displacement[-1]
         R, K, _ = problem.residual_and_tangent(u, 10.0)
-        u[problem.free] = linear_solve(K, -R)
         _, t_asm = time_call(problem.residual_and_tangent, u, 10.0, repeats=args.repeats, threads=1)
         _, t_sol = time_call(linear_solve, K, -R, repeats=args.repeats, threads=1)
         for what, t in (("assemble_residual_and_tangent", t_asm), ("sparse_lu_solve", t_sol)):

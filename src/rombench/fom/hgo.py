@@ -43,6 +43,11 @@ from dataclasses import dataclass
 import numpy as np
 
 
+#: Largest k2 E^2 accepted: exp(700) ~ 1e304 is near the float64 limit, and a state that
+#: reaches it is a diverged Newton trial, not a tissue state.
+MAX_EXPONENT = 700.0
+
+
 class NonPhysicalStateError(ValueError):
     """A deformation gradient with det F <= 0 (or non-finite) reached the material."""
 
@@ -122,7 +127,13 @@ def _stress_parts(kin: _Kinematics, mat: HGOParameters):
     I3 = np.eye(3)
     E = _fibre_strain(kin, mat)
     Ep = np.maximum(E, 0.0)
-    ex = np.exp(mat.k2 * Ep**2)
+    exponent = mat.k2 * Ep**2
+    if np.any(exponent > MAX_EXPONENT):
+        raise NonPhysicalStateError(
+            f"fibre strain E = {Ep.max():.3g} makes exp(k2 E^2) overflow "
+            f"(k2 E^2 = {exponent.max():.3g} > {MAX_EXPONENT})"
+        )
+    ex = np.exp(exponent)
     df = mat.k1 * Ep * ex  # f'(E_a)
     psi1 = mat.C10 + mat.kappa * df.sum(axis=-1)
     psi4 = (1.0 - 3.0 * mat.kappa) * df

@@ -109,7 +109,7 @@ def _newton(
     if state is None:
         return None
     for iteration in range(s.max_iterations + 1):
-        norm = np.linalg.norm(state.R)
+        norm = float(np.linalg.norm(state.R))
         record.residuals.append(norm / state.ref if state.ref > 0 else norm)
         if norm <= s.rtol * state.ref:
             return state
