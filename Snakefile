@@ -20,6 +20,7 @@ RESULTS = f"results/{STUDY}"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/fom.smk"
+include: "workflow/rules/grom.smk"
 
 
 rule all:

@@ -58,3 +58,24 @@ scenes:
       parameter_set: mu1                  # paper: mu1 only
       pressure_kpa: 75.0                  # paper: p30 = 75 kPa
       h_mm: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]  # paper: 2 mm down to 1 mm in steps of 0.2 mm
+
+    pod:                                  # paper sec. 2.2 (method of snapshots) and eq. 17 (SVD)
+      method: svd                         # ours: thin SVD (same basis, better conditioned)
+      max_modes: 100                      # paper: l = 1..100
+      ric_level: 0.9999                   # paper sec. 3.2: RIC 0.9999 reached at l = 42
+
+    grom:                                 # paper sec. 2.2, eq. 8
+      max_basis: 100                      # paper: l = 1..100
+      loads: [consistent, external]       # STUDY.md: f = K u (paper's eq. 1) and the external load
+      timing_snapshots: 5                 # ours: online time of every l measured on 5 snapshots
+      timing_repeats: 5                   # ours: median of 5 repeats after a warm-up
+
+    ml:                                   # paper sec. 2.3-2.4
+      architectures: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
+      podml_architecture: [128, 2]        # paper: POD-ML with LS = 128, ND = 2
+      podml_max_basis: 100                # paper: l = 1..100
+      epochs: 1024                        # paper: 1024 epochs, full batch
+      learning_rate: 0.001                # ours: TensorFlow's Adam default (paper does not say)
+      folds: 10                           # paper: 10-fold cross validation
+      seed: 0                             # ours
+      dtype: float32                      # ours: TensorFlow's default precision

@@ -23,3 +23,17 @@ scenes:
       parameter_set: mu1
       pressure_kpa: 75.0
       h_mm: [2.4, 2.0]
+
+    pod:
+      max_modes: 12
+
+    grom:
+      max_basis: 12
+      timing_snapshots: 2
+      timing_repeats: 3
+
+    ml:
+      architectures: [[8, 2], [32, 2]]
+      podml_max_basis: 12
+      epochs: 100
+      folds: 3

@@ -65,7 +65,8 @@ def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) 
             "cpu_s": np.array(sw.cpu_s),
             "wall_s": np.array(sw.wall_s),
         },
-        {"parameter_set": parameter_set, "config_hash": config_hash(scene_cfg), "threads": 1},
+        {"parameter_set": parameter_set, "config_hash": config_hash(ts.fom_config(scene_cfg)),
+         "threads": 1},
     )
 
 
@@ -84,7 +85,7 @@ def fom_torn_spheroid_gather(
     names = list(scene_cfg["parameter_sets"])
     if sorted(run_files) != sorted(names):
         raise ValueError(f"gather: runs {sorted(run_files)} do not match parameter sets {names}")
-    expected_hash = config_hash(scene_cfg)
+    expected_hash = config_hash(ts.fom_config(scene_cfg))
     disp, params, run, extra = [], [], [], {k: [] for k in ("iterations", "substeps", "cpu_s")}
     hists, offsets = [], [0]
     for k, name in enumerate(names):
@@ -115,7 +116,7 @@ def fom_torn_spheroid_gather(
         mesh_cells=mesh.cells,
         cell_type=mesh.cell_type,
         scene=SCENE,
-        config=scene_cfg,
+        config=ts.fom_config(scene_cfg),
         units={"displacement": "mm", "pressure_kpa": "kPa", "beta": "deg", "length": "mm"},
         extra={
             "newton_iterations": np.concatenate(extra["iterations"]),

@@ -23,4 +23,7 @@ def all_outputs():
             f"{base}/fom/mesh_convergence.csv",
             f"{base}/figures/mesh_convergence.png",
         ]
+        methods = set(scene_cfg("torn_spheroid")["methods"])
+        if methods & {"grom", "ml", "podml"}:
+            out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
     return out

@@ -3,6 +3,17 @@
 TS = f"{RESULTS}/torn_spheroid"
 
 
+def fom_params(wc=None):
+    """Only the FOM's part of the scene config: a ROM setting must not rerun the FOM."""
+    from rombench.fom.torn_spheroid import fom_config
+
+    return fom_config(scene_cfg("torn_spheroid"))
+
+
+def mesh_convergence_params(wc=None):
+    return {**fom_params(), "mesh_convergence": scene_cfg("torn_spheroid")["mesh_convergence"]}
+
+
 wildcard_constraints:
     pset=r"mu[0-9]+",
     h=r"[0-9]+(\.[0-9]+)?",
@@ -12,7 +23,7 @@ rule fom_torn_spheroid_run:
     output:
         f"{TS}/fom/runs/{{pset}}.h5",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=fom_params,
     threads: 1
     resources:
         mem_mb=2000,
@@ -33,7 +44,7 @@ rule fom_torn_spheroid_gather:
     output:
         f"{TS}/fom/snapshots.h5",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=fom_params,
         names=lambda wc: list(scene_cfg("torn_spheroid")["parameter_sets"]),
     threads: 1
     log:
@@ -46,7 +57,7 @@ rule mesh_convergence_run:
     output:
         f"{TS}/fom/mesh_convergence/h{{h}}.h5",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=mesh_convergence_params,
     threads: 1
     resources:
         mem_mb=2000,
@@ -70,7 +81,7 @@ rule mesh_convergence_gather:
         png=f"{TS}/figures/mesh_convergence.png",
         pdf=f"{TS}/figures/mesh_convergence.pdf",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=mesh_convergence_params,
     log:
         f"{RESULTS}/logs/mesh_convergence_gather.log",
     script:

@@ -204,3 +204,95 @@ $defs:
             items:
               $ref: "#/$defs/positive_number"
             default: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]
+      pod:
+        description: POD of the displacement snapshots ([GROM] eqs. 4-5 and 17).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          method:
+            enum: [svd, snapshots]
+            default: svd
+          max_modes:
+            type: integer
+            minimum: 1
+            default: 100
+          ric_level:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.9999
+      grom:
+        description: Linearized G-ROM ([GROM] eq. 8), basis sizes 1..max_basis.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          max_basis:
+            type: integer
+            minimum: 1
+            default: 100
+          loads:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              enum: [consistent, external]
+            default: [consistent, external]
+          timing_snapshots:
+            description: Snapshots on which the online time of every basis size is measured.
+            type: integer
+            minimum: 1
+            default: 5
+          timing_repeats:
+            type: integer
+            minimum: 1
+            default: 5
+      ml:
+        description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          architectures:
+            description: "[width LS, depth ND] of every ML network."
+            type: array
+            minItems: 1
+            items:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items:
+                type: integer
+                minimum: 1
+            default: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
+          podml_architecture:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: integer
+              minimum: 1
+            default: [128, 2]
+          podml_max_basis:
+            type: integer
+            minimum: 1
+            default: 100
+          epochs:
+            type: integer
+            minimum: 1
+            default: 1024
+          learning_rate:
+            $ref: "#/$defs/positive_number"
+            default: 0.001
+          folds:
+            type: integer
+            minimum: 2
+            default: 10
+          seed:
+            type: integer
+            minimum: 0
+            default: 0
+          dtype:
+            enum: [float32, float64]
+            default: float32

@@ -42,7 +42,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
 #: Largest k2 E^2 accepted: exp(700) ~ 1e304 is near the float64 limit, and a state that
 #: reaches it is a diverged Newton trial, not a tissue state.
 MAX_EXPONENT = 700.0

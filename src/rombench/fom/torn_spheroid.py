@@ -38,6 +38,15 @@ from rombench.fom.spheroid_mesh import SpheroidGeometry, SpheroidMesh, spheroid_
 
 KPA_TO_MPA = 1e-3
 
+#: The part of the scene config that determines the FOM snapshots (and only that part is
+#: hashed into them, so changing a ROM or ML setting does not invalidate the FOM).
+FOM_KEYS = ("geometry", "mesh", "material", "parameter_sets", "pressures_kpa", "newton")
+
+
+def fom_config(cfg: dict) -> dict:
+    """The FOM-relevant subset of a (validated) ``scenes.torn_spheroid`` config."""
+    return {k: cfg[k] for k in FOM_KEYS}
+
 
 def geometry_from_config(cfg: dict) -> SpheroidGeometry:
     g = cfg["geometry"]

@@ -1,0 +1,62 @@
+"""Linearized Galerkin ROM of [GROM] sec. 2.2.
+
+For snapshot i with final-Newton tangent ``K_i`` and load ``f_i`` (free dofs), and a POD
+basis ``Psi_l`` of the displacement snapshots, eq. (8) of [GROM]::
+
+    Psi_l^T K_i Psi_l zeta_i = Psi_l^T f_i,      u_i ~ Psi_l zeta_i      (eq. 6)
+
+Two loads (STUDY.md): ``consistent`` uses ``f_i := K_i u_i``, the load for which the
+paper's eq. (1) ``K_i u_i = f_i`` holds, so eq. (8) is the Galerkin projection of a
+linear system that ``u_i`` solves exactly; ``external`` uses the assembled pressure and end-cap
+load, for which eq. (1) does not hold for a nonlinear problem (``K(u) u != f_ext``).
+
+The reduced matrix for basis size l is the leading l x l block of the one for the largest
+size, so errors for every l come from one projection per snapshot; the online time of
+each l is measured separately by forming and solving the system at that l.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+LOADS = ("consistent", "external")
+
+
+@dataclass(frozen=True)
+class ReducedSystem:
+    """``Psi^T K Psi`` (l x l) and ``Psi^T f`` (l,) of one snapshot."""
+
+    matrix: np.ndarray
+    rhs: np.ndarray
+
+    def leading(self, l: int) -> ReducedSystem:
+        return ReducedSystem(self.matrix[:l, :l], self.rhs[:l])
+
+    def solve(self) -> np.ndarray:
+        return np.linalg.solve(self.matrix, self.rhs)
+
+    def condition_number(self) -> float:
+        return float(np.linalg.cond(self.matrix))
+
+
+def reduced_system(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> ReducedSystem:
+    """Galerkin projection of ``K u = f`` onto the columns of ``modes`` (eq. 8)."""
+    KPsi = K @ modes
+    return ReducedSystem(modes.T @ KPsi, modes.T @ f)
+
+
+def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
+    """What the G-ROM does online for one snapshot: project, solve; returns zeta."""
+    return reduced_system(modes, K, f).solve()
+
+
+def load_vector(kind: str, K: sp.spmatrix, f_external: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The right-hand side of eq. (1) for the chosen load variant."""
+    if kind == "consistent":
+        return K @ u
+    if kind == "external":
+        return f_external
+    raise ValueError(f"G-ROM load must be one of {LOADS}, got {kind!r}")

@@ -1,0 +1,254 @@
+"""Stages of the [GROM] study on ``torn_spheroid``: POD, linearized G-ROM, ML and POD-ML.
+
+Each function reads earlier stages' files and writes its own (atomically, finite-checked).
+Errors use one definition for every method (``rombench.metrics``): per snapshot
+``e_i = ||u - u_fom||^2 / ||u_fom||^2`` and ``E = sqrt(sum_i e_i)``. Splits: ``all`` (the
+paper's evaluation on all snapshots), ``heldout`` (the validation fold only).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import grom, io, metrics
+from rombench import ml as mlmod
+from rombench.config import config_hash
+from rombench.fom import torn_spheroid as ts
+from rombench.pod import pod
+from rombench.timing import Stopwatch, fixed_threads, time_call
+
+log = logging.getLogger(__name__)
+
+METRIC_COLUMNS = [
+    "scene", "method", "variant", "basis_size", "width", "depth", "fold", "split", "error",
+    "error_kind", "offline_s", "online_s", "online_kind", "threads", "device", "n_eval",
+]
+SCENE = "torn_spheroid"
+
+
+def read_fom(path: str | Path, scene_cfg: dict) -> io.Snapshots:
+    """The FOM snapshots, refused if written for another config."""
+    return io.read_snapshots(path, expect_config_hash=config_hash(ts.fom_config(scene_cfg)))
+
+
+# ----------------------------------------------------------------------------- POD
+
+
+def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> Path:
+    """POD basis of all displacement snapshots (uncentred, as [GROM]), with its timing."""
+    snaps = read_fom(snapshots_path, scene_cfg)
+    U = snaps.fields["displacement"]
+    pc = scene_cfg["pod"]
+    with Stopwatch(threads=1) as sw:
+        basis = pod(U, "nomean", pc["method"], max_modes=pc["max_modes"])
+    ric = basis.ric()
+    log.info("POD: %d modes kept, RIC %.4g reached at l = %s", basis.size, pc["ric_level"],
+             np.flatnonzero(ric >= pc["ric_level"])[:1])
+    return io.write_arrays_h5(
+        out,
+        {"modes": basis.modes, "singular_values": basis.singular_values, "shift": basis.shift,
+         "energies": basis.energies, "ric": ric, "cpu_s": np.array(sw.cpu_s),
+         "wall_s": np.array(sw.wall_s)},
+        {"centering": "nomean", "method": pc["method"], "config_hash": config_hash(scene_cfg),
+         "threads": 1},
+    )
+
+
+def read_basis(path: str | Path):
+    arrays, attrs = io.read_arrays_h5(path)
+    return arrays, attrs
+
+
+# ----------------------------------------------------------------------------- G-ROM
+
+
+def _problems(scene_cfg: dict, snaps: io.Snapshots) -> dict[int, ts.TornSpheroid]:
+    """One assembled problem per FOM run (parameter set), sharing one mesh."""
+    names = list(scene_cfg["parameter_sets"])
+    first = ts.build_from_config(scene_cfg, names[0])
+    out = {0: first}
+    for k, name in enumerate(names[1:], start=1):
+        out[k] = ts.build_from_config(scene_cfg, name, mesh=first.mesh)
+    return out
+
+
+def grom_stage(
+    scene_cfg: dict, snapshots_path, basis_path, errors_csv, metrics_csv
+) -> pd.DataFrame:
+    """Eq. (8) for every snapshot, basis size and load variant; errors, conditioning, time."""
+    snaps = read_fom(snapshots_path, scene_cfg)
+    arrays, _ = read_basis(basis_path)
+    U = snaps.fields["displacement"]
+    problems = _problems(scene_cfg, snaps)
+    free = problems[0].free
+    gc = scene_cfg["grom"]
+    L = min(gc["max_basis"], arrays["modes"].shape[1])
+    Psi = arrays["modes"][:, :L]
+    Psi_free = np.ascontiguousarray(Psi[free])
+    pressures = snaps.params[:, 3]
+    rows, timing_inputs = [], []
+    for i in range(snaps.n_snapshots):
+        problem = problems[int(snaps.run[i])]
+        K, f_ext = problem.tangent_and_load(U[i], pressures[i])
+        for load in gc["loads"]:
+            f = grom.load_vector(load, K, f_ext, U[i][free])
+            big = grom.reduced_system(Psi_free, K, f)
+            for l in range(1, L + 1):
+                red = big.leading(l)
+                zeta = red.solve()
+                e = metrics.relative_squared_errors(Psi[:, :l] @ zeta, U[i])[0]
+                rows.append((load, l, i, int(snaps.run[i]), pressures[i], e, red.condition_number()))
+            if len(timing_inputs) < gc["timing_snapshots"] * len(gc["loads"]):
+                timing_inputs.append((load, K, f))
+    errors = pd.DataFrame(rows, columns=["variant", "basis_size", "snapshot", "run",
+                                         "pressure_kpa", "e", "condition_number"])
+    # online time of every l: form Psi_l^T K Psi_l, Psi_l^T f and solve (eq. 8)
+    online = {}
+    for l in range(1, L + 1):
+        P = np.ascontiguousarray(Psi_free[:, :l])
+        times = [time_call(grom.grom_online, P, K, f, repeats=gc["timing_repeats"], threads=1)[1]
+                 for _, K, f in timing_inputs]
+        online[l] = float(np.median([t.cpu_s for t in times]))
+    offline = float(np.asarray(arrays["cpu_s"]).item())
+    mrows = []
+    for (load, l), g in errors.groupby(["variant", "basis_size"]):
+        for kind, value in (("E_total", metrics.total_error(g["e"].to_numpy())),
+                            ("rel_l2_median", metrics.median_relative_l2(g["e"].to_numpy()))):
+            mrows.append({"scene": SCENE, "method": "grom", "variant": load, "basis_size": l, "width": 0,
+                              "depth": 0, "fold": -1, "split": "all", "error": value, "error_kind": kind,
+                              "offline_s": offline, "online_s": online[l], "online_kind": "per_snapshot",
+                              "threads": 1, "device": "cpu", "n_eval": len(g)})
+    io.atomic_write_text(errors_csv, errors.to_csv(index=False))
+    m = pd.DataFrame(mrows, columns=METRIC_COLUMNS)
+    io.atomic_write_text(metrics_csv, m.to_csv(index=False))
+    return m
+
+
+# ----------------------------------------------------------------------------- ML / POD-ML
+
+
+def _inputs(snaps: io.Snapshots) -> np.ndarray:
+    return snaps.params  # (beta_d, beta_m, beta_p, pressure_kpa), eq. (11)
+
+
+def _settings(scene_cfg: dict) -> mlmod.TrainSettings:
+    mc = scene_cfg["ml"]
+    return mlmod.TrainSettings(epochs=mc["epochs"], learning_rate=mc["learning_rate"],
+                               seed=mc["seed"], dtype=mc["dtype"])
+
+
+def _folds(scene_cfg: dict, n: int) -> list[np.ndarray]:
+    mc = scene_cfg["ml"]
+    return mlmod.kfold_indices(n, mc["folds"], mc["seed"])
+
+
+def _split_rows(e: np.ndarray, heldout: np.ndarray, base: dict) -> list[dict]:
+    rows = []
+    for split, sel in (("all", np.arange(e.size)), ("heldout", heldout)):
+        for kind, value in (("E_total", metrics.total_error(e[sel])),
+                            ("rel_l2_median", metrics.median_relative_l2(e[sel]))):
+            rows.append({**base, "split": split, "error": value, "error_kind": kind,
+                         "n_eval": int(sel.size)})
+    return rows
+
+
+def ml_fold_stage(scene_cfg: dict, snapshots_path, width: int, depth: int, fold: int,
+                  out: str | Path, threads: int = 1) -> Path:
+    """Train the ML network (inputs -> full displacement) on all folds but ``fold``."""
+    snaps = read_fom(snapshots_path, scene_cfg)
+    x, U = _inputs(snaps), snaps.fields["displacement"]
+    heldout = _folds(scene_cfg, snaps.n_snapshots)[fold]
+    train_idx = np.setdiff1d(np.arange(snaps.n_snapshots), heldout)
+    arch = mlmod.Architecture(width, depth)
+    with Stopwatch(threads=threads) as sw:
+        model = mlmod.train(x[train_idx], [U[train_idx]], arch, _settings(scene_cfg))
+    with fixed_threads(threads):
+        pred = model.predict(x)
+        _, t = time_call(model.predict, x[:1], repeats=7, threads=threads)
+    e = metrics.relative_squared_errors(pred, U)
+    return io.write_arrays_h5(
+        out,
+        {"e": e, "heldout": heldout, "loss": model.loss_history, "offline_cpu_s": np.array(sw.cpu_s),
+         "offline_wall_s": np.array(sw.wall_s), "online_cpu_s": np.array(t.cpu_s),
+         "online_wall_s": np.array(t.wall_s), "prediction_run0": pred[snaps.run == 0]},
+        {"width": width, "depth": depth, "fold": fold, "threads": threads,
+         "config_hash": config_hash(scene_cfg)},
+    )
+
+
+def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path,
+                     threads: int = 1) -> Path:
+    """POD-ML for every basis size 1..L of one fold, trained as one batched model.
+
+    The POD basis is computed from the training folds only (so the held-out snapshots never
+    shape it), targets ``zeta = Psi_l^T u`` (eq. 18)."""
+    snaps = read_fom(snapshots_path, scene_cfg)
+    x, U = _inputs(snaps), snaps.fields["displacement"]
+    heldout = _folds(scene_cfg, snaps.n_snapshots)[fold]
+    train_idx = np.setdiff1d(np.arange(snaps.n_snapshots), heldout)
+    mc = scene_cfg["ml"]
+    arch = mlmod.Architecture(*mc["podml_architecture"])
+    with Stopwatch(threads=threads) as sw:
+        basis = pod(U[train_idx], "nomean", scene_cfg["pod"]["method"],
+                    max_modes=mc["podml_max_basis"])
+        L = basis.size
+        zeta = basis.project(U[train_idx])
+        model = mlmod.train(x[train_idx], [zeta[:, :l] for l in range(1, L + 1)], arch,
+                            _settings(scene_cfg))
+    e = np.empty((L, snaps.n_snapshots))
+    online_cpu = np.empty(L)
+    with fixed_threads(threads):
+        for l in range(1, L + 1):
+            def online(xq, member=l - 1, modes=basis.modes[:, :l]):
+                return model.predict(xq, member) @ modes.T
+            e[l - 1] = metrics.relative_squared_errors(online(x), U)
+            online_cpu[l - 1] = time_call(online, x[:1], repeats=5, threads=threads)[1].cpu_s
+    return io.write_arrays_h5(
+        out,
+        {"e": e, "heldout": heldout, "loss": model.loss_history,
+         "offline_cpu_s": np.array(sw.cpu_s), "offline_wall_s": np.array(sw.wall_s),
+         "online_cpu_s": online_cpu},
+        {"width": arch.width, "depth": arch.depth, "fold": fold, "threads": threads,
+         "config_hash": config_hash(scene_cfg)},
+    )
+
+
+def ml_gather(scene_cfg: dict, snapshots_path, ml_files: list, podml_files: list,
+              errors_ml_csv, errors_podml_csv, metrics_csv) -> pd.DataFrame:
+    """metrics.csv rows and per-snapshot errors of every ML and POD-ML fold model."""
+    snaps = read_fom(snapshots_path, scene_cfg)
+    mrows, err_ml, err_podml = [], [], []
+    for f in ml_files:
+        a, attrs = io.read_arrays_h5(f)
+        base = {"scene": SCENE, "method": "ml", "variant": "", "basis_size": 0, "width": attrs["width"],
+                    "depth": attrs["depth"], "fold": attrs["fold"],
+                    "offline_s": float(a["offline_cpu_s"].item()), "online_s": float(a["online_cpu_s"].item()),
+                    "online_kind": "per_snapshot", "threads": attrs["threads"], "device": "cpu"}
+        mrows += _split_rows(a["e"], a["heldout"], base)
+        err_ml.append(pd.DataFrame({"width": attrs["width"], "depth": attrs["depth"],
+                                        "fold": attrs["fold"], "snapshot": np.arange(a["e"].size),
+                                        "run": snaps.run, "pressure_kpa": snaps.params[:, 3],
+                                        "heldout": np.isin(np.arange(a["e"].size), a["heldout"]),
+                                        "e": a["e"]}))
+    for f in podml_files:
+        a, attrs = io.read_arrays_h5(f)
+        for l in range(1, a["e"].shape[0] + 1):
+            base = {"scene": SCENE, "method": "podml", "variant": "", "basis_size": l,
+                        "width": attrs["width"], "depth": attrs["depth"], "fold": attrs["fold"],
+                        "offline_s": float(a["offline_cpu_s"].item()),
+                        "online_s": float(a["online_cpu_s"][l - 1]), "online_kind": "per_snapshot",
+                        "threads": attrs["threads"], "device": "cpu"}
+            mrows += _split_rows(a["e"][l - 1], a["heldout"], base)
+            err_podml.append(pd.DataFrame({"basis_size": l, "fold": attrs["fold"],
+                                               "snapshot": np.arange(a["e"].shape[1]), "run": snaps.run,
+                                               "pressure_kpa": snaps.params[:, 3], "e": a["e"][l - 1],
+                                               "heldout": np.isin(np.arange(a["e"].shape[1]), a["heldout"])}))
+    io.atomic_write_text(errors_ml_csv, pd.concat(err_ml).to_csv(index=False))
+    io.atomic_write_text(errors_podml_csv, pd.concat(err_podml).to_csv(index=False))
+    m = pd.DataFrame(mrows, columns=METRIC_COLUMNS)
+    io.atomic_write_text(metrics_csv, m.to_csv(index=False))
+    return m

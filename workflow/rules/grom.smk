@@ -1,0 +1,143 @@
+# The [GROM] study on torn_spheroid: POD -> G-ROM; ML and POD-ML with k-fold cross
+# validation (one job per architecture and fold); gather; figures and tables.
+
+
+def ml_cfg():
+    return scene_cfg("torn_spheroid")["ml"]
+
+
+def ml_fold_files(wc=None):
+    return [
+        f"{TS}/ml/{w}x{d}/fold{k}.h5"
+        for w, d in ml_cfg()["architectures"]
+        for k in range(ml_cfg()["folds"])
+    ]
+
+
+def podml_fold_files(wc=None):
+    return [f"{TS}/podml/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+
+
+rule pod_displacement:
+    input:
+        f"{TS}/fom/snapshots.h5",
+    output:
+        f"{TS}/pod/displacement_nomean.h5",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    log:
+        f"{RESULTS}/logs/pod_displacement.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/pod_displacement.tsv"
+    script:
+        "../scripts/pod_displacement.py"
+
+
+rule grom:
+    input:
+        snapshots=f"{TS}/fom/snapshots.h5",
+        basis=f"{TS}/pod/displacement_nomean.h5",
+    output:
+        errors=f"{TS}/grom/errors.csv",
+        metrics=f"{TS}/grom/metrics.csv",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    log:
+        f"{RESULTS}/logs/grom.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/grom.tsv"
+    script:
+        "../scripts/grom.py"
+
+
+rule ml_fold:
+    input:
+        f"{TS}/fom/snapshots.h5",
+    output:
+        f"{TS}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
+    wildcard_constraints:
+        width=r"[0-9]+",
+        depth=r"[0-9]+",
+        fold=r"[0-9]+",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    resources:
+        runtime=120,
+        mem_mb=4000,
+    log:
+        f"{RESULTS}/logs/ml_fold/{{width}}x{{depth}}_fold{{fold}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/ml_fold/{{width}}x{{depth}}_fold{{fold}}.tsv"
+    script:
+        "../scripts/ml_fold.py"
+
+
+rule podml_fold:
+    input:
+        f"{TS}/fom/snapshots.h5",
+    output:
+        f"{TS}/podml/fold{{fold}}.h5",
+    wildcard_constraints:
+        fold=r"[0-9]+",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    log:
+        f"{RESULTS}/logs/podml_fold/fold{{fold}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/podml_fold/fold{{fold}}.tsv"
+    script:
+        "../scripts/podml_fold.py"
+
+
+rule ml_gather:
+    input:
+        snapshots=f"{TS}/fom/snapshots.h5",
+        ml=ml_fold_files,
+        podml=podml_fold_files,
+    output:
+        errors_ml=f"{TS}/ml/errors.csv",
+        errors_podml=f"{TS}/podml/errors.csv",
+        metrics=f"{TS}/ml/metrics.csv",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+    log:
+        f"{RESULTS}/logs/ml_gather.log",
+    script:
+        "../scripts/ml_gather.py"
+
+
+rule report_torn_spheroid:
+    input:
+        snapshots=f"{TS}/fom/snapshots.h5",
+        basis=f"{TS}/pod/displacement_nomean.h5",
+        grom=f"{TS}/grom/metrics.csv",
+        grom_errors=f"{TS}/grom/errors.csv",
+        ml=f"{TS}/ml/metrics.csv",
+        ml_errors=f"{TS}/ml/errors.csv",
+        podml_errors=f"{TS}/podml/errors.csv",
+    output:
+        metrics=f"{TS}/metrics.csv",
+        table1=f"{TS}/tables/table1_parameter_sets.csv",
+        table2=f"{TS}/tables/table2_cost_and_error.csv",
+        fig6=f"{TS}/figures/fig6_pod_energy.png",
+        fig7a=f"{TS}/figures/fig7a_pareto.png",
+        fig7b=f"{TS}/figures/fig7b_grom_error.png",
+        fig8=f"{TS}/figures/fig8_per_snapshot_error.png",
+        summary=f"{RESULTS}/summary.md",
+    params:
+        scene=lambda wc: scene_cfg("torn_spheroid"),
+        study=STUDY,
+    log:
+        f"{RESULTS}/logs/report_torn_spheroid.log",
+    script:
+        "../scripts/report_torn_spheroid.py"

@@ -1,0 +1,8 @@
+from rombench.logs import setup_logging
+from rombench.study_grom import ml_fold_stage
+
+sm = snakemake  # noqa: F821
+setup_logging(sm.log)
+w = sm.wildcards
+ml_fold_stage(sm.params.scene, sm.input[0], int(w.width), int(w.depth), int(w.fold), sm.output[0],
+              threads=sm.threads)

@@ -1,0 +1,7 @@
+from rombench.logs import setup_logging
+from rombench.study_grom import podml_fold_stage
+
+sm = snakemake  # noqa: F821
+setup_logging(sm.log)
+podml_fold_stage(sm.params.scene, sm.input[0], int(sm.wildcards.fold), sm.output[0],
+                 threads=sm.threads)
