@@ -67,8 +67,8 @@ scenes:
     grom:                                 # paper sec. 2.2, eq. 8
       max_basis: 100                      # paper: l = 1..100
       loads: [consistent, external]       # STUDY.md: f = K u (paper's eq. 1) and the external load
-      timing_snapshots: 5                 # ours: online time of every l measured on 5 snapshots
-      timing_repeats: 5                   # ours: median of 5 repeats after a warm-up
+      timing_snapshots: 3                 # ours: online time of every l measured on 3 snapshots
+      timing_repeats: 3                   # ours: median of 3 repeats after a warm-up
 
     ml:                                   # paper sec. 2.3-2.4
       architectures: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]

@@ -47,7 +47,7 @@ def test_mean_is_subtracted_before_truncation():
     mean_dir = np.ones(50) / np.sqrt(50)
     assert abs(b.modes[:, 0] @ mean_dir) < 0.5
     assert np.allclose(b.shift, X.mean(axis=0))
-    A, shift = centered_matrix(X, "mean")
+    A, _shift = centered_matrix(X, "mean")
     assert np.allclose(A.mean(axis=1), 0.0)
 
 

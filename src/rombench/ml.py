@@ -20,6 +20,7 @@ independent: a member trains exactly as the same network alone (tested).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,7 +90,7 @@ def init_network(arch: Architecture, n_in: int, n_out: int, seed: int, dtype) ->
     g = torch.Generator().manual_seed(seed)
     sizes = [n_in] + [arch.width] * arch.depth + [n_out]
     return [
-        (_glorot(g, a, b, dtype), torch.zeros(b, dtype=dtype)) for a, b in zip(sizes, sizes[1:])
+        (_glorot(g, a, b, dtype), torch.zeros(b, dtype=dtype)) for a, b in itertools.pairwise(sizes)
     ]
 
 

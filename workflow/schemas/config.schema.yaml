@@ -243,11 +243,11 @@ $defs:
             description: Snapshots on which the online time of every basis size is measured.
             type: integer
             minimum: 1
-            default: 5
+            default: 3
           timing_repeats:
             type: integer
             minimum: 1
-            default: 5
+            default: 3
       ml:
         description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
         type: object

@@ -1,0 +1,220 @@
+"""Figures and tables of the [GROM] study on torn_spheroid, with the paper's numbers beside.
+
+Reads only tidy metrics, per-snapshot errors and the POD basis (DESIGN.md: plots read
+only tidy metrics and stored fields). Figure and table numbers are the paper's.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.plots import plt, save_figure
+
+#: [GROM] Table 2 (24-core Xeon Gold 6248R, Abaqus + TensorFlow): offline s, online s, error.
+PAPER_TABLE2 = {
+    ("FEM", ""): (3.827e4, np.nan, 0.0),
+    ("G-ROM", "l=1"): (0.479, 0.005, 5.095),
+    ("G-ROM", "l=11"): (1.641, 0.009, 1.189e-1),
+    ("G-ROM", "l=100"): (13.650, 0.112, 9.364e-5),
+    ("ML", "8x2"): (104.947, 0.015, 1.069),
+    ("ML", "128x2"): (108.181, 0.017, 1.461e-1),
+    ("ML", "2048x2"): (476.234, 0.127, 2.785e-1),
+    ("POD-ML", "l=11"): (14.919, 0.009, 3.193e-1),
+}
+METHOD_LABEL = {"grom": "G-ROM", "ml": "ML", "podml": "POD-ML"}
+
+
+def _markdown(df: pd.DataFrame) -> str:
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, row in df.iterrows():
+        cells = []
+        for v in row:
+            if isinstance(v, float):
+                cells.append("–" if np.isnan(v) else f"{v:.4g}")
+            else:
+                cells.append(str(v))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _write_table(df: pd.DataFrame, csv_path: str | Path) -> str:
+    csv_path = Path(csv_path)
+    io.atomic_write_text(csv_path, df.to_csv(index=False))
+    md = _markdown(df)
+    io.atomic_write_text(csv_path.with_suffix(".md"), md)
+    return md
+
+
+def table1(scene_cfg: dict) -> pd.DataFrame:
+    rows = [dict(parameter_set=k, beta_d=v[0], beta_m=v[1], beta_p=v[2])
+            for k, v in scene_cfg["parameter_sets"].items()]
+    return pd.DataFrame(rows)
+
+
+def _fold_summary(m: pd.DataFrame) -> pd.DataFrame:
+    """Mean and spread over folds of every (method, variant, l, width, depth, split)."""
+    keys = ["method", "variant", "basis_size", "width", "depth", "split", "error_kind"]
+    g = m.groupby(keys, dropna=False)
+    return g.agg(error=("error", "mean"), error_min=("error", "min"), error_max=("error", "max"),
+                 offline_s=("offline_s", "mean"), online_s=("online_s", "mean"),
+                 n_folds=("fold", "nunique")).reset_index()
+
+
+def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str) -> pd.DataFrame:
+    s = _fold_summary(m[m["error_kind"] == "E_total"])
+    rows = []
+
+    def add(method, config, sel, heldout=None):
+        paper = PAPER_TABLE2.get((method, config), (np.nan,) * 3)
+        r = sel.iloc[0] if len(sel) else None
+        rows.append({
+            "method": method, "configuration": config,
+            "offline_s": r["offline_s"] if r is not None else np.nan,
+            "online_s": r["online_s"] if r is not None else np.nan,
+            "error_all": r["error"] if r is not None else np.nan,
+            "error_heldout": heldout if heldout is not None else np.nan,
+            "paper_offline_s": paper[0], "paper_online_s": paper[1], "paper_error": paper[2],
+        })
+
+    rows.append({"method": "FEM", "configuration": "", "offline_s": fom_cpu_s,
+                 "online_s": fom_cpu_s / n_snapshots, "error_all": 0.0, "error_heldout": np.nan,
+                 "paper_offline_s": PAPER_TABLE2[("FEM", "")][0], "paper_online_s": np.nan,
+                 "paper_error": 0.0})
+    for l in (1, 11, 100):
+        sel = s[(s.method == "grom") & (s.variant == grom_load) & (s.basis_size == l)]
+        add("G-ROM", f"l={l}", sel)
+    for w in (8, 128, 2048):
+        base = s[(s.method == "ml") & (s.width == w) & (s.depth == 2)]
+        held = base[base.split == "heldout"]
+        add("ML", f"{w}x2", base[base.split == "all"], held["error"].iloc[0] if len(held) else None)
+    base = s[(s.method == "podml") & (s.basis_size == 11)]
+    held = base[base.split == "heldout"]
+    add("POD-ML", "l=11", base[base.split == "all"], held["error"].iloc[0] if len(held) else None)
+    return pd.DataFrame(rows)
+
+
+def fig6(energies: np.ndarray, ric_level: float, path) -> None:
+    lam = energies[energies > 0]
+    ric = np.cumsum(lam) / lam.sum()
+    l = np.arange(1, lam.size + 1)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
+    a.semilogy(l, np.maximum(1 - ric, 1e-16), "o-", ms=3)
+    a.axhline(1 - ric_level, color="k", ls=":", label=f"RIC = {ric_level}")
+    hit = np.flatnonzero(ric >= ric_level)
+    if hit.size:
+        a.axvline(hit[0] + 1, color="C1", ls="--", label=f"l = {hit[0] + 1} (paper: 42)")
+    a.set_xlabel("basis size l")
+    a.set_ylabel("1 - RIC (unexplained energy)")
+    a.legend()
+    b.semilogy(l, lam, "o-", ms=3)
+    b.set_xlabel("index i")
+    b.set_ylabel(r"eigenvalue $\lambda_i = \sigma_i^2$ (mm$^2$)")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    fig.suptitle("POD of the displacement snapshots ([GROM] Fig. 6)")
+    save_figure(fig, path)
+
+
+def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b) -> None:
+    s = _fold_summary(m[(m["error_kind"] == "E_total") & (m["split"] == "all")])
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for load, mk in zip(grom_loads, ("o", "s")):
+        g = s[(s.method == "grom") & (s.variant == load)].sort_values("basis_size")
+        ax.loglog(g["online_s"], g["error"], mk + "-", ms=3, label=f"G-ROM ({load} load), l = 1..")
+    g = s[s.method == "podml"].sort_values("basis_size")
+    if len(g):
+        ax.loglog(g["online_s"], g["error"], "^-", ms=3, label="POD-ML, l = 1..")
+    g = s[s.method == "ml"]
+    for _, r in g.iterrows():
+        ax.errorbar(r["online_s"], r["error"],
+                    yerr=[[r["error"] - r["error_min"]], [r["error_max"] - r["error"]]],
+                    fmt="D", ms=5, capsize=2, label=f"ML {int(r['width'])}x{int(r['depth'])}")
+    for (method, conf), (_, on, err) in PAPER_TABLE2.items():
+        if method != "FEM":
+            ax.plot(on, err, "x", color="gray", ms=6)
+    ax.plot([], [], "x", color="gray", label="paper Table 2")
+    ax.set_xlabel("online CPU time per snapshot (s, 1 thread)")
+    ax.set_ylabel(r"$\mathcal{E} = \sqrt{\sum_i e_i}$ (all snapshots)")
+    ax.set_title("Error vs online cost ([GROM] Fig. 7a); ML: mean and fold range")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, ncol=2)
+    save_figure(fig, path_a)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for load in grom_loads:
+        g = s[(s.method == "grom") & (s.variant == load)].sort_values("basis_size")
+        ax.semilogy(g["basis_size"], g["error"], "o-", ms=3, label=f"{load} load")
+    ax.set_xlabel("basis size l")
+    ax.set_ylabel(r"$\mathcal{E}_{G-ROM}$")
+    ax.set_title("G-ROM error vs basis size ([GROM] Fig. 7b)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    save_figure(fig, path_b)
+
+
+def fig8(grom_e: pd.DataFrame, ml_e: pd.DataFrame, podml_e: pd.DataFrame, names: list[str],
+         grom_load: str, path) -> None:
+    """Per-snapshot relative L2 error by pressure, one line per parameter set."""
+    l = min(11, int(grom_e["basis_size"].max()))
+    panels = [
+        (f"G-ROM l = {l} ({grom_load})",
+         grom_e[(grom_e.basis_size == l) & (grom_e.variant == grom_load)]),
+        ("ML 128x2 (mean over folds)", ml_e[(ml_e.width == 128) & (ml_e.depth == 2)]),
+        (f"POD-ML l = {min(11, int(podml_e['basis_size'].max()))} (mean over folds)",
+         podml_e[podml_e.basis_size == min(11, int(podml_e["basis_size"].max()))]),
+    ]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), sharey=True)
+    for ax, (title, d) in zip(axes, panels):
+        if len(d):
+            d = d.assign(rel=np.sqrt(d["e"])).groupby(["run", "pressure_kpa"])["rel"].mean()
+            for run, g in d.groupby(level=0):
+                ax.semilogy(g.index.get_level_values(1), g.to_numpy(), "o-", ms=2,
+                            label=names[int(run)])
+        else:
+            ax.text(0.5, 0.5, "not in this study's config", ha="center", transform=ax.transAxes)
+        ax.set_title(title)
+        ax.set_xlabel("luminal pressure (kPa)")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel(r"$\|u - u_{FOM}\| / \|u_{FOM}\|$")
+    axes[0].legend(fontsize=7, ncol=2)
+    fig.suptitle("Per-snapshot error by pressure and parameter set ([GROM] Fig. 8)")
+    save_figure(fig, path)
+
+
+def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
+    snaps = io.read_snapshots(inputs["snapshots"])
+    basis, _ = io.read_arrays_h5(inputs["basis"])
+    m = pd.concat([pd.read_csv(inputs["grom"]), pd.read_csv(inputs["ml"])], ignore_index=True)
+    if not np.all(np.isfinite(m["error"])):
+        raise ValueError("metrics contain a non-finite error")
+    io.atomic_write_text(outputs["metrics"], m.to_csv(index=False))
+    loads = scene_cfg["grom"]["loads"]
+    grom_load = "consistent" if "consistent" in loads else loads[0]
+    fom_cpu = float(np.sum(snaps.extra["fom_cpu_s_per_run"]))
+    md1 = _write_table(table1(scene_cfg), outputs["table1"])
+    t2 = table2(m, fom_cpu, snaps.n_snapshots, grom_load)
+    md2 = _write_table(t2, outputs["table2"])
+    fig6(basis["energies"], scene_cfg["pod"]["ric_level"], outputs["fig6"])
+    fig7(m, loads, outputs["fig7a"], outputs["fig7b"])
+    names = list(scene_cfg["parameter_sets"])
+    fig8(pd.read_csv(inputs["grom_errors"]), pd.read_csv(inputs["ml_errors"]),
+         pd.read_csv(inputs["podml_errors"]), names, grom_load, outputs["fig8"])
+    ric = np.cumsum(basis["energies"]) / np.sum(basis["energies"])
+    l_ric = int(np.argmax(ric >= scene_cfg["pod"]["ric_level"])) + 1
+    summary = (
+        f"# rombench study `{study}`: summary\n\n"
+        f"## torn_spheroid ([GROM])\n\n"
+        f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
+        f"FOM CPU time {fom_cpu:.1f} s (1 thread per run). POD: RIC "
+        f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric} (paper: 42).\n\n"
+        f"### Table 1: parameter sets\n\n{md1}\n"
+        f"### Table 2: offline / online CPU time and error (G-ROM with the {grom_load} load; "
+        f"ML and POD-ML: mean over {scene_cfg['ml']['folds']} folds, error on all snapshots "
+        f"as the paper, and on the held-out fold alone)\n\n{md2}\n"
+        f"Figures: `torn_spheroid/figures/` (fig6, fig7a, fig7b, fig8, mesh_convergence).\n"
+    )
+    io.atomic_write_text(outputs["summary"], summary)
