@@ -130,3 +130,15 @@ def test_newton_failure_names_the_load():
     problem = ts.build_from_config(CFG, "mu1", h=H)
     with pytest.raises(ConvergenceError, match="load 75"):
         ts.solve(problem, [75.0], NewtonSettings(max_iterations=1, max_bisections=1))
+
+
+def test_27_node_elements_agree_with_20_node_elements():
+    """The hexahedron27 option solves the same problem; on one mesh the two quadratic
+    elements give displacements within a few per cent (different element spaces)."""
+    u = {}
+    for cell_type in ("hexahedron20", "hexahedron27"):
+        problem = ts.build(ts.geometry_from_config(CFG), ts.material_from_config(CFG),
+                           (35, 35, 55), h=H, cell_type=cell_type)
+        sol = ts.solve(problem, [20.0], NewtonSettings())
+        u[cell_type] = np.abs(sol.displacement[-1].reshape(-1, 3)).max()
+    assert abs(u["hexahedron27"] - u["hexahedron20"]) < 0.05 * u["hexahedron20"]
