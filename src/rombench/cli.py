@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rombench import stages
+from rombench import stages, study_grom
 from rombench.config import ConfigError, load_and_validate
 from rombench.logs import setup_logging
 
@@ -51,6 +51,32 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("figure")
     p.add_argument("runs", nargs="+")
 
+    p = sub.add_parser("pod", help="torn_spheroid: POD basis of the FOM snapshots")
+    p.add_argument("config")
+    p.add_argument("snapshots")
+    p.add_argument("out")
+
+    p = sub.add_parser("grom", help="torn_spheroid: linearized G-ROM for l = 1..max_basis")
+    p.add_argument("config")
+    p.add_argument("snapshots")
+    p.add_argument("basis")
+    p.add_argument("errors_csv")
+    p.add_argument("metrics_csv")
+
+    p = sub.add_parser("ml-fold", help="torn_spheroid: train one ML network on one fold")
+    p.add_argument("config")
+    p.add_argument("snapshots")
+    p.add_argument("width", type=int)
+    p.add_argument("depth", type=int)
+    p.add_argument("fold", type=int)
+    p.add_argument("out")
+
+    p = sub.add_parser("podml-fold", help="torn_spheroid: POD-ML, all basis sizes, one fold")
+    p.add_argument("config")
+    p.add_argument("snapshots")
+    p.add_argument("fold", type=int)
+    p.add_argument("out")
+
     args = parser.parse_args(argv)
     setup_logging()
     try:
@@ -67,6 +93,16 @@ def main(argv: list[str] | None = None) -> int:
             stages.mesh_convergence_run(_scene(args.config), args.h, args.out)
         elif args.stage == "mesh-convergence-gather":
             stages.mesh_convergence_gather(_scene(args.config), args.runs, args.csv, args.figure)
+        elif args.stage == "pod":
+            study_grom.pod_stage(_scene(args.config), args.snapshots, args.out)
+        elif args.stage == "grom":
+            study_grom.grom_stage(_scene(args.config), args.snapshots, args.basis,
+                                  args.errors_csv, args.metrics_csv)
+        elif args.stage == "ml-fold":
+            study_grom.ml_fold_stage(_scene(args.config), args.snapshots, args.width,
+                                     args.depth, args.fold, args.out)
+        elif args.stage == "podml-fold":
+            study_grom.podml_fold_stage(_scene(args.config), args.snapshots, args.fold, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

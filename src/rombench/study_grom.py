@@ -46,8 +46,9 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
     with Stopwatch(threads=1) as sw:
         basis = pod(U, "nomean", pc["method"], max_modes=pc["max_modes"])
     ric = basis.ric()
-    log.info("POD: %d modes kept, RIC %.4g reached at l = %s", basis.size, pc["ric_level"],
-             np.flatnonzero(ric >= pc["ric_level"])[:1])
+    reached = np.flatnonzero(ric >= pc["ric_level"])
+    log.info("POD: %d modes kept; RIC %.4g reached at l = %s", basis.size, pc["ric_level"],
+             reached[0] + 1 if reached.size else "(not reached)")
     return io.write_arrays_h5(
         out,
         {"modes": basis.modes, "singular_values": basis.singular_values, "shift": basis.shift,
