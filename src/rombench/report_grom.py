@@ -51,7 +51,7 @@ def _write_table(df: pd.DataFrame, csv_path: str | Path) -> str:
 
 
 def table1(scene_cfg: dict) -> pd.DataFrame:
-    rows = [dict(parameter_set=k, beta_d=v[0], beta_m=v[1], beta_p=v[2])
+    rows = [{"parameter_set": k, "beta_d": v[0], "beta_m": v[1], "beta_p": v[2]}
             for k, v in scene_cfg["parameter_sets"].items()]
     return pd.DataFrame(rows)
 
