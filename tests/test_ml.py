@@ -51,6 +51,7 @@ def test_batched_members_train_exactly_like_single_networks(dtype):
     for k, (t, seed) in enumerate(zip(targets, [5, 6, 7])):
         single = ml.train(x, [t], ml.Architecture(16, 2), s, seeds=[seed])
         assert np.abs(batched.predict(x, k) - single.predict(x)).max() <= tol * np.abs(t).max()
+        assert np.allclose(batched.predict(x, k), batched.predict_all(x)[k], rtol=tol, atol=tol)
         # the zero padding of the output layer stayed zero
         W = batched.net.weights[-1][k].detach().numpy()
         assert np.all(W[:, t.shape[1]:] == 0)

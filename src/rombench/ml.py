@@ -148,10 +148,24 @@ class TrainedModel:
     loss_history: np.ndarray  # (epochs,) total training loss (scaled units)
 
     def predict(self, x: np.ndarray, member: int = 0) -> np.ndarray:
+        """Outputs of one member network: only its own weights are used (as if alone)."""
+        n = self.n_out[member]
+        h = torch.as_tensor(self.x_scaler.transform(x), dtype=self.dtype)
+        last = len(self.net.weights) - 1
+        with torch.no_grad():
+            for i, (W, b) in enumerate(zip(self.net.weights, self.net.biases)):
+                Wk, bk = (W[member], b[member]) if i < last else (W[member, :, :n], b[member, :, :n])
+                h = torch.addmm(bk, h, Wk)
+                if i < last:
+                    h = torch.sigmoid(h)
+        return self.y_scalers[member].inverse(h.double().numpy())
+
+    def predict_all(self, x: np.ndarray) -> list[np.ndarray]:
+        """Outputs of every member at once (one batched forward pass)."""
         with torch.no_grad():
             z = self.net(torch.as_tensor(self.x_scaler.transform(x), dtype=self.dtype))
-        out = z[member, :, : self.n_out[member]].double().numpy()
-        return self.y_scalers[member].inverse(out)
+        return [s.inverse(z[k, :, :n].double().numpy())
+                for k, (n, s) in enumerate(zip(self.n_out, self.y_scalers))]
 
 
 def train(

@@ -203,11 +203,16 @@ def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path
     e = np.empty((L, snaps.n_snapshots))
     online_cpu = np.empty(L)
     with fixed_threads(threads):
+        for l, zeta_ml in enumerate(model.predict_all(x), start=1):
+            e[l - 1] = metrics.relative_squared_errors(zeta_ml @ basis.modes[:, :l].T, U)
+
+        def online(xq, member, modes):  # one network alone, then u = Psi_l zeta (eq. 6)
+            return model.predict(xq, member) @ modes.T
+
         for l in range(1, L + 1):
-            def online(xq, member=l - 1, modes=basis.modes[:, :l]):
-                return model.predict(xq, member) @ modes.T
-            e[l - 1] = metrics.relative_squared_errors(online(x), U)
-            online_cpu[l - 1] = time_call(online, x[:1], repeats=5, threads=threads)[1].cpu_s
+            modes = np.ascontiguousarray(basis.modes[:, :l])
+            online_cpu[l - 1] = time_call(online, x[:1], l - 1, modes, repeats=5,
+                                          threads=threads)[1].cpu_s
     return io.write_arrays_h5(
         out,
         {"e": e, "heldout": heldout, "loss": model.loss_history,
