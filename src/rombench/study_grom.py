@@ -59,11 +59,6 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
     )
 
 
-def read_basis(path: str | Path):
-    arrays, attrs = io.read_arrays_h5(path)
-    return arrays, attrs
-
-
 # ----------------------------------------------------------------------------- G-ROM
 
 
@@ -82,7 +77,7 @@ def grom_stage(
 ) -> pd.DataFrame:
     """Eq. (8) for every snapshot, basis size and load variant; errors, conditioning, time."""
     snaps = read_fom(snapshots_path, scene_cfg)
-    arrays, _ = read_basis(basis_path)
+    arrays, _ = io.read_arrays_h5(basis_path)
     U = snaps.fields["displacement"]
     problems = _problems(scene_cfg, snaps)
     free = problems[0].free

@@ -31,7 +31,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from rombench.fom import solid
-from rombench.fom.hexahedra import shape_functions
+from rombench.fom.hexahedra import HEX_REFERENCE_NODES, shape_functions
 from rombench.fom.hgo import HGOParameters, first_elasticity, second_piola_kirchhoff
 from rombench.fom.newton import LevelRecord, NewtonSettings, solve_load_path
 from rombench.fom.spheroid_mesh import SpheroidGeometry, SpheroidMesh, spheroid_mesh
@@ -111,8 +111,6 @@ def fibre_directions(
 
 def _end_faces(cells: np.ndarray, cell_type: str, nodes: np.ndarray):
     """(cell, axis, side) of every cell face whose nodes all lie in ``nodes``."""
-    from rombench.fom.hexahedra import HEX_REFERENCE_NODES
-
     ref = HEX_REFERENCE_NODES[cell_type]
     on = np.isin(cells, nodes)
     faces = []
@@ -176,14 +174,11 @@ class TornSpheroid:
             Ke[self.disc.pressure_cells] -= Kp_e  # K = d(f_int - f_ext)/du
         return f_int, f_ext, Ke
 
-    def _restrict(self, Ke: np.ndarray) -> sp.csr_matrix:
-        return self.pattern.assemble(Ke)
-
     def residual_and_tangent(self, u: np.ndarray, load: float):
         """R_free, K_free, ||f_ext,free|| at displacement u and pressure ``load`` (kPa)."""
         f_int, f_ext, Ke = self._parts(u, load * KPA_TO_MPA, True)
         R = (f_int - f_ext)[self.free]
-        return R, self._restrict(Ke), float(np.linalg.norm(f_ext[self.free]))
+        return R, self.pattern.assemble(Ke), float(np.linalg.norm(f_ext[self.free]))
 
     def forces(self, u: np.ndarray, pressure_kpa: float) -> tuple[np.ndarray, np.ndarray]:
         """Full internal and external force vectors (N) at (u, p)."""
@@ -193,7 +188,7 @@ class TornSpheroid:
     def tangent_and_load(self, u: np.ndarray, pressure_kpa: float):
         """Rebuild the free-dof tangent K and external load f at (u, p) (the G-ROM's K_i, f_i)."""
         _, f_ext, Ke = self._parts(u, pressure_kpa * KPA_TO_MPA, True)
-        return self._restrict(Ke), f_ext[self.free]
+        return self.pattern.assemble(Ke), f_ext[self.free]
 
 
 def build(
