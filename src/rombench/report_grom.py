@@ -102,7 +102,7 @@ def fig6(energies: np.ndarray, ric_level: float, path) -> None:
     lam = energies[energies > 0]
     ric = np.cumsum(lam) / lam.sum()
     l = np.arange(1, lam.size + 1)
-    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
     a.semilogy(l, np.maximum(1 - ric, 1e-16), "o-", ms=3)
     a.axhline(1 - ric_level, color="k", ls=":", label=f"RIC = {ric_level}")
     hit = np.flatnonzero(ric >= ric_level)
@@ -167,7 +167,7 @@ def fig8(grom_e: pd.DataFrame, ml_e: pd.DataFrame, podml_e: pd.DataFrame, names:
         (f"POD-ML l = {min(11, int(podml_e['basis_size'].max()))} (mean over folds)",
          podml_e[podml_e.basis_size == min(11, int(podml_e["basis_size"].max()))]),
     ]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True, layout="constrained")
     for ax, (title, d) in zip(axes, panels):
         if len(d):
             d = d.assign(rel=np.sqrt(d["e"])).groupby(["run", "pressure_kpa"])["rel"].mean()
