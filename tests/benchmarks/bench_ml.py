@@ -12,14 +12,14 @@ two products of the backward pass), so GFLOP/s = flops / median epoch time.
 from __future__ import annotations
 
 import argparse
-import csv
 import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import torch
 
-from rombench import ml
+from rombench import io, ml
 from rombench.timing import fixed_threads
 
 OUT = Path("results/benchmarks")
@@ -68,12 +68,7 @@ def main() -> None:
                                  "epoch_s": epoch_s, "gflops": gflops, "sgemm_peak_gflops": peak,
                                  "fraction_of_peak": gflops / peak})
                 print(rows[-1])
-    OUT.mkdir(parents=True, exist_ok=True)
-    with open(OUT / "ml_training.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-
+    io.atomic_write_text(OUT / "ml_training.csv", pd.DataFrame(rows).to_csv(index=False))
 
 if __name__ == "__main__":
     main()
