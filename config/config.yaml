@@ -79,3 +79,8 @@ scenes:
       folds: 10                           # paper: 10-fold cross validation
       seed: 0                             # ours
       dtype: float32                      # ours: TensorFlow's default precision
+
+    nodal_error:                          # paper Fig. 9: mu1 (the first parameter set)
+      pressures_kpa: [2.5, 55.0]          # paper: p1 = 2.5 and p22 = 55 kPa
+      basis_size: 11                      # paper: G-ROM and POD-ML with l = 11
+      ml_architecture: [128, 2]           # paper: ML with LS = 128, ND = 2

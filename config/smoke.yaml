@@ -37,3 +37,8 @@ scenes:
       podml_max_basis: 12
       epochs: 100
       folds: 3
+
+    nodal_error:                          # Fig. 9 on the smoke sweep's lowest and a high pressure
+      pressures_kpa: [12.5, 50.0]
+      basis_size: 6
+      ml_architecture: [32, 2]

@@ -176,6 +176,15 @@ def test_mesh_convergence_must_name_existing_parameter_set():
     raises_at(config, f"{SCENE}.mesh_convergence.parameter_set: 'mu4' is not one of")
 
 
+def test_nodal_error_must_name_existing_snapshots_and_network():
+    config = minimal()
+    scene(config)["nodal_error"] = {"pressures_kpa": [2.5, 56.0], "ml_architecture": [64, 2],
+                                    "basis_size": 101}
+    raises_at(config, f"{SCENE}.nodal_error.pressures_kpa: [56.0] not in",
+              f"{SCENE}.nodal_error.ml_architecture: [64, 2] is not one of",
+              f"{SCENE}.nodal_error.basis_size: 101 exceeds")
+
+
 def test_parameter_set_needs_three_angles_in_range():
     config = minimal()
     scene(config)["parameter_sets"] = {"mu1": [35, 35], "mu2": [35, 35, 95]}

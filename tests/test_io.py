@@ -343,3 +343,24 @@ def test_atomic_write_text(tmp_path, monkeypatch):
         atomic_write_text(path, "half")
     assert path.read_text() == "a,b\n1,2\n"
     assert [p.name for p in path.parent.iterdir()] == ["t.csv"]
+
+
+def test_vtu_round_trip_and_refusals(tmp_path):
+    import meshio
+
+    points = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
+                       [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+    cells = np.arange(8)[None]
+    u = np.arange(24, dtype=float).reshape(8, 3)
+    path = rio.write_vtu(tmp_path / "a.vtu", points, cells, "hexahedron", {"u": u, "e": u[:, 0]})
+    mesh = meshio.read(path)
+    np.testing.assert_array_equal(mesh.points, points)
+    np.testing.assert_array_equal(mesh.cells_dict["hexahedron"], cells)
+    np.testing.assert_array_equal(mesh.point_data["u"], u)
+    bad = u.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(SnapshotError, match="u"):
+        rio.write_vtu(tmp_path / "b.vtu", points, cells, "hexahedron", {"u": bad})
+    with pytest.raises(SnapshotError, match="has 7 rows"):
+        rio.write_vtu(tmp_path / "c.vtu", points, cells, "hexahedron", {"u": u[:7]})
+    assert not (tmp_path / "b.vtu").exists() and not (tmp_path / "c.vtu").exists()

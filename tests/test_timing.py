@@ -116,3 +116,14 @@ def test_stopwatch_without_threads_records_current_count():
 def test_stopwatch_not_started():
     with pytest.raises(RuntimeError, match="not started"):
         _ = Stopwatch().cpu_s
+
+
+def test_time_call_restores_garbage_collector_state():
+    import gc
+
+    seen = []
+    time_call(lambda: seen.append(gc.isenabled()), repeats=2, warmup=0)
+    assert seen == [False, False] and gc.isenabled()
+    with pytest.raises(ZeroDivisionError):
+        time_call(lambda: 1 / 0, repeats=1, warmup=0)
+    assert gc.isenabled()

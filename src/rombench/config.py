@@ -193,6 +193,17 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
             f"{where}.mesh_convergence.h_mm: mesh sizes must be distinct, "
             f"{', '.join(repr(x) for x in duplicates)} repeated"
         )
+    nodal = scene["nodal_error"]
+    absent = [p for p in nodal["pressures_kpa"] if float(p) not in {float(q) for q in pressures}]
+    if absent:
+        errors.append(f"{where}.nodal_error.pressures_kpa: {absent} not in {where}.pressures_kpa")
+    if list(nodal["ml_architecture"]) not in [list(a) for a in scene["ml"]["architectures"]]:
+        errors.append(f"{where}.nodal_error.ml_architecture: {nodal['ml_architecture']} is not "
+                      f"one of {where}.ml.architectures")
+    limit = min(scene["grom"]["max_basis"], scene["ml"]["podml_max_basis"])
+    if nodal["basis_size"] > limit:
+        errors.append(f"{where}.nodal_error.basis_size: {nodal['basis_size']} exceeds "
+                      f"min(grom.max_basis, ml.podml_max_basis) = {limit}")
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
         errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")

@@ -639,3 +639,34 @@ def read_arrays_h5(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, A
             message if message.startswith(str(path)) else f"{path}: {message}"
         ) from None
     return arrays, attrs
+
+
+def write_vtu(
+    path: str | Path,
+    points: np.ndarray,
+    cells: np.ndarray,
+    cell_type: str,
+    point_data: Mapping[str, np.ndarray],
+) -> Path:
+    """Atomically write an unstructured mesh with nodal fields as VTU (ParaView, meshio).
+
+    ``cells`` are in VTK node order (meshio's ``hexahedron20`` / ``hexahedron27`` etc.);
+    every field has one row per point and must be finite.
+    """
+    import meshio  # only the ParaView outputs need it
+
+    path = Path(path)
+    points = _as_float_array("points", points, 2)
+    _check_finite("points", points)
+    data = {}
+    for name, values in point_data.items():
+        values = np.asarray(values, dtype=float)
+        if values.shape[0] != points.shape[0]:
+            raise SnapshotError(f"{path}: point field {name!r} has {values.shape[0]} rows, "
+                                f"the mesh {points.shape[0]} points")
+        _check_finite(name, values)
+        data[name] = values
+    mesh = meshio.Mesh(points, [(cell_type, np.asarray(cells))], point_data=data)
+    with _atomic_target(path) as tmp:
+        meshio.write(tmp, mesh, file_format="vtu")
+    return path

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from matplotlib.colors import Normalize
 
 from rombench import io
 from rombench.plots import plt, save_figure
@@ -218,3 +219,53 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
         f"Figures: `torn_spheroid/figures/` (fig6, fig7a, fig7b, fig8, mesh_convergence).\n"
     )
     io.atomic_write_text(outputs["summary"], summary)
+
+
+#: Corner-node quads of the six faces of a VTK hexahedron (any order: 8, 20 or 27 nodes).
+HEX_CORNER_FACES = np.array([[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4],
+                             [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]])
+
+
+def boundary_quads(cells: np.ndarray) -> np.ndarray:
+    """Corner quads of the hexahedron faces that belong to one cell only (the surface)."""
+    quads = cells[:, HEX_CORNER_FACES].reshape(-1, 4)
+    _, inverse, counts = np.unique(np.sort(quads, axis=1), axis=0, return_inverse=True,
+                                   return_counts=True)
+    return quads[counts[inverse.ravel()] == 1]
+
+
+def fig9(fields_h5, path) -> None:
+    """[GROM] Fig. 9: nodal error on the deformed surface, one row per pressure."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    a, attrs = io.read_arrays_h5(fields_h5)
+    quads = boundary_quads(a["cells"])
+    methods = [("grom", f"G-ROM l = {attrs['basis_size']}"),
+               ("ml", f"ML {attrs['ml_architecture']}"),
+               ("podml", f"POD-ML l = {attrs['basis_size']}")]
+    azim = np.degrees(np.arctan2(a["tear_centre"][1], a["tear_centre"][0]))
+    n_p = a["pressures_kpa"].size
+    fig = plt.figure(figsize=(12, 4.2 * n_p), layout="constrained")
+    for j, p in enumerate(a["pressures_kpa"]):
+        x = a["points"] + a["displacement_fom"][j]
+        vmax = max(float(a[f"nodal_error_{m}"][j].max()) for m, _ in methods)
+        norm = Normalize(0.0, vmax)
+        for c, (m, label) in enumerate(methods):
+            ax = fig.add_subplot(n_p, 3, 3 * j + c + 1, projection="3d")
+            face_err = a[f"nodal_error_{m}"][j][quads].mean(axis=1)
+            poly = Poly3DCollection(x[quads], facecolors=plt.cm.viridis(norm(face_err)),
+                                    edgecolors="k", linewidths=0.1)
+            ax.add_collection3d(poly)
+            lo, hi = x.min(axis=0), x.max(axis=0)
+            ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
+            ax.set_box_aspect(hi - lo)
+            ax.view_init(elev=15, azim=azim)
+            ax.set_axis_off()
+            fold = f", fold {int(a[f'{m}_fold'][j])} model" if m != "grom" else ""
+            ax.set_title(f"({chr(ord('a') + 3 * j + c)}) {label}, {p:g} kPa{fold}",
+                         fontsize=9)
+        fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=fig.axes[-3:],
+                     shrink=0.7, label=r"$|u_n - u_{FOM,n}| \,/\, \|u_{FOM}\|$")
+    fig.suptitle(f"Nodal error on the deformed surface, {attrs['parameter_set']} ([GROM] Fig. 9); "
+                 "ML and POD-ML: the fold model that did not see the snapshot")
+    save_figure(fig, path)

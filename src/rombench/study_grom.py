@@ -197,9 +197,12 @@ def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path
                             _settings(scene_cfg))
     e = np.empty((L, snaps.n_snapshots))
     online_cpu = np.empty(L)
+    run0 = snaps.run == 0
+    coefficients_run0 = np.zeros((L, int(run0.sum()), L))  # row l-1: zeta of size l, zero-padded
     with fixed_threads(threads):
         for l, zeta_ml in enumerate(model.predict_all(x), start=1):
             e[l - 1] = metrics.relative_squared_errors(zeta_ml @ basis.modes[:, :l].T, U)
+            coefficients_run0[l - 1, :, :l] = zeta_ml[run0]
 
         def online(xq, member, modes):  # one network alone, then u = Psi_l zeta (eq. 6)
             return model.predict(xq, member) @ modes.T
@@ -212,7 +215,7 @@ def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path
         out,
         {"e": e, "heldout": heldout, "loss": model.loss_history,
          "offline_cpu_s": np.array(sw.cpu_s), "offline_wall_s": np.array(sw.wall_s),
-         "online_cpu_s": online_cpu},
+         "online_cpu_s": online_cpu, "modes": basis.modes, "coefficients_run0": coefficients_run0},
         {"width": arch.width, "depth": arch.depth, "fold": fold, "threads": threads,
          "config_hash": config_hash(scene_cfg)},
     )
@@ -253,3 +256,74 @@ def ml_gather(scene_cfg: dict, snapshots_path, ml_files: list, podml_files: list
     m = pd.DataFrame(mrows, columns=METRIC_COLUMNS)
     io.atomic_write_text(metrics_csv, m.to_csv(index=False))
     return m
+
+
+# ----------------------------------------------------------------------------- Fig. 9
+
+
+def _fold_holding_out(files: list, snapshot: int) -> tuple[dict, int]:
+    """The arrays of the fold model for which ``snapshot`` was held out, and its fold."""
+    for f in files:
+        a, attrs = io.read_arrays_h5(f)
+        if snapshot in a["heldout"]:
+            return a, int(attrs["fold"])
+    raise ValueError(f"snapshot {snapshot} is in no held-out fold of {[str(f) for f in files]}")
+
+
+def nodal_error_stage(scene_cfg: dict, snapshots_path, basis_path, ml_files: list,
+                      podml_files: list, out_h5, vtu_paths: list) -> Path:
+    """[GROM] Fig. 9 fields: G-ROM, ML and POD-ML displacements and nodal errors of the
+    first parameter set (the paper's mu1) at ``nodal_error.pressures_kpa``.
+
+    The nodal error is ``|u(x_n) - u_fom(x_n)| / ||u_fom||`` (Euclidean norms; ``||u_fom||``
+    over all dofs), so its squares sum over the nodes to the snapshot's ``e_i``. G-ROM uses
+    the POD basis of all snapshots and the consistent load (as Table 2); ML and POD-ML use the
+    fold model for which the snapshot was held out, i.e. a prediction of an unseen snapshot.
+    """
+    ne = scene_cfg["nodal_error"]
+    l = ne["basis_size"]
+    snaps = read_fom(snapshots_path, scene_cfg)
+    U = snaps.fields["displacement"]
+    first = next(iter(scene_cfg["parameter_sets"]))
+    problem = ts.build_from_config(scene_cfg, first)
+    run0 = np.flatnonzero(snaps.run == 0)
+    modes = io.read_arrays_h5(basis_path)[0]["modes"][:, :l]
+    if len(vtu_paths) != len(ne["pressures_kpa"]):
+        raise ValueError(f"{len(vtu_paths)} VTU paths for {len(ne['pressures_kpa'])} pressures")
+    fields = {m: [] for m in ("fom", "grom", "ml", "podml")}
+    chosen = []
+    for p in ne["pressures_kpa"]:
+        hit = np.flatnonzero(np.isclose(snaps.params[run0, 3], p))
+        if hit.size != 1:
+            raise ValueError(f"nodal_error.pressures_kpa: no snapshot of {first} at {p} kPa")
+        k, i = int(hit[0]), int(run0[hit[0]])
+        K, f_ext = problem.tangent_and_load(U[i], p)
+        f = grom.load_vector("consistent", K, f_ext, U[i][problem.free])
+        zeta = grom.reduced_system(np.ascontiguousarray(modes[problem.free]), K, f).solve()
+        ml, ml_fold = _fold_holding_out(ml_files, i)
+        pm, pm_fold = _fold_holding_out(podml_files, i)
+        fields["fom"].append(U[i])
+        fields["grom"].append(modes @ zeta)
+        fields["ml"].append(ml["prediction_run0"][k])
+        fields["podml"].append(pm["modes"][:, :l] @ pm["coefficients_run0"][l - 1, k, :l])
+        chosen.append((i, ml_fold, pm_fold))
+    u = {m: np.stack(v).reshape(len(chosen), snaps.n_points, 3) for m, v in fields.items()}
+    norm = np.linalg.norm(u["fom"].reshape(len(chosen), -1), axis=1)[:, None]
+    err = {m: np.linalg.norm(u[m] - u["fom"], axis=2) / norm for m in ("grom", "ml", "podml")}
+    for j, path in enumerate(vtu_paths):
+        data = {"displacement_fom": u["fom"][j]}
+        for m in err:
+            data[f"displacement_{m}"] = u[m][j]
+            data[f"nodal_error_{m}"] = err[m][j]
+        io.write_vtu(path, snaps.mesh_points, snaps.mesh_cells, snaps.cell_type, data)
+    hole = problem.mesh.points[problem.mesh.hole_nodes]
+    arrays = {"pressures_kpa": np.asarray(ne["pressures_kpa"], float),
+              "snapshot": np.array([c[0] for c in chosen]),
+              "ml_fold": np.array([c[1] for c in chosen]),
+              "podml_fold": np.array([c[2] for c in chosen]),
+              "points": snaps.mesh_points, "cells": snaps.mesh_cells,
+              "tear_centre": hole.mean(axis=0)}
+    arrays |= {f"displacement_{m}": v for m, v in u.items()}
+    arrays |= {f"nodal_error_{m}": v for m, v in err.items()}
+    return io.write_arrays_h5(out_h5, arrays, {"basis_size": l, "parameter_set": first,
+                                               "ml_architecture": "x".join(map(str, ne["ml_architecture"]))})

@@ -89,8 +89,10 @@ def time_call(
     all under :func:`fixed_threads` (``threads``); return the last result and the medians.
 
     ``repeats``, ``warmup`` and ``threads`` are consumed here, so ``fn`` cannot take
-    keyword arguments of those names (wrap it in a lambda if it does). A garbage
-    collection runs before each timed call, outside the timed region.
+    keyword arguments of those names (wrap it in a lambda if it does). The garbage
+    collector is off during the timed calls (as in ``timeit``): a collection there would be
+    charged to ``fn``, and a full collection before each call costs more than a small
+    ``fn`` itself once torch is imported (0.25 s measured).
     """
     if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
         raise ValueError(f"repeats: expected an integer >= 1, got {repeats!r}")
@@ -102,13 +104,18 @@ def time_call(
     with fixed_threads(threads):
         for _ in range(warmup):
             fn(*args, **kwargs)
-        for _ in range(repeats):
-            gc.collect()
-            cpu0, wall0 = time.process_time(), time.perf_counter()
-            result = fn(*args, **kwargs)
-            wall1, cpu1 = time.perf_counter(), time.process_time()
-            cpu.append(cpu1 - cpu0)
-            wall.append(wall1 - wall0)
+        gc_was_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            for _ in range(repeats):
+                cpu0, wall0 = time.process_time(), time.perf_counter()
+                result = fn(*args, **kwargs)
+                wall1, cpu1 = time.perf_counter(), time.process_time()
+                cpu.append(cpu1 - cpu0)
+                wall.append(wall1 - wall0)
+        finally:
+            if gc_was_enabled:
+                gc.enable()
     timing = Timing(
         cpu_s=statistics.median(cpu),
         wall_s=statistics.median(wall),

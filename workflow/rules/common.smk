@@ -9,6 +9,19 @@ def has_scene(scene):
     return scene in config["scenes"]
 
 
+def torn_spheroid_params(*sections):
+    """A rule's params: the FOM part of the scene config plus the named sections only, so
+    that a setting of one stage (a figure, another method) does not rerun the others."""
+
+    def params(wc=None):
+        from rombench.fom.torn_spheroid import fom_config
+
+        cfg = scene_cfg("torn_spheroid")
+        return {**fom_config(cfg), **{s: cfg[s] for s in sections}}
+
+    return params
+
+
 def fmt_h(h):
     """Mesh size as it appears in file names: 1.0 -> '1.0', 1.25 -> '1.25'."""
     return f"{float(h):g}" if float(h) != int(h) else f"{float(h):.1f}"
@@ -26,4 +39,6 @@ def all_outputs():
         methods = set(scene_cfg("torn_spheroid")["methods"])
         if methods & {"grom", "ml", "podml"}:
             out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
+        if methods >= {"grom", "ml", "podml"}:
+            out.append(f"{base}/figures/fig9_nodal_error.png")
     return out

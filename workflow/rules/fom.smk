@@ -3,15 +3,8 @@
 TS = f"{RESULTS}/torn_spheroid"
 
 
-def fom_params(wc=None):
-    """Only the FOM's part of the scene config: a ROM setting must not rerun the FOM."""
-    from rombench.fom.torn_spheroid import fom_config
-
-    return fom_config(scene_cfg("torn_spheroid"))
-
-
-def mesh_convergence_params(wc=None):
-    return {**fom_params(), "mesh_convergence": scene_cfg("torn_spheroid")["mesh_convergence"]}
+fom_params = torn_spheroid_params()
+mesh_convergence_params = torn_spheroid_params("mesh_convergence")
 
 
 wildcard_constraints:

@@ -24,7 +24,7 @@ rule pod_displacement:
     output:
         f"{TS}/pod/displacement_nomean.h5",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=torn_spheroid_params("pod"),
     threads: 1
     log:
         f"{RESULTS}/logs/pod_displacement.log",
@@ -42,7 +42,7 @@ rule grom:
         errors=f"{TS}/grom/errors.csv",
         metrics=f"{TS}/grom/metrics.csv",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=torn_spheroid_params("pod", "grom"),
     threads: 1
     resources:
         runtime=60,
@@ -65,7 +65,7 @@ rule ml_fold:
         depth=r"[0-9]+",
         fold=r"[0-9]+",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=torn_spheroid_params("ml"),
     threads: 1
     resources:
         runtime=120,
@@ -86,7 +86,7 @@ rule podml_fold:
     wildcard_constraints:
         fold=r"[0-9]+",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=torn_spheroid_params("pod", "ml"),
     threads: 1
     resources:
         runtime=60,
@@ -109,7 +109,7 @@ rule ml_gather:
         errors_podml=f"{TS}/podml/errors.csv",
         metrics=f"{TS}/ml/metrics.csv",
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
+        scene=torn_spheroid_params("ml"),
     log:
         f"{RESULTS}/logs/ml_gather.log",
     script:
@@ -141,3 +141,34 @@ rule report_torn_spheroid:
         f"{RESULTS}/logs/report_torn_spheroid.log",
     script:
         "../scripts/report_torn_spheroid.py"
+
+
+def nodal_error_cfg():
+    return scene_cfg("torn_spheroid")["nodal_error"]
+
+
+def nodal_error_vtus():
+    return [f"{TS}/nodal_error/p{p:g}kPa.vtu" for p in nodal_error_cfg()["pressures_kpa"]]
+
+
+def nodal_error_ml_files(wc=None):
+    w, d = nodal_error_cfg()["ml_architecture"]
+    return [f"{TS}/ml/{w}x{d}/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+
+
+rule nodal_error_torn_spheroid:
+    input:
+        snapshots=f"{TS}/fom/snapshots.h5",
+        basis=f"{TS}/pod/displacement_nomean.h5",
+        ml=nodal_error_ml_files,
+        podml=podml_fold_files,
+    output:
+        fields=f"{TS}/nodal_error/fields.h5",
+        vtu=nodal_error_vtus(),
+        fig9=f"{TS}/figures/fig9_nodal_error.png",
+    params:
+        scene=torn_spheroid_params("nodal_error"),
+    log:
+        f"{RESULTS}/logs/nodal_error_torn_spheroid.log",
+    script:
+        "../scripts/nodal_error_torn_spheroid.py"

@@ -296,3 +296,32 @@ $defs:
           dtype:
             enum: [float32, float64]
             default: float32
+      nodal_error:
+        description: >-
+          Paper Fig. 9 - nodal error of G-ROM, ML and POD-ML on the deformed surface, for the
+          first parameter set (the paper's mu1) at the given pressures.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          pressures_kpa:
+            description: Pressures of the snapshots shown; each must be in pressures_kpa.
+            type: array
+            minItems: 1
+            items:
+              $ref: "#/$defs/positive_number"
+            default: [2.5, 55.0]
+          basis_size:
+            description: l of the G-ROM and POD-ML shown (paper 11).
+            type: integer
+            minimum: 1
+            default: 11
+          ml_architecture:
+            description: "[LS, ND] of the ML network shown (paper [128, 2]); one of ml.architectures."
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: integer
+              minimum: 1
+            default: [128, 2]
