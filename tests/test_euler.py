@@ -1,0 +1,183 @@
+"""Verification of the finite-volume gas solver against exact solutions and conservation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rombench.fom import euler as eu
+from rombench.fom.riemann import State, sample, star_state
+
+WALLS = {"left": "wall", "right": "wall", "bottom": "wall", "top": "wall"}
+PERIODIC = {"left": "periodic", "right": "periodic", "bottom": "periodic", "top": "periodic"}
+R_AIR = 287.05
+
+
+def riemann_1d(grid: eu.Grid, gas: eu.Gas, left: State, right: State, axis: str):
+    """Initial state of a planar Riemann problem with the interface at the grid's middle."""
+    X, Y = grid.centres()
+    s = X - 0.5 * (grid.x0 + grid.x1) if axis == "x" else Y - 0.5 * (grid.y0 + grid.y1)
+    lo = s < 0
+    u = np.where(lo, left.u, right.u)
+    W = np.stack([np.where(lo, left.rho, right.rho), u if axis == "x" else 0 * u,
+                  u if axis == "y" else 0 * u, np.where(lo, left.p, right.p)])
+    return eu.conservative(W, gas), s
+
+
+def test_exact_riemann_solver_matches_published_star_states():
+    # Sod (Toro Table 4.2: p* = 0.30313, u* = 0.92745) and the blast of STUDY.md
+    p, u = star_state(State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1))
+    assert p == pytest.approx(0.30313, abs=1e-5) and u == pytest.approx(0.92745, abs=1e-5)
+    hot = State(1e9 / (R_AIR * 1000.0), 0.0, 1e9)
+    cold = State(101325.0 / (R_AIR * 273.15), 0.0, 101325.0)
+    p, u = star_state(hot, cold)
+    assert p == pytest.approx(4.68e6, rel=2e-3) and u == pytest.approx(1697.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_sod_converges_to_exact_solution(axis):
+    gas = eu.Gas(1.4, 1.0)
+    left, right = State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1)
+    errors = []
+    for n in (100, 200):
+        grid = eu.Grid(n, 2, 0, 1, 0, 2 / n) if axis == "x" else eu.Grid(2, n, 0, 2 / n, 0, 1)
+        U0, s = riemann_1d(grid, gas, left, right, axis)
+        out, log = eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5))
+        exact = sample(left, right, s.ravel() / 0.2)
+        rho = eu.primitive(out[-1], gas)[0].ravel()
+        errors.append(np.mean(np.abs(rho - exact[0])))
+        assert log.t[-1] == 0.2 and max(log.fallback) == 0
+    assert errors[0] < 6e-3 and errors[1] < 0.65 * errors[0]
+
+
+def test_x_and_y_sweeps_are_the_same_operator():
+    gas = eu.Gas(1.4, 1.0)
+    rng = np.random.default_rng(1)
+    grid = eu.Grid(12, 12, 0, 1, 0, 1)
+    W = np.stack([1 + 0.3 * rng.random((12, 12)), rng.normal(size=(12, 12)),
+                  rng.normal(size=(12, 12)), 1 + 0.3 * rng.random((12, 12))])
+    bc = {"left": "wall", "right": "open", "bottom": "wall", "top": "open"}
+    for g in (gas, eu.Gas(1.4, 1.0, viscosity=0.05)):
+        L = eu.rhs(eu.conservative(W, g), g, grid, bc, "mc")
+        Wt = W[[0, 2, 1, 3]].transpose(0, 2, 1)
+        Lt = eu.rhs(eu.conservative(Wt, g), g, grid, bc, "mc")
+        np.testing.assert_allclose(Lt[[0, 2, 1, 3]].transpose(0, 2, 1), L, rtol=1e-12, atol=1e-12)
+
+
+def test_planar_blast_reaches_exact_star_state():
+    gas = eu.Gas(1.4, R_AIR)
+    hot = State(1e9 / (R_AIR * 1000.0), 0.0, 1e9)
+    cold = State(101325.0 / (R_AIR * 273.15), 0.0, 101325.0)
+    grid = eu.Grid(1600, 2, 0, 1, 0, 2 / 1600)
+    U0, s = riemann_1d(grid, gas, hot, cold, "x")
+    t = 1e-4
+    out, _ = eu.run(U0, [t], gas, grid, dict(WALLS, left="open", right="open"),
+                    eu.Scheme("mc", 2, 0.5))
+    W = eu.primitive(out[-1], gas)[:, 0]
+    p_star, u_star = star_state(hot, cold)
+    exact = sample(hot, cold, s[0] / t)
+    assert np.mean(np.abs(W[3] - exact[2])) / hot.p < 1e-3
+    # the star region (from the fan's tail to the shock), three cells in from either end
+    star = np.flatnonzero(np.isclose(exact[2], p_star, rtol=1e-12))
+    plateau = star[3:-3]
+    assert plateau.size > 10
+    # density ratio 2700 across the contact: a start-up dip next to it, the rest converged
+    assert np.median(W[3][plateau]) == pytest.approx(p_star, rel=0.01)
+    assert np.median(W[1][plateau]) == pytest.approx(u_star, rel=0.01)
+    assert np.mean(np.abs(W[3][plateau] / p_star - 1) < 0.03) > 0.7
+
+
+@pytest.mark.parametrize("viscosity", [0.0, 0.02])
+def test_closed_box_conserves_mass_and_energy_to_round_off(viscosity):
+    gas = eu.Gas(1.4, 1.0, viscosity=viscosity)
+    grid = eu.Grid(24, 16, 0, 1.5, 0, 1)
+    X, Y = grid.centres()
+    r = np.hypot(X - 0.5, Y - 0.4)
+    W = np.stack([1 + 0.5 * (r < 0.2), 0.3 * np.sin(3 * Y), 0 * X, 1 + 9 * (r < 0.2)])
+    U0 = eu.conservative(W, gas)
+    out, _ = eu.run(U0, [0.05, 0.1], gas, grid, WALLS, eu.Scheme("mc", 3, 0.5))
+    for U in out:
+        assert abs(U[0].sum() - U0[0].sum()) <= 1e-13 * U0[0].sum()
+        assert abs(U[3].sum() - U0[3].sum()) <= 1e-13 * U0[3].sum()
+
+
+def test_periodic_box_conserves_momentum_to_round_off():
+    gas = eu.Gas(1.4, 1.0, viscosity=0.01)
+    rng = np.random.default_rng(0)
+    grid = eu.Grid(16, 16, 0, 1, 0, 1)
+    W = np.stack([1 + 0.2 * rng.random((16, 16)), 0.5 + 0.1 * rng.normal(size=(16, 16)),
+                  0.1 * rng.normal(size=(16, 16)), 1 + 0.2 * rng.random((16, 16))])
+    U0 = eu.conservative(W, gas)
+    out, _ = eu.run(U0, [0.1], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.5))
+    scale = np.abs(U0).sum(axis=(1, 2))
+    np.testing.assert_allclose(out[-1].sum(axis=(1, 2)), U0.sum(axis=(1, 2)), rtol=0,
+                               atol=1e-13 * scale.max())
+
+
+@pytest.mark.parametrize("bc", [PERIODIC, {"left": "open", "right": "open", "bottom": "wall", "top": "open"}])
+def test_uniform_flow_stays_uniform(bc):
+    gas = eu.Gas(1.4, 1.0, viscosity=0.01)
+    grid = eu.Grid(10, 8, 0, 1, 0, 1)
+    W = np.stack([np.full((8, 10), 1.3), np.full((8, 10), 0.7), np.zeros((8, 10)),
+                  np.full((8, 10), 2.0)])
+    U0 = eu.conservative(W, gas)
+    out, _ = eu.run(U0, [0.2], gas, grid, bc, eu.Scheme("mc", 2, 0.5))
+    np.testing.assert_allclose(out[-1], U0, rtol=1e-13, atol=1e-13)
+
+
+def test_cylindrical_blast_at_extreme_pressure_ratio_stays_positive():
+    """1e5 pressure ratio (beyond the blasting scene's 1e4): no invalid cell, no NaN."""
+    gas = eu.Gas(1.4, R_AIR)
+    grid = eu.Grid(40, 40, 0, 1, 0, 1)
+    X, Y = grid.centres()
+    inside = np.hypot(X - 0.5, Y - 0.5) < 0.15
+    p = np.where(inside, 1e10, 1e5)
+    W = np.stack([p / (R_AIR * np.where(inside, 1000.0, 273.15)), 0 * X, 0 * X, p])
+    U0 = eu.conservative(W, gas)
+    times = np.linspace(0, 2e-4, 5)[1:]
+    out, log = eu.run(U0, times, gas, grid, dict(WALLS, right="open"), eu.Scheme("mc", 2, 0.5))
+    assert np.isclose(log.t[-1], times[-1]) and np.all(np.isfinite(out))
+    assert not any(eu.invalid_cells(U, gas).any() for U in out)
+    W_end = eu.primitive(out[-1], gas)
+    assert W_end[3].max() < 1e10 and W_end[3].min() > 0
+
+
+def test_outputs_land_exactly_on_requested_times():
+    gas = eu.Gas(1.4, 1.0)
+    grid = eu.Grid(20, 4, 0, 1, 0, 0.2)
+    U0, _ = riemann_1d(grid, gas, State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), "x")
+    times = [0.0, 0.013, 0.05, 0.0500001]
+    seen = []
+    eu.run(U0, times, gas, grid, WALLS, eu.Scheme(), on_output=lambda k, t, U: seen.append(t))
+    assert seen == times
+
+
+def test_invalid_state_stops_with_time_and_cell():
+    gas = eu.Gas(1.4, 1.0)
+    grid = eu.Grid(8, 8, 0, 1, 0, 1)
+    W = np.stack([np.ones((8, 8)), np.zeros((8, 8)), np.zeros((8, 8)), np.ones((8, 8))])
+    U0 = eu.conservative(W, gas)
+
+    def drain(U, t, dt):  # a source that removes all energy from cell (i=5, j=2) at t > 0.02
+        if t > 0.02:
+            U = U.copy()
+            U[3, 2, 5] = -1.0
+        return U
+
+    with pytest.raises(eu.FlowStateError, match=r"cell \(i=5, j=2\).*p = "):
+        eu.run(U0, [0.1], gas, grid, WALLS, eu.Scheme(), source=drain)
+    bad = U0.copy()
+    bad[0, 3, 1] = np.nan
+    with pytest.raises(eu.FlowStateError, match=r"t = 0 in cell \(i=1, j=3\)"):
+        eu.run(bad, [0.1], gas, grid, WALLS, eu.Scheme())
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(ValueError, match="periodic must be set on both"):
+        eu.check_boundaries({"left": "periodic", "right": "open", "bottom": "wall", "top": "wall"})
+    with pytest.raises(ValueError, match="kind must be one of"):
+        eu.check_boundaries({"left": "slip", "right": "open", "bottom": "wall", "top": "wall"})
+    with pytest.raises(ValueError, match="limiter"):
+        eu.Scheme(limiter="superbee")
+    with pytest.raises(ValueError, match="cfl"):
+        eu.Scheme(cfl=1.5)
