@@ -1,0 +1,404 @@
+"""Combined finite-discrete element solid (FEMDEM, [NIROM] sec. 2.4 and Algorithm 1).
+
+The solid is a mesh of linear triangles whose nodes are *not* shared: each triangle has its
+own three nodes, and every interior edge of the original mesh carries a 4-noded joint
+element that ties the two copies of the edge together (Munjiza's combined single and
+smeared crack model). Before failure the joints are stiff penalty springs, so the body
+behaves as a continuum; a joint whose damage reaches 1 breaks, and the edge becomes two free
+surfaces (with a frictionless contact penalty against interpenetration).
+
+- Triangles: plane strain, St. Venant-Kirchhoff (Green strain, Lame constants of E and nu),
+  so that rigid rotations of fragments carry no stress; in the small-strain limit the
+  nodal forces are ``-K u`` with K the linear-elastic stiffness (checked against
+  scikit-fem's in the tests). Lumped mass ``rho A / 3`` per node.
+- Joints: opening ``o`` and sliding ``s`` of the two edge copies at the edge's end points,
+  normal stress (STUDY.md appendix; Munjiza, "The combined finite-discrete element
+  method", 2004, ch. 7) ``sigma = 2 o f_t / o_p`` for ``o < 0`` (contact penalty),
+  ``(2 o/o_p - (o/o_p)^2) z f_t`` for ``o <= o_p``, ``z f_t`` beyond, with
+  ``o_p = 2 h f_t / p``; shear the same with ``s``, ``s_p = 2 h f_s / p`` and the
+  Mohr-Coulomb shear strength ``f_s = c - sigma tan(phi)`` for ``sigma < 0`` and ``c``
+  otherwise ([NIROM] eq. 12, with the tension cut-off ``sigma <= f_t`` built into the
+  normal law); damage ``D = sqrt(<(o - o_p)/o_t>^2 + <(|s| - s_p)/s_t>^2)``, irreversible,
+  softening factor ``z(D)`` with ``a = 0.63, b = 1.8, c = 6``.
+- Softening lengths: ``published`` uses ``o_t = max(2 o_p, 3 G_f / f_t)`` (and ``s_t`` alike)
+  as written, whose softening branch dissipates ``3 * 0.3863 = 1.159 G_f`` per unit crack
+  length; ``calibrated`` (our default) uses ``G_f / (f_t int_0^1 z)`` so that it dissipates
+  exactly ``G_f`` (both floored at ``2 o_p``).
+- Time: explicit central differences (velocities at half steps).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import quad
+
+SOFTENING = ("calibrated", "published")
+MUNJIZA_ABC = (0.63, 1.8, 6.0)
+
+
+class SolidStateError(FloatingPointError):
+    """The solid reached an inverted triangle or a non-finite value."""
+
+
+@dataclass(frozen=True)
+class SolidMaterial:
+    """Linear-elastic constants of the triangles (plane strain) and their density."""
+
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not (self.density > 0 and self.youngs_modulus > 0 and -1 < self.poisson_ratio < 0.5):
+            raise ValueError(f"invalid solid material {self}")
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        E, nu = self.youngs_modulus, self.poisson_ratio
+        return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+    @property
+    def p_wave_speed(self) -> float:
+        lam, mu = self.lame
+        return float(np.sqrt((lam + 2 * mu) / self.density))
+
+
+@dataclass(frozen=True)
+class JointLaw:
+    """Joint constitutive parameters (Pa, m, J/m^2, degrees)."""
+
+    penalty: float
+    tensile_strength: float
+    cohesion: float
+    friction_angle_deg: float
+    fracture_energy: float
+    softening: str = "calibrated"
+
+    def __post_init__(self) -> None:
+        if self.softening not in SOFTENING:
+            raise ValueError(f"softening must be one of {SOFTENING}, got {self.softening!r}")
+        if min(self.penalty, self.tensile_strength, self.cohesion, self.fracture_energy) <= 0:
+            raise ValueError(f"joint parameters must be positive: {self}")
+        if not 0 <= self.friction_angle_deg < 90:
+            raise ValueError(f"friction angle must be in [0, 90), got {self.friction_angle_deg}")
+
+    def softening_length(self, peak: np.ndarray, strength: np.ndarray) -> np.ndarray:
+        """``o_t`` (or ``s_t``) for elastic limit ``peak`` and strength ``f_t`` (or ``f_s``)."""
+        factor = 3.0 if self.softening == "published" else 1.0 / z_integral()
+        return np.maximum(2.0 * peak, factor * self.fracture_energy / strength)
+
+
+def softening_factor(D: np.ndarray) -> np.ndarray:
+    """Munjiza's ``z(D)``: 1 at D = 0, 0 at D = 1."""
+    a, b, c = MUNJIZA_ABC
+    D = np.clip(D, 0.0, 1.0)
+    return ((1.0 - (a + b - 1.0) / (a + b) * np.exp(D * (a + c * b) / ((a + b) * (1.0 - a - b))))
+            * (a * (1.0 - D) + b * (1.0 - D) ** c))
+
+
+_Z_INTEGRAL: list[float] = []
+
+
+def z_integral() -> float:
+    """``int_0^1 z(D) dD`` (0.3863), computed once."""
+    if not _Z_INTEGRAL:
+        _Z_INTEGRAL.append(quad(lambda d: float(softening_factor(np.array(d))), 0.0, 1.0,
+                                epsabs=1e-13)[0])
+    return _Z_INTEGRAL[0]
+
+
+def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
+                   damage: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Normal and shear stress of joint points with opening ``o`` and sliding ``s``.
+
+    ``damage`` is the damage reached so far (irreversible); returns ``(sigma, tau, D)``
+    with ``D`` the updated damage. Broken points (``D >= 1``) carry only the contact
+    penalty in compression.
+    """
+    ft, pen = law.tensile_strength, law.penalty
+    op = 2.0 * h * ft / pen
+    ot = law.softening_length(op, ft)
+    # normal stress with the damage so far; its sign decides the shear strength
+    z_old = softening_factor(damage)
+    r = o / op
+    sigma = np.where(o < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z_old * ft,
+                                                     z_old * ft))
+    tan_phi = np.tan(np.radians(law.friction_angle_deg))
+    fs = np.where(sigma < 0.0, law.cohesion - sigma * tan_phi, law.cohesion)
+    sp = 2.0 * h * fs / pen
+    st = law.softening_length(sp, fs)
+    D_now = np.sqrt(np.maximum((o - op) / ot, 0.0) ** 2
+                    + np.maximum((np.abs(s) - sp) / st, 0.0) ** 2)
+    D = np.minimum(np.maximum(damage, D_now), 1.0)
+    z = softening_factor(D)
+    q = np.abs(s) / sp
+    tau = np.sign(s) * np.where(q <= 1.0, 2.0 * q - q * q, 1.0) * z * fs
+    sigma = np.where(o < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft, z * ft))
+    broken = D >= 1.0
+    sigma = np.where(broken, np.minimum(2.0 * r * ft, 0.0), sigma)
+    tau = np.where(broken, 0.0, tau)
+    return sigma, tau, D
+
+
+# ----------------------------------------------------------------------------- meshes
+
+
+@dataclass(frozen=True)
+class TriMesh:
+    """A conforming triangle mesh: points (n, 2) and counter-clockwise triangles (nt, 3)."""
+
+    points: np.ndarray
+    triangles: np.ndarray
+
+    def __post_init__(self) -> None:
+        area = triangle_areas(self.points, self.triangles)
+        if np.any(area <= 0):
+            raise ValueError(f"{int(np.sum(area <= 0))} triangles are degenerate or clockwise")
+
+
+def triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    p = points[triangles]
+    d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    return 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+
+
+def counter_clockwise(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """``triangles`` with the clockwise ones reordered to run counter-clockwise."""
+    out = triangles.copy()
+    cw = triangle_areas(points, triangles) < 0
+    out[cw] = out[cw][:, [0, 2, 1]]
+    return out
+
+
+def rectangle_mesh(x0: float, x1: float, y0: float, y1: float, nx: int, ny: int) -> TriMesh:
+    """Structured triangulation of a rectangle, diagonals alternating (no bias)."""
+    x, y = np.linspace(x0, x1, nx + 1), np.linspace(y0, y1, ny + 1)
+    P = np.stack(np.meshgrid(x, y), -1).reshape(-1, 2)
+    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    tris = []
+    for j in range(ny):
+        for i in range(nx):
+            a, b, c, d = idx[j, i], idx[j, i + 1], idx[j + 1, i + 1], idx[j + 1, i]
+            tris += [[a, b, c], [a, c, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, c, d]]
+    return TriMesh(P, np.array(tris))
+
+
+def square_with_hole_mesh(half_width: float, radius: float, n_around: int, n_radial: int,
+                          centre: tuple[float, float] = (0.0, 0.0)) -> TriMesh:
+    """O-grid triangulation of a square ``[-w, w]^2`` with a central circular hole.
+
+    Rings blend linearly from the circle to the square at the same polar angle; the radial
+    spacing grows geometrically so that cells stay near square.
+    """
+    if n_around % 4:
+        raise ValueError("n_around must be a multiple of 4 (corners on grid lines)")
+    theta = 2 * np.pi * np.arange(n_around) / n_around
+    circle = radius * np.stack([np.cos(theta), np.sin(theta)], -1)
+    c, s = np.cos(theta), np.sin(theta)
+    square = half_width * np.stack([c, s], -1) / np.maximum(np.abs(c), np.abs(s))[:, None]
+    ratio = (np.linalg.norm(square, axis=1).mean() / radius) ** (1.0 / n_radial)
+    t = (ratio ** np.arange(n_radial + 1) - 1.0) / (ratio**n_radial - 1.0)
+    P = (circle[None] * (1 - t)[:, None, None] + square[None] * t[:, None, None]).reshape(-1, 2)
+    idx = np.arange((n_radial + 1) * n_around).reshape(n_radial + 1, n_around)
+    tris = []
+    for j in range(n_radial):
+        for i in range(n_around):
+            k = (i + 1) % n_around
+            a, b, cc, d = idx[j, i], idx[j, k], idx[j + 1, k], idx[j + 1, i]
+            tris += [[a, b, cc], [a, cc, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, cc, d]]
+    return TriMesh(P + np.asarray(centre), counter_clockwise(P, np.array(tris)))
+
+
+def interior_edges(triangles: np.ndarray) -> np.ndarray:
+    """Edges shared by two triangles: rows ``(t1, e1, t2, e2)``, ``e`` the local edge
+    (edge ``e`` joins local nodes ``e`` and ``(e + 1) % 3``)."""
+    nt = triangles.shape[0]
+    a = triangles
+    b = np.roll(triangles, -1, axis=1)
+    key = np.sort(np.stack([a, b], -1), axis=-1).reshape(-1, 2)
+    owner = np.repeat(np.arange(nt), 3)
+    local = np.tile(np.arange(3), nt)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    k = key[order]
+    same = np.all(k[1:] == k[:-1], axis=1)
+    i = np.flatnonzero(same)
+    first, second = order[i], order[i + 1]
+    return np.stack([owner[first], local[first], owner[second], local[second]], 1)
+
+
+# ----------------------------------------------------------------------------- the solid
+
+
+@dataclass
+class FDEMSolid:
+    """State and precomputed geometry of a FEMDEM solid (exploded triangles + joints)."""
+
+    X: np.ndarray  # (3 nt, 2) reference positions of the exploded nodes
+    x: np.ndarray  # current positions
+    v: np.ndarray  # velocities (at the last half step)
+    mass: np.ndarray  # (3 nt,) lumped nodal mass
+    fixed: np.ndarray  # (3 nt,) bool: nodes held at zero velocity
+    Dm_inv: np.ndarray  # (nt, 2, 2) inverse reference edge matrices
+    area0: np.ndarray  # (nt,)
+    joints: np.ndarray  # (nj, 4) nodes a1, b1, a2, b2 (a1, a2 copies of one point)
+    joint_h: np.ndarray  # (nj,) element size of the joint's two triangles
+    joint_sign: np.ndarray  # (nj,) +-1: normal n = sign * R90 t points from side 1 to 2
+    damage: np.ndarray  # (nj, 2) irreversible damage at the two ends
+    material: SolidMaterial
+    law: JointLaw
+    breakable: bool  # False: joints are linear penalty springs p/h that never break
+
+    @property
+    def n_triangles(self) -> int:
+        return self.area0.shape[0]
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return np.arange(3 * self.n_triangles).reshape(-1, 3)
+
+    @property
+    def broken(self) -> np.ndarray:
+        """(nj,) joints broken at either end."""
+        return np.any(self.damage >= 1.0, axis=1)
+
+
+def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable: bool = True,
+                fixed: np.ndarray | None = None) -> FDEMSolid:
+    """Explode ``mesh`` into independent triangles and join every interior edge.
+
+    ``fixed``: mask over the *original* points (every copy is held at zero velocity).
+    """
+    tri = mesh.triangles
+    nt = tri.shape[0]
+    X = mesh.points[tri].reshape(-1, 2)
+    Dm = np.stack([X[1::3] - X[0::3], X[2::3] - X[0::3]], axis=-1)  # columns are edges
+    area0 = triangle_areas(mesh.points, tri)
+    edges = interior_edges(tri)
+    t1, e1, t2, e2 = edges.T
+    a1, b1 = 3 * t1 + e1, 3 * t1 + (e1 + 1) % 3
+    # the second triangle runs the shared edge the other way: its copy of a1's point is b2
+    a2, b2 = 3 * t2 + (e2 + 1) % 3, 3 * t2 + e2
+    if not (np.allclose(X[a1], X[a2]) and np.allclose(X[b1], X[b2])):
+        raise ValueError("mesh triangles are not consistently oriented")
+    t = X[b1] - X[a1]
+    n = np.stack([-t[:, 1], t[:, 0]], -1)
+    centroid = X.reshape(-1, 3, 2).mean(axis=1)
+    sign = np.sign(np.sum((centroid[t2] - centroid[t1]) * n, axis=1))
+    fixed_nodes = np.zeros(3 * nt, bool) if fixed is None else np.asarray(fixed)[tri.reshape(-1)]
+    return FDEMSolid(
+        X=X, x=X.copy(), v=np.zeros_like(X),
+        mass=np.repeat(material.density * area0 / 3.0, 3), fixed=fixed_nodes,
+        Dm_inv=np.linalg.inv(Dm), area0=area0, joints=np.stack([a1, b1, a2, b2], 1),
+        joint_h=np.sqrt(area0[t1] + area0[t2]),  # sqrt(2 * mean area)
+        joint_sign=sign, damage=np.zeros((edges.shape[0], 2)), material=material, law=law,
+        breakable=breakable)
+
+
+# ----------------------------------------------------------------------------- forces
+
+
+def deformation_gradients(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """``F = Ds Dm^-1`` per triangle (nt, 2, 2)."""
+    Ds = np.stack([x[1::3] - x[0::3], x[2::3] - x[0::3]], axis=-1)
+    return Ds @ solid.Dm_inv
+
+
+def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """Internal nodal forces of the triangles, St. Venant-Kirchhoff, plane strain.
+
+    ``P = F S``, ``S = lambda tr(E) I + 2 mu E``, ``E = (F^T F - I)/2``; the forces on
+    nodes 1 and 2 are the columns of ``-A0 P Dm^-T`` and node 0 balances them.
+    """
+    F = deformation_gradients(solid, x)
+    if np.any(np.linalg.det(F) <= 0.0) or not np.all(np.isfinite(F)):
+        bad = int(np.flatnonzero(~(np.linalg.det(F) > 0.0))[0])
+        raise SolidStateError(f"triangle {bad} inverted or non-finite (det F = "
+                              f"{np.linalg.det(F[bad]):.3g})")
+    lam, mu = solid.material.lame
+    E = 0.5 * (np.swapaxes(F, 1, 2) @ F - np.eye(2))
+    tr = E[:, 0, 0] + E[:, 1, 1]
+    S = 2.0 * mu * E + lam * tr[:, None, None] * np.eye(2)
+    H = -solid.area0[:, None, None] * (F @ S) @ np.swapaxes(solid.Dm_inv, 1, 2)
+    f = np.empty_like(x)
+    f[1::3] = H[:, :, 0]
+    f[2::3] = H[:, :, 1]
+    f[0::3] = -H[:, :, 0] - H[:, :, 1]
+    return f
+
+
+def strain_energy(solid: FDEMSolid, x: np.ndarray) -> float:
+    """``sum_e A0 (lambda/2 tr(E)^2 + mu E:E)`` of the triangles."""
+    F = deformation_gradients(solid, x)
+    lam, mu = solid.material.lame
+    E = 0.5 * (np.swapaxes(F, 1, 2) @ F - np.eye(2))
+    tr = E[:, 0, 0] + E[:, 1, 1]
+    return float(np.sum(solid.area0 * (0.5 * lam * tr**2 + mu * np.sum(E * E, axis=(1, 2)))))
+
+
+def joint_kinematics(solid: FDEMSolid, x: np.ndarray):
+    """Edge length, tangent, normal and the (opening, sliding) at both ends (nj, 2)."""
+    a1, b1, a2, b2 = solid.joints.T
+    xa, xb = 0.5 * (x[a1] + x[a2]), 0.5 * (x[b1] + x[b2])
+    d = xb - xa
+    L = np.linalg.norm(d, axis=1)
+    t = d / L[:, None]
+    n = solid.joint_sign[:, None] * np.stack([-t[:, 1], t[:, 0]], -1)
+    delta = np.stack([x[a2] - x[a1], x[b2] - x[b1]], 1)  # (nj, 2 ends, 2)
+    o = np.einsum("jkd,jd->jk", delta, n)
+    s = np.einsum("jkd,jd->jk", delta, t)
+    return L, t, n, o, s
+
+
+def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) -> np.ndarray:
+    """Nodal forces of the joints (traction times half the edge length at each end)."""
+    L, t, n, o, s = joint_kinematics(solid, x)
+    h = solid.joint_h[:, None]
+    if solid.breakable:
+        sigma, tau, D = joint_stresses(o, s, np.broadcast_to(h, o.shape), solid.law,
+                                       solid.damage)
+        if update_damage:
+            solid.damage = D
+    else:
+        k = solid.law.penalty / h
+        sigma, tau = k * o, k * s
+    T = sigma[:, :, None] * n[:, None, :] + tau[:, :, None] * t[:, None, :]  # (nj, 2, 2)
+    T *= 0.5 * L[:, None, None]
+    f = np.zeros_like(x)
+    a1, b1, a2, b2 = solid.joints.T
+    np.add.at(f, a1, T[:, 0])
+    np.add.at(f, b1, T[:, 1])
+    np.add.at(f, a2, -T[:, 0])
+    np.add.at(f, b2, -T[:, 1])
+    return f
+
+
+def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
+    """Penalty energy ``sum (L/2) (p / 2h)(o^2 + s^2)`` of unbreakable (linear) joints."""
+    L, _, _, o, s = joint_kinematics(solid, x)
+    k = solid.law.penalty / solid.joint_h
+    return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
+
+
+def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
+    """Explicit limit: ``safety * h_min / c`` with ``c`` from the stiffer of E and the
+    joint penalty."""
+    lam, mu = solid.material.lame
+    modulus = max(lam + 2 * mu, solid.law.penalty)
+    h = np.sqrt(2 * solid.area0.min())
+    return float(safety * h / np.sqrt(modulus / solid.material.density))
+
+
+def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
+    """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place)."""
+    f = element_forces(solid, solid.x) + joint_forces(solid, solid.x)
+    if f_external is not None:
+        f = f + f_external
+    a = f / solid.mass[:, None]
+    a[solid.fixed] = 0.0
+    solid.v = solid.v + dt * a
+    solid.v[solid.fixed] = 0.0
+    solid.x = solid.x + dt * solid.v
+    if not np.all(np.isfinite(solid.x)):
+        raise SolidStateError("solid positions became non-finite")

@@ -1,0 +1,165 @@
+"""Tests of the FEMDEM solid: triangles against scikit-fem, joints against the law's formulas."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import skfem
+from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+from rombench.fom import fdem
+
+MAT = fdem.SolidMaterial(density=2340.0, youngs_modulus=2.65e10, poisson_ratio=0.25)
+LAW = fdem.JointLaw(penalty=2e10, tensile_strength=4e6, cohesion=1.4e7, friction_angle_deg=30.0,
+                    fracture_energy=20.0)
+
+
+def per_point(mesh: fdem.TriMesh, f_nodes: np.ndarray) -> np.ndarray:
+    """Sum the forces of the exploded copies of each original point."""
+    out = np.zeros_like(mesh.points)
+    np.add.at(out, mesh.triangles.reshape(-1), f_nodes)
+    return out
+
+
+def test_small_strain_forces_equal_scikit_fem_stiffness():
+    mesh = fdem.rectangle_mesh(0, 1.0, 0, 0.5, 6, 3)
+    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False)
+    rng = np.random.default_rng(0)
+    u = 1e-9 * rng.normal(size=mesh.points.shape)
+    x = solid.X + u[mesh.triangles.reshape(-1)]  # copies move together: joints carry nothing
+    f = per_point(mesh, fdem.element_forces(solid, x) + fdem.joint_forces(solid, x))
+    m = skfem.MeshTri(mesh.points.T.copy(), mesh.triangles.T.copy())
+    basis = skfem.Basis(m, skfem.ElementVector(skfem.ElementTriP1()))
+    K = skfem.asm(linear_elasticity(*lame_parameters(MAT.youngs_modulus, MAT.poisson_ratio)), basis)
+    f_skfem = -(K @ u.reshape(-1)).reshape(-1, 2)  # skfem's vector dofs are node-major too
+    np.testing.assert_allclose(f, f_skfem, rtol=1e-5, atol=1e-7 * np.abs(f_skfem).max())
+
+
+def test_patch_test_uniform_deformation():
+    mesh = fdem.rectangle_mesh(0, 2.0, 0, 1.0, 8, 4)
+    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False)
+    F = np.array([[1.002, 0.001], [-0.0005, 0.9985]])
+    x = solid.X @ F.T
+    f = per_point(mesh, fdem.element_forces(solid, x) + fdem.joint_forces(solid, x))
+    p = mesh.points
+    on_boundary = (np.isclose(p[:, 0], 0) | np.isclose(p[:, 0], 2) | np.isclose(p[:, 1], 0)
+                   | np.isclose(p[:, 1], 1))
+    assert np.abs(f[~on_boundary]).max() < 1e-9 * np.abs(f).max()
+    lam, mu = MAT.lame
+    E = 0.5 * (F.T @ F - np.eye(2))
+    P = F @ (lam * np.trace(E) * np.eye(2) + 2 * mu * E)
+    right = np.isclose(p[:, 0], 2.0)
+    # internal forces on the right edge balance the traction P N times its length 1
+    np.testing.assert_allclose(f[right].sum(axis=0), -P @ np.array([1.0, 0.0]) * 1.0, rtol=1e-10)
+
+
+def test_rigid_rotation_carries_no_stress():
+    mesh = fdem.rectangle_mesh(0, 1.0, 0, 1.0, 3, 3)
+    solid = fdem.build_solid(mesh, MAT, LAW)
+    c, s = np.cos(0.7), np.sin(0.7)
+    x = solid.X @ np.array([[c, -s], [s, c]]).T + 3.0
+    f = fdem.element_forces(solid, x) + fdem.joint_forces(solid, x)
+    assert np.abs(f).max() < 1e-12 * MAT.youngs_modulus * 1.0  # E times the body size
+
+
+def test_undamped_vibration_conserves_energy():
+    """A clamped beam released with a bending velocity: kinetic + strain + joint energy."""
+    mesh = fdem.rectangle_mesh(0, 0.2, 0, 0.6, 3, 9)
+    mat = fdem.SolidMaterial(100.0, 1e4, 0.3)
+    law = fdem.JointLaw(1e5, 50.0, 100.0, 30.0, 1.0)
+    solid = fdem.build_solid(mesh, mat, law, breakable=False, fixed=mesh.points[:, 1] < 1e-12)
+    solid.v[:, 0] = np.where(solid.fixed, 0.0, 0.05 * solid.X[:, 1])
+    dt = fdem.stable_time_step(solid)
+    energies = []
+    for k in range(4000):
+        x_k, v_before = solid.x.copy(), solid.v.copy()
+        fdem.step(solid, dt)
+        if k % 100 == 99:  # velocities live at half steps: use their mean at step k
+            v_k = 0.5 * (v_before + solid.v)
+            energies.append(fdem.strain_energy(solid, x_k) + fdem.joint_energy_linear(solid, x_k)
+                            + 0.5 * float(np.sum(solid.mass[:, None] * v_k**2)))
+    e = np.array(energies)
+    assert e.min() > 0 and (e.max() - e.min()) / e.mean() < 2e-3
+
+
+def test_joint_normal_law_peak_and_cut_off():
+    h = np.full(400, 0.02)
+    op = 2 * 0.02 * LAW.tensile_strength / LAW.penalty
+    o = np.linspace(-op, 3 * op, 400)
+    sigma, tau, D = fdem.joint_stresses(o, np.zeros_like(o), h, LAW, np.zeros_like(o))
+    assert sigma.max() <= LAW.tensile_strength * (1 + 1e-12)  # tension cut-off
+    k = np.argmin(np.abs(o - op))
+    s_peak, _, _ = fdem.joint_stresses(np.array([op]), np.zeros(1), h[:1], LAW, np.zeros(1))
+    assert s_peak[0] == pytest.approx(LAW.tensile_strength, rel=1e-12)  # peak at f_t
+    assert np.all(tau == 0) and D[k] == pytest.approx(0.0, abs=1e-2)
+    # initial stiffness equals the penalty over the element size, on both sides of o = 0
+    small = np.array([-1e-12, 1e-12]) * op
+    s_small, _, _ = fdem.joint_stresses(small, np.zeros(2), h[:2], LAW, np.zeros(2))
+    np.testing.assert_allclose(s_small / small, LAW.penalty / 0.02, rtol=1e-9)
+
+
+@pytest.mark.parametrize("softening, ratio", [("calibrated", 1.0), ("published", 3 * 0.386307)])
+def test_energy_of_softening_branch_is_fracture_energy_times_length(softening, ratio):
+    """Open a two-triangle joint quasi-statically until it breaks; the work beyond the peak
+    is G_f times the crack length (calibrated), or 1.159 G_f with the published o_t."""
+    # G_f large enough that neither softening length is floored at 2 o_p
+    law = fdem.JointLaw(2e10, 4e6, 1.4e7, 30.0, 100.0, softening=softening)
+    L = 0.05
+    mesh = fdem.TriMesh(np.array([[0, 0], [L, 0], [L, 0.04], [0, 0.04]], float),
+                        np.array([[0, 1, 2], [0, 2, 3]]))
+    solid = fdem.build_solid(mesh, MAT, law)
+    _, _, n, _, _ = fdem.joint_kinematics(solid, solid.X)
+    side2 = np.arange(3, 6)  # nodes of the second triangle: rigidly translated along n
+    h = solid.joint_h[0]
+    op = 2 * h * law.tensile_strength / law.penalty
+    ot = law.softening_length(np.array(op), np.array(law.tensile_strength))
+    openings = np.linspace(0, op + 1.02 * ot, 4001)
+    work_total, work_peak = 0.0, 0.0
+    f_prev = 0.0
+    for k, o in enumerate(openings):
+        x = solid.X.copy()
+        x[side2] += o * n[0]
+        f = fdem.joint_forces(solid, x)
+        pull = -float(np.sum(f[side2] @ n[0]))  # force we apply to hold the opening
+        if k:
+            dw = 0.5 * (pull + f_prev) * (o - openings[k - 1])
+            work_total += dw
+            if o > op:
+                work_peak += dw
+        f_prev = pull
+    assert solid.broken[0]
+    crack_length = np.hypot(L, 0.04)
+    assert work_peak == pytest.approx(ratio * law.fracture_energy * crack_length, rel=2e-3)
+    assert abs(f_prev) == 0.0  # broken in tension: no force
+
+
+def test_mohr_coulomb_shear_strength():
+    h = np.full(3, 0.02)
+    op = 2 * 0.02 * LAW.tensile_strength / LAW.penalty
+    o = np.array([-0.5 * op, -2.0 * op, 0.2 * op])  # compression, more compression, tension
+    sigma0, _, _ = fdem.joint_stresses(o, np.zeros(3), h, LAW, np.zeros(3))
+    fs = np.where(sigma0 < 0, LAW.cohesion - sigma0 * np.tan(np.radians(30.0)), LAW.cohesion)
+    sp = 2 * h * fs / LAW.penalty
+    _, tau, D = fdem.joint_stresses(o, sp, h, LAW, np.zeros(3))  # at the elastic shear limit
+    np.testing.assert_allclose(tau, fs, rtol=1e-12)
+    assert tau[1] > tau[0] > tau[2] == pytest.approx(LAW.cohesion)
+    assert np.all(D == 0)
+
+
+def test_damage_is_irreversible():
+    h = np.full(1, 0.02)
+    op = 2 * 0.02 * LAW.tensile_strength / LAW.penalty
+    _, _, D1 = fdem.joint_stresses(np.array([3 * op]), np.zeros(1), h, LAW, np.zeros(1))
+    s2, _, D2 = fdem.joint_stresses(np.array([0.5 * op]), np.zeros(1), h, LAW, D1)
+    assert D2[0] == D1[0] > 0
+    assert s2[0] < (2 * 0.5 - 0.25) * LAW.tensile_strength
+
+
+def test_mesh_with_hole_is_valid_and_joints_pair_copies():
+    mesh = fdem.square_with_hole_mesh(1.0, 0.2, 40, 10)
+    area = fdem.triangle_areas(mesh.points, mesh.triangles).sum()
+    assert area == pytest.approx(4.0 - np.pi * 0.2**2, rel=5e-3)  # polygonal hole
+    solid = fdem.build_solid(mesh, MAT, LAW)
+    n_edges = 3 * mesh.triangles.shape[0]
+    n_boundary = 2 * 40
+    assert solid.joints.shape[0] == (n_edges - n_boundary) // 2
