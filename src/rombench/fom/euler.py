@@ -419,9 +419,10 @@ def advance(
 ) -> np.ndarray:
     """March ``U`` from ``t`` to exactly ``t_end``.
 
-    ``source(U, t, dt)`` (optional) is applied after every flow step (Lie splitting) and
-    returns the new state; it is how the immersed solid acts on the gas. Raises
-    :class:`FlowStateError` when no fallback gives a valid state.
+    ``source(U, t, dt)`` (optional) is applied once after every accepted flow step (Lie
+    splitting) and returns the new state; it is how the immersed solid acts on the gas
+    (and it may advance the solid). Raises :class:`FlowStateError` when no fallback gives a
+    valid flow step, or when the source makes a state invalid.
     """
     while t < t_end:
         dt_cfl = stable_dt(U, gas, grid, scheme.cfl)
@@ -440,12 +441,14 @@ def advance(
         for level, (limiter, order, h) in enumerate(attempts):
             with np.errstate(all="ignore"):
                 new = ssp_rk_step(U, h, lambda V, lim=limiter: rhs(V, gas, grid, bc, lim), order)
-                if source is not None and not invalid_cells(new, gas).any():
-                    new = source(new, t, h)
             if not invalid_cells(new, gas).any():
                 break
         else:
             raise FlowStateError(_describe_invalid(new, gas, grid, t + h))
+        if source is not None:  # physics, not the scheme: applied once, never retried
+            new = source(new, t, h)
+            if invalid_cells(new, gas).any():
+                raise FlowStateError("after the source term: " + _describe_invalid(new, gas, grid, t + h))
         U, t = new, (t_end if h == remaining else t + h)
         if log is not None:
             log.t.append(t)

@@ -1,0 +1,174 @@
+"""Immersed-body coupling of the FEMDEM solid and the finite-volume gas ([NIROM] sec. 2.3).
+
+The solid lives on its own triangle mesh; the gas sees it through three fields on the
+fluid grid, rebuilt after every step from the solid's current geometry:
+
+- solid volume fraction ``b`` of each cell, from ``S x S`` sample points per cell tested
+  against the (exploded, possibly cracked) triangles; a point on an opened crack is gas;
+- solid velocity ``u_s``, the mean over a cell's covered samples of the triangles'
+  linearly interpolated nodal velocities;
+- a Brinkman momentum source ([NIROM] eqs. 6, 7 and 11 are of this kind; STUDY.md
+  appendix) ``s = b rho (u_s - u) / eta``, integrated exactly over a step, so that
+  ``u <- u_s + (u - u_s) exp(-b dt / eta)`` (stable for any relaxation time ``eta``).
+  The momentum given to the gas, ``dM = rho (u_new - u)`` per unit volume, is taken from
+  the solid: ``-dM`` times the cell area is split equally over the cell's covered samples
+  and passed to the nodes with the samples' barycentric weights, so gas + solid momentum is
+  conserved to round-off. The gas energy changes by ``dM . u_s`` (the work of the force
+  at the solid's velocity), which is the solid's loss of kinetic energy to first order;
+  what the relaxation removes from the gas' kinetic energy beyond that stays in the gas as
+  heat (``rho (1 - a^2) |u_s - u|^2 / 2 >= 0`` with ``a = exp(-b dt / eta)``), so
+  the source never makes a pressure negative.
+
+No porosity term in the continuity equation: gas may be compressed inside the body's
+cells; the relaxation keeps its velocity at the solid's, so the body reflects waves.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rombench.fom import fdem
+from rombench.fom.euler import Grid
+
+
+@dataclass(frozen=True)
+class Coverage:
+    """Which sample points of the fluid grid lie in which solid triangle."""
+
+    fraction: np.ndarray  # (ny, nx) solid volume fraction b
+    cell: np.ndarray  # (k,) flat cell index of each covered sample
+    triangle: np.ndarray  # (k,) triangle that covers it
+    weights: np.ndarray  # (k, 3) barycentric weights of the triangle's nodes
+    count: np.ndarray  # (ny * nx,) covered samples per cell
+
+
+def coverage(x: np.ndarray, grid: Grid, samples: int = 4) -> Coverage:
+    """Rasterize triangles ``x[3 t : 3 t + 3]`` (exploded node positions) on the grid.
+
+    Sample ``(p, q)`` of the fine lattice sits at ``x0 + (p + 1/2) dx / S``; a sample inside
+    two triangles (a shared edge, contact overlap) counts once, for the first triangle.
+    """
+    S = samples
+    ds_x, ds_y = grid.dx / S, grid.dy / S
+    nsx, nsy = grid.nx * S, grid.ny * S
+    P = x.reshape(-1, 3, 2)
+    lo, hi = P.min(axis=1), P.max(axis=1)
+    p0 = np.ceil((lo[:, 0] - grid.x0) / ds_x - 0.5).astype(int)
+    q0 = np.ceil((lo[:, 1] - grid.y0) / ds_y - 0.5).astype(int)
+    p1 = np.floor((hi[:, 0] - grid.x0) / ds_x - 0.5).astype(int)
+    q1 = np.floor((hi[:, 1] - grid.y0) / ds_y - 0.5).astype(int)
+    wx, wy = int(max(0, (p1 - p0).max()) + 1), int(max(0, (q1 - q0).max()) + 1)
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    tri_all = np.arange(P.shape[0])
+    found_sample, found_tri, found_w = [], [], []
+    for a in range(wx):
+        for b in range(wy):
+            p, q = p0 + a, q0 + b
+            ok = (p <= p1) & (q <= q1) & (p >= 0) & (q >= 0) & (p < nsx) & (q < nsy)
+            if not ok.any():
+                continue
+            t = tri_all[ok]
+            px = grid.x0 + (p[ok] + 0.5) * ds_x - P[t, 0, 0]
+            py = grid.y0 + (q[ok] + 0.5) * ds_y - P[t, 0, 1]
+            l1 = (px * e2[t, 1] - py * e2[t, 0]) / det[t]
+            l2 = (e1[t, 0] * py - e1[t, 1] * px) / det[t]
+            inside = (l1 >= 0) & (l2 >= 0) & (l1 + l2 <= 1)
+            found_sample.append(q[ok][inside] * nsx + p[ok][inside])
+            found_tri.append(t[inside])
+            found_w.append(np.stack([1 - l1 - l2, l1, l2], 1)[inside])
+    if found_sample:
+        sample = np.concatenate(found_sample)
+        tri = np.concatenate(found_tri)
+        w = np.concatenate(found_w)
+        sample, first = np.unique(sample, return_index=True)
+        tri, w = tri[first], w[first]
+    else:
+        sample, tri, w = np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3))
+    sq, sp = np.divmod(sample, nsx)
+    cell = (sq // S) * grid.nx + sp // S
+    count = np.bincount(cell, minlength=grid.nx * grid.ny)
+    return Coverage(fraction=(count / S**2).reshape(grid.ny, grid.nx), cell=cell, triangle=tri,
+                    weights=w, count=count)
+
+
+def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid) -> np.ndarray:
+    """Mean solid velocity over each cell's covered samples: (2, ny, nx), 0 where none."""
+    nodes = 3 * cov.triangle[:, None] + np.arange(3)
+    vs = np.einsum("ka,kad->kd", cov.weights, v[nodes])
+    out = np.zeros((2, grid.nx * grid.ny))
+    for d in range(2):
+        out[d] = np.bincount(cov.cell, weights=vs[:, d], minlength=grid.nx * grid.ny)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(cov.count > 0, out / cov.count, 0.0)
+    return out.reshape(2, grid.ny, grid.nx)
+
+
+def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int) -> np.ndarray:
+    """Nodal impulses (n_nodes, 2) from per-cell impulses (2, ny, nx): each cell's share
+    is split equally over its covered samples, then by barycentric weights."""
+    flat = impulse.reshape(2, -1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        per_sample = (flat[:, cov.cell] / cov.count[cov.cell]).T  # (k, 2)
+    out = np.zeros((n_nodes, 2))
+    nodes = 3 * cov.triangle[:, None] + np.arange(3)
+    np.add.at(out, nodes.ravel(), (cov.weights[:, :, None] * per_sample[:, None, :]).reshape(-1, 2))
+    return out
+
+
+def brinkman(U: np.ndarray, fraction: np.ndarray, us: np.ndarray, dt: float, eta: float
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """Exact relaxation of the gas velocity toward ``us`` where ``fraction > 0``.
+
+    Returns the new state and the momentum per unit volume given to the gas (2, ny, nx).
+    """
+    rho = U[0]
+    u = U[1:3] / rho
+    a = np.exp(-fraction * dt / eta)
+    u_new = us + (u - us) * a
+    dM = rho * (u_new - u)
+    out = U.copy()
+    out[1:3] = rho * u_new
+    out[3] = U[3] + np.sum(dM * us, axis=0)
+    return out, dM
+
+
+class Coupling:
+    """The solid as a source of the gas: called by :func:`rombench.fom.euler.advance`
+    after every accepted gas step of size ``dt`` (Lie splitting).
+
+    Each call relaxes the gas toward the solid velocity (with the coverage of the solid at
+    the start of the step), advances the solid over ``dt`` in ``ceil(dt / dt_solid)``
+    central-difference substeps under the reaction force, and recomputes the coverage.
+    """
+
+    def __init__(self, solid: fdem.FDEMSolid, grid: Grid, relaxation_time: float,
+                 samples: int = 4, solid_safety: float = 0.3) -> None:
+        if not relaxation_time > 0:
+            raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
+        self.solid, self.grid, self.eta, self.samples = solid, grid, relaxation_time, samples
+        self.dt_solid = fdem.stable_time_step(solid, solid_safety)
+        self.refresh()
+        self.substeps = 0
+
+    def refresh(self) -> None:
+        self.cov = coverage(self.solid.x, self.grid, self.samples)
+        self.us = solid_velocity(self.cov, self.solid.v, self.grid)
+
+    @property
+    def fraction(self) -> np.ndarray:
+        return self.cov.fraction
+
+    def __call__(self, U: np.ndarray, t: float, dt: float) -> np.ndarray:
+        U_new, dM = brinkman(U, self.cov.fraction, self.us, dt, self.eta)
+        reaction = -distribute(self.cov, dM * self.grid.cell_area, self.solid.x.shape[0])
+        n_sub = max(1, math.ceil(dt / self.dt_solid))
+        force = reaction / dt
+        for _ in range(n_sub):
+            fdem.step(self.solid, dt / n_sub, force)
+        self.substeps += n_sub
+        self.refresh()
+        return U_new

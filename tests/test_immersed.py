@@ -1,0 +1,121 @@
+"""Tests of the immersed-body coupling: geometry on the grid, exchange, conservation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rombench.fom import euler as eu
+from rombench.fom import fdem
+from rombench.fom import immersed as im
+
+PERIODIC = {"left": "periodic", "right": "periodic", "bottom": "periodic", "top": "periodic"}
+MAT = fdem.SolidMaterial(density=20.0, youngs_modulus=2e3, poisson_ratio=0.3)
+LAW = fdem.JointLaw(2e4, 1e3, 1e3, 30.0, 1.0)
+
+
+def block(x0, x1, y0, y1, nx, ny, breakable=False):
+    return fdem.build_solid(fdem.rectangle_mesh(x0, x1, y0, y1, nx, ny), MAT, LAW, breakable)
+
+
+def test_coverage_of_grid_aligned_and_half_cells():
+    grid = eu.Grid(10, 5, 0, 1, 0, 0.5)
+    solid = block(0.2, 0.5, 0.1, 0.3, 3, 2)  # exactly cells i = 2..4, j = 1..2
+    cov = im.coverage(solid.x, grid, samples=4)
+    expect = np.zeros((5, 10))
+    expect[1:3, 2:5] = 1.0
+    np.testing.assert_array_equal(cov.fraction, expect)
+    solid = block(0.2, 0.55, 0.1, 0.3, 3, 2)  # half of column i = 5 too
+    cov = im.coverage(solid.x, grid, samples=4)
+    np.testing.assert_array_equal(cov.fraction[1:3, 5], [0.5, 0.5])
+
+
+def test_covered_area_converges_to_solid_area():
+    grid = eu.Grid(40, 40, 0, 1, 0, 1)
+    mesh = fdem.square_with_hole_mesh(0.3, 0.1, 40, 8, centre=(0.5, 0.5))
+    solid = fdem.build_solid(mesh, MAT, LAW)
+    area = fdem.triangle_areas(mesh.points, mesh.triangles).sum()
+    for S, tol in ((4, 0.01), (8, 0.003)):
+        cov = im.coverage(solid.x, grid, samples=S)
+        assert cov.fraction.sum() * grid.cell_area == pytest.approx(area, rel=tol)
+        assert cov.fraction.max() <= 1.0
+
+
+def test_solid_velocity_and_distribution():
+    grid = eu.Grid(10, 10, 0, 1, 0, 1)
+    solid = block(0.23, 0.61, 0.3, 0.72, 4, 4)
+    solid.v[:] = [0.3, -0.2]
+    cov = im.coverage(solid.x, grid)
+    us = im.solid_velocity(cov, solid.v, grid)
+    covered = cov.fraction > 0
+    np.testing.assert_allclose(us[:, covered], np.array([[0.3], [-0.2]]) * np.ones(covered.sum()))
+    assert np.all(us[:, ~covered] == 0)
+    rng = np.random.default_rng(0)
+    J = rng.normal(size=(2, 10, 10)) * covered
+    nodal = im.distribute(cov, J, solid.x.shape[0])
+    np.testing.assert_allclose(nodal.sum(axis=0), J.sum(axis=(1, 2)), rtol=1e-13)
+
+
+def test_brinkman_relaxation_is_exact_and_heats():
+    rho = np.array([[1.0, 2.0]])
+    W = np.stack([rho, np.array([[1.0, -0.5]]), np.array([[0.0, 0.3]]), np.array([[1.0, 0.1]])])
+    gas = eu.Gas()
+    U = eu.conservative(W, gas)
+    us = np.array([[[0.2, 0.0]], [[0.1, 0.0]]])
+    b = np.array([[1.0, 0.5]])
+    U1, dM = im.brinkman(U, b, us, dt=0.01, eta=0.005)
+    a = np.exp(-b * 0.01 / 0.005)
+    u1 = eu.primitive(U1, gas)
+    np.testing.assert_allclose(u1[1:3], us + (W[1:3] - us) * a)
+    heat = rho * (1 - a**2) / 2 * np.sum((us - W[1:3]) ** 2, axis=0)
+    internal = lambda V: V[3] - 0.5 * np.sum(V[1:3] ** 2, axis=0) / V[0]
+    np.testing.assert_allclose(internal(U1) - internal(U), heat, rtol=1e-12)
+    np.testing.assert_allclose(U1[1:3] - U[1:3], dM)
+
+
+def run_box(solid, W, t_end, eta=1e-3):
+    gas = eu.Gas(1.4, 1.0)
+    grid = eu.Grid(24, 24, 0, 1, 0, 1)
+    coupling = im.Coupling(solid, grid, relaxation_time=eta)
+    U0 = eu.conservative(W(grid), gas)
+    out, _ = eu.run(U0, [t_end], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.4),
+                    source=coupling)
+    return grid, U0, out[-1]
+
+
+def test_gas_plus_solid_momentum_conserved_to_round_off():
+    solid = block(0.35, 0.65, 0.4, 0.6, 6, 4)
+    p0 = (solid.mass[:, None] * solid.v).sum(axis=0)
+
+    def W(grid):
+        X, Y = grid.centres()
+        r = np.hypot(X - 0.2, Y - 0.5)
+        return np.stack([1 + 0 * X, 0.2 + 0 * X, 0 * X, 1 + 4 * (r < 0.1)])
+
+    grid, U0, U = run_box(solid, W, 0.15)
+    p_gas0 = U0[1:3].sum(axis=(1, 2)) * grid.cell_area
+    p_gas = U[1:3].sum(axis=(1, 2)) * grid.cell_area
+    p_solid = (solid.mass[:, None] * solid.v).sum(axis=0)
+    scale = np.abs(U0[1:3]).sum() * grid.cell_area
+    np.testing.assert_allclose(p_gas + p_solid, p_gas0 + p0, atol=1e-13 * scale)
+    assert np.linalg.norm(p_solid) > 1e-3 * scale  # the blast and the wind did push the block
+    assert U[0].sum() == pytest.approx(U0[0].sum(), rel=1e-14)
+    e0 = U0[3].sum() * grid.cell_area
+    e = U[3].sum() * grid.cell_area + 0.5 * np.sum(solid.mass[:, None] * solid.v**2) + (
+        fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x))
+    assert e == pytest.approx(e0, rel=2e-4)
+
+
+def test_body_moving_with_uniform_flow_changes_nothing():
+    solid = block(0.3, 0.6, 0.3, 0.6, 3, 3)
+    solid.v[:] = [0.4, 0.1]
+
+    def W(grid):
+        X, _ = grid.centres()
+        return np.stack([1.2 + 0 * X, 0.4 + 0 * X, 0.1 + 0 * X, 1.0 + 0 * X])
+
+    _, U0, U = run_box(solid, W, 0.1)
+    np.testing.assert_allclose(U, U0, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(solid.v, np.broadcast_to([0.4, 0.1], solid.v.shape), atol=1e-12)
+    np.testing.assert_allclose(solid.x - solid.X, np.broadcast_to([0.04, 0.01], solid.x.shape),
+                               atol=1e-12)
