@@ -21,6 +21,7 @@ RESULTS = f"results/{STUDY}"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/fom.smk"
 include: "workflow/rules/grom.smk"
+include: "workflow/rules/fluid.smk"
 
 
 rule all:

@@ -84,3 +84,35 @@ scenes:
       pressures_kpa: [2.5, 55.0]          # paper: p1 = 2.5 and p22 = 55 kPa
       basis_size: 11                      # paper: G-ROM and POD-ML with l = 11
       ml_architecture: [128, 2]           # paper: ML with LS = 128, ND = 2
+
+  immersed_wall:                          # [NIROM] case 1 (non-dimensional; STUDY.md)
+    methods: [pod, nirom]                 # paper: POD per variable, POD-RBF NIROM
+    domain: {width: 4.0, height: 1.0}     # STUDY.md: our reading of the scan (4 x 1)
+    grid: {nx: 172, ny: 43}               # ours: 7396 cells, dx = dy = 1/43 (paper: 7500 nodes)
+    gas: {gamma: 1.4, gas_constant: 1.0, viscosity: 0.0, prandtl: 0.72}  # paper: gamma 1.4, inviscid
+    initial:
+      interface_x: 1.5                    # paper: high-pressure gas for 0 < x < 1.5
+      high: {density: 8.0, pressure: 116.5}   # paper
+      low: {density: 1.5, pressure: 1.0}      # paper
+    boundaries: {left: wall, right: open, bottom: wall, top: wall}  # STUDY.md
+    solid:
+      x_centre: 2.0                       # STUDY.md: beam at the bottom centre
+      width: 0.2                          # STUDY.md (unreadable in the scan)
+      height: 0.6                         # STUDY.md (unreadable in the scan)
+      nx: 8                               # ours: 8 x 24 squares, 384 triangles
+      ny: 24
+      density: 100.0                      # paper: solid density 100
+      youngs_modulus: 1.0e+4              # ours: the paper gives none; the beam bends visibly by t = 0.8
+      poisson_ratio: 0.3                  # ours
+      fracture: false                     # paper case 1: no fracture
+      joints:                             # ours (unused while fracture is off, except the penalty)
+        penalty: 1.0e+5
+        tensile_strength: 50.0
+        cohesion: 100.0
+        friction_angle_deg: 30.0
+        fracture_energy: 1.0
+        softening: calibrated
+    coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell
+    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4}  # ours
+    time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
+    figure_times: [0.3, 0.8]              # paper Figs. 4-5

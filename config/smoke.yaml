@@ -42,3 +42,9 @@ scenes:
       pressures_kpa: [12.5, 50.0]
       basis_size: 6
       ml_architecture: [32, 2]
+
+  immersed_wall:                          # [NIROM] case 1 on a quarter of the cells, to t = 0.2
+    grid: {nx: 86, ny: 22}
+    solid: {nx: 4, ny: 12}
+    time: {t_end: 0.2, output_interval: 0.002}
+    figure_times: [0.1, 0.2]

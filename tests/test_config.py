@@ -277,3 +277,24 @@ def test_schema_is_valid_yaml_with_closed_objects():
                 walk(value, f"{where}/{i}")
 
     walk(schema, "#")
+
+
+def test_immersed_wall_semantic_checks():
+    config = {"study": "t", "scenes": {"immersed_wall": {
+        "initial": {"interface_x": 5.0},
+        "solid": {"x_centre": 3.95},
+        "time": {"t_end": 0.8, "output_interval": 0.003},
+        "figure_times": [0.3, 0.9],
+        "boundaries": {"left": "periodic"},
+    }}}
+    where = "scenes.immersed_wall"
+    raises_at(config, f"{where}.initial.interface_x: 5.0 is not inside",
+              f"{where}.solid: the beam must lie inside", f"{where}.time: t_end 0.8 is not a whole",
+              f"{where}.figure_times: [0.9] after", f"{where}.boundaries: periodic must be set")
+
+
+def test_immersed_wall_unknown_key_and_bad_value():
+    config = {"study": "t", "scenes": {"immersed_wall": {"grid": {"nx": 2}}}}
+    raises_at(config, "scenes.immersed_wall.grid.nx")
+    config = {"study": "t", "scenes": {"immersed_wall": {"solid": {"fractured": True}}}}
+    raises_at(config, "scenes.immersed_wall.solid", "fractured")

@@ -210,8 +210,34 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     return errors
 
 
+def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
+    """Geometry inside the box, whole number of output intervals, figure times in range."""
+    errors = []
+    W, H = scene["domain"]["width"], scene["domain"]["height"]
+    if not scene["initial"]["interface_x"] < W:
+        errors.append(f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "
+                      f"inside the domain (width {W})")
+    s = scene["solid"]
+    if s["x_centre"] - s["width"] / 2 <= 0 or s["x_centre"] + s["width"] / 2 >= W or s["height"] >= H:
+        errors.append(f"{where}.solid: the beam must lie inside the {W} x {H} domain")
+    t = scene["time"]
+    n = t["t_end"] / t["output_interval"]
+    if abs(n - round(n)) > 1e-9 * n:
+        errors.append(f"{where}.time: t_end {t['t_end']} is not a whole number of output "
+                      f"intervals {t['output_interval']}")
+    late = [x for x in scene["figure_times"] if x > t["t_end"]]
+    if late:
+        errors.append(f"{where}.figure_times: {late} after time.t_end = {t['t_end']}")
+    b = scene["boundaries"]
+    for lo, hi in (("left", "right"), ("bottom", "top")):
+        if (b[lo] == "periodic") != (b[hi] == "periodic"):
+            errors.append(f"{where}.boundaries: periodic must be set on both {lo} and {hi}")
+    return errors
+
+
 #: Scene name -> semantic checks of its block (adding a scene adds one entry here).
-SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid}
+SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid,
+                   "immersed_wall": _semantic_errors_immersed_wall}
 
 
 def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:

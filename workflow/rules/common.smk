@@ -41,4 +41,7 @@ def all_outputs():
             out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
         if methods >= {"grom", "ml", "podml"}:
             out.append(f"{base}/figures/fig9_nodal_error.png")
+    if has_scene("immersed_wall"):
+        base = f"{RESULTS}/immersed_wall"
+        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
     return out

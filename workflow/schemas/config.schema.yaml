@@ -27,11 +27,239 @@ properties:
     properties:
       torn_spheroid:
         $ref: "#/$defs/torn_spheroid"
+      immersed_wall:
+        $ref: "#/$defs/immersed_wall"
 
 $defs:
   positive_number:
     type: number
     exclusiveMinimum: 0
+
+  gas_state:
+    type: object
+    additionalProperties: false
+    required: [density, pressure]
+    properties:
+      density:
+        $ref: "#/$defs/positive_number"
+      pressure:
+        $ref: "#/$defs/positive_number"
+
+  boundary_kind:
+    enum: [wall, open, periodic]
+
+  flow_scheme:
+    description: Finite-volume scheme (rombench.fom.euler); ours, documented in the README.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      limiter:
+        enum: [minmod, vanleer, mc, none]
+        default: minmod
+      rk_order:
+        enum: [1, 2, 3]
+        default: 2
+      cfl:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.4
+
+  joint_law:
+    description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      penalty:
+        $ref: "#/$defs/positive_number"
+        default: 1.0e+5
+      tensile_strength:
+        $ref: "#/$defs/positive_number"
+        default: 50.0
+      cohesion:
+        $ref: "#/$defs/positive_number"
+        default: 100.0
+      friction_angle_deg:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 90
+        default: 30.0
+      fracture_energy:
+        $ref: "#/$defs/positive_number"
+        default: 1.0
+      softening:
+        enum: [calibrated, published]
+        default: calibrated
+
+  immersed_wall:
+    description: >-
+      [NIROM] case 1: a shock tube with a solid beam standing on its floor (non-dimensional;
+      STUDY.md scene immersed_wall).
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, nirom]
+        default: [pod, nirom]
+      domain:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 4.0
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+      grid:
+        description: Finite-volume cells (the paper's snapshots hold 7500 values per variable).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx:
+            type: integer
+            minimum: 4
+            default: 172
+          ny:
+            type: integer
+            minimum: 4
+            default: 43
+      gas:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          gamma:
+            type: number
+            exclusiveMinimum: 1
+            default: 1.4
+          gas_constant:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          viscosity:
+            type: number
+            minimum: 0
+            default: 0.0
+          prandtl:
+            $ref: "#/$defs/positive_number"
+            default: 0.72
+      initial:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          interface_x:
+            $ref: "#/$defs/positive_number"
+            default: 1.5
+          high:
+            $ref: "#/$defs/gas_state"
+            default: {density: 8.0, pressure: 116.5}
+          low:
+            $ref: "#/$defs/gas_state"
+            default: {density: 1.5, pressure: 1.0}
+      boundaries:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          left:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+          right:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          bottom:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+          top:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+      solid:
+        description: The beam, clamped at its foot; linear triangles on an nx x ny grid.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          x_centre:
+            $ref: "#/$defs/positive_number"
+            default: 2.0
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 0.6
+          nx:
+            type: integer
+            minimum: 1
+            default: 8
+          ny:
+            type: integer
+            minimum: 1
+            default: 24
+          density:
+            $ref: "#/$defs/positive_number"
+            default: 100.0
+          youngs_modulus:
+            $ref: "#/$defs/positive_number"
+            default: 1.0e+4
+          poisson_ratio:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 0.5
+            default: 0.3
+          fracture:
+            description: Joints may break (off in the paper's case 1).
+            type: boolean
+            default: false
+          joints:
+            $ref: "#/$defs/joint_law"
+            default: {}
+      coupling:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          relaxation_time:
+            description: Brinkman relaxation time eta of the immersed-body source.
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-4
+          samples:
+            description: Sample points per cell and direction for the solid fraction.
+            type: integer
+            minimum: 1
+            default: 4
+      scheme:
+        $ref: "#/$defs/flow_scheme"
+        default: {}
+      time:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          t_end:
+            $ref: "#/$defs/positive_number"
+            default: 0.8
+          output_interval:
+            description: Snapshots at t = 0, dt_out, 2 dt_out, ... t_end.
+            $ref: "#/$defs/positive_number"
+            default: 0.001
+      figure_times:
+        description: Times of the field figure (paper Figs. 4-5 at 0.3 and 0.8).
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [0.3, 0.8]
 
   torn_spheroid:
     description: >-

@@ -1,0 +1,48 @@
+"""The immersed_wall scene end to end on a tiny grid: config -> coupled run -> snapshots."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rombench import io
+from rombench.config import validate_config
+from rombench.fom import immersed_wall as iw
+from rombench.stages_fluid import fom_immersed_wall_run, read_fluid_snapshots
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    cfg = {"grid": {"nx": 40, "ny": 10}, "solid": {"nx": 2, "ny": 6},
+           "time": {"t_end": 0.06, "output_interval": 0.02}, "figure_times": [0.06]}
+    return validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"]["immersed_wall"]
+
+
+def test_snapshots_hold_the_fields_on_cell_centres(tiny, tmp_path):
+    path = fom_immersed_wall_run(tiny, tmp_path / "snapshots.h5")
+    snaps = read_fluid_snapshots(path, tiny)
+    np.testing.assert_allclose(snaps.time, [0, 0.02, 0.04, 0.06])
+    assert snaps.n_points == 400 and snaps.components["velocity"] == 2
+    rho0 = snaps.fields["density"][0].reshape(10, 40)
+    x = snaps.mesh_points[:, 0].reshape(10, 40)
+    np.testing.assert_array_equal(rho0, np.where(x < 1.5, 8.0, 1.5))
+    assert np.all(snaps.nodal("velocity")[0] == 0)
+    # the beam is there from the start and stays clamped at its foot
+    frac = snaps.fields["solid_fraction"]
+    assert frac[0].sum() * 0.1 * 0.1 == pytest.approx(0.2 * 0.6, rel=0.02)
+    solid_x = snaps.extra["solid_x"].reshape(4, -1, 2)
+    foot = np.isclose(solid_x[0, :, 1], 0.0)
+    np.testing.assert_array_equal(solid_x[-1][foot], solid_x[0][foot])
+    assert np.abs(solid_x[-1] - solid_x[0]).max() > 0  # and the rest of it moves
+
+
+def test_snapshots_of_another_config_are_refused(tiny, tmp_path):
+    path = fom_immersed_wall_run(tiny, tmp_path / "snapshots.h5")
+    other = {**tiny, "grid": {"nx": 40, "ny": 11}}
+    with pytest.raises(io.SnapshotError, match="config"):
+        read_fluid_snapshots(path, other)
+
+
+def test_output_times_land_on_the_interval():
+    np.testing.assert_allclose(iw.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]],
+                               [0.0, 0.3, 0.8])
