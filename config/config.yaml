@@ -113,6 +113,6 @@ scenes:
         fracture_energy: 1.0
         softening: calibrated
     coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell
-    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4}  # ours
+    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba}  # ours
     time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
     figure_times: [0.3, 0.8]              # paper Figs. 4-5

@@ -181,3 +181,29 @@ def test_bad_settings_are_refused():
         eu.Scheme(limiter="superbee")
     with pytest.raises(ValueError, match="cfl"):
         eu.Scheme(cfl=1.5)
+
+
+@pytest.mark.parametrize("viscosity", [0.0, 0.05])
+@pytest.mark.parametrize("limiter", ["none", "minmod", "vanleer", "mc"])
+@pytest.mark.parametrize("bc", [{"left": "wall", "right": "open", "bottom": "wall", "top": "open"},
+                                {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"}])
+def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc):
+    gas = eu.Gas(1.4, 1.0, viscosity=viscosity)
+    rng = np.random.default_rng(3)
+    grid = eu.Grid(13, 9, 0, 1.3, 0, 0.9)
+    W = np.stack([1 + 0.5 * rng.random((9, 13)), rng.normal(size=(9, 13)),
+                  rng.normal(size=(9, 13)), 1 + 0.5 * rng.random((9, 13))])
+    W[0, 3, 4], W[3, 5, 5] = 1e-3, 1e-4  # faces next to these fall back to first order
+    U = eu.conservative(W, gas)
+    ref = eu.rhs(U, gas, grid, bc, limiter, "numpy")
+    fast = eu.rhs(U, gas, grid, bc, limiter, "numba")
+    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
+
+
+def test_compiled_backend_runs_sod_like_the_reference():
+    gas = eu.Gas(1.4, 1.0)
+    grid = eu.Grid(60, 2, 0, 1, 0, 2 / 60)
+    U0, _ = riemann_1d(grid, gas, State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), "x")
+    a, _ = eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5, "numpy"))
+    b, _ = eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5, "numba"))
+    np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12)

@@ -163,3 +163,20 @@ def test_mesh_with_hole_is_valid_and_joints_pair_copies():
     n_edges = 3 * mesh.triangles.shape[0]
     n_boundary = 2 * 40
     assert solid.joints.shape[0] == (n_edges - n_boundary) // 2
+
+
+@pytest.mark.parametrize("breakable", [False, True])
+def test_compiled_forces_equal_numpy_reference(breakable):
+    mesh = fdem.square_with_hole_mesh(1.0, 0.2, 24, 6)
+    a = fdem.build_solid(mesh, MAT, LAW, breakable=breakable)
+    b = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, backend="numba")
+    rng = np.random.default_rng(4)
+    h = a.joint_h.min()
+    op = 2 * h * LAW.tensile_strength / LAW.penalty
+    x = a.X + 3 * op * rng.normal(size=a.X.shape)  # openings around and past the peak
+    fa = fdem.internal_forces(a, x)
+    fb = fdem.internal_forces(b, x)
+    np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
+    np.testing.assert_array_equal(b.damage, a.damage)
+    if breakable:
+        assert a.broken.any() and (a.damage > 0).any()

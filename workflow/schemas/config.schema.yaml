@@ -65,6 +65,10 @@ $defs:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.4
+      backend:
+        description: numpy (the reference) or numba (the same fluxes compiled, faster).
+        enum: [numpy, numba]
+        default: numba
 
   joint_law:
     description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.

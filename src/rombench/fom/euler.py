@@ -101,13 +101,19 @@ class Grid:
         return np.meshgrid(x, y)
 
 
+BACKENDS = ("numpy", "numba")
+
+
 @dataclass(frozen=True)
 class Scheme:
-    """Numerical settings: limiter, Runge-Kutta order (2 or 3), CFL number."""
+    """Numerical settings: limiter, Runge-Kutta order (1, 2 or 3), CFL number, and the
+    backend of the right-hand side (``numpy``: the reference; ``numba``: the same fluxes
+    compiled, :mod:`rombench.fom.euler_kernels`)."""
 
     limiter: str = "minmod"
     rk_order: int = 2
     cfl: float = 0.4
+    backend: str = "numpy"
 
     def __post_init__(self) -> None:
         if self.limiter not in LIMITERS:
@@ -116,6 +122,8 @@ class Scheme:
             raise ValueError(f"rk_order must be 1, 2 or 3, got {self.rk_order}")
         if not 0.0 < self.cfl <= 1.0:
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
 
 
 def check_boundaries(bc: dict[str, str]) -> dict[str, str]:
@@ -348,8 +356,13 @@ def fluxes(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str
     return Fx, Fy[_SWAP].transpose(0, 2, 1)
 
 
-def rhs(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str) -> np.ndarray:
+def rhs(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str,
+        backend: str = "numpy") -> np.ndarray:
     """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``."""
+    if backend == "numba":
+        from rombench.fom import euler_kernels
+
+        return euler_kernels.rhs(pad(primitive(U, gas), bc), gas, grid, bc, limiter)
     Fx, Fy = fluxes(U, gas, grid, bc, limiter)
     return -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
 
@@ -440,7 +453,8 @@ def advance(
         attempts += [("none", scheme.rk_order, dt / 2**h) for h in range(1, max_halvings + 1)]
         for level, (limiter, order, h) in enumerate(attempts):
             with np.errstate(all="ignore"):
-                new = ssp_rk_step(U, h, lambda V, lim=limiter: rhs(V, gas, grid, bc, lim), order)
+                new = ssp_rk_step(
+                    U, h, lambda V, lim=limiter: rhs(V, gas, grid, bc, lim, scheme.backend), order)
             if not invalid_cells(new, gas).any():
                 break
         else:

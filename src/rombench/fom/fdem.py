@@ -249,6 +249,7 @@ class FDEMSolid:
     material: SolidMaterial
     law: JointLaw
     breakable: bool  # False: joints are linear penalty springs p/h that never break
+    backend: str = "numpy"  # "numba": the compiled forces of rombench.fom.fdem_kernels
 
     @property
     def n_triangles(self) -> int:
@@ -265,7 +266,7 @@ class FDEMSolid:
 
 
 def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable: bool = True,
-                fixed: np.ndarray | None = None) -> FDEMSolid:
+                fixed: np.ndarray | None = None, backend: str = "numpy") -> FDEMSolid:
     """Explode ``mesh`` into independent triangles and join every interior edge.
 
     ``fixed``: mask over the *original* points (every copy is held at zero velocity).
@@ -293,7 +294,7 @@ def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable
         Dm_inv=np.linalg.inv(Dm), area0=area0, joints=np.stack([a1, b1, a2, b2], 1),
         joint_h=np.sqrt(area0[t1] + area0[t2]),  # sqrt(2 * mean area)
         joint_sign=sign, damage=np.zeros((edges.shape[0], 2)), material=material, law=law,
-        breakable=breakable)
+        breakable=breakable, backend=backend)
 
 
 # ----------------------------------------------------------------------------- forces
@@ -381,6 +382,18 @@ def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
     return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
 
 
+def internal_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """Element plus joint forces (updates the joints' damage), by the solid's backend."""
+    if solid.backend == "numba":
+        from rombench.fom import fdem_kernels
+
+        f, bad = fdem_kernels.forces(solid, x)
+        if bad >= 0:
+            raise SolidStateError(f"triangle {bad} inverted or non-finite")
+        return f
+    return element_forces(solid, x) + joint_forces(solid, x)
+
+
 def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
     """Explicit limit: ``safety * h_min / c`` with ``c`` from the stiffer of E and the
     joint penalty."""
@@ -392,7 +405,7 @@ def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
 
 def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
     """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place)."""
-    f = element_forces(solid, solid.x) + joint_forces(solid, solid.x)
+    f = internal_forces(solid, solid.x)
     if f_external is not None:
         f = f + f_external
     a = f / solid.mass[:, None]

@@ -49,7 +49,7 @@ def gas_from_config(cfg: dict) -> eu.Gas:
 
 def scheme_from_config(cfg: dict) -> eu.Scheme:
     s = cfg["scheme"]
-    return eu.Scheme(s["limiter"], s["rk_order"], s["cfl"])
+    return eu.Scheme(s["limiter"], s["rk_order"], s["cfl"], s["backend"])
 
 
 def joint_law_from_config(j: dict) -> fdem.JointLaw:
@@ -73,7 +73,7 @@ def build_from_config(cfg: dict) -> FluidSolidProblem:
     solid = fdem.build_solid(
         mesh, fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
         joint_law_from_config(s["joints"]), breakable=s["fracture"],
-        fixed=mesh.points[:, 1] <= 1e-12 * s["height"])
+        fixed=mesh.points[:, 1] <= 1e-12 * s["height"], backend=cfg["scheme"]["backend"])
     c = cfg["coupling"]
     coupling = im.Coupling(solid, grid, c["relaxation_time"], c["samples"])
     return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),

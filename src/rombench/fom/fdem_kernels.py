@@ -1,0 +1,158 @@
+"""Compiled (numba) element and joint forces of :mod:`rombench.fom.fdem`: same formulas.
+
+The numpy functions in :mod:`rombench.fom.fdem` are the reference; these loops compute the
+same forces without temporaries (the paper-size rock has 16200 triangles and 24000 joints,
+stepped some 10^5 times). The tests check both agree to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from rombench.fom.fdem import MUNJIZA_ABC, z_integral
+
+_A, _B, _C = MUNJIZA_ABC
+
+
+_K1 = (_A + _B - 1.0) / (_A + _B)
+_K2 = (_A + _C * _B) / ((_A + _B) * (1.0 - _A - _B))
+assert _C == 6.0  # (1 - D)^c is expanded below
+
+
+@njit(cache=True, inline="always")
+def _z(D):
+    if D <= 0.0:
+        return 1.0  # z(0) = 1 (to round-off in the closed form)
+    D = min(D, 1.0)
+    u = 1.0 - D
+    u2 = u * u
+    return (1.0 - _K1 * math.exp(D * _K2)) * (_A * u + _B * u2 * u2 * u2)
+
+
+@njit(cache=True)
+def element_forces(x, Dm_inv, area0, lam, mu, f):
+    """St. Venant-Kirchhoff forces of every triangle into ``f``; returns the index of the
+    first inverted triangle, or -1."""
+    nt = area0.shape[0]
+    for e in range(nt):
+        i0, i1, i2 = 3 * e, 3 * e + 1, 3 * e + 2
+        a00 = x[i1, 0] - x[i0, 0]
+        a10 = x[i1, 1] - x[i0, 1]
+        a01 = x[i2, 0] - x[i0, 0]
+        a11 = x[i2, 1] - x[i0, 1]
+        D = Dm_inv[e]
+        F00 = a00 * D[0, 0] + a01 * D[1, 0]
+        F01 = a00 * D[0, 1] + a01 * D[1, 1]
+        F10 = a10 * D[0, 0] + a11 * D[1, 0]
+        F11 = a10 * D[0, 1] + a11 * D[1, 1]
+        if not (F00 * F11 - F01 * F10 > 0.0):
+            return e
+        E00 = 0.5 * (F00 * F00 + F10 * F10 - 1.0)
+        E11 = 0.5 * (F01 * F01 + F11 * F11 - 1.0)
+        E01 = 0.5 * (F00 * F01 + F10 * F11)
+        tr = E00 + E11
+        S00 = 2.0 * mu * E00 + lam * tr
+        S11 = 2.0 * mu * E11 + lam * tr
+        S01 = 2.0 * mu * E01
+        P00 = F00 * S00 + F01 * S01
+        P01 = F00 * S01 + F01 * S11
+        P10 = F10 * S00 + F11 * S01
+        P11 = F10 * S01 + F11 * S11
+        A = -area0[e]
+        # H = -A0 P Dm^-T: columns are the forces on nodes 1 and 2
+        H00 = A * (P00 * D[0, 0] + P01 * D[0, 1])
+        H10 = A * (P10 * D[0, 0] + P11 * D[0, 1])
+        H01 = A * (P00 * D[1, 0] + P01 * D[1, 1])
+        H11 = A * (P10 * D[1, 0] + P11 * D[1, 1])
+        f[i1, 0] += H00
+        f[i1, 1] += H10
+        f[i2, 0] += H01
+        f[i2, 1] += H11
+        f[i0, 0] -= H00 + H01
+        f[i0, 1] -= H10 + H11
+    return -1
+
+
+@njit(cache=True)
+def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, factor,
+                 breakable, f):
+    """Joint tractions times half the edge length at both ends, into ``f``; updates
+    ``damage`` in place (breakable joints)."""
+    nj = joints.shape[0]
+    for j in range(nj):
+        a1, b1, a2, b2 = joints[j, 0], joints[j, 1], joints[j, 2], joints[j, 3]
+        xa0 = 0.5 * (x[a1, 0] + x[a2, 0])
+        xa1 = 0.5 * (x[a1, 1] + x[a2, 1])
+        dx0 = 0.5 * (x[b1, 0] + x[b2, 0]) - xa0
+        dx1 = 0.5 * (x[b1, 1] + x[b2, 1]) - xa1
+        L = math.sqrt(dx0 * dx0 + dx1 * dx1)
+        t0, t1 = dx0 / L, dx1 / L
+        n0, n1 = -sign[j] * t1, sign[j] * t0
+        for end in range(2):
+            p1 = a1 if end == 0 else b1
+            p2 = a2 if end == 0 else b2
+            d0 = x[p2, 0] - x[p1, 0]
+            d1 = x[p2, 1] - x[p1, 1]
+            o = d0 * n0 + d1 * n1
+            s = d0 * t0 + d1 * t1
+            if breakable:
+                op = 2.0 * h[j] * ft / pen
+                ot = max(2.0 * op, factor * gf / ft)
+                r = o / op
+                z_old = _z(damage[j, end])
+                if o < 0.0:
+                    sigma = 2.0 * r * ft
+                elif r <= 1.0:
+                    sigma = (2.0 * r - r * r) * z_old * ft
+                else:
+                    sigma = z_old * ft
+                fs = cohesion - sigma * tan_phi if sigma < 0.0 else cohesion
+                sp = 2.0 * h[j] * fs / pen
+                st = max(2.0 * sp, factor * gf / fs)
+                dn = max((o - op) / ot, 0.0)
+                ds = max((abs(s) - sp) / st, 0.0)
+                D = min(max(damage[j, end], math.sqrt(dn * dn + ds * ds)), 1.0)
+                damage[j, end] = D
+                z = _z(D)
+                q = abs(s) / sp
+                tau = (2.0 * q - q * q if q <= 1.0 else 1.0) * z * fs
+                if s < 0.0:
+                    tau = -tau
+                elif s == 0.0:
+                    tau = 0.0
+                if o < 0.0:
+                    sigma = 2.0 * r * ft
+                elif r <= 1.0:
+                    sigma = (2.0 * r - r * r) * z * ft
+                else:
+                    sigma = z * ft
+                if D >= 1.0:
+                    sigma = min(2.0 * r * ft, 0.0)
+                    tau = 0.0
+            else:
+                k = pen / h[j]
+                sigma, tau = k * o, k * s
+            w = 0.5 * L
+            T0 = (sigma * n0 + tau * t0) * w
+            T1 = (sigma * n1 + tau * t1) * w
+            f[p1, 0] += T0
+            f[p1, 1] += T1
+            f[p2, 0] -= T0
+            f[p2, 1] -= T1
+
+
+def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
+    """Element plus joint forces of ``solid`` at ``x``, and the first inverted triangle."""
+    f = np.zeros_like(x)
+    lam, mu = solid.material.lame
+    bad = element_forces(x, solid.Dm_inv, solid.area0, lam, mu, f)
+    law = solid.law
+    factor = 3.0 if law.softening == "published" else 1.0 / z_integral()
+    joint_forces(x, solid.joints, solid.joint_h, solid.joint_sign, solid.damage, law.penalty,
+                 law.tensile_strength, law.cohesion, math.tan(math.radians(law.friction_angle_deg)),
+                 law.fracture_energy, factor, solid.breakable, f)
+    return f, bad
+
