@@ -119,3 +119,22 @@ def test_body_moving_with_uniform_flow_changes_nothing():
     np.testing.assert_allclose(solid.v, np.broadcast_to([0.4, 0.1], solid.v.shape), atol=1e-12)
     np.testing.assert_allclose(solid.x - solid.X, np.broadcast_to([0.04, 0.01], solid.x.shape),
                                atol=1e-12)
+
+
+def test_compiled_coverage_velocity_and_distribution_equal_numpy():
+    grid = eu.Grid(30, 30, 0, 1, 0, 1)
+    mesh = fdem.square_with_hole_mesh(0.3, 0.1, 24, 6, centre=(0.5, 0.5))
+    solid = fdem.build_solid(mesh, MAT, LAW)
+    rng = np.random.default_rng(5)
+    solid.x = solid.X + 0.004 * rng.normal(size=solid.X.shape)  # overlaps and gaps
+    solid.v = rng.normal(size=solid.X.shape)
+    a = im.coverage(solid.x, grid, 4, "numpy")
+    b = im.coverage(solid.x, grid, 4, "numba")
+    np.testing.assert_array_equal(a.fraction, b.fraction)
+    np.testing.assert_array_equal(a.triangle, b.triangle)
+    np.testing.assert_allclose(b.weights, a.weights, atol=1e-14)
+    np.testing.assert_allclose(im.solid_velocity(b, solid.v, grid, "numba"),
+                               im.solid_velocity(a, solid.v, grid, "numpy"), atol=1e-13)
+    J = rng.normal(size=(2, 30, 30))
+    np.testing.assert_allclose(im.distribute(b, J, solid.x.shape[0], "numba"),
+                               im.distribute(a, J, solid.x.shape[0], "numpy"), atol=1e-13)

@@ -156,3 +156,70 @@ def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
                  law.fracture_energy, factor, solid.breakable, f)
     return f, bad
 
+
+
+# ----------------------------------------------------------------------------- coverage
+
+
+@njit(cache=True)
+def coverage_samples(x, x0, y0, ds_x, ds_y, nsx, nsy):
+    """Covered samples of the fine lattice: (sample index, triangle, 3 weights), the lowest
+    triangle index winning where two overlap (same rule as rombench.fom.immersed.coverage)."""
+    nt = x.shape[0] // 3
+    owner = np.full(nsx * nsy, -1, np.int64)
+    wts = np.empty((nsx * nsy, 3))
+    for t in range(nt):
+        px0, py0 = x[3 * t, 0], x[3 * t, 1]
+        e1x, e1y = x[3 * t + 1, 0] - px0, x[3 * t + 1, 1] - py0
+        e2x, e2y = x[3 * t + 2, 0] - px0, x[3 * t + 2, 1] - py0
+        det = e1x * e2y - e1y * e2x
+        xmin = min(px0, px0 + e1x, px0 + e2x)
+        xmax = max(px0, px0 + e1x, px0 + e2x)
+        ymin = min(py0, py0 + e1y, py0 + e2y)
+        ymax = max(py0, py0 + e1y, py0 + e2y)
+        p_lo = max(math.ceil((xmin - x0) / ds_x - 0.5), 0)
+        p_hi = min(math.floor((xmax - x0) / ds_x - 0.5), nsx - 1)
+        q_lo = max(math.ceil((ymin - y0) / ds_y - 0.5), 0)
+        q_hi = min(math.floor((ymax - y0) / ds_y - 0.5), nsy - 1)
+        for q in range(q_lo, q_hi + 1):
+            py = y0 + (q + 0.5) * ds_y - py0
+            for p in range(p_lo, p_hi + 1):
+                idx = q * nsx + p
+                if owner[idx] >= 0:  # triangles run in order: the lower index keeps it
+                    continue
+                px = x0 + (p + 0.5) * ds_x - px0
+                l1 = (px * e2y - py * e2x) / det
+                l2 = (e1x * py - e1y * px) / det
+                if l1 >= 0.0 and l2 >= 0.0 and l1 + l2 <= 1.0:
+                    owner[idx] = t
+                    wts[idx, 0] = 1.0 - l1 - l2
+                    wts[idx, 1] = l1
+                    wts[idx, 2] = l2
+    sel = np.flatnonzero(owner >= 0)
+    return sel, owner[sel], wts[sel]
+
+
+@njit(cache=True)
+def sample_velocity_sum(cell, triangle, weights, v, n_cells):
+    """Sum over each cell's covered samples of the interpolated solid velocity (n_cells, 2)."""
+    out = np.zeros((n_cells, 2))
+    for k in range(cell.shape[0]):
+        t = triangle[k]
+        for d in range(2):
+            out[cell[k], d] += (weights[k, 0] * v[3 * t, d] + weights[k, 1] * v[3 * t + 1, d]
+                                + weights[k, 2] * v[3 * t + 2, d])
+    return out
+
+
+@njit(cache=True)
+def distribute_samples(cell, triangle, weights, count, impulse, n_nodes):
+    """Nodal impulses from per-cell impulses (2, n_cells), split equally over samples."""
+    out = np.zeros((n_nodes, 2))
+    for k in range(cell.shape[0]):
+        c = cell[k]
+        t = triangle[k]
+        for d in range(2):
+            share = impulse[d, c] / count[c]
+            for a in range(3):
+                out[3 * t + a, d] += weights[k, a] * share
+    return out

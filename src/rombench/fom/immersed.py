@@ -45,15 +45,20 @@ class Coverage:
     count: np.ndarray  # (ny * nx,) covered samples per cell
 
 
-def coverage(x: np.ndarray, grid: Grid, samples: int = 4) -> Coverage:
+def coverage(x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy") -> Coverage:
     """Rasterize triangles ``x[3 t : 3 t + 3]`` (exploded node positions) on the grid.
 
     Sample ``(p, q)`` of the fine lattice sits at ``x0 + (p + 1/2) dx / S``; a sample inside
-    two triangles (a shared edge, contact overlap) counts once, for the first triangle.
+    two triangles (a shared edge, contact overlap) counts once, for the lower triangle index.
     """
     S = samples
     ds_x, ds_y = grid.dx / S, grid.dy / S
     nsx, nsy = grid.nx * S, grid.ny * S
+    if backend == "numba":
+        from rombench.fom import fdem_kernels
+
+        sample, tri, w = fdem_kernels.coverage_samples(x, grid.x0, grid.y0, ds_x, ds_y, nsx, nsy)
+        return _coverage_from_samples(sample, tri, w, grid, S)
     P = x.reshape(-1, 3, 2)
     lo, hi = P.min(axis=1), P.max(axis=1)
     p0 = np.ceil((lo[:, 0] - grid.x0) / ds_x - 0.5).astype(int)
@@ -84,33 +89,51 @@ def coverage(x: np.ndarray, grid: Grid, samples: int = 4) -> Coverage:
         sample = np.concatenate(found_sample)
         tri = np.concatenate(found_tri)
         w = np.concatenate(found_w)
+        order = np.lexsort((tri, sample))  # by sample, then triangle: the lowest index first
+        sample, tri, w = sample[order], tri[order], w[order]
         sample, first = np.unique(sample, return_index=True)
         tri, w = tri[first], w[first]
     else:
         sample, tri, w = np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3))
-    sq, sp = np.divmod(sample, nsx)
+    return _coverage_from_samples(sample, tri, w, grid, S)
+
+
+def _coverage_from_samples(sample, tri, w, grid: Grid, S: int) -> Coverage:
+    sq, sp = np.divmod(sample, grid.nx * S)
     cell = (sq // S) * grid.nx + sp // S
     count = np.bincount(cell, minlength=grid.nx * grid.ny)
     return Coverage(fraction=(count / S**2).reshape(grid.ny, grid.nx), cell=cell, triangle=tri,
                     weights=w, count=count)
 
 
-def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid) -> np.ndarray:
+def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid, backend: str = "numpy") -> np.ndarray:
     """Mean solid velocity over each cell's covered samples: (2, ny, nx), 0 where none."""
-    nodes = 3 * cov.triangle[:, None] + np.arange(3)
-    vs = np.einsum("ka,kad->kd", cov.weights, v[nodes])
-    out = np.zeros((2, grid.nx * grid.ny))
-    for d in range(2):
-        out[d] = np.bincount(cov.cell, weights=vs[:, d], minlength=grid.nx * grid.ny)
+    if backend == "numba":
+        from rombench.fom import fdem_kernels
+
+        out = fdem_kernels.sample_velocity_sum(cov.cell, cov.triangle, cov.weights, v,
+                                               grid.nx * grid.ny).T
+    else:
+        nodes = 3 * cov.triangle[:, None] + np.arange(3)
+        vs = np.einsum("ka,kad->kd", cov.weights, v[nodes])
+        out = np.zeros((2, grid.nx * grid.ny))
+        for d in range(2):
+            out[d] = np.bincount(cov.cell, weights=vs[:, d], minlength=grid.nx * grid.ny)
     with np.errstate(invalid="ignore", divide="ignore"):
         out = np.where(cov.count > 0, out / cov.count, 0.0)
     return out.reshape(2, grid.ny, grid.nx)
 
 
-def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int) -> np.ndarray:
+def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int, backend: str = "numpy"
+               ) -> np.ndarray:
     """Nodal impulses (n_nodes, 2) from per-cell impulses (2, ny, nx): each cell's share
     is split equally over its covered samples, then by barycentric weights."""
     flat = impulse.reshape(2, -1)
+    if backend == "numba":
+        from rombench.fom import fdem_kernels
+
+        return fdem_kernels.distribute_samples(cov.cell, cov.triangle, cov.weights, cov.count,
+                                               np.ascontiguousarray(flat), n_nodes)
     with np.errstate(invalid="ignore", divide="ignore"):
         per_sample = (flat[:, cov.cell] / cov.count[cov.cell]).T  # (k, 2)
     out = np.zeros((n_nodes, 2))
@@ -142,21 +165,35 @@ class Coupling:
 
     Each call relaxes the gas toward the solid velocity (with the coverage of the solid at
     the start of the step), advances the solid over ``dt`` in ``ceil(dt / dt_solid)``
-    central-difference substeps under the reaction force, and recomputes the coverage.
+    central-difference substeps under the reaction force, and updates the solid velocity
+    on the grid. The coverage itself is recomputed when a node has moved by more than
+    ``refresh`` times the sample spacing since it was last computed, or a joint broke (a
+    finer update could not change which samples are covered by more than that).
     """
 
     def __init__(self, solid: fdem.FDEMSolid, grid: Grid, relaxation_time: float,
-                 samples: int = 4, solid_safety: float = 0.3) -> None:
+                 samples: int = 4, solid_safety: float = 0.3, refresh: float = 0.25) -> None:
         if not relaxation_time > 0:
             raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
         self.solid, self.grid, self.eta, self.samples = solid, grid, relaxation_time, samples
         self.dt_solid = fdem.stable_time_step(solid, solid_safety)
-        self.refresh()
+        self.tolerance = refresh * min(grid.dx, grid.dy) / samples
         self.substeps = 0
+        self.coverage_updates = 0
+        self._update_coverage()
+        self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
+
+    def _update_coverage(self) -> None:
+        self.cov = coverage(self.solid.x, self.grid, self.samples, self.solid.backend)
+        self._x_cov = self.solid.x.copy()
+        self._n_broken = int(np.count_nonzero(self.solid.broken))
+        self.coverage_updates += 1
 
     def refresh(self) -> None:
-        self.cov = coverage(self.solid.x, self.grid, self.samples)
-        self.us = solid_velocity(self.cov, self.solid.v, self.grid)
+        moved = np.abs(self.solid.x - self._x_cov).max()
+        if moved > self.tolerance or np.count_nonzero(self.solid.broken) != self._n_broken:
+            self._update_coverage()
+        self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
     @property
     def fraction(self) -> np.ndarray:
@@ -164,7 +201,8 @@ class Coupling:
 
     def __call__(self, U: np.ndarray, t: float, dt: float) -> np.ndarray:
         U_new, dM = brinkman(U, self.cov.fraction, self.us, dt, self.eta)
-        reaction = -distribute(self.cov, dM * self.grid.cell_area, self.solid.x.shape[0])
+        reaction = -distribute(self.cov, dM * self.grid.cell_area, self.solid.x.shape[0],
+                               self.solid.backend)
         n_sub = max(1, math.ceil(dt / self.dt_solid))
         force = reaction / dt
         for _ in range(n_sub):
