@@ -46,8 +46,8 @@ def test_patch_test_uniform_deformation():
                    | np.isclose(p[:, 1], 1))
     assert np.abs(f[~on_boundary]).max() < 1e-9 * np.abs(f).max()
     lam, mu = MAT.lame
-    E = 0.5 * (F.T @ F - np.eye(2))
-    P = F @ (lam * np.trace(E) * np.eye(2) + 2 * mu * E)
+    FiT = np.linalg.inv(F).T
+    P = mu * (F - FiT) + lam * np.log(np.linalg.det(F)) * FiT  # neo-Hookean, plane strain
     right = np.isclose(p[:, 0], 2.0)
     # internal forces on the right edge balance the traction P N times its length 1
     np.testing.assert_allclose(f[right].sum(axis=0), -P @ np.array([1.0, 0.0]) * 1.0, rtol=1e-10)

@@ -7,7 +7,7 @@ import pytest
 
 from rombench import io
 from rombench.config import validate_config
-from rombench.fom import immersed_wall as iw
+from rombench.fom import fluid_solid as fs
 from rombench.stages_fluid import fom_immersed_wall_run, read_fluid_snapshots
 
 
@@ -44,5 +44,5 @@ def test_snapshots_of_another_config_are_refused(tiny, tmp_path):
 
 
 def test_output_times_land_on_the_interval():
-    np.testing.assert_allclose(iw.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]],
+    np.testing.assert_allclose(fs.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]],
                                [0.0, 0.3, 0.8])

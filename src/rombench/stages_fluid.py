@@ -14,6 +14,7 @@ import numpy as np
 
 from rombench import io
 from rombench.config import config_hash
+from rombench.fom import fluid_solid as fs
 from rombench.fom import immersed_wall as iw
 
 log = logging.getLogger(__name__)
@@ -27,7 +28,7 @@ def fluid_fom_config(scene_cfg: dict) -> dict:
     return {k: v for k, v in scene_cfg.items() if k not in ("methods", "figure_times")}
 
 
-def snapshot_fields(result: iw.FluidSolidResult) -> tuple[dict, dict]:
+def snapshot_fields(result: fs.FluidSolidResult) -> tuple[dict, dict]:
     """``/fields`` and their component counts from a coupled run."""
     n = result.times.size
     W = result.W
@@ -41,7 +42,7 @@ def snapshot_fields(result: iw.FluidSolidResult) -> tuple[dict, dict]:
 def fom_immersed_wall_run(scene_cfg: dict, out: str | Path) -> Path:
     """Run [NIROM] case 1 and write its snapshots."""
     problem = iw.build_from_config(scene_cfg)
-    result = iw.simulate(problem)
+    result = fs.simulate(problem)
     fields, components = snapshot_fields(result)
     X, Y = problem.grid.centres()
     points = np.stack([X.ravel(), Y.ravel()], axis=1)

@@ -29,6 +29,73 @@ properties:
         $ref: "#/$defs/torn_spheroid"
       immersed_wall:
         $ref: "#/$defs/immersed_wall"
+      blasting:
+        $ref: "#/$defs/blasting"
+
+$defs:
+  positive_number:
+    type: number
+    exclusiveMinimum: 0
+
+  gas_state:
+    type: object
+    additionalProperties: false
+    required: [density, pressure]
+    properties:
+      density:
+        $ref: "#/$defs/positive_number"
+      pressure:
+        $ref: "#/$defs/positive_number"
+
+  boundary_kind:
+    enum: [wall, open, periodic]
+
+  flow_scheme:
+    description: Finite-volume scheme (rombench.fom.euler); ours, documented in the README.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      limiter:
+        enum: [minmod, vanleer, mc, none]
+        default: minmod
+      rk_order:
+        enum: [1, 2, 3]
+        default: 2
+      cfl:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.4
+      backend:
+        description: numpy (the reference) or numba (the same fluxes compiled, faster).
+        enum: [numpy, numba]
+        default: numba
+
+  joint_law:
+    description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
+    type: object
+    additionalProperties: false
+    required: [penalty, tensile_strength, cohesion, friction_angle_deg, fracture_energy]
+    properties:
+      penalty:
+        $ref: "#/$defs/positive_number"
+      tensile_strength:
+        $ref: "#/$defs/positive_number"
+      cohesion:
+        $ref: "#/$defs/positive_number"
+      friction_angle_deg:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 90
+      fracture_energy:
+        $ref: "#/$defs/positive_number"
+      softening:
+        enum: [calibrated, published]
+        default: calibrated
+
+  immersed_wall:
+        $ref: "#/$defs/immersed_wall"
 
 $defs:
   positive_number:
@@ -226,7 +293,8 @@ $defs:
             default: false
           joints:
             $ref: "#/$defs/joint_law"
-            default: {}
+            default: {penalty: 1.0e+5, tensile_strength: 50.0, cohesion: 100.0,
+                      friction_angle_deg: 30.0, fracture_energy: 1.0, softening: calibrated}
       coupling:
         type: object
         additionalProperties: false
@@ -557,3 +625,191 @@ $defs:
               type: integer
               minimum: 1
             default: [128, 2]
+
+  blasting:
+    description: >-
+      [NIROM] case 2: a borehole of explosive gas in a rock block that fractures (SI units;
+      STUDY.md scene blasting). One FOM run per explosive pressure in `runs`.
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, nirom]
+        default: [pod, nirom]
+      domain:
+        description: The gas box (m); the rock block is centred in it.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 3.0
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 3.0
+      grid:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx:
+            type: integer
+            minimum: 4
+            default: 220
+          ny:
+            type: integer
+            minimum: 4
+            default: 220
+      gas:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          gamma:
+            type: number
+            exclusiveMinimum: 1
+            default: 1.4
+          gas_constant:
+            $ref: "#/$defs/positive_number"
+            default: 287.05
+          viscosity:
+            type: number
+            minimum: 0
+            default: 0.1
+          prandtl:
+            $ref: "#/$defs/positive_number"
+            default: 0.72
+      ambient:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          pressure:
+            $ref: "#/$defs/positive_number"
+            default: 101325.0
+          temperature:
+            $ref: "#/$defs/positive_number"
+            default: 273.15
+      borehole:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          radius:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          temperature:
+            $ref: "#/$defs/positive_number"
+            default: 1000.0
+      runs:
+        description: >-
+          Run name -> explosive pressure in MPa. `base` is cases 2a/2b (1e9 Pa); the others
+          are the parametric family of case 2c.
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^[a-z][a-z0-9_]*$"
+        additionalProperties:
+          $ref: "#/$defs/positive_number"
+        default: {base: 1000.0, train_328: 328.0, train_387: 387.45, train_672: 671.58,
+                  train_723: 723.24, test_465: 464.95}
+      training_runs:
+        description: The runs case 2c trains on (the others are unseen).
+        type: array
+        items:
+          type: string
+        default: [train_328, train_387, train_672, train_723]
+      boundaries:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          left:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          right:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          bottom:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          top:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+      rock:
+        description: The block, an O-grid of n_around x n_radial x 2 triangles around the borehole.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          half_width:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          n_around:
+            type: integer
+            minimum: 8
+            multipleOf: 4
+            default: 180
+          n_radial:
+            type: integer
+            minimum: 1
+            default: 45
+          density:
+            $ref: "#/$defs/positive_number"
+            default: 2340.0
+          youngs_modulus:
+            $ref: "#/$defs/positive_number"
+            default: 2.65e+10
+          poisson_ratio:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 0.5
+            default: 0.25
+          fracture:
+            type: boolean
+            default: true
+          joints:
+            $ref: "#/$defs/joint_law"
+            default: {penalty: 2.0e+10, tensile_strength: 4.0e+6, cohesion: 1.4e+7,
+                      friction_angle_deg: 30.0, fracture_energy: 20.0, softening: calibrated}
+      coupling:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          relaxation_time:
+            description: >-
+              Brinkman eta (s), about 2 gas steps; 1e-6 s inverts the borehole's triangles
+              (the exchange of part-covered cells lands on few nodes).
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-5
+          samples:
+            type: integer
+            minimum: 1
+            default: 3
+      scheme:
+        $ref: "#/$defs/flow_scheme"
+        default: {}
+      time:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          t_end:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          output_interval:
+            $ref: "#/$defs/positive_number"
+            default: 8.0e-4
+      figure_times:
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [0.04, 0.16]

@@ -7,8 +7,10 @@ smeared crack model). Before failure the joints are stiff penalty springs, so th
 behaves as a continuum; a joint whose damage reaches 1 breaks, and the edge becomes two free
 surfaces (with a frictionless contact penalty against interpenetration).
 
-- Triangles: plane strain, St. Venant-Kirchhoff (Green strain, Lame constants of E and nu),
-  so that rigid rotations of fragments carry no stress; in the small-strain limit the
+- Triangles: plane strain, compressible neo-Hookean (Lame constants of E and nu), so that
+  rigid rotations of fragments carry no stress and a crushed triangle stiffens (St.
+  Venant-Kirchhoff softens in compression and let boundary triangles of the blast
+  invert); in the small-strain limit the
   nodal forces are ``-K u`` with K the linear-elastic stiffness (checked against
   scikit-fem's in the tests). Lumped mass ``rho A / 3`` per node.
 - Joints: opening ``o`` and sliding ``s`` of the two edge copies at the edge's end points,
@@ -307,21 +309,23 @@ def deformation_gradients(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
 
 
 def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
-    """Internal nodal forces of the triangles, St. Venant-Kirchhoff, plane strain.
+    """Internal nodal forces of the triangles, compressible neo-Hookean, plane strain.
 
-    ``P = F S``, ``S = lambda tr(E) I + 2 mu E``, ``E = (F^T F - I)/2``; the forces on
-    nodes 1 and 2 are the columns of ``-A0 P Dm^-T`` and node 0 balances them.
+    ``P = mu (F - F^-T) + lambda ln(J) F^-T`` (energy ``mu/2 (I1 - 3) - mu ln J +
+    lambda/2 (ln J)^2``, which is linear elasticity for small strains and, unlike St.
+    Venant-Kirchhoff, resists crushing); the forces on nodes 1 and 2 are the columns of
+    ``-A0 P Dm^-T`` and node 0 balances them.
     """
     F = deformation_gradients(solid, x)
-    if np.any(np.linalg.det(F) <= 0.0) or not np.all(np.isfinite(F)):
-        bad = int(np.flatnonzero(~(np.linalg.det(F) > 0.0))[0])
-        raise SolidStateError(f"triangle {bad} inverted or non-finite (det F = "
-                              f"{np.linalg.det(F[bad]):.3g})")
+    J = F[:, 0, 0] * F[:, 1, 1] - F[:, 0, 1] * F[:, 1, 0]
+    if np.any(~(J > 0.0)) or not np.all(np.isfinite(F)):
+        bad = int(np.flatnonzero(~(J > 0.0))[0])
+        raise SolidStateError(f"triangle {bad} inverted or non-finite (det F = {J[bad]:.3g})")
     lam, mu = solid.material.lame
-    E = 0.5 * (np.swapaxes(F, 1, 2) @ F - np.eye(2))
-    tr = E[:, 0, 0] + E[:, 1, 1]
-    S = 2.0 * mu * E + lam * tr[:, None, None] * np.eye(2)
-    H = -solid.area0[:, None, None] * (F @ S) @ np.swapaxes(solid.Dm_inv, 1, 2)
+    F_inv_T = np.stack([np.stack([F[:, 1, 1], -F[:, 1, 0]], -1),
+                        np.stack([-F[:, 0, 1], F[:, 0, 0]], -1)], -2) / J[:, None, None]
+    P = mu * (F - F_inv_T) + (lam * np.log(J))[:, None, None] * F_inv_T
+    H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
     f = np.empty_like(x)
     f[1::3] = H[:, :, 0]
     f[2::3] = H[:, :, 1]
@@ -330,12 +334,12 @@ def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
 
 
 def strain_energy(solid: FDEMSolid, x: np.ndarray) -> float:
-    """``sum_e A0 (lambda/2 tr(E)^2 + mu E:E)`` of the triangles."""
+    """``sum_e A0 (mu/2 (|F|^2 - 2) - mu ln J + lambda/2 (ln J)^2)`` of the triangles."""
     F = deformation_gradients(solid, x)
     lam, mu = solid.material.lame
-    E = 0.5 * (np.swapaxes(F, 1, 2) @ F - np.eye(2))
-    tr = E[:, 0, 0] + E[:, 1, 1]
-    return float(np.sum(solid.area0 * (0.5 * lam * tr**2 + mu * np.sum(E * E, axis=(1, 2)))))
+    lnJ = np.log(F[:, 0, 0] * F[:, 1, 1] - F[:, 0, 1] * F[:, 1, 0])
+    W = 0.5 * mu * (np.sum(F * F, axis=(1, 2)) - 2.0) - mu * lnJ + 0.5 * lam * lnJ**2
+    return float(np.sum(solid.area0 * W))
 
 
 def joint_kinematics(solid: FDEMSolid, x: np.ndarray):

@@ -34,8 +34,8 @@ def _z(D):
 
 @njit(cache=True)
 def element_forces(x, Dm_inv, area0, lam, mu, f):
-    """St. Venant-Kirchhoff forces of every triangle into ``f``; returns the index of the
-    first inverted triangle, or -1."""
+    """Neo-Hookean forces of every triangle into ``f``; returns the index of the first
+    inverted triangle, or -1."""
     nt = area0.shape[0]
     for e in range(nt):
         i0, i1, i2 = 3 * e, 3 * e + 1, 3 * e + 2
@@ -48,19 +48,16 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
         F01 = a00 * D[0, 1] + a01 * D[1, 1]
         F10 = a10 * D[0, 0] + a11 * D[1, 0]
         F11 = a10 * D[0, 1] + a11 * D[1, 1]
-        if not (F00 * F11 - F01 * F10 > 0.0):
+        J = F00 * F11 - F01 * F10
+        if not (J > 0.0):
             return e
-        E00 = 0.5 * (F00 * F00 + F10 * F10 - 1.0)
-        E11 = 0.5 * (F01 * F01 + F11 * F11 - 1.0)
-        E01 = 0.5 * (F00 * F01 + F10 * F11)
-        tr = E00 + E11
-        S00 = 2.0 * mu * E00 + lam * tr
-        S11 = 2.0 * mu * E11 + lam * tr
-        S01 = 2.0 * mu * E01
-        P00 = F00 * S00 + F01 * S01
-        P01 = F00 * S01 + F01 * S11
-        P10 = F10 * S00 + F11 * S01
-        P11 = F10 * S01 + F11 * S11
+        # neo-Hookean: P = mu (F - F^-T) + lambda ln(J) F^-T, F^-T = [[F11, -F10], [-F01, F00]] / J
+        c = lam * math.log(J)
+        G00, G01, G10, G11 = F11 / J, -F10 / J, -F01 / J, F00 / J
+        P00 = mu * (F00 - G00) + c * G00
+        P01 = mu * (F01 - G01) + c * G01
+        P10 = mu * (F10 - G10) + c * G10
+        P11 = mu * (F11 - G11) + c * G11
         A = -area0[e]
         # H = -A0 P Dm^-T: columns are the forces on nodes 1 and 2
         H00 = A * (P00 * D[0, 0] + P01 * D[0, 1])
