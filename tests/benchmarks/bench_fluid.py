@@ -1,0 +1,71 @@
+"""Benchmark of the fluid-solid FOM kernels (run on demand, not by pytest; writes a CSV).
+
+    python tests/benchmarks/bench_fluid.py
+
+Per kernel, on one core, median of repeats after a warm-up (``rombench.timing``):
+- the gas right-hand side (one Runge-Kutta stage: reconstruction, HLLC, viscous fluxes)
+  on the immersed_wall grid (172 x 43, inviscid) and the blasting grid (220 x 220,
+  viscous), numpy reference vs compiled: cell updates per second = cells / time;
+- one FEMDEM solid step (forces of 16200 triangles and their joints, the paper's rock
+  mesh) and one coverage of the fluid grid by it, numpy vs compiled.
+Whole runs are timed by the pipeline (results/{study}/benchmarks/fom_*.tsv).
+"""
+
+from __future__ import annotations
+
+import platform
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.config import load_and_validate
+from rombench.fom import blasting as bl
+from rombench.fom import euler as eu
+from rombench.fom import fdem
+from rombench.fom import immersed as im
+from rombench.fom import immersed_wall as iw
+from rombench.timing import time_call
+
+OUT = Path("results/benchmarks")
+
+
+def main() -> None:
+    cfg = load_and_validate("config/config.yaml")["scenes"]
+    from rombench.config import validate_config
+
+    blast_cfg = validate_config({"study": "b", "scenes": {"blasting": {}}})["scenes"]["blasting"]
+    machine = f"{platform.node()} {platform.processor() or platform.machine()}"
+    rows = []
+
+    def add(what, scene, size, t, per):
+        rows.append({"benchmark": what, "scene": scene, "size": size, "cpu_s": t.cpu_s,
+                     "wall_s": t.wall_s, "per_second": per / t.cpu_s, "threads": t.threads,
+                     "repeats": t.repeats, "machine": machine})
+        print(rows[-1])
+
+    problems = {"immersed_wall": iw.build_from_config(cfg["immersed_wall"]),
+                "blasting": bl.build_from_config(blast_cfg, "base")}
+    for scene, p in problems.items():
+        cells = p.grid.nx * p.grid.ny
+        for backend in ("numpy", "numba"):
+            _, t = time_call(eu.rhs, p.U0, p.gas, p.grid, p.boundaries, p.scheme.limiter,
+                             backend, repeats=7, threads=1)
+            add(f"gas_rhs_{backend}", scene, cells, t, cells)
+    solid = problems["blasting"].solid
+    grid = problems["blasting"].grid
+    n_tri = solid.n_triangles
+    rng = np.random.default_rng(0)
+    x = solid.X + 1e-6 * rng.normal(size=solid.X.shape)
+    for backend in ("numpy", "numba"):
+        solid.backend = backend
+        _, t = time_call(fdem.internal_forces, solid, x, repeats=7, threads=1)
+        add(f"solid_forces_{backend}", "blasting", n_tri, t, n_tri)
+        _, t = time_call(im.coverage, x, grid, 3, backend, repeats=5, threads=1)
+        add(f"coverage_{backend}", "blasting", n_tri, t, n_tri)
+    io.atomic_write_text(OUT / "fluid_solid.csv", pd.DataFrame(rows).to_csv(index=False))
+
+
+if __name__ == "__main__":
+    main()
