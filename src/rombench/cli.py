@@ -77,6 +77,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("fold", type=int)
     p.add_argument("out")
 
+    p = sub.add_parser("nodal-error", help="torn_spheroid: Fig. 9 fields, VTU files and figure")
+    p.add_argument("config")
+    p.add_argument("snapshots")
+    p.add_argument("basis")
+    p.add_argument("fields_h5")
+    p.add_argument("figure")
+    p.add_argument("--ml", nargs="+", required=True, help="ML fold files of the shown network")
+    p.add_argument("--podml", nargs="+", required=True, help="POD-ML fold files")
+    p.add_argument("--vtu", nargs="+", required=True, help="one VTU path per pressure")
+
+    p = sub.add_parser("fom-immersed-wall", help="immersed_wall ([NIROM] case 1): FOM snapshots")
+    p.add_argument("config")
+    p.add_argument("out")
+
     args = parser.parse_args(argv)
     setup_logging()
     try:
@@ -103,6 +117,16 @@ def main(argv: list[str] | None = None) -> int:
                                      args.depth, args.fold, args.out)
         elif args.stage == "podml-fold":
             study_grom.podml_fold_stage(_scene(args.config), args.snapshots, args.fold, args.out)
+        elif args.stage == "nodal-error":
+            from rombench.report_grom import fig9
+
+            study_grom.nodal_error_stage(_scene(args.config), args.snapshots, args.basis,
+                                         args.ml, args.podml, args.fields_h5, args.vtu)
+            fig9(args.fields_h5, args.figure)
+        elif args.stage == "fom-immersed-wall":
+            from rombench.stages_fluid import fom_immersed_wall_run
+
+            fom_immersed_wall_run(_scene(args.config, "immersed_wall"), args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
