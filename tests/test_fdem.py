@@ -180,3 +180,13 @@ def test_compiled_forces_equal_numpy_reference(breakable):
     np.testing.assert_array_equal(b.damage, a.damage)
     if breakable:
         assert a.broken.any() and (a.damage > 0).any()
+
+
+def test_broken_joint_contacts_only_while_its_sides_face_each_other():
+    h = np.full(4, 0.02)
+    op = 2 * 0.02 * LAW.tensile_strength / LAW.penalty
+    o = np.array([-0.5 * op, -0.5 * op, 0.5 * op, -0.03])
+    s = np.array([0.0, 0.06, 0.0, 0.0])  # the second has slid past its edge (L = 0.05)
+    sigma, tau, _ = fdem.joint_stresses(o, s, h, LAW, np.ones(4), length=np.full(4, 0.05))
+    np.testing.assert_allclose(sigma, [-LAW.tensile_strength, 0.0, 0.0, 0.0])
+    assert np.all(tau == 0.0)

@@ -773,6 +773,12 @@ $defs:
           fracture:
             type: boolean
             default: true
+          held_outer_edge:
+            description: >-
+              Hold the block's outer edge (ours: it stands for the surrounding rock mass;
+              free, the 1 GPa borehole throws the shattered block out of the gas box).
+            type: boolean
+            default: true
           joints:
             $ref: "#/$defs/joint_law"
             default: {penalty: 2.0e+10, tensile_strength: 4.0e+6, cohesion: 1.4e+7,

@@ -1,7 +1,7 @@
 """Scene ``blasting`` ([NIROM] case 2): explosive gas in a borehole fractures a rock block.
 
-A ``2 w x 2 w`` rock block (FEMDEM, free, joints breakable) is centred in a gas box with
-open boundaries; its central borehole of radius ``r`` holds gas at the explosive pressure
+A ``2 w x 2 w`` rock block (FEMDEM, joints breakable, outer edge held by default) is
+centred in a gas box with open boundaries; its central borehole of radius ``r`` holds gas at the explosive pressure
 and 1000 K, everything else is ambient air at rest (STUDY.md). SI units.
 """
 
@@ -41,9 +41,12 @@ def build_from_config(cfg: dict, run: str) -> FluidSolidProblem:
     T = np.where(inside, cfg["borehole"]["temperature"], cfg["ambient"]["temperature"])
     W = np.stack([p / (gas.gas_constant * T), np.zeros_like(X), np.zeros_like(X), p])
     r = cfg["rock"]
+    mesh = rock_mesh(cfg)
+    offset = np.abs(mesh.points - [0.5 * d["width"], 0.5 * d["height"]]).max(axis=1)
+    held = np.isclose(offset, r["half_width"]) if r["held_outer_edge"] else None
     solid = fdem.build_solid(
-        rock_mesh(cfg), fdem.SolidMaterial(r["density"], r["youngs_modulus"], r["poisson_ratio"]),
-        joint_law_from_config(r["joints"]), breakable=r["fracture"],
+        mesh, fdem.SolidMaterial(r["density"], r["youngs_modulus"], r["poisson_ratio"]),
+        joint_law_from_config(r["joints"]), breakable=r["fracture"], fixed=held,
         backend=cfg["scheme"]["backend"])
     c = cfg["coupling"]
     coupling = im.Coupling(solid, grid, c["relaxation_time"], c["samples"])

@@ -112,12 +112,15 @@ def z_integral() -> float:
 
 
 def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
-                   damage: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   damage: np.ndarray, length: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Normal and shear stress of joint points with opening ``o`` and sliding ``s``.
 
     ``damage`` is the damage reached so far (irreversible); returns ``(sigma, tau, D)``
     with ``D`` the updated damage. Broken points (``D >= 1``) carry only the contact
-    penalty in compression.
+    penalty in compression, and only while the two sides still face each other
+    (``|s| <= length`` of the edge, penetration ``-o < h``): past that the pair's normal
+    is no longer the contact's, and its force would feed energy into the fragments.
     """
     ft, pen = law.tensile_strength, law.penalty
     op = 2.0 * h * ft / pen
@@ -139,7 +142,8 @@ def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
     tau = np.sign(s) * np.where(q <= 1.0, 2.0 * q - q * q, 1.0) * z * fs
     sigma = np.where(o < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft, z * ft))
     broken = D >= 1.0
-    sigma = np.where(broken, np.minimum(2.0 * r * ft, 0.0), sigma)
+    facing = (np.abs(s) <= (np.inf if length is None else length)) & (o > -h)
+    sigma = np.where(broken, np.where(facing, np.minimum(2.0 * r * ft, 0.0), 0.0), sigma)
     tau = np.where(broken, 0.0, tau)
     return sigma, tau, D
 
@@ -362,7 +366,7 @@ def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) ->
     h = solid.joint_h[:, None]
     if solid.breakable:
         sigma, tau, D = joint_stresses(o, s, np.broadcast_to(h, o.shape), solid.law,
-                                       solid.damage)
+                                       solid.damage, np.broadcast_to(L[:, None], o.shape))
         if update_damage:
             solid.damage = D
     else:

@@ -126,8 +126,9 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
                     sigma = (2.0 * r - r * r) * z * ft
                 else:
                     sigma = z * ft
-                if D >= 1.0:
-                    sigma = min(2.0 * r * ft, 0.0)
+                if D >= 1.0:  # contact only while the sides face each other
+                    facing = abs(s) <= L and o > -h[j]
+                    sigma = min(2.0 * r * ft, 0.0) if facing else 0.0
                     tau = 0.0
             else:
                 k = pen / h[j]
