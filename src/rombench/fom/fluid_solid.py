@@ -72,7 +72,7 @@ class FluidSolidResult:
     wall_s: float
 
 
-def simulate(problem: FluidSolidProblem, show_progress: bool = True) -> FluidSolidResult:
+def simulate(problem: FluidSolidProblem) -> FluidSolidResult:
     """March the coupled problem through its output times, recording every output."""
     n = problem.output_times.size
     fraction = np.empty((n, problem.grid.ny, problem.grid.nx))
