@@ -46,3 +46,22 @@ def test_snapshots_of_another_config_are_refused(tiny, tmp_path):
 def test_output_times_land_on_the_interval():
     np.testing.assert_allclose(fs.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]],
                                [0.0, 0.3, 0.8])
+
+
+def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):
+    from rombench.fom import euler as eu
+
+    real_advance = eu.advance
+    calls = []
+
+    def failing(U, t, t_end, *args, **kwargs):
+        calls.append(t)
+        if len(calls) == 3:  # fail on the way to the third output
+            raise eu.FlowStateError("invalid flow state at t = 0.04 in cell (i=3, j=2)")
+        return real_advance(U, t, t_end, *args, **kwargs)
+
+    monkeypatch.setattr(eu, "advance", failing)
+    out = tmp_path / "snapshots.h5"
+    with pytest.raises(eu.FlowStateError, match="cell"):
+        fom_immersed_wall_run(tiny, out)
+    assert not out.exists() and not list(tmp_path.iterdir())
