@@ -52,3 +52,14 @@ def test_error_measures_against_hand_computed_values():
         metrics.relative_squared_errors(np.array([[np.nan, 1.0]]), ref[:1])
     with pytest.raises(ValueError, match="zero"):
         metrics.relative_squared_errors(ref[:1], np.zeros((1, 2)))
+
+
+def test_compiled_sparse_times_dense_equals_scipy():
+    import scipy.sparse as sp
+
+    from rombench.grom import sparse_times_dense
+
+    rng = np.random.default_rng(2)
+    K = sp.random(50, 50, density=0.1, random_state=3, format="csr")
+    P = rng.normal(size=(50, 7))
+    np.testing.assert_allclose(sparse_times_dense(K, P), K @ P, rtol=1e-13, atol=1e-13)

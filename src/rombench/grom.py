@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 LOADS = ("consistent", "external")
 
@@ -42,9 +43,30 @@ class ReducedSystem:
         return float(np.linalg.cond(self.matrix))
 
 
+@njit(cache=True)
+def _csr_times_dense(indptr, indices, data, P, out):
+    """``out = K P`` for CSR ``K`` and C-ordered ``P``: one pass over K, rows of P
+    accumulated contiguously (faster than scipy's generic loop for ~100 columns)."""
+    for i in range(out.shape[0]):
+        out[i, :] = 0.0
+        for jj in range(indptr[i], indptr[i + 1]):
+            a = data[jj]
+            j = indices[jj]
+            for k in range(out.shape[1]):
+                out[i, k] += a * P[j, k]
+    return out
+
+
+def sparse_times_dense(K: sp.spmatrix, P: np.ndarray) -> np.ndarray:
+    """``K @ P`` (CSR ``K``, C-contiguous float64 ``P``), compiled."""
+    K = K.tocsr()
+    P = np.ascontiguousarray(P, dtype=float)
+    return _csr_times_dense(K.indptr, K.indices, K.data, P, np.empty((K.shape[0], P.shape[1])))
+
+
 def reduced_system(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> ReducedSystem:
     """Galerkin projection of ``K u = f`` onto the columns of ``modes`` (eq. 8)."""
-    KPsi = K @ modes
+    KPsi = sparse_times_dense(K, modes)
     return ReducedSystem(modes.T @ KPsi, modes.T @ f)
 
 
