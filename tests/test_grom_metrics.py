@@ -61,5 +61,6 @@ def test_compiled_sparse_times_dense_equals_scipy():
 
     rng = np.random.default_rng(2)
     K = sp.random(50, 50, density=0.1, random_state=3, format="csr")
-    P = rng.normal(size=(50, 7))
-    np.testing.assert_allclose(sparse_times_dense(K, P), K @ P, rtol=1e-13, atol=1e-13)
+    for columns in (7, 40):  # scipy's product below the threshold, the compiled one above
+        P = rng.normal(size=(50, columns))
+        np.testing.assert_allclose(sparse_times_dense(K, P), K @ P, rtol=1e-13, atol=1e-13)

@@ -57,10 +57,17 @@ def _csr_times_dense(indptr, indices, data, P, out):
     return out
 
 
+#: From this many columns on the compiled product beats scipy's (measured on the paper
+#: mesh: l = 100 15.8 ms against 22 ms; at l = 1 and 11 scipy's matvec loop is faster).
+COMPILED_MIN_COLUMNS = 32
+
+
 def sparse_times_dense(K: sp.spmatrix, P: np.ndarray) -> np.ndarray:
-    """``K @ P`` (CSR ``K``, C-contiguous float64 ``P``), compiled."""
+    """``K @ P`` (CSR ``K``, C-contiguous float64 ``P``), compiled for wide ``P``."""
     K = K.tocsr()
     P = np.ascontiguousarray(P, dtype=float)
+    if P.shape[1] < COMPILED_MIN_COLUMNS:
+        return K @ P
     return _csr_times_dense(K.indptr, K.indices, K.data, P, np.empty((K.shape[0], P.shape[1])))
 
 
