@@ -1,7 +1,8 @@
 """Immersed-body coupling of the FEMDEM solid and the finite-volume gas ([NIROM] sec. 2.3).
 
 The solid lives on its own triangle mesh; the gas sees it through three fields on the
-fluid grid, rebuilt after every step from the solid's current geometry:
+fluid grid, taken from the solid's current geometry (the velocity after every step, the
+coverage whenever the solid has moved by a fraction of a sample spacing or a joint broke):
 
 - solid volume fraction ``b`` of each cell, from ``S x S`` sample points per cell tested
   against the (exploded, possibly cracked) triangles; a point on an opened crack is gas;
@@ -167,17 +168,18 @@ class Coupling:
     the start of the step), advances the solid over ``dt`` in ``ceil(dt / dt_solid)``
     central-difference substeps under the reaction force, and updates the solid velocity
     on the grid. The coverage itself is recomputed when a node has moved by more than
-    ``refresh`` times the sample spacing since it was last computed, or a joint broke (a
+    ``refresh_tolerance`` times the sample spacing since it was last computed, or a joint broke (a
     finer update could not change which samples are covered by more than that).
     """
 
     def __init__(self, solid: fdem.FDEMSolid, grid: Grid, relaxation_time: float,
-                 samples: int = 4, solid_safety: float = 0.3, refresh: float = 0.25) -> None:
+                 samples: int = 4, solid_safety: float = 0.3,
+                 refresh_tolerance: float = 0.25) -> None:
         if not relaxation_time > 0:
             raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
         self.solid, self.grid, self.eta, self.samples = solid, grid, relaxation_time, samples
         self.dt_solid = fdem.stable_time_step(solid, solid_safety)
-        self.tolerance = refresh * min(grid.dx, grid.dy) / samples
+        self.tolerance = refresh_tolerance * min(grid.dx, grid.dy) / samples
         self.substeps = 0
         self.coverage_updates = 0
         self._update_coverage()
