@@ -9,15 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from rombench.fom import euler as eu
 from rombench.fom import fdem
-from rombench.fom import immersed as im
 from rombench.fom.fluid_solid import (
     FluidSolidProblem,
+    assemble,
     gas_from_config,
-    joint_law_from_config,
-    output_times,
-    scheme_from_config,
+    grid_from_config,
+    solid_from_config,
 )
 
 
@@ -33,8 +31,8 @@ def build_from_config(cfg: dict, run: str) -> FluidSolidProblem:
     if run not in cfg["runs"]:
         raise ValueError(f"blasting: unknown run {run!r}; runs are {sorted(cfg['runs'])}")
     gas = gas_from_config(cfg)
-    d, g = cfg["domain"], cfg["grid"]
-    grid = eu.Grid(g["nx"], g["ny"], 0.0, d["width"], 0.0, d["height"])
+    d = cfg["domain"]
+    grid = grid_from_config(cfg)
     X, Y = grid.centres()
     inside = np.hypot(X - 0.5 * d["width"], Y - 0.5 * d["height"]) < cfg["borehole"]["radius"]
     p = np.where(inside, 1e6 * cfg["runs"][run], cfg["ambient"]["pressure"])
@@ -44,12 +42,4 @@ def build_from_config(cfg: dict, run: str) -> FluidSolidProblem:
     mesh = rock_mesh(cfg)
     offset = np.abs(mesh.points - [0.5 * d["width"], 0.5 * d["height"]]).max(axis=1)
     held = np.isclose(offset, r["half_width"]) if r["held_outer_edge"] else None
-    solid = fdem.build_solid(
-        mesh, fdem.SolidMaterial(r["density"], r["youngs_modulus"], r["poisson_ratio"]),
-        joint_law_from_config(r["joints"]), breakable=r["fracture"], fixed=held,
-        backend=cfg["scheme"]["backend"])
-    c = cfg["coupling"]
-    coupling = im.Coupling(solid, grid, c["relaxation_time"], c["samples"])
-    return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),
-                             scheme_from_config(cfg), eu.conservative(W, gas), solid, coupling,
-                             output_times(cfg["time"]))
+    return assemble(cfg, grid, W, solid_from_config(cfg, r, mesh, fixed=held))

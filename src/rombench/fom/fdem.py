@@ -125,11 +125,14 @@ def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
     ft, pen = law.tensile_strength, law.penalty
     op = 2.0 * h * ft / pen
     ot = law.softening_length(op, ft)
-    # normal stress with the damage so far; its sign decides the shear strength
-    z_old = softening_factor(damage)
     r = o / op
-    sigma = np.where(o < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z_old * ft,
-                                                     z_old * ft))
+
+    def normal_stress(z):
+        return np.where(r < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft,
+                                                        z * ft))
+
+    # normal stress with the damage so far; its sign decides the shear strength
+    sigma = normal_stress(softening_factor(damage))
     tan_phi = np.tan(np.radians(law.friction_angle_deg))
     fs = np.where(sigma < 0.0, law.cohesion - sigma * tan_phi, law.cohesion)
     sp = 2.0 * h * fs / pen
@@ -140,7 +143,7 @@ def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
     z = softening_factor(D)
     q = np.abs(s) / sp
     tau = np.sign(s) * np.where(q <= 1.0, 2.0 * q - q * q, 1.0) * z * fs
-    sigma = np.where(o < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft, z * ft))
+    sigma = normal_stress(z)
     broken = D >= 1.0
     facing = (np.abs(s) <= (np.inf if length is None else length)) & (o > -h)
     sigma = np.where(broken, np.where(facing, np.minimum(2.0 * r * ft, 0.0), 0.0), sigma)

@@ -32,6 +32,16 @@ def _z(D):
     return (1.0 - _K1 * math.exp(D * _K2)) * (_A * u + _B * u2 * u2 * u2)
 
 
+@njit(cache=True, inline="always")
+def _normal_stress(r, z, ft):
+    """Joint normal stress at relative opening ``r = o / o_p`` with softening ``z``."""
+    if r < 0.0:
+        return 2.0 * r * ft
+    if r <= 1.0:
+        return (2.0 * r - r * r) * z * ft
+    return z * ft
+
+
 @njit(cache=True)
 def element_forces(x, Dm_inv, area0, lam, mu, f):
     """Neo-Hookean forces of every triangle into ``f``; returns the index of the first
@@ -99,13 +109,7 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
                 op = 2.0 * h[j] * ft / pen
                 ot = max(2.0 * op, factor * gf / ft)
                 r = o / op
-                z_old = _z(damage[j, end])
-                if o < 0.0:
-                    sigma = 2.0 * r * ft
-                elif r <= 1.0:
-                    sigma = (2.0 * r - r * r) * z_old * ft
-                else:
-                    sigma = z_old * ft
+                sigma = _normal_stress(r, _z(damage[j, end]), ft)
                 fs = cohesion - sigma * tan_phi if sigma < 0.0 else cohesion
                 sp = 2.0 * h[j] * fs / pen
                 st = max(2.0 * sp, factor * gf / fs)
@@ -120,12 +124,7 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
                     tau = -tau
                 elif s == 0.0:
                     tau = 0.0
-                if o < 0.0:
-                    sigma = 2.0 * r * ft
-                elif r <= 1.0:
-                    sigma = (2.0 * r - r * r) * z * ft
-                else:
-                    sigma = z * ft
+                sigma = _normal_stress(r, z, ft)
                 if D >= 1.0:  # contact only while the sides face each other
                     facing = abs(s) <= L and o > -h[j]
                     sigma = min(2.0 * r * ft, 0.0) if facing else 0.0

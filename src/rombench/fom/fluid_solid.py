@@ -56,6 +56,32 @@ def joint_law_from_config(j: dict) -> fdem.JointLaw:
                          j["friction_angle_deg"], j["fracture_energy"], j["softening"])
 
 
+def grid_from_config(cfg: dict) -> eu.Grid:
+    d, g = cfg["domain"], cfg["grid"]
+    return eu.Grid(g["nx"], g["ny"], 0.0, d["width"], 0.0, d["height"])
+
+
+def solid_from_config(cfg: dict, solid_cfg: dict, mesh: fdem.TriMesh,
+                      fixed: np.ndarray | None) -> fdem.FDEMSolid:
+    """The FEMDEM solid of ``solid_cfg`` (material, joints, fracture) on ``mesh``."""
+    s = solid_cfg
+    return fdem.build_solid(
+        mesh, fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
+        joint_law_from_config(s["joints"]), breakable=s["fracture"], fixed=fixed,
+        backend=cfg["scheme"]["backend"])
+
+
+def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid
+             ) -> FluidSolidProblem:
+    """The problem of a scene from its grid, initial primitive state and solid."""
+    gas = gas_from_config(cfg)
+    c = cfg["coupling"]
+    return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),
+                             scheme_from_config(cfg), eu.conservative(W0, gas), solid,
+                             im.Coupling(solid, grid, c["relaxation_time"], c["samples"]),
+                             output_times(cfg["time"]))
+
+
 @dataclass
 class FluidSolidResult:
     """Snapshots of a coupled run: gas states, solid fraction and solid nodes per output."""

@@ -10,22 +10,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from rombench.fom import euler as eu
 from rombench.fom import fdem
-from rombench.fom import immersed as im
 from rombench.fom.fluid_solid import (
     FluidSolidProblem,
-    gas_from_config,
-    joint_law_from_config,
-    output_times,
-    scheme_from_config,
+    assemble,
+    grid_from_config,
+    solid_from_config,
 )
 
 
 def build_from_config(cfg: dict) -> FluidSolidProblem:
-    gas = gas_from_config(cfg)
-    d, gcfg = cfg["domain"], cfg["grid"]
-    grid = eu.Grid(gcfg["nx"], gcfg["ny"], 0.0, d["width"], 0.0, d["height"])
+    grid = grid_from_config(cfg)
     X, _ = grid.centres()
     ini = cfg["initial"]
     high = X < ini["interface_x"]
@@ -35,12 +30,5 @@ def build_from_config(cfg: dict) -> FluidSolidProblem:
     s = cfg["solid"]
     mesh = fdem.rectangle_mesh(s["x_centre"] - s["width"] / 2, s["x_centre"] + s["width"] / 2,
                                0.0, s["height"], s["nx"], s["ny"])
-    solid = fdem.build_solid(
-        mesh, fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
-        joint_law_from_config(s["joints"]), breakable=s["fracture"],
-        fixed=mesh.points[:, 1] <= 1e-12 * s["height"], backend=cfg["scheme"]["backend"])
-    c = cfg["coupling"]
-    coupling = im.Coupling(solid, grid, c["relaxation_time"], c["samples"])
-    return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),
-                             scheme_from_config(cfg), eu.conservative(W, gas), solid, coupling,
-                             output_times(cfg["time"]))
+    solid = solid_from_config(cfg, s, mesh, fixed=mesh.points[:, 1] <= 1e-12 * s["height"])
+    return assemble(cfg, grid, W, solid)
