@@ -200,6 +200,36 @@ def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc):
     np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
 
 
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_sealed_faces_carry_nothing(backend):
+    gas = eu.Gas(1.4, 1.0, viscosity=0.01)
+    rng = np.random.default_rng(4)
+    grid = eu.Grid(12, 10, 0, 1.2, 0, 1.0)
+    W = np.stack([1 + 0.5 * rng.random((10, 12)), rng.normal(size=(10, 12)),
+                  rng.normal(size=(10, 12)), 1 + 0.5 * rng.random((10, 12))])
+    U = eu.conservative(W, gas)
+    closed = np.zeros((10, 12), bool)
+    closed[3:7, 4:9] = True
+    sealed = eu.sealed_faces(closed)
+    bc = {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"}
+    ref = eu.rhs(U, gas, grid, bc, "mc", "numpy", sealed)
+    out = eu.rhs(U, gas, grid, bc, "mc", backend, sealed)
+    np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
+    np.testing.assert_array_equal(out[:, 4:6, 5:8], 0.0)  # cells with four closed faces
+    Fx, Fy = eu.fluxes(U, gas, grid, bc, "mc")
+    open_ = eu.rhs(U, gas, grid, bc, "mc", "numpy")
+    # closing a face removes exactly its flux from the two cells beside it
+    extra = np.zeros_like(open_)
+    sx, sy = sealed
+    for jj, ff in zip(*np.nonzero(sx)):
+        extra[:, jj, ff - 1] += Fx[:, jj, ff] / grid.dx
+        extra[:, jj, ff] -= Fx[:, jj, ff] / grid.dx
+    for jj, ii in zip(*np.nonzero(sy)):
+        extra[:, jj - 1, ii] += Fy[:, jj, ii] / grid.dy
+        extra[:, jj, ii] -= Fy[:, jj, ii] / grid.dy
+    np.testing.assert_allclose(ref, open_ + extra, atol=1e-13 * np.abs(ref).max())
+
+
 def test_compiled_backend_runs_sod_like_the_reference():
     gas = eu.Gas(1.4, 1.0)
     grid = eu.Grid(60, 2, 0, 1, 0, 2 / 60)

@@ -41,6 +41,26 @@ def test_covered_area_converges_to_solid_area():
         assert cov.fraction.max() <= 1.0
 
 
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_margin_closes_a_gap_narrower_than_twice_it(backend):
+    grid = eu.Grid(10, 10, 0, 1, 0, 1)  # S = 4: sample columns at x = 0.4875, 0.5125, ...
+    left = fdem.rectangle_mesh(0.2, 0.48, 0.2, 0.8, 3, 6)
+    right = fdem.rectangle_mesh(0.495, 0.8, 0.2, 0.8, 3, 6)
+    x = np.concatenate([block_x(left), block_x(right)])
+    ds = grid.dx / 4
+    open_ = im.coverage(x, grid, 4, backend)
+    np.testing.assert_array_equal(open_.fraction[2:8, 4], 0.75)  # the gap holds a sample column
+    closed = im.coverage(x, grid, 4, backend, margin=0.35 * ds)  # 0.0075 from the left block
+    np.testing.assert_array_equal(closed.fraction[2:8, 4], 1.0)
+    assert closed.fraction[:, 1].sum() == open_.fraction[:, 1].sum()  # 0.2 - 0.35 ds: no sample
+    np.testing.assert_allclose(closed.weights.sum(axis=1), 1.0)
+    assert closed.weights.min() >= 0.0
+
+
+def block_x(mesh):
+    return mesh.points[mesh.triangles].reshape(-1, 2)
+
+
 def test_solid_velocity_and_distribution():
     grid = eu.Grid(10, 10, 0, 1, 0, 1)
     solid = block(0.23, 0.61, 0.3, 0.72, 4, 4)
@@ -73,17 +93,54 @@ def test_brinkman_relaxation_is_exact_and_heats():
     np.testing.assert_allclose(U1[1:3] - U[1:3], dM)
 
 
-def run_box(solid, W, t_end, eta=1e-3):
+def test_two_way_relaxation_conserves_the_pairs_momentum_and_heats():
+    gas = eu.Gas()
+    W = np.stack([np.array([[1.0, 3.0]]), np.array([[1.0, -0.5]]), np.array([[0.0, 0.3]]),
+                  np.array([[1.0, 0.1]])])
+    U = eu.conservative(W, gas)
+    us = np.array([[[0.2, 0.0]], [[0.1, 0.0]]])
+    b, rho_s = np.array([[1.0, 0.25]]), 2.0
+    U1, dM = im.brinkman(U, b, us, dt=0.01, eta=0.005, solid_density=rho_s)
+    us1 = us - dM / (rho_s * b)  # the solid's velocity after taking -dM
+    np.testing.assert_allclose(U1[1:3] + rho_s * b * us1, U[1:3] + rho_s * b * us)
+    r = W[0] / (rho_s * b)
+    a = np.exp(-b * (1 + r) * 0.01 / 0.005)
+    u1 = eu.primitive(U1, gas)[1:3]
+    np.testing.assert_allclose(u1 - us1, a * (W[1:3] - us))
+    kinetic = lambda rho, v: 0.5 * rho * np.sum(v**2, axis=0)
+    loss = (kinetic(W[0], W[1:3]) + kinetic(rho_s * b, us)
+            - kinetic(W[0], u1) - kinetic(rho_s * b, us1))
+    internal = lambda V: V[3] - 0.5 * np.sum(V[1:3] ** 2, axis=0) / V[0]
+    assert np.all(loss > 0)
+    np.testing.assert_allclose(internal(U1) - internal(U), loss, rtol=1e-12)
+    heavy, _ = im.brinkman(U, b, us, 0.01, 0.005, solid_density=1e12)
+    np.testing.assert_allclose(heavy, im.brinkman(U, b, us, 0.01, 0.005)[0], rtol=1e-10)
+
+
+def test_a_light_body_is_carried_by_the_flow_without_overshoot():
+    light = fdem.SolidMaterial(density=0.02, youngs_modulus=2e3, poisson_ratio=0.3)
+    solid = fdem.build_solid(fdem.rectangle_mesh(0.4, 0.5, 0.45, 0.55, 2, 2), light, LAW)
+
+    def W(grid):
+        X, _ = grid.centres()
+        return np.stack([1.0 + 0 * X, 0.5 + 0 * X, 0 * X, 1.0 + 0 * X])
+
+    run_box(solid, W, 0.05, eta=1e-4)  # gas 50 times heavier than the body in its cells
+    assert np.all(np.abs(solid.v[:, 0] - 0.5) < 0.05) and np.abs(solid.v[:, 1]).max() < 0.05
+
+
+def run_box(solid, W, t_end, eta=1e-3, **coupling_options):
     gas = eu.Gas(1.4, 1.0)
     grid = eu.Grid(24, 24, 0, 1, 0, 1)
-    coupling = im.Coupling(solid, grid, relaxation_time=eta)
+    coupling = im.Coupling(solid, grid, relaxation_time=eta, **coupling_options)
     U0 = eu.conservative(W(grid), gas)
     out, _ = eu.run(U0, [t_end], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.4),
                     source=coupling)
     return grid, U0, out[-1]
 
 
-def test_gas_plus_solid_momentum_conserved_to_round_off():
+@pytest.mark.parametrize("options", [{}, {"seal": True, "margin": 0.25}])
+def test_gas_plus_solid_momentum_conserved_to_round_off(options):
     solid = block(0.35, 0.65, 0.4, 0.6, 6, 4)
     p0 = (solid.mass[:, None] * solid.v).sum(axis=0)
 
@@ -92,7 +149,7 @@ def test_gas_plus_solid_momentum_conserved_to_round_off():
         r = np.hypot(X - 0.2, Y - 0.5)
         return np.stack([1 + 0 * X, 0.2 + 0 * X, 0 * X, 1 + 4 * (r < 0.1)])
 
-    grid, U0, U = run_box(solid, W, 0.15)
+    grid, U0, U = run_box(solid, W, 0.15, **options)
     p_gas0 = U0[1:3].sum(axis=(1, 2)) * grid.cell_area
     p_gas = U[1:3].sum(axis=(1, 2)) * grid.cell_area
     p_solid = (solid.mass[:, None] * solid.v).sum(axis=0)
@@ -104,6 +161,23 @@ def test_gas_plus_solid_momentum_conserved_to_round_off():
     e = U[3].sum() * grid.cell_area + 0.5 * np.sum(solid.mass[:, None] * solid.v**2) + (
         fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x))
     assert e == pytest.approx(e0, rel=2e-4)
+
+
+def test_sealed_body_keeps_its_gas_out_of_the_flow():
+    solid = block(0.25, 0.75, 0.25, 0.75, 5, 5)
+
+    def W(grid):
+        X, Y = grid.centres()
+        return np.stack([1 + 0 * X, 0 * X, 0 * X, 1 + 9 * (np.hypot(X - 0.1, Y - 0.5) < 0.08)])
+
+    grid = eu.Grid(24, 24, 0, 1, 0, 1)
+    inner = im.coverage(solid.x, grid).fraction >= 1.0
+    inner[1:-1, 1:-1] = inner[1:-1, 1:-1] & inner[:-2, 1:-1] & inner[2:, 1:-1] \
+        & inner[1:-1, :-2] & inner[1:-1, 2:]  # closed cells whose four faces are closed
+    _, U0, sealed = run_box(solid, W, 0.2, seal=True)
+    np.testing.assert_array_equal(sealed[0][inner], U0[0][inner])  # no mass in or out
+    _, _, leaky = run_box(block(0.25, 0.75, 0.25, 0.75, 5, 5), W, 0.2)
+    assert np.abs(leaky[0][inner] - U0[0][inner]).max() > 1e-3  # the wave goes through
 
 
 def test_body_moving_with_uniform_flow_changes_nothing():

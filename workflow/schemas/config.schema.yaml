@@ -309,6 +309,20 @@ $defs:
             type: integer
             minimum: 1
             default: 4
+          seal:
+            description: >-
+              Close the faces between cells the solid covers completely (no seepage
+              through the body; rombench.fom.immersed).
+            type: boolean
+            default: false
+          margin:
+            description: >-
+              Coverage tolerance in sample spacings: a sample this close to a triangle is
+              in it, so joints open to the gas only beyond twice that gap.
+            type: number
+            minimum: 0
+            maximum: 0.5
+            default: 0.25
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -798,6 +812,21 @@ $defs:
             type: integer
             minimum: 1
             default: 3
+          seal:
+            description: >-
+              Close the faces between fully covered cells (see immersed_wall). Off: with
+              fracture on, every joint is open within about 1 ms at 1e9 Pa, and at that
+              pressure with seal on a borehole triangle inverted on a reduced block.
+            type: boolean
+            default: false
+          margin:
+            description: >-
+              Coverage tolerance in sample spacings: a sample this close to a triangle is
+              in it, so joints open to the gas only beyond twice that gap.
+            type: number
+            minimum: 0
+            maximum: 0.5
+            default: 0.25
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}

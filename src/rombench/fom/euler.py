@@ -347,23 +347,46 @@ def _direction_fluxes(Wp: np.ndarray, gas: Gas, limiter: str, dn: float, dt_: fl
     return F
 
 
-def fluxes(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str):
+#: Faces through which nothing passes: ``(x faces (ny, nx + 1), y faces (ny + 1, nx))``.
+SealedFaces = tuple[np.ndarray, np.ndarray]
+
+
+def sealed_faces(closed: np.ndarray) -> SealedFaces:
+    """The interior faces between two ``closed`` cells (bool (ny, nx)); see :func:`rhs`."""
+    ny, nx = closed.shape
+    sx = np.zeros((ny, nx + 1), bool)
+    sy = np.zeros((ny + 1, nx), bool)
+    sx[:, 1:-1] = closed[:, 1:] & closed[:, :-1]
+    sy[1:-1, :] = closed[1:, :] & closed[:-1, :]
+    return sx, sy
+
+
+def fluxes(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str,
+           sealed: SealedFaces | None = None):
     """Face fluxes ``(Fx (4, ny, nx + 1), Fy (4, ny + 1, nx))`` of state ``U``."""
     Wp = pad(primitive(U, gas), bc)
     Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"])
     Wt = Wp[_SWAP].transpose(0, 2, 1)
     Fy = _direction_fluxes(Wt, gas, limiter, grid.dy, grid.dx, bc["bottom"], bc["top"])
-    return Fx, Fy[_SWAP].transpose(0, 2, 1)
+    Fy = Fy[_SWAP].transpose(0, 2, 1)
+    if sealed is not None:
+        Fx[:, sealed[0]] = 0.0
+        Fy[:, sealed[1]] = 0.0
+    return Fx, Fy
 
 
 def rhs(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str,
-        backend: str = "numpy") -> np.ndarray:
-    """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``."""
+        backend: str = "numpy", sealed: SealedFaces | None = None) -> np.ndarray:
+    """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``.
+
+    ``sealed`` faces carry no flux at all (mass, momentum, energy): the immersed solid
+    closes the faces between cells it covers completely (:class:`rombench.fom.immersed.Coupling`).
+    """
     if backend == "numba":
         from rombench.fom import euler_kernels
 
-        return euler_kernels.rhs(pad(primitive(U, gas), bc), gas, grid, bc, limiter)
-    Fx, Fy = fluxes(U, gas, grid, bc, limiter)
+        return euler_kernels.rhs(pad(primitive(U, gas), bc), gas, grid, bc, limiter, sealed)
+    Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed)
     return -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
 
 
@@ -434,10 +457,12 @@ def advance(
 
     ``source(U, t, dt)`` (optional) is applied once after every accepted flow step (Lie
     splitting) and returns the new state; it is how the immersed solid acts on the gas
-    (and it may advance the solid). Raises :class:`FlowStateError` when no fallback gives a
+    (and it may advance the solid). A source with an attribute ``sealed_faces`` (a
+    :data:`SealedFaces` pair or None) closes those faces for the step (:func:`rhs`). Raises :class:`FlowStateError` when no fallback gives a
     valid flow step, or when the source makes a state invalid.
     """
     while t < t_end:
+        sealed = getattr(source, "sealed_faces", None)
         dt_cfl = stable_dt(U, gas, grid, scheme.cfl)
         if not np.isfinite(dt_cfl) or dt_cfl <= 0.0:
             raise FlowStateError(_describe_invalid(U, gas, grid, t))
@@ -454,7 +479,8 @@ def advance(
         for level, (limiter, order, h) in enumerate(attempts):
             with np.errstate(all="ignore"):
                 new = ssp_rk_step(
-                    U, h, lambda V, lim=limiter: rhs(V, gas, grid, bc, lim, scheme.backend), order)
+                    U, h, lambda V, lim=limiter, sf=sealed: rhs(V, gas, grid, bc, lim, scheme.backend, sf),
+                    order)
             if not invalid_cells(new, gas).any():
                 break
         else:

@@ -71,13 +71,15 @@ def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
 
 
 @njit(cache=True)
-def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, transpose, out):
+def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, transpose, out):
     """Add ``-(F_{i+1/2} - F_{i-1/2}) / dn`` of one direction to ``out``.
 
     ``Wp`` is the padded primitive state (4, m + 4, n + 4) with the face-normal direction
-    last; ``transpose`` says that the caller swapped axes (y sweep): ``out`` is indexed
+    last; ``sealed`` (m, n + 1) marks faces that carry no flux (empty: none);
+    ``transpose`` says that the caller swapped axes (y sweep): ``out`` is indexed
     ``[k, j, i]`` of the untransposed grid and velocity components 1, 2 are swapped.
     """
+    use_seal = sealed.shape[0] > 0
     m = Wp.shape[1] - 4
     n = Wp.shape[2] - 4
     F = np.empty(4)
@@ -86,6 +88,8 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, transpose, o
     for j in range(m):
         jj = j + 2
         for f in range(n + 1):
+            if use_seal and sealed[j, f]:
+                continue
             i = f + 1  # padded index of the face's left cell
             bad = False
             for k in range(4):
@@ -140,14 +144,19 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, transpose, o
                         out[kk, j, f] += v
 
 
-def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str) -> np.ndarray:
-    """``dU/dt`` from the padded primitive state ``Wp`` (4, ny + 4, nx + 4)."""
+def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None) -> np.ndarray:
+    """``dU/dt`` from the padded primitive state ``Wp`` (4, ny + 4, nx + 4); ``sealed``:
+    the faces without flux, as for :func:`rombench.fom.euler.rhs`."""
     lim = LIMITER_ID[limiter]
+    if sealed is None:
+        sx = sy = np.zeros((0, 0), dtype=np.bool_)
+    else:
+        sx, sy = sealed[0], np.ascontiguousarray(sealed[1].T)
     out = np.zeros((4, grid.ny, grid.nx))
     mu, kc = gas.viscosity, gas.conductivity
     _sweep(Wp, gas.gamma, gas.gas_constant, mu, kc, grid.dx, grid.dy, lim,
-           bc["left"] == "wall", bc["right"] == "wall", False, out)
+           bc["left"] == "wall", bc["right"] == "wall", sx, False, out)
     Wt = np.ascontiguousarray(Wp[[0, 2, 1, 3]].transpose(0, 2, 1))
     _sweep(Wt, gas.gamma, gas.gas_constant, mu, kc, grid.dy, grid.dx, lim,
-           bc["bottom"] == "wall", bc["top"] == "wall", True, out)
+           bc["bottom"] == "wall", bc["top"] == "wall", sy, True, out)
     return out

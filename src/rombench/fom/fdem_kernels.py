@@ -159,9 +159,10 @@ def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 @njit(cache=True)
-def coverage_samples(x, x0, y0, ds_x, ds_y, nsx, nsy):
+def coverage_samples(x, x0, y0, ds_x, ds_y, nsx, nsy, margin):
     """Covered samples of the fine lattice: (sample index, triangle, 3 weights), the lowest
-    triangle index winning where two overlap (same rule as rombench.fom.immersed.coverage)."""
+    triangle index winning where two overlap; a sample within ``margin`` of a triangle
+    counts as in it (same rules as rombench.fom.immersed.coverage)."""
     nt = x.shape[0] // 3
     owner = np.full(nsx * nsy, -1, np.int64)
     wts = np.empty((nsx * nsy, 3))
@@ -170,10 +171,14 @@ def coverage_samples(x, x0, y0, ds_x, ds_y, nsx, nsy):
         e1x, e1y = x[3 * t + 1, 0] - px0, x[3 * t + 1, 1] - py0
         e2x, e2y = x[3 * t + 2, 0] - px0, x[3 * t + 2, 1] - py0
         det = e1x * e2y - e1y * e2x
-        xmin = min(px0, px0 + e1x, px0 + e2x)
-        xmax = max(px0, px0 + e1x, px0 + e2x)
-        ymin = min(py0, py0 + e1y, py0 + e2y)
-        ymax = max(py0, py0 + e1y, py0 + e2y)
+        # barycentric l_i >= -tol_i puts a point up to ``margin`` beyond the edge opposite i
+        tol0 = margin * math.hypot(e2x - e1x, e2y - e1y) / abs(det)
+        tol1 = margin * math.hypot(e2x, e2y) / abs(det)
+        tol2 = margin * math.hypot(e1x, e1y) / abs(det)
+        xmin = min(px0, px0 + e1x, px0 + e2x) - margin
+        xmax = max(px0, px0 + e1x, px0 + e2x) + margin
+        ymin = min(py0, py0 + e1y, py0 + e2y) - margin
+        ymax = max(py0, py0 + e1y, py0 + e2y) + margin
         p_lo = max(math.ceil((xmin - x0) / ds_x - 0.5), 0)
         p_hi = min(math.floor((xmax - x0) / ds_x - 0.5), nsx - 1)
         q_lo = max(math.ceil((ymin - y0) / ds_y - 0.5), 0)
@@ -187,11 +192,14 @@ def coverage_samples(x, x0, y0, ds_x, ds_y, nsx, nsy):
                 px = x0 + (p + 0.5) * ds_x - px0
                 l1 = (px * e2y - py * e2x) / det
                 l2 = (e1x * py - e1y * px) / det
-                if l1 >= 0.0 and l2 >= 0.0 and l1 + l2 <= 1.0:
+                l0 = 1.0 - l1 - l2
+                if l1 >= -tol1 and l2 >= -tol2 and l0 >= -tol0:
                     owner[idx] = t
-                    wts[idx, 0] = 1.0 - l1 - l2
-                    wts[idx, 1] = l1
-                    wts[idx, 2] = l2
+                    w0, w1, w2 = max(l0, 0.0), max(l1, 0.0), max(l2, 0.0)
+                    wsum = w0 + w1 + w2
+                    wts[idx, 0] = w0 / wsum
+                    wts[idx, 1] = w1 / wsum
+                    wts[idx, 2] = w2 / wsum
     sel = np.flatnonzero(owner >= 0)
     return sel, owner[sel], wts[sel]
 
