@@ -116,3 +116,43 @@ scenes:
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba}  # ours
     time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
     figure_times: [0.3, 0.8]              # paper Figs. 4-5
+
+  blasting:                               # [NIROM] case 2: rock blasting (SI units)
+    methods: [pod, nirom]
+    domain: {width: 3.0, height: 3.0}     # STUDY.md: our reading (a 2 m block in a 3 m box)
+    grid: {nx: 220, ny: 220}              # ours: 48400 cells (paper: 48600 nodes)
+    gas: {gamma: 1.4, gas_constant: 287.05, viscosity: 0.1, prandtl: 0.72}  # paper: viscosity 0.1 Pa s
+    ambient: {pressure: 101325.0, temperature: 273.15}     # paper
+    borehole: {radius: 0.2, temperature: 1000.0}           # paper
+    runs:                                 # explosive pressure, MPa (paper: 1e9 Pa; case 2c as printed)
+      base: 1000.0
+      train_328: 328.0
+      train_387: 387.45
+      train_672: 671.58
+      train_723: 723.24
+      test_465: 464.95
+    training_runs: [train_328, train_387, train_672, train_723]
+    test_runs: [test_465]
+    figure_run: base
+    boundaries: {left: open, right: open, bottom: open, top: open}   # ours: the gas leaves the box
+    rock:
+      half_width: 1.0
+      n_around: 180                       # ours: O-grid 180 x 45 quads, 16200 triangles (paper: 16200)
+      n_radial: 45
+      density: 2340.0                     # paper
+      youngs_modulus: 2.65e+10            # paper (our reading)
+      poisson_ratio: 0.25                 # ours
+      fracture: true                      # paper
+      contact: true                       # ours: fragments do not pass through each other
+      held_outer_edge: true               # ours: the block sits in rock
+      joints:
+        penalty: 2.0e+10                  # paper (our reading)
+        tensile_strength: 4.0e+6          # paper
+        cohesion: 1.4e+7                  # paper: shear strength
+        friction_angle_deg: 30.0          # ours
+        fracture_energy: 20.0             # paper (our reading)
+        softening: calibrated
+    coupling: {relaxation_time: 1.0e-5, samples: 3, seal: false, margin: 0.25}  # ours
+    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba}           # ours
+    time: {t_end: 0.2, output_interval: 0.0008}   # paper: 250 snapshots every 8e-4 s
+    figure_times: [0.04, 0.16]                    # paper Figs. 9-10

@@ -48,3 +48,11 @@ scenes:
     solid: {nx: 4, ny: 12}
     time: {t_end: 0.2, output_interval: 0.002}
     figure_times: [0.1, 0.2]
+  blasting:                               # [NIROM] case 2 on a 44 x 44 grid, first 16 ms
+    grid: {nx: 44, ny: 44}
+    rock: {n_around: 24, n_radial: 6}
+    runs: {base: 1000.0, train_328: 328.0, train_723: 723.24, test_465: 464.95}
+    training_runs: [train_328, train_723]
+    test_runs: [test_465]
+    time: {t_end: 0.016, output_interval: 0.0008}
+    figure_times: [0.004, 0.016]

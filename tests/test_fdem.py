@@ -165,21 +165,60 @@ def test_mesh_with_hole_is_valid_and_joints_pair_copies():
     assert solid.joints.shape[0] == (n_edges - n_boundary) // 2
 
 
-@pytest.mark.parametrize("breakable", [False, True])
-def test_compiled_forces_equal_numpy_reference(breakable):
-    mesh = fdem.square_with_hole_mesh(1.0, 0.2, 24, 6)
-    a = fdem.build_solid(mesh, MAT, LAW, breakable=breakable)
-    b = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, backend="numba")
+@pytest.mark.parametrize("breakable, contact", [(False, False), (True, False), (True, True)])
+def test_compiled_forces_equal_numpy_reference(breakable, contact):
+    hole = fdem.square_with_hole_mesh(1.0, 0.2, 24, 6)
+    # with contact: a second, overlapping copy of the block, not joined to the first
+    mesh = hole if not contact else fdem.TriMesh(
+        np.vstack([hole.points, hole.points + [0.013, 0.007]]),
+        np.vstack([hole.triangles, hole.triangles + hole.points.shape[0]]))
+    a = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, contact=contact)
+    b = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, backend="numba", contact=contact)
     rng = np.random.default_rng(4)
     h = a.joint_h.min()
     op = 2 * h * LAW.tensile_strength / LAW.penalty
     x = a.X + 3 * op * rng.normal(size=a.X.shape)  # openings around and past the peak
+    if contact:
+        assert np.count_nonzero(fdem.contact_forces(a, x).any(axis=1)) > 100
     fa = fdem.internal_forces(a, x)
     fb = fdem.internal_forces(b, x)
     np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
     np.testing.assert_array_equal(b.damage, a.damage)
     if breakable:
         assert a.broken.any() and (a.damage > 0).any()
+
+
+def two_blocks(gap, speed):
+    """Two separate 2 x 2 blocks on a line, closing at ``2 speed``."""
+    left = fdem.rectangle_mesh(0.0, 0.1, 0.0, 0.1, 2, 2)
+    right = fdem.rectangle_mesh(0.1 + gap, 0.2 + gap, 0.01, 0.11, 2, 2)
+    mesh = fdem.TriMesh(np.vstack([left.points, right.points]),
+                        np.vstack([left.triangles, right.triangles + left.points.shape[0]]))
+    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend="numba")
+    solid.v[: 3 * left.triangles.shape[0], 0] = speed
+    solid.v[3 * left.triangles.shape[0]:, 0] = -speed
+    return solid
+
+
+def test_fragments_bounce_off_each_other_conserving_momentum_and_energy():
+    solid = two_blocks(gap=1e-3, speed=5.0)
+    kinetic = lambda: 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
+    e0, p0 = kinetic(), (solid.mass[:, None] * solid.v).sum(axis=0)
+    scale = np.sum(solid.mass * np.abs(solid.v[:, 0]))
+    dt = fdem.stable_time_step(solid, safety=0.1)
+    n_left = solid.n_triangles // 2 * 3
+    deepest = 0.0
+    for _ in range(int(2e-3 / 5.0 / dt) + 6000):
+        fdem.step(solid, dt)
+        overlap = solid.x[:n_left, 0].max() - solid.x[n_left:, 0].min()
+        deepest = max(deepest, overlap)
+    vx_left = np.average(solid.v[:n_left, 0], weights=solid.mass[:n_left])
+    assert vx_left < -4.0  # it came back
+    np.testing.assert_allclose((solid.mass[:, None] * solid.v).sum(axis=0), p0, atol=1e-12 * scale)
+    energy = kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x)
+    assert energy == pytest.approx(e0, rel=0.02)
+    # the three facing nodes store the kinetic energy as penalty energy 3 p d^2 / 2
+    assert 0 < deepest < 2 * np.sqrt(2 * e0 / (3 * LAW.penalty))
 
 
 def test_broken_joint_contacts_only_while_its_sides_face_each_other():

@@ -210,16 +210,10 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     return errors
 
 
-def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
-    """Geometry inside the box, whole number of output intervals, figure times in range."""
+def _time_and_boundary_errors(scene: dict, where: str) -> list[str]:
+    """What every fluid scene needs: whole output intervals, figure times in range,
+    periodic boundaries in pairs."""
     errors = []
-    W, H = scene["domain"]["width"], scene["domain"]["height"]
-    if not scene["initial"]["interface_x"] < W:
-        errors.append(f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "
-                      f"inside the domain (width {W})")
-    s = scene["solid"]
-    if s["x_centre"] - s["width"] / 2 <= 0 or s["x_centre"] + s["width"] / 2 >= W or s["height"] >= H:
-        errors.append(f"{where}.solid: the beam must lie inside the {W} x {H} domain")
     t = scene["time"]
     n = t["t_end"] / t["output_interval"]
     if abs(n - round(n)) > 1e-9 * n:
@@ -235,9 +229,41 @@ def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
     return errors
 
 
+def _semantic_errors_blasting(scene: dict, where: str) -> list[str]:
+    """Block and borehole inside the box; named runs exist."""
+    errors = _time_and_boundary_errors(scene, where)
+    W, H = scene["domain"]["width"], scene["domain"]["height"]
+    half, radius = scene["rock"]["half_width"], scene["borehole"]["radius"]
+    if not (radius < half and 2 * half < min(W, H)):
+        errors.append(f"{where}.rock.half_width: the block (half width {half}) must hold the "
+                      f"borehole (radius {radius}) and fit in the {W} x {H} box")
+    for key in ("training_runs", "test_runs"):
+        unknown = [r for r in scene[key] if r not in scene["runs"]]
+        if unknown:
+            errors.append(f"{where}.{key}: {unknown} are not in runs ({sorted(scene['runs'])})")
+    if scene["figure_run"] not in scene["runs"]:
+        errors.append(f"{where}.figure_run: {scene['figure_run']!r} is not in runs "
+                      f"({sorted(scene['runs'])})")
+    return errors
+
+
+def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
+    """Geometry inside the box, whole number of output intervals, figure times in range."""
+    errors = _time_and_boundary_errors(scene, where)
+    W, H = scene["domain"]["width"], scene["domain"]["height"]
+    if not scene["initial"]["interface_x"] < W:
+        errors.append(f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "
+                      f"inside the domain (width {W})")
+    s = scene["solid"]
+    if s["x_centre"] - s["width"] / 2 <= 0 or s["x_centre"] + s["width"] / 2 >= W or s["height"] >= H:
+        errors.append(f"{where}.solid: the beam must lie inside the {W} x {H} domain")
+    return errors
+
+
 #: Scene name -> semantic checks of its block (adding a scene adds one entry here).
 SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid,
-                   "immersed_wall": _semantic_errors_immersed_wall}
+                   "immersed_wall": _semantic_errors_immersed_wall,
+                   "blasting": _semantic_errors_blasting}
 
 
 def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:

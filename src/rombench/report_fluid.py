@@ -20,10 +20,14 @@ def _grid_fields(snaps: io.Snapshots, k: int) -> dict[str, np.ndarray]:
 
 
 def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Path,
-                  title: str) -> None:
-    """Pressure, density, speed and solid fraction at ``times`` (nearest snapshots), the
-    solid's triangles drawn over the pressure; broken joints' cracks show as gaps."""
+                  title: str, run: int = 0) -> None:
+    """Pressure, density, speed and solid fraction of run ``run`` at ``times`` (nearest
+    snapshots), the solid's triangles drawn over the pressure; broken joints' cracks show
+    as gaps."""
     snaps = io.read_snapshots(snapshots_path)
+    rows = np.flatnonzero(snaps.run == run)
+    if rows.size == 0:
+        raise ValueError(f"{snapshots_path}: no snapshot of run {run}")
     x = snaps.mesh_points
     extent = [x[:, 0].min(), x[:, 0].max(), x[:, 1].min(), x[:, 1].max()]
     dx = np.diff(np.unique(x[:, 0]))[0] / 2
@@ -38,7 +42,7 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
                              squeeze=False, layout="constrained")
     tri = snaps.extra["solid_triangles"]
     for r, t in enumerate(times):
-        k = int(np.argmin(np.abs(snaps.time - t)))
+        k = int(rows[np.argmin(np.abs(snaps.time[rows] - t))])
         f = _grid_fields(snaps, k)
         xs = snaps.extra["solid_x"][k].reshape(-1, 2)
         for c, (key, label) in enumerate(names):

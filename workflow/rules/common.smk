@@ -44,4 +44,7 @@ def all_outputs():
     if has_scene("immersed_wall"):
         base = f"{RESULTS}/immersed_wall"
         out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
+    if has_scene("blasting"):
+        base = f"{RESULTS}/blasting"
+        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
     return out

@@ -287,6 +287,10 @@ $defs:
             minimum: 0
             exclusiveMaximum: 0.5
             default: 0.3
+          contact:
+            description: Penalty contact between fragments (needs fracture to matter).
+            type: boolean
+            default: false
           fracture:
             description: Joints may break (off in the paper's case 1).
             type: boolean
@@ -738,6 +742,16 @@ $defs:
         items:
           type: string
         default: [train_328, train_387, train_672, train_723]
+      test_runs:
+        description: The unseen runs of case 2c.
+        type: array
+        items:
+          type: string
+        default: [test_465]
+      figure_run:
+        description: The run whose fields the FOM figure shows (cases 2a/2b by default).
+        type: string
+        default: base
       boundaries:
         type: object
         additionalProperties: false
@@ -784,6 +798,11 @@ $defs:
             minimum: 0
             exclusiveMaximum: 0.5
             default: 0.25
+          contact:
+            description: >-
+              Penalty contact between fragments (node in triangle; rombench.fom.fdem.contact_forces).
+            type: boolean
+            default: true
           fracture:
             type: boolean
             default: true

@@ -259,6 +259,8 @@ class FDEMSolid:
     law: JointLaw
     breakable: bool  # False: joints are linear penalty springs p/h that never break
     backend: str = "numpy"  # "numba": the compiled forces of rombench.fom.fdem_kernels
+    contact: bool = False  # node-to-triangle penalty between fragments (contact_forces)
+    touching: np.ndarray | None = None  # (nt, k) triangles sharing a mesh vertex, -1 padded
 
     @property
     def n_triangles(self) -> int:
@@ -274,8 +276,30 @@ class FDEMSolid:
         return np.any(self.damage >= 1.0, axis=1)
 
 
+def touching_triangles(tri: np.ndarray) -> np.ndarray:
+    """(nt, k) for each triangle the others that share a vertex with it, padded with -1."""
+    nt = tri.shape[0]
+    point = tri.ravel()
+    owner = np.repeat(np.arange(nt), 3)
+    order = np.argsort(point, kind="stable")
+    point, owner = point[order], owner[order]
+    starts = np.flatnonzero(np.r_[True, point[1:] != point[:-1]])
+    groups = np.split(owner, starts[1:])
+    sets = [set() for _ in range(nt)]
+    for g in groups:
+        for t in g:
+            sets[t].update(g)
+    k = max(len(q) for q in sets) - 1
+    out = np.full((nt, max(k, 1)), -1, np.int64)
+    for t, q in enumerate(sets):
+        q.discard(t)
+        out[t, :len(q)] = sorted(q)
+    return out
+
+
 def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable: bool = True,
-                fixed: np.ndarray | None = None, backend: str = "numpy") -> FDEMSolid:
+                fixed: np.ndarray | None = None, backend: str = "numpy",
+                contact: bool = False) -> FDEMSolid:
     """Explode ``mesh`` into independent triangles and join every interior edge.
 
     ``fixed``: mask over the *original* points (every copy is held at zero velocity).
@@ -303,7 +327,7 @@ def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable
         Dm_inv=np.linalg.inv(Dm), area0=area0, joints=np.stack([a1, b1, a2, b2], 1),
         joint_h=np.sqrt(area0[t1] + area0[t2]),  # sqrt(2 * mean area)
         joint_sign=sign, damage=np.zeros((edges.shape[0], 2)), material=material, law=law,
-        breakable=breakable, backend=backend)
+        breakable=breakable, backend=backend, contact=contact, touching=touching_triangles(tri))
 
 
 # ----------------------------------------------------------------------------- forces
@@ -393,8 +417,61 @@ def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
     return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
 
 
+def contact_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """Frictionless node-to-triangle penalty between triangles not joined by a joint.
+
+    A node inside another triangle (all barycentric coordinates positive) at depth ``d``
+    below that triangle's nearest edge (normal ``n``, outward) is pushed out by
+    ``p d n`` (``p`` the joint penalty, per unit thickness), and the triangle's nodes take
+    ``-p d n`` with the node's barycentric weights, so momentum is conserved. Triangles
+    that share a vertex of the mesh never contact (a node of one sits on the other's
+    corner, and the joints around the vertex hold them: a corner contact would fight the
+    joints and feed energy into the body); pairs joined by a joint keep the joint's
+    contact while broken. Held (``fixed``) triangles push but do not move. This is the
+    reference (all pairs, for small meshes and the tests); the numba backend bins the
+    triangles and finds the same pairs.
+    """
+    nt = solid.n_triangles
+    P = x.reshape(nt, 3, 2)
+    excluded = np.zeros((3 * nt, nt), bool)
+    own = np.arange(3 * nt) // 3
+    excluded[np.arange(3 * nt), own] = True
+    for k in range(solid.touching.shape[1]):
+        other = solid.touching[own, k]
+        ok = other >= 0
+        excluded[np.flatnonzero(ok), other[ok]] = True
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    d = x[:, None, :] - P[None, :, 0, :]  # (nodes, triangles, 2)
+    l1 = (d[..., 0] * e2[:, 1] - d[..., 1] * e2[:, 0]) / det
+    l2 = (e1[:, 0] * d[..., 1] - e1[:, 1] * d[..., 0]) / det
+    lam = np.stack([1.0 - l1 - l2, l1, l2], -1)  # (nodes, triangles, 3)
+    inside = np.all(lam > 0.0, axis=-1) & ~excluded
+    f = np.zeros_like(x)
+    for node, t in zip(*np.nonzero(inside)):
+        f_node, f_tri = _node_in_triangle(P[t], lam[node, t], solid.law.penalty)
+        f[node] += f_node
+        f[3 * t:3 * t + 3] += f_tri
+    return f
+
+
+def _node_in_triangle(Pt: np.ndarray, lam: np.ndarray, penalty: float):
+    """Penalty force on a node at barycentric ``lam`` inside triangle ``Pt`` and the
+    reactions on the triangle's nodes (see :func:`contact_forces`)."""
+    edges = np.roll(Pt, -1, axis=0) - Pt  # edge i runs from node i to node i + 1
+    length = np.linalg.norm(edges, axis=1)
+    area2 = abs(edges[0, 0] * edges[1, 1] - edges[0, 1] * edges[1, 0])
+    depth = lam[[2, 0, 1]] * area2 / length  # edge i is opposite node i + 2
+    i = int(np.argmin(depth))
+    t = edges[i] / length[i]
+    n = np.array([t[1], -t[0]])  # outward for counter-clockwise triangles
+    force = penalty * depth[i] * n
+    return force, -lam[:, None] * force[None, :]
+
+
 def internal_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
-    """Element plus joint forces (updates the joints' damage), by the solid's backend."""
+    """Element plus joint (plus contact) forces (updates the joints' damage), by the
+    solid's backend."""
     if solid.backend == "numba":
         from rombench.fom import fdem_kernels
 
@@ -402,7 +479,8 @@ def internal_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
         if bad >= 0:
             raise SolidStateError(f"triangle {bad} inverted or non-finite")
         return f
-    return element_forces(solid, x) + joint_forces(solid, x)
+    f = element_forces(solid, x) + joint_forces(solid, x)
+    return f + contact_forces(solid, x) if solid.contact else f
 
 
 def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:

@@ -151,8 +151,112 @@ def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
     joint_forces(x, solid.joints, solid.joint_h, solid.joint_sign, solid.damage, law.penalty,
                  law.tensile_strength, law.cohesion, math.tan(math.radians(law.friction_angle_deg)),
                  law.fracture_energy, factor, solid.breakable, f)
+    if solid.contact:
+        contact_forces(x, solid.touching, solid.law.penalty, f)
     return f, bad
 
+
+@njit(cache=True)
+def contact_forces(x, touching, penalty, f):
+    """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``.
+
+    Broad phase: triangles binned by their bounding boxes on a square lattice of the
+    largest triangle's size, restricted to the bounding box of the median-centred bulk
+    (triangles far outside, e.g. fragments that left the gas box, are skipped); each node
+    tests the triangles of its bin.
+    """
+    nt = x.shape[0] // 3
+    lo = np.empty((nt, 2))
+    hi = np.empty((nt, 2))
+    size = 0.0
+    for t in range(nt):
+        for d in range(2):
+            a, b, c = x[3 * t, d], x[3 * t + 1, d], x[3 * t + 2, d]
+            lo[t, d] = min(a, b, c)
+            hi[t, d] = max(a, b, c)
+            size = max(size, hi[t, d] - lo[t, d])
+    cx = np.median(0.5 * (lo[:, 0] + hi[:, 0]))
+    cy = np.median(0.5 * (lo[:, 1] + hi[:, 1]))
+    # the bulk: twice the distance from the median centre that holds 98 % of the triangles
+    ext = np.sort(np.maximum(np.abs(0.5 * (lo[:, 0] + hi[:, 0]) - cx),
+                             np.abs(0.5 * (lo[:, 1] + hi[:, 1]) - cy)))
+    span = 2.0 * ext[min(nt - 1, int(0.98 * nt))] + 2.0 * size
+    n_bins = max(1, min(int(2.0 * span / size), 1024))
+    h = 2.0 * span / n_bins
+    x0, y0 = cx - span, cy - span
+    # count, then fill the bins (CSR)
+    start = np.zeros(n_bins * n_bins + 1, np.int64)
+    for t in range(nt):
+        i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
+        j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
+        if i1 < 0 or j1 < 0 or i0 >= n_bins or j0 >= n_bins:
+            continue
+        for j in range(max(j0, 0), min(j1, n_bins - 1) + 1):
+            for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
+                start[j * n_bins + i + 1] += 1
+    for k in range(n_bins * n_bins):
+        start[k + 1] += start[k]
+    fill = start[:-1].copy()
+    members = np.empty(start[-1], np.int64)
+    for t in range(nt):
+        i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
+        j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
+        if i1 < 0 or j1 < 0 or i0 >= n_bins or j0 >= n_bins:
+            continue
+        for j in range(max(j0, 0), min(j1, n_bins - 1) + 1):
+            for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
+                members[fill[j * n_bins + i]] = t
+                fill[j * n_bins + i] += 1
+    for node in range(3 * nt):
+        px, py = x[node, 0], x[node, 1]
+        i, j = int((px - x0) / h), int((py - y0) / h)
+        if px < x0 or py < y0 or i >= n_bins or j >= n_bins:
+            continue
+        own = node // 3
+        b = j * n_bins + i
+        for k in range(start[b], start[b + 1]):
+            t = members[k]
+            if t == own:
+                continue
+            skip = False
+            for q in range(touching.shape[1]):
+                if touching[own, q] == t:
+                    skip = True
+            if skip:
+                continue
+            if px <= lo[t, 0] or px >= hi[t, 0] or py <= lo[t, 1] or py >= hi[t, 1]:
+                continue
+            ax, ay = x[3 * t, 0], x[3 * t, 1]
+            e1x, e1y = x[3 * t + 1, 0] - ax, x[3 * t + 1, 1] - ay
+            e2x, e2y = x[3 * t + 2, 0] - ax, x[3 * t + 2, 1] - ay
+            det = e1x * e2y - e1y * e2x
+            l1 = ((px - ax) * e2y - (py - ay) * e2x) / det
+            l2 = (e1x * (py - ay) - e1y * (px - ax)) / det
+            l0 = 1.0 - l1 - l2
+            if l0 <= 0.0 or l1 <= 0.0 or l2 <= 0.0:
+                continue
+            area2 = abs(det)
+            best, bi = 1e300, 0
+            for e in range(3):  # edge e runs from node e to e + 1, opposite node e + 2
+                qx = x[3 * t + (e + 1) % 3, 0] - x[3 * t + e, 0]
+                qy = x[3 * t + (e + 1) % 3, 1] - x[3 * t + e, 1]
+                ln = math.sqrt(qx * qx + qy * qy)
+                lam = l0 if (e + 2) % 3 == 0 else (l1 if (e + 2) % 3 == 1 else l2)
+                depth = lam * area2 / ln
+                if depth < best:
+                    best, bi = depth, e
+            qx = x[3 * t + (bi + 1) % 3, 0] - x[3 * t + bi, 0]
+            qy = x[3 * t + (bi + 1) % 3, 1] - x[3 * t + bi, 1]
+            ln = math.sqrt(qx * qx + qy * qy)
+            fx, fy = penalty * best * qy / ln, -penalty * best * qx / ln
+            f[node, 0] += fx
+            f[node, 1] += fy
+            f[3 * t, 0] -= l0 * fx
+            f[3 * t, 1] -= l0 * fy
+            f[3 * t + 1, 0] -= l1 * fx
+            f[3 * t + 1, 1] -= l1 * fy
+            f[3 * t + 2, 0] -= l2 * fx
+            f[3 * t + 2, 1] -= l2 * fy
 
 
 # ----------------------------------------------------------------------------- coverage

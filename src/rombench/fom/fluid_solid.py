@@ -68,7 +68,7 @@ def solid_from_config(cfg: dict, solid_cfg: dict, mesh: fdem.TriMesh,
     return fdem.build_solid(
         mesh, fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
         joint_law_from_config(s["joints"]), breakable=s["fracture"], fixed=fixed,
-        backend=cfg["scheme"]["backend"])
+        backend=cfg["scheme"]["backend"], contact=s["contact"])
 
 
 def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid

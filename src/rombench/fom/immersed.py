@@ -222,6 +222,7 @@ class Coupling:
         self.tolerance = refresh_tolerance * min(grid.dx, grid.dy) / samples
         self.substeps = 0
         self.coverage_updates = 0
+        self.escaped = np.zeros(solid.n_triangles, bool)
         self._update_coverage()
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
@@ -253,5 +254,21 @@ class Coupling:
         for _ in range(n_sub):
             fdem.step(self.solid, dt / n_sub, force)
         self.substeps += n_sub
+        self._retire_escaped()
         self.refresh()
         return U_new
+
+    def _retire_escaped(self) -> None:
+        """Hold still the triangles whose centroid has left the gas box by a cell: no gas
+        acts on them any more, and a free spinning fragment would otherwise outrun the
+        explicit solid step (their kinetic energy leaves the model; :attr:`escaped`)."""
+        g = self.grid
+        c = self.solid.x.reshape(-1, 3, 2).mean(axis=1)
+        out = ((c[:, 0] < g.x0 - g.dx) | (c[:, 0] > g.x1 + g.dx)
+               | (c[:, 1] < g.y0 - g.dy) | (c[:, 1] > g.y1 + g.dy))
+        new = out & ~self.escaped
+        if new.any():
+            nodes = (3 * np.flatnonzero(new)[:, None] + np.arange(3)).ravel()
+            self.escaped |= new
+            self.solid.fixed[nodes] = True
+            self.solid.v[nodes] = 0.0
