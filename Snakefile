@@ -22,6 +22,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/fom.smk"
 include: "workflow/rules/grom.smk"
 include: "workflow/rules/fluid.smk"
+include: "workflow/rules/nirom.smk"
 
 
 rule all:

@@ -48,6 +48,13 @@ scenes:
     solid: {nx: 4, ny: 12}
     time: {t_end: 0.2, output_interval: 0.002}
     figure_times: [0.1, 0.2]
+    nirom:
+      cases:
+        1a: {centering: mean, modes: [6, 12]}
+        1b: {centering: nomean, modes: [6, 12]}
+        1c: {centering: meanlast, modes: [6, 12]}
+      pod_cost: {modes: [6, 12], snapshots: [25, 50, 100], base_modes: 6, base_snapshots: 100}
+      timing_repeats: 3
   blasting:                               # [NIROM] case 2 on a 44 x 44 grid, first 16 ms
     grid: {nx: 44, ny: 44}
     rock: {n_around: 24, n_radial: 6}
@@ -56,3 +63,12 @@ scenes:
     test_runs: [test_465]
     time: {t_end: 0.016, output_interval: 0.0008}
     figure_times: [0.004, 0.016]
+    nirom:
+      cases:
+        2a: {centering: mean, modes: [6]}
+        2b: {centering: nomean, modes: [3, 6]}
+        2c: {centering: nomean, modes: [6], train: [train_328, train_723], predict: test_465,
+             figure_times: [0.012]}
+      probe: [1.5, 1.6333]
+      pod_cost: {modes: [3, 6], snapshots: [10, 21], base_modes: 6, base_snapshots: 21}
+      timing_repeats: 3

@@ -11,7 +11,7 @@ from rombench.stages_fluid import fom_blasting_run, gather_blasting, run_names
 
 
 def tiny_config(**overrides):
-    scene = {"grid": {"nx": 24, "ny": 24}, "rock": {"n_around": 12, "n_radial": 3},
+    scene = {"methods": ["pod"], "grid": {"nx": 24, "ny": 24}, "rock": {"n_around": 12, "n_radial": 3},
              "runs": {"base": 1000.0, "train_400": 400.0}, "training_runs": ["train_400"],
              "test_runs": [], "time": {"t_end": 0.0016, "output_interval": 0.0008},
              "figure_times": [0.0008], **overrides}

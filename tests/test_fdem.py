@@ -180,8 +180,9 @@ def test_compiled_forces_equal_numpy_reference(breakable, contact):
     x = a.X + 3 * op * rng.normal(size=a.X.shape)  # openings around and past the peak
     if contact:
         assert np.count_nonzero(fdem.contact_forces(a, x).any(axis=1)) > 100
-    fa = fdem.internal_forces(a, x)
-    fb = fdem.internal_forces(b, x)
+    v = rng.normal(size=x.shape)
+    fa = fdem.internal_forces(a, x, v)
+    fb = fdem.internal_forces(b, x, v)
     np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
     np.testing.assert_array_equal(b.damage, a.damage)
     if breakable:
@@ -200,7 +201,7 @@ def two_blocks(gap, speed):
     return solid
 
 
-def test_fragments_bounce_off_each_other_conserving_momentum_and_energy():
+def test_fragments_bounce_off_each_other_conserving_momentum():
     solid = two_blocks(gap=1e-3, speed=5.0)
     kinetic = lambda: 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
     e0, p0 = kinetic(), (solid.mass[:, None] * solid.v).sum(axis=0)
@@ -212,13 +213,36 @@ def test_fragments_bounce_off_each_other_conserving_momentum_and_energy():
         fdem.step(solid, dt)
         overlap = solid.x[:n_left, 0].max() - solid.x[n_left:, 0].min()
         deepest = max(deepest, overlap)
-    vx_left = np.average(solid.v[:n_left, 0], weights=solid.mass[:n_left])
-    assert vx_left < -4.0  # it came back
     np.testing.assert_allclose((solid.mass[:, None] * solid.v).sum(axis=0), p0, atol=1e-12 * scale)
+    # the dashpot takes energy, never gives: the blocks come back slower, not faster
+    xi = fdem.CONTACT_DAMPING
+    single = 5.0 * np.exp(-np.pi * xi / np.sqrt(1 - xi**2))  # one damped spring's rebound
+    vx_left = np.average(solid.v[:n_left, 0], weights=solid.mass[:n_left])
+    assert -5.0 < vx_left < -single
     energy = kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x)
-    assert energy == pytest.approx(e0, rel=0.02)
+    assert energy < e0
     # the three facing nodes store the kinetic energy as penalty energy 3 p d^2 / 2
     assert 0 < deepest < 2 * np.sqrt(2 * e0 / (3 * LAW.penalty))
+
+
+def test_contact_force_is_penalty_depth_minus_dashpot_along_the_nearest_edge():
+    square = fdem.rectangle_mesh(0.0, 1.0, 0.0, 1.0, 1, 1)
+    probe = fdem.TriMesh(np.array([[0.3, -0.05], [0.4, -0.05], [0.35, -0.5]]) + [0, 0.07],
+                         np.array([[0, 2, 1]]))
+    mesh = fdem.TriMesh(np.vstack([square.points, probe.points]),
+                        np.vstack([square.triangles, probe.triangles + 4]))
+    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True)
+    v = np.zeros_like(solid.x)
+    v[6:9] = [0.0, 2.0]  # the probe moves up, deeper into the square: the dashpot adds
+    f = fdem.contact_forces(solid, solid.x, v)
+    c = 2 * fdem.CONTACT_DAMPING * np.sqrt(LAW.penalty * solid.mass[6])
+    inside = np.flatnonzero(np.abs(f[6:9, 1]) > 0) + 6  # probe nodes at y = 0.02
+    assert inside.size == 2
+    np.testing.assert_allclose(f[inside], [[0.0, -(LAW.penalty * 0.02 + c * 2.0)]] * 2, rtol=1e-12)
+    np.testing.assert_allclose(f.sum(axis=0), 0.0, atol=1e-6)
+    b = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend="numba")
+    np.testing.assert_allclose(fdem.internal_forces(b, solid.x, v),
+                               fdem.internal_forces(solid, solid.x, v), atol=1e-6)
 
 
 def test_broken_joint_contacts_only_while_its_sides_face_each_other():

@@ -13,7 +13,7 @@ from rombench.stages_fluid import fom_immersed_wall_run, read_fluid_snapshots
 
 @pytest.fixture(scope="module")
 def tiny():
-    cfg = {"grid": {"nx": 40, "ny": 10}, "solid": {"nx": 2, "ny": 6},
+    cfg = {"methods": ["pod"], "grid": {"nx": 40, "ny": 10}, "solid": {"nx": 2, "ny": 6},
            "time": {"t_end": 0.06, "output_interval": 0.02}, "figure_times": [0.06]}
     return validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"]["immersed_wall"]
 

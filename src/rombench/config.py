@@ -226,6 +226,29 @@ def _time_and_boundary_errors(scene: dict, where: str) -> list[str]:
     for lo, hi in (("left", "right"), ("bottom", "top")):
         if (b[lo] == "periodic") != (b[hi] == "periodic"):
             errors.append(f"{where}.boundaries: periodic must be set on both {lo} and {hi}")
+    return errors + (_nirom_errors(scene, where) if "nirom" in scene["methods"] else [])
+
+
+def _nirom_errors(scene: dict, where: str) -> list[str]:
+    """NIROM cases name existing runs, fit in the time levels, show times in range."""
+    errors = []
+    runs = set(scene.get("runs", {"base": None}))
+    t = scene["time"]
+    n_levels = round(t["t_end"] / t["output_interval"]) // scene["nirom"]["stride"] + 1
+    for name, case in scene["nirom"]["cases"].items():
+        at = f"{where}.nirom.cases.{name}"
+        unknown = [r for r in [*case["train"], case["predict"]] if r not in runs]
+        if unknown:
+            errors.append(f"{at}: runs {unknown} do not exist (runs: {sorted(runs)})")
+        late = [x for x in case.get("figure_times", []) if x > t["t_end"]]
+        if late:
+            errors.append(f"{at}.figure_times: {late} after time.t_end = {t['t_end']}")
+        too_many = [m for m in case["modes"] if m > n_levels * len(case["train"])]
+        if too_many:
+            errors.append(f"{at}.modes: {too_many} exceed the {n_levels} time levels per run "
+                          f"(time.t_end / output_interval / nirom.stride + 1)")
+    if n_levels < 3:
+        errors.append(f"{where}.nirom.stride: leaves {n_levels} time levels; at least 3 needed")
     return errors
 
 

@@ -4,8 +4,9 @@ The snapshot matrix ``U`` (m values x n snapshots, [GROM] sec. 2.2) is first cen
 
 - ``nomean``: ``U`` as it is ([NIROM] case b, and [GROM] throughout);
 - ``mean``: the snapshot mean subtracted from every column ([NIROM] case a);
-- ``meanlast``: the mean appended as the last column, ``[U, mean]`` ([NIROM]'s third
-  variant), so the basis contains the mean's direction and reconstruction adds nothing.
+- ``meanlast``: the mean-subtracted snapshots with the mean appended as the last column,
+  ``[U - mean, mean]`` ([NIROM] sec. 4.1, its third variant), so the basis contains the
+  mean's direction and reconstruction adds nothing.
 
 Then the basis is computed either by a thin SVD, ``U = Psi Sigma V^T`` ([GROM] eq. 17),
 or by the method of snapshots ([GROM] eqs. 4-5): ``U^T U phi_i = lambda_i phi_i``,
@@ -87,7 +88,7 @@ def centered_matrix(snapshots: np.ndarray, centering: str) -> tuple[np.ndarray, 
         return X.T, np.zeros(X.shape[1])
     if centering == "mean":
         return (X - mean).T, mean
-    return np.column_stack([X.T, mean]), np.zeros(X.shape[1])
+    return np.column_stack([(X - mean).T, mean]), np.zeros(X.shape[1])
 
 
 def pod(

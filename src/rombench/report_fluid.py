@@ -36,9 +36,10 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
     names = [("pressure", "pressure"), ("density", "density"), ("speed", "|velocity|"),
              ("solid_fraction", "solid volume fraction")]
     aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
-    width = 6.5 if aspect < 0.6 else 4.5
-    fig, axes = plt.subplots(len(names), len(times),
-                             figsize=(width * len(times), 0.8 + len(names) * (width * aspect + 0.9)),
+    wide = aspect < 0.6  # a long box: one column per time; a square one: one row per time
+    width = 6.5 if wide else 3.6
+    shape = (len(names), len(times)) if wide else (len(times), len(names))
+    fig, axes = plt.subplots(*shape, figsize=(width * shape[1], 0.8 + shape[0] * (0.85 * width * aspect + 0.5)),
                              squeeze=False, layout="constrained")
     tri = snaps.extra["solid_triangles"]
     for r, t in enumerate(times):
@@ -46,13 +47,17 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
         f = _grid_fields(snaps, k)
         xs = snaps.extra["solid_x"][k].reshape(-1, 2)
         for c, (key, label) in enumerate(names):
-            ax = axes[c, r]
+            ax = axes[c, r] if wide else axes[r, c]
             im = ax.imshow(f[key], origin="lower", extent=extent, cmap="viridis",
                            interpolation="nearest")
             fig.colorbar(im, ax=ax, fraction=0.05, pad=0.02)
             if key == "pressure":
                 ax.triplot(xs[:, 0], xs[:, 1], tri, color="w", lw=0.2)
-            ax.set_title(f"{label}, t = {snaps.time[k]:.4g}", fontsize=9)
+                ax.set_xlim(extent[:2])  # fragments that left the box are not drawn
+                ax.set_ylim(extent[2:])
+            unit = snaps.units.get("velocity" if key == "speed" else key, "1")
+            unit = "" if unit == "1" else f" ({unit})"
+            ax.set_title(f"{label}{unit}, t = {snaps.time[k]:.4g}", fontsize=9)
             ax.set_xlabel("x")
             ax.set_ylabel("y")
     fig.suptitle(title)

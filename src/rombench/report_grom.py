@@ -6,14 +6,13 @@ only tidy metrics and stored fields). Figure and table numbers are the paper's.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 from matplotlib.colors import Normalize
 
 from rombench import io
 from rombench.plots import plt, save_figure
+from rombench.tables import write_table
 
 #: [GROM] Table 2 (24-core Xeon Gold 6248R, Abaqus + TensorFlow): offline s, online s, error.
 PAPER_TABLE2 = {
@@ -27,28 +26,6 @@ PAPER_TABLE2 = {
     ("POD-ML", "l=11"): (14.919, 0.009, 3.193e-1),
 }
 METHOD_LABEL = {"grom": "G-ROM", "ml": "ML", "podml": "POD-ML"}
-
-
-def _markdown(df: pd.DataFrame) -> str:
-    cols = list(df.columns)
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, row in df.iterrows():
-        cells = []
-        for v in row:
-            if isinstance(v, float):
-                cells.append("–" if np.isnan(v) else f"{v:.4g}")
-            else:
-                cells.append(str(v))
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def _write_table(df: pd.DataFrame, csv_path: str | Path) -> str:
-    csv_path = Path(csv_path)
-    io.atomic_write_text(csv_path, df.to_csv(index=False))
-    md = _markdown(df)
-    io.atomic_write_text(csv_path.with_suffix(".md"), md)
-    return md
 
 
 def table1(scene_cfg: dict) -> pd.DataFrame:
@@ -196,9 +173,9 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     loads = scene_cfg["grom"]["loads"]
     grom_load = "consistent" if "consistent" in loads else loads[0]
     fom_cpu = float(np.sum(snaps.extra["fom_cpu_s_per_run"]))
-    md1 = _write_table(table1(scene_cfg), outputs["table1"])
+    md1 = write_table(table1(scene_cfg), outputs["table1"])
     t2 = table2(m, fom_cpu, snaps.n_snapshots, grom_load)
-    md2 = _write_table(t2, outputs["table2"])
+    md2 = write_table(t2, outputs["table2"])
     fig6(basis["energies"], scene_cfg["pod"]["ric_level"], outputs["fig6"])
     fig7(m, loads, outputs["fig7a"], outputs["fig7b"])
     names = list(scene_cfg["parameter_sets"])
@@ -207,7 +184,6 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     ric = np.cumsum(basis["energies"]) / np.sum(basis["energies"])
     l_ric = int(np.argmax(ric >= scene_cfg["pod"]["ric_level"])) + 1
     summary = (
-        f"# rombench study `{study}`: summary\n\n"
         f"## torn_spheroid ([GROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
         f"FOM CPU time {fom_cpu:.1f} s (1 thread per run). POD: RIC "

@@ -25,7 +25,7 @@ UNITS_NONDIMENSIONAL = {"time": "1", "velocity": "1", "pressure": "1", "density"
 
 
 #: Keys of a fluid scene's config that no FOM run depends on.
-NOT_FOM_KEYS = ("methods", "figure_times", "figure_run", "training_runs", "test_runs")
+NOT_FOM_KEYS = ("methods", "figure_times", "figure_run", "training_runs", "test_runs", "nirom")
 
 UNITS_SI = {"time": "s", "velocity": "m/s", "pressure": "Pa", "density": "kg/m^3",
             "solid_fraction": "1", "length": "m", "explosive_pressure": "MPa"}

@@ -41,10 +41,35 @@ def all_outputs():
             out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
         if methods >= {"grom", "ml", "podml"}:
             out.append(f"{base}/figures/fig9_nodal_error.png")
-    if has_scene("immersed_wall"):
-        base = f"{RESULTS}/immersed_wall"
-        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
-    if has_scene("blasting"):
-        base = f"{RESULTS}/blasting"
-        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
+    for scene in ("immersed_wall", "blasting"):
+        if has_scene(scene):
+            base = f"{RESULTS}/{scene}"
+            out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
+            if "nirom" in scene_cfg(scene)["methods"]:
+                out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
     return out
+
+
+def summary_parts():
+    """The scenes' parts of summary.md, in the order of the config."""
+    parts = []
+    for scene in config["scenes"]:
+        methods = set(scene_cfg(scene)["methods"])
+        if methods & {"grom", "ml", "podml", "nirom"}:
+            parts.append(f"{RESULTS}/{scene}/summary_part.md")
+    return parts
+
+
+rule summary:
+    input:
+        summary_parts(),
+    output:
+        f"{RESULTS}/summary.md",
+    params:
+        study=STUDY,
+    run:
+        from rombench.io import atomic_write_text
+
+        text = f"# rombench study `{params.study}`: summary\n\n" + "\n".join(
+            open(p, encoding="utf-8").read() for p in input)
+        atomic_write_text(output[0], text)

@@ -133,7 +133,7 @@ rule report_torn_spheroid:
         fig7a=f"{TS}/figures/fig7a_pareto.png",
         fig7b=f"{TS}/figures/fig7b_grom_error.png",
         fig8=f"{TS}/figures/fig8_per_snapshot_error.png",
-        summary=f"{RESULTS}/summary.md",
+        summary=f"{TS}/summary_part.md",
     params:
         scene=lambda wc: scene_cfg("torn_spheroid"),
         study=STUDY,

@@ -72,70 +72,132 @@ $defs:
         enum: [numpy, numba]
         default: numba
 
-  joint_law:
-    description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
+  nirom_case:
+    description: >-
+      One [NIROM] case: a centering, the basis sizes (modes per variable) to run, the runs
+      it trains on and the run it predicts (blasting; immersed_wall has one run, `base`).
     type: object
     additionalProperties: false
-    required: [penalty, tensile_strength, cohesion, friction_angle_deg, fracture_energy]
+    required: [centering, modes]
     properties:
-      penalty:
-        $ref: "#/$defs/positive_number"
-      tensile_strength:
-        $ref: "#/$defs/positive_number"
-      cohesion:
-        $ref: "#/$defs/positive_number"
-      friction_angle_deg:
-        type: number
-        minimum: 0
-        exclusiveMaximum: 90
-      fracture_energy:
-        $ref: "#/$defs/positive_number"
-      softening:
-        enum: [calibrated, published]
-        default: calibrated
+      centering:
+        enum: [mean, nomean, meanlast]
+      modes:
+        type: array
+        minItems: 1
+        items:
+          type: integer
+          minimum: 1
+      train:
+        description: Runs to train on (default [base]).
+        type: array
+        minItems: 1
+        items:
+          type: string
+        default: [base]
+      predict:
+        description: Run to predict from its initial condition (default base).
+        type: string
+        default: base
+      figure_times:
+        description: Times of the field figure (default the section's figure_times).
+        type: array
+        items:
+          type: number
+          minimum: 0
 
-  immersed_wall:
-        $ref: "#/$defs/immersed_wall"
-
-$defs:
-  positive_number:
-    type: number
-    exclusiveMinimum: 0
-
-  gas_state:
-    type: object
-    additionalProperties: false
-    required: [density, pressure]
-    properties:
-      density:
-        $ref: "#/$defs/positive_number"
-      pressure:
-        $ref: "#/$defs/positive_number"
-
-  boundary_kind:
-    enum: [wall, open, periodic]
-
-  flow_scheme:
-    description: Finite-volume scheme (rombench.fom.euler); ours, documented in the README.
+  nirom_section:
+    description: >-
+      The POD-RBF NIROM of [NIROM] (Algorithms 2-4; rombench.nirom): its cases, the RBF
+      shape-parameter rule, scaling and solver, and what the figures and tables show.
     type: object
     additionalProperties: false
     default: {}
     properties:
-      limiter:
-        enum: [minmod, vanleer, mc, none]
-        default: minmod
-      rk_order:
-        enum: [1, 2, 3]
-        default: 2
-      cfl:
+      stride:
+        description: Every stride-th FOM snapshot is a NIROM time level.
+        type: integer
+        minimum: 1
+        default: 1
+      cases:
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^[a-z0-9_]+$"
+        additionalProperties:
+          $ref: "#/$defs/nirom_case"
+        default: {a: {centering: mean, modes: [12]}, b: {centering: nomean, modes: [12]}}
+      sigma:
+        description: >-
+          Shape parameter rule of the Gaussian RBF (rombench.nirom.shape_parameter):
+          {rule: fixed, value: s}, {rule: mean_distance, factor: c} or
+          {rule: max_min_distance, factor: c}.
+        type: object
+        required: [rule]
+        properties:
+          rule:
+            enum: [fixed, mean_distance, max_min_distance]
+          value:
+            $ref: "#/$defs/positive_number"
+          factor:
+            $ref: "#/$defs/positive_number"
+        additionalProperties: false
+        default: {rule: mean_distance, factor: 1.0}
+      scaling:
+        description: Coefficient scaling before the RBF (none, std per variable, minmax per coefficient).
+        enum: [none, std, minmax]
+        default: std
+      ridge:
+        description: Ridge term lambda of (A + lambda I) w = y (0 in the paper).
         type: number
-        exclusiveMinimum: 0
-        maximum: 1
-        default: 0.4
-      backend:
-        description: numpy (the reference) or numba (the same fluxes compiled, faster).
-        enum: [numpy, numba]
-        default: numba
+        minimum: 0
+        default: 0.0
+      solver:
+        enum: [cholesky, lu]
+        default: cholesky
+      range_tol:
+        description: >-
+          A roll-out state outside the training inputs' range widened by this fraction of
+          its width stops the roll-out (null: no check).
+        type: [number, "null"]
+        minimum: 0
+        default: 0.5
+      probe:
+        description: Point (x, y) of the velocity time series (Fig. 13); null for none.
+        type: [array, "null"]
+        items:
+          type: number
+        minItems: 2
+        maxItems: 2
+        default: null
+      pod_cost:
+        description: Tables 3 and 4 (offline POD cost against modes and against snapshots).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          modes:
+            type: array
+            items: {type: integer, minimum: 1}
+            minItems: 1
+            default: [12, 18, 30]
+          snapshots:
+            type: array
+            items: {type: integer, minimum: 2}
+            minItems: 1
+            default: [50, 100, 200]
+          base_modes:
+            type: integer
+            minimum: 1
+            default: 12
+          base_snapshots:
+            type: integer
+            minimum: 2
+            default: 200
+      timing_repeats:
+        type: integer
+        minimum: 1
+        default: 7
 
   joint_law:
     description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
@@ -327,6 +389,13 @@ $defs:
             minimum: 0
             maximum: 0.5
             default: 0.25
+          solid_safety:
+            description: >-
+              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.3
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -342,6 +411,14 @@ $defs:
             description: Snapshots at t = 0, dt_out, 2 dt_out, ... t_end.
             $ref: "#/$defs/positive_number"
             default: 0.001
+      nirom:
+        $ref: "#/$defs/nirom_section"
+        default:
+          stride: 4
+          cases:
+            1a: {centering: mean, modes: [12, 18, 30]}
+            1b: {centering: nomean, modes: [12, 18, 30]}
+            1c: {centering: meanlast, modes: [12, 18, 30]}
       figure_times:
         description: Times of the field figure (paper Figs. 4-5 at 0.3 and 0.8).
         type: array
@@ -846,6 +923,13 @@ $defs:
             minimum: 0
             maximum: 0.5
             default: 0.25
+          solid_safety:
+            description: >-
+              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step); at 0.3 fast fragments near the borehole crossed a triangle in a few sub-steps and the contact inverted triangles on a reduced block.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.1
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -860,6 +944,16 @@ $defs:
           output_interval:
             $ref: "#/$defs/positive_number"
             default: 8.0e-4
+      nirom:
+        $ref: "#/$defs/nirom_section"
+        default:
+          cases:
+            2a: {centering: mean, modes: [100]}
+            2b: {centering: nomean, modes: [6, 12, 50]}
+            2c: {centering: nomean, modes: [24], train: [train_328, train_387, train_672, train_723],
+                 predict: test_465, figure_times: [0.12]}
+          probe: [1.5, 1.6333]
+          pod_cost: {modes: [6, 12, 50]}
       figure_times:
         type: array
         minItems: 1

@@ -417,70 +417,82 @@ def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
     return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
 
 
-def contact_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+#: Damping ratio of the contact dashpot: restitution exp(-pi xi / sqrt(1 - xi^2)) = 0.53
+#: for a single contact (Munjiza's Y code damps its contacts as well).
+CONTACT_DAMPING = 0.2
+
+
+def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
     """Frictionless node-to-triangle penalty between triangles not joined by a joint.
 
     A node inside another triangle (all barycentric coordinates positive) at depth ``d``
     below that triangle's nearest edge (normal ``n``, outward) is pushed out by
-    ``p d n`` (``p`` the joint penalty, per unit thickness), and the triangle's nodes take
-    ``-p d n`` with the node's barycentric weights, so momentum is conserved. Triangles
+    ``(p d - c w) n`` (``p`` the joint penalty, per unit thickness; ``w`` the normal
+    velocity of the node relative to the triangle's point under it, if velocities ``v``
+    are given; ``c = 2 xi sqrt(p m)`` with the node's mass ``m`` and ``xi =``
+    :data:`CONTACT_DAMPING`: without the dashpot, a node that crosses the middle of a
+    triangle in a fast impact is pushed out of the far edge and gains energy), and the
+    triangle's nodes take the opposite force with the node's barycentric weights, so
+    momentum is conserved. Triangles
     that share a vertex of the mesh never contact (a node of one sits on the other's
     corner, and the joints around the vertex hold them: a corner contact would fight the
     joints and feed energy into the body); pairs joined by a joint keep the joint's
     contact while broken. Held (``fixed``) triangles push but do not move. This is the
-    reference (all pairs, for small meshes and the tests); the numba backend bins the
-    triangles and finds the same pairs.
+    reference (candidate pairs by bounding box, node chunk by chunk); the numba backend
+    bins the triangles and finds the same pairs.
     """
     nt = solid.n_triangles
     P = x.reshape(nt, 3, 2)
-    excluded = np.zeros((3 * nt, nt), bool)
+    lo, hi = P.min(axis=1), P.max(axis=1)
     own = np.arange(3 * nt) // 3
-    excluded[np.arange(3 * nt), own] = True
-    for k in range(solid.touching.shape[1]):
-        other = solid.touching[own, k]
-        ok = other >= 0
-        excluded[np.flatnonzero(ok), other[ok]] = True
-    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
-    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    d = x[:, None, :] - P[None, :, 0, :]  # (nodes, triangles, 2)
-    l1 = (d[..., 0] * e2[:, 1] - d[..., 1] * e2[:, 0]) / det
-    l2 = (e1[:, 0] * d[..., 1] - e1[:, 1] * d[..., 0]) / det
-    lam = np.stack([1.0 - l1 - l2, l1, l2], -1)  # (nodes, triangles, 3)
-    inside = np.all(lam > 0.0, axis=-1) & ~excluded
     f = np.zeros_like(x)
-    for node, t in zip(*np.nonzero(inside)):
-        f_node, f_tri = _node_in_triangle(P[t], lam[node, t], solid.law.penalty)
-        f[node] += f_node
-        f[3 * t:3 * t + 3] += f_tri
+    for start in range(0, 3 * nt, 1024):  # candidate pairs by bounding box, in chunks
+        nodes = np.arange(start, min(start + 1024, 3 * nt))
+        xn = x[nodes]
+        box = ((xn[:, None, 0] > lo[None, :, 0]) & (xn[:, None, 0] < hi[None, :, 0])
+               & (xn[:, None, 1] > lo[None, :, 1]) & (xn[:, None, 1] < hi[None, :, 1]))
+        ni, t = np.nonzero(box)
+        node = nodes[ni]
+        keep = (t != own[node]) & ~np.any(solid.touching[own[node]] == t[:, None], axis=1)
+        node, t = node[keep], t[keep]
+        e1, e2 = P[t, 1] - P[t, 0], P[t, 2] - P[t, 0]
+        det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        d = x[node] - P[t, 0]
+        l1 = (d[:, 0] * e2[:, 1] - d[:, 1] * e2[:, 0]) / det
+        l2 = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
+        lam = np.stack([1.0 - l1 - l2, l1, l2], 1)
+        inside = np.all(lam > 0.0, axis=1)
+        node, t, lam = node[inside], t[inside], lam[inside]
+        if node.size == 0:
+            continue
+        edges = np.roll(P[t], -1, axis=1) - P[t]  # edge i runs from node i to node i + 1
+        length = np.linalg.norm(edges, axis=2)
+        depth = lam[:, [2, 0, 1]] * np.abs(det[inside])[:, None] / length  # opposite i + 2
+        i = np.argmin(depth, axis=1)
+        k = np.arange(node.size)
+        tangent = edges[k, i] / length[k, i, None]
+        n = np.stack([tangent[:, 1], -tangent[:, 0]], 1)  # outward (counter-clockwise)
+        w = np.zeros_like(n) if v is None else v[node] - np.einsum(
+            "ka,kad->kd", lam, v[3 * t[:, None] + np.arange(3)])
+        c = 2.0 * CONTACT_DAMPING * np.sqrt(solid.law.penalty * solid.mass[node])
+        force = (solid.law.penalty * depth[k, i] - c * np.sum(w * n, axis=1))[:, None] * n
+        np.add.at(f, node, force)
+        np.add.at(f, 3 * t[:, None] + np.arange(3), -lam[:, :, None] * force[:, None, :])
     return f
 
 
-def _node_in_triangle(Pt: np.ndarray, lam: np.ndarray, penalty: float):
-    """Penalty force on a node at barycentric ``lam`` inside triangle ``Pt`` and the
-    reactions on the triangle's nodes (see :func:`contact_forces`)."""
-    edges = np.roll(Pt, -1, axis=0) - Pt  # edge i runs from node i to node i + 1
-    length = np.linalg.norm(edges, axis=1)
-    area2 = abs(edges[0, 0] * edges[1, 1] - edges[0, 1] * edges[1, 0])
-    depth = lam[[2, 0, 1]] * area2 / length  # edge i is opposite node i + 2
-    i = int(np.argmin(depth))
-    t = edges[i] / length[i]
-    n = np.array([t[1], -t[0]])  # outward for counter-clockwise triangles
-    force = penalty * depth[i] * n
-    return force, -lam[:, None] * force[None, :]
-
-
-def internal_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
-    """Element plus joint (plus contact) forces (updates the joints' damage), by the
-    solid's backend."""
+def internal_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+    """Element plus joint (plus contact, damped with velocities ``v``) forces (updates the
+    joints' damage), by the solid's backend."""
     if solid.backend == "numba":
         from rombench.fom import fdem_kernels
 
-        f, bad = fdem_kernels.forces(solid, x)
+        f, bad = fdem_kernels.forces(solid, x, v)
         if bad >= 0:
             raise SolidStateError(f"triangle {bad} inverted or non-finite")
         return f
     f = element_forces(solid, x) + joint_forces(solid, x)
-    return f + contact_forces(solid, x) if solid.contact else f
+    return f + contact_forces(solid, x, v) if solid.contact else f
 
 
 def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
@@ -494,7 +506,7 @@ def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
 
 def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
     """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place)."""
-    f = internal_forces(solid, solid.x)
+    f = internal_forces(solid, solid.x, solid.v)
     if f_external is not None:
         f = f + f_external
     a = f / solid.mass[:, None]

@@ -141,7 +141,7 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
             f[p2, 1] -= T1
 
 
-def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
+def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarray, int]:
     """Element plus joint forces of ``solid`` at ``x``, and the first inverted triangle."""
     f = np.zeros_like(x)
     lam, mu = solid.material.lame
@@ -152,12 +152,16 @@ def forces(solid, x: np.ndarray) -> tuple[np.ndarray, int]:
                  law.tensile_strength, law.cohesion, math.tan(math.radians(law.friction_angle_deg)),
                  law.fracture_energy, factor, solid.breakable, f)
     if solid.contact:
-        contact_forces(x, solid.touching, solid.law.penalty, f)
+        from rombench.fom.fdem import CONTACT_DAMPING
+
+        damping = 0.0 if v is None else CONTACT_DAMPING
+        contact_forces(x, np.zeros_like(x) if v is None else v, solid.mass, solid.touching,
+                       solid.law.penalty, damping, f)
     return f, bad
 
 
 @njit(cache=True)
-def contact_forces(x, touching, penalty, f):
+def contact_forces(x, v, mass, touching, penalty, damping, f):
     """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``.
 
     Broad phase: triangles binned by their bounding boxes on a square lattice of the
@@ -248,7 +252,12 @@ def contact_forces(x, touching, penalty, f):
             qx = x[3 * t + (bi + 1) % 3, 0] - x[3 * t + bi, 0]
             qy = x[3 * t + (bi + 1) % 3, 1] - x[3 * t + bi, 1]
             ln = math.sqrt(qx * qx + qy * qy)
-            fx, fy = penalty * best * qy / ln, -penalty * best * qx / ln
+            nx, ny = qy / ln, -qx / ln
+            wx = v[node, 0] - (l0 * v[3 * t, 0] + l1 * v[3 * t + 1, 0] + l2 * v[3 * t + 2, 0])
+            wy = v[node, 1] - (l0 * v[3 * t, 1] + l1 * v[3 * t + 1, 1] + l2 * v[3 * t + 2, 1])
+            c = 2.0 * damping * math.sqrt(penalty * mass[node])
+            fn = penalty * best - c * (wx * nx + wy * ny)
+            fx, fy = fn * nx, fn * ny
             f[node, 0] += fx
             f[node, 1] += fy
             f[3 * t, 0] -= l0 * fx

@@ -79,7 +79,7 @@ def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid
     return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),
                              scheme_from_config(cfg), eu.conservative(W0, gas), solid,
                              im.Coupling(solid, grid, c["relaxation_time"], c["samples"],
-                                         c["seal"], c["margin"]),
+                                         c["seal"], c["margin"], c["solid_safety"]),
                              output_times(cfg["time"]))
 
 

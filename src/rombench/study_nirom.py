@@ -1,0 +1,240 @@
+"""Pipeline stages of the [NIROM] study on the fluid scenes (immersed_wall, blasting).
+
+- :func:`pod_stage`: singular values of every variable under the three centerings (paper
+  Figs. 3, 8, 15, 18) and the offline POD cost against modes and snapshots (Tables 3, 4).
+- :func:`case_stage`: one case (a centering, its basis sizes, training and predicted runs):
+  fit the POD-RBF NIROM ([NIROM] Algorithms 2-3, :mod:`rombench.nirom`), roll it out from
+  the predicted run's initial condition (Algorithm 4), and record errors over time, the
+  fields at the figure times, eq. (17) and the online cost per time level split as in
+  paper Table 2. A kernel that is numerically singular or a roll-out that leaves the
+  training range is a result, recorded with its message, not a crash.
+
+Every time level of the NIROM is every ``nirom.stride``-th FOM snapshot.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench import nirom as nr
+from rombench.metrics import relative_squared_errors
+from rombench.pod import CENTERINGS, pod
+from rombench.progress import progress
+from rombench.stages_fluid import read_fluid_snapshots, run_names
+from rombench.timing import Stopwatch, time_call
+
+log = logging.getLogger(__name__)
+
+VARIABLES = ("velocity", "pressure", "density", "solid_fraction")
+
+
+def scene_runs(scene_cfg: dict) -> list[str]:
+    """Run names in the order of the snapshot file's ``/run`` numbers."""
+    return run_names(scene_cfg) if "runs" in scene_cfg else ["base"]
+
+
+def trajectory(snaps: io.Snapshots, scene_cfg: dict, run: str) -> dict[str, np.ndarray]:
+    """``{variable: (levels, values)}`` of one run, every ``stride``-th snapshot."""
+    names = scene_runs(scene_cfg)
+    if run not in names:
+        raise ValueError(f"{scene_cfg.get('scene', 'scene')}: no run {run!r}; runs are {names}")
+    rows = np.flatnonzero(snaps.run == names.index(run))[:: scene_cfg["nirom"]["stride"]]
+    return {v: snaps.fields[v][rows] for v in VARIABLES}
+
+
+def level_times(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
+    rows = np.flatnonzero(snaps.run == scene_runs(scene_cfg).index(run))
+    return snaps.time[rows][:: scene_cfg["nirom"]["stride"]]
+
+
+def fom_cost_per_level(snaps: io.Snapshots, scene_cfg: dict, run: str) -> float:
+    """FOM CPU seconds per NIROM time level of ``run`` (from the FOM job's own timing)."""
+    k = scene_runs(scene_cfg).index(run)
+    n_out = int(np.count_nonzero(snaps.run == k)) - 1
+    return float(snaps.extra["cpu_s"][k]) / n_out * scene_cfg["nirom"]["stride"]
+
+
+# ----------------------------------------------------------------------------- POD stage
+
+
+def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> Path:
+    """Energies of every variable and centering on the figure run; POD cost tables."""
+    snaps = read_fluid_snapshots(snapshots_path, scene_cfg)
+    run = scene_cfg.get("figure_run", "base")
+    traj = trajectory(snaps, scene_cfg, run)
+    n = next(iter(traj.values())).shape[0]
+    data: dict[str, np.ndarray] = {}
+    for v in VARIABLES:
+        for c in CENTERINGS:
+            data[f"energies/{v}/{c}"] = pod(traj[v], c).energies
+    cost = scene_cfg["nirom"]["pod_cost"]
+    reps = scene_cfg["nirom"]["timing_repeats"]
+
+    def all_variables(m: int, k: int) -> None:
+        for v in VARIABLES:
+            pod(traj[v][:k], "mean", max_modes=m)
+
+    rows = []
+    base_k = min(cost["base_snapshots"], n)
+    for m in cost["modes"]:
+        _, t = time_call(all_variables, m, base_k, repeats=reps, threads=1)
+        rows.append({"table": "modes", "modes": m, "snapshots": base_k, "cpu_s": t.cpu_s,
+                     "wall_s": t.wall_s})
+    for k in cost["snapshots"]:
+        if k > n:
+            log.warning("pod_cost: %d snapshots asked, the run has %d levels; skipped", k, n)
+            continue
+        _, t = time_call(all_variables, cost["base_modes"], k, repeats=reps, threads=1)
+        rows.append({"table": "snapshots", "modes": cost["base_modes"], "snapshots": k,
+                     "cpu_s": t.cpu_s, "wall_s": t.wall_s})
+    table = pd.DataFrame(rows)
+    table["values_per_variable"] = snaps.fields["pressure"].shape[1]
+    table["threads"] = 1
+    out = Path(out)
+    _write_h5(out, data)
+    io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
+    return out
+
+
+def _write_h5(path: Path, data: dict[str, np.ndarray], attrs: dict | None = None,
+              may_be_nan: tuple[str, ...] = ()) -> None:
+    """Write datasets atomically; every one must be finite except those whose last path
+    component is in ``may_be_nan`` (NaN there, never inf)."""
+    for name, a in data.items():
+        a = np.asarray(a)
+        ok = np.isfinite(a) | (np.isnan(a) if name.rsplit("/", 1)[-1] in may_be_nan else False)
+        if a.dtype.kind in "fc" and not np.all(ok):
+            raise ValueError(f"{path}: dataset {name} is not finite")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    with h5py.File(tmp, "w") as h5:
+        for name, a in data.items():
+            h5.create_dataset(name, data=a)
+        for k, v in (attrs or {}).items():
+            h5.attrs[k] = v
+    tmp.replace(path)
+
+
+# ----------------------------------------------------------------------------- case stage
+
+
+def _speed(velocity: np.ndarray) -> np.ndarray:
+    v = velocity.reshape(*velocity.shape[:-1], -1, 2)
+    return np.hypot(v[..., 0], v[..., 1])
+
+
+def probe_cell(snaps: io.Snapshots, point) -> int:
+    """The cell whose centre is nearest ``point``."""
+    return int(np.argmin(np.sum((snaps.mesh_points - np.asarray(point)) ** 2, axis=1)))
+
+
+def fit_case(scene_cfg: dict, trajectories: list[dict], centering: str, modes: int
+             ) -> tuple[nr.NIROM, float]:
+    """The NIROM of one case and basis size, and its offline CPU time (POD + RBF fit)."""
+    s = scene_cfg["nirom"]
+    with Stopwatch(threads=1) as sw:
+        model = nr.fit_nirom(trajectories, centering, modes, s["sigma"], s["scaling"],
+                             s["ridge"], s["solver"], s["range_tol"])
+    return model, sw.cpu_s
+
+
+def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str | Path
+               ) -> Path:
+    """Run case ``case`` of ``scene_cfg['nirom']['cases']`` for all its basis sizes.
+
+    Writes ``out`` (HDF5: per basis size the pressure RMSE and correlation per level, the
+    FOM and NIROM pressure and speed at the figure times, the probe's speed series) and the
+    metrics rows beside it (``.csv``, DESIGN.md's long format).
+    """
+    s = scene_cfg["nirom"]
+    spec = s["cases"][case]
+    snaps = read_fluid_snapshots(snapshots_path, scene_cfg)
+    train = [trajectory(snaps, scene_cfg, r) for r in spec["train"]]
+    truth = trajectory(snaps, scene_cfg, spec["predict"])
+    times = level_times(snaps, scene_cfg, spec["predict"])
+    n_levels = times.size - 1
+    initial = {v: truth[v][0] for v in VARIABLES}
+    fig_times = spec.get("figure_times") or scene_cfg["figure_times"]
+    fig_levels = [int(np.argmin(np.abs(times - t))) for t in fig_times]
+    probe = s["probe"]
+    cell = probe_cell(snaps, probe) if probe is not None else None
+    split = "all" if spec["predict"] in spec["train"] else "heldout"
+    fom_level_s = fom_cost_per_level(snaps, scene_cfg, spec["predict"])
+    data: dict[str, np.ndarray] = {"time": times, "figure_levels": np.array(fig_levels)}
+    for k, lev in enumerate(fig_levels):
+        data[f"fom/pressure/{k}"] = truth["pressure"][lev]
+        data[f"fom/speed/{k}"] = _speed(truth["velocity"][lev])
+    if cell is not None:
+        data["fom/probe_speed"] = _speed(truth["velocity"])[:, cell]
+    rows, status = [], []
+    bar = progress(total=len(spec["modes"]), desc=f"NIROM case {case}", unit="basis")
+    for m in spec["modes"]:
+        bar.update(1)
+        base = {"scene": snaps.scene, "method": "nirom", "variant": f"{case}-{spec['centering']}",
+                "basis_size": m, "width": 0, "depth": 0, "fold": -1, "split": split,
+                "threads": 1, "device": "cpu"}
+        try:
+            model, offline_s = fit_case(scene_cfg, train, spec["centering"], m)
+        except (nr.RBFConditioningError, ValueError) as exc:
+            log.warning("case %s, %d modes: %s", case, m, exc)
+            status.append({"modes": m, "status": "fails", "level": -1, "message": str(exc)})
+            continue
+        failed_level, message = -1, ""
+        try:
+            states = model.rollout(initial, n_levels)
+        except nr.RolloutError as exc:
+            log.warning("case %s, %d modes: %s", case, m, exc)
+            states, failed_level, message = exc.states, exc.level, str(exc)
+        rom = model.reconstruct(states)
+        reached = states.shape[0]
+        g = f"modes_{m}"
+        p_rom, p_fom = rom["pressure"], truth["pressure"][:reached]
+        rmse = nr.rmse_over_time(p_rom, p_fom)
+        corr = nr.correlation_over_time(p_rom, p_fom)
+        data[f"{g}/rmse_pressure"] = rmse
+        data[f"{g}/corr_pressure"] = corr  # NaN where a field is constant
+        for k, lev in enumerate(fig_levels):
+            if lev < reached:
+                data[f"{g}/pressure/{k}"] = p_rom[lev]
+                data[f"{g}/speed/{k}"] = _speed(rom["velocity"][lev])
+        if cell is not None:
+            data[f"{g}/probe_speed"] = _speed(rom["velocity"])[:, cell]
+        re0 = nr.initial_errors(model, initial)
+        x0 = model.project(initial)
+        _, t_proj = time_call(model.project, initial, repeats=s["timing_repeats"], threads=1)
+        _, t_step = time_call(model.interpolate_step, x0, repeats=s["timing_repeats"], threads=1)
+        _, t_rec = time_call(model.reconstruct, x0, repeats=s["timing_repeats"], threads=1)
+        data[f"{g}/timing"] = np.array([offline_s, t_proj.cpu_s, t_step.cpu_s, t_rec.cpu_s])
+        data[f"{g}/condition_number"] = np.array([model.condition_number])
+        data[f"{g}/sigma"] = np.array([model.hypersurfaces.sigma])
+        status.append({"modes": m, "status": "ok" if failed_level < 0 else "leaves range",
+                       "level": failed_level, "message": message})
+        online = t_step.cpu_s + t_rec.cpu_s
+        e = relative_squared_errors(p_rom, p_fom)
+        errors = {"E_total_pressure": float(np.sqrt(e.sum())),
+                  "rmse_pressure_mean": float(rmse.mean()),
+                  "corr_pressure_min": float(np.nanmin(corr)) if np.isfinite(corr).any()
+                  else np.nan,
+                  **{f"re_initial_{v}": re0[v] for v in VARIABLES}}
+        for kind, value in errors.items():
+            rows.append({**base, "error": value, "error_kind": kind, "offline_s": offline_s,
+                         "online_s": online, "online_kind": "per_step", "n_eval": reached})
+        log.info("case %s, %d modes: cond %.3g, RMSE %.4g, %s; online %.3g s per level "
+                 "(FOM %.3g s)", case, m, model.condition_number, rmse.mean(),
+                 status[-1]["status"], online, fom_level_s)
+    bar.close()
+    out = Path(out)
+    _write_h5(out, data, {"fom_cpu_s_per_level": fom_level_s, "case": case,
+                          "grid_shape": snaps.extra["grid_shape"],
+                          "centering": spec["centering"]}, may_be_nan=("corr_pressure",))
+    table = pd.DataFrame(rows)
+    io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
+    io.atomic_write_text(out.with_name(f"{out.stem}_status.csv"),
+                         pd.DataFrame(status).to_csv(index=False))
+    return out
