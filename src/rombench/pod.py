@@ -118,6 +118,8 @@ def pod(
         energies = lam
         keep = lam > eigenvalue_rtol * lam[0]
         lam, phi = lam[keep], phi[:, keep]
+        if max_modes is not None:  # only the kept modes are formed and re-orthogonalised
+            lam, phi = lam[:max_modes], phi[:, :max_modes]
         sv = np.sqrt(lam)
         modes = (A @ phi) / sv
         Q, R = np.linalg.qr(modes)

@@ -77,10 +77,12 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent) -> None:
             key = f"modes_{m}/pressure/{k}"
             rom = data[key].reshape(ny, nx) if key in data else np.full_like(fom, np.nan)
             lo, hi = fom.min(), fom.max()
+            diff = rom - fom
+            a = np.nanmax(np.abs(diff)) if np.isfinite(diff).any() else 1.0
             for c, (img, title, kw) in enumerate((
                     (fom, f"FOM, t = {t:.3g}", {"vmin": lo, "vmax": hi}),
                     (rom, f"NIROM {m} modes", {"vmin": lo, "vmax": hi}),
-                    (rom - fom, "NIROM - FOM", {"cmap": "RdBu_r"}))):
+                    (diff, "NIROM - FOM", {"cmap": "RdBu_r", "vmin": -a, "vmax": a}))):
                 ax = axes[r, 3 * k + c]
                 im = ax.imshow(img, origin="lower", extent=extent, interpolation="nearest",
                                **({"cmap": "viridis"} | kw))
@@ -224,8 +226,10 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     part = (
         f"## {scene} ([NIROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots of {snaps.fields['pressure'].shape[1]} cells; "
-        f"NIROM time levels per case: {n_levels} (every {scene_cfg['nirom']['stride']}-th "
-        f"snapshot). RBF: sigma rule {scene_cfg['nirom']['sigma']}, scaling "
+        f"NIROM time levels per case: {n_levels} (one in "
+        f"{scene_cfg['nirom']['stride']} FOM snapshots). POD: "
+        f"{scene_cfg['nirom']['pod_method']}. RBF: sigma rule {scene_cfg['nirom']['sigma']}, "
+        f"scaling "
         f"{scene_cfg['nirom']['scaling']}, ridge {scene_cfg['nirom']['ridge']}. "
         f"CPU times on 1 thread.\n\n"
         f"### Roll-outs\n\n{mds}\n"

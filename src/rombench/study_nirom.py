@@ -78,7 +78,7 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
 
     def all_variables(m: int, k: int) -> None:
         for v in VARIABLES:
-            pod(traj[v][:k], "mean", max_modes=m)
+            pod(traj[v][:k], "mean", scene_cfg["nirom"]["pod_method"], max_modes=m)
 
     rows = []
     base_k = min(cost["base_snapshots"], n)
@@ -140,7 +140,8 @@ def fit_case(scene_cfg: dict, trajectories: list[dict], centering: str, modes: i
     s = scene_cfg["nirom"]
     with Stopwatch(threads=1) as sw:
         model = nr.fit_nirom(trajectories, centering, modes, s["sigma"], s["scaling"],
-                             s["ridge"], s["solver"], s["range_tol"])
+                             s["ridge"], s["solver"], s["range_tol"],
+                             pod_method=s["pod_method"])
     return model, sw.cpu_s
 
 

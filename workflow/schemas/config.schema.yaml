@@ -131,7 +131,10 @@ $defs:
         description: >-
           Shape parameter rule of the Gaussian RBF (rombench.nirom.shape_parameter):
           {rule: fixed, value: s}, {rule: mean_distance, factor: c} or
-          {rule: max_min_distance, factor: c}.
+          {rule: max_min_distance, factor: c}. Default: c = 1 times the largest
+          nearest-neighbour distance (on immersed_wall: cond(A) 3e3 to 9e3 and every
+          roll-out completes; the mean distance gives 1e11 and roll-outs that leave the
+          training range within 10 to 30 levels).
         type: object
         required: [rule]
         properties:
@@ -142,7 +145,7 @@ $defs:
           factor:
             $ref: "#/$defs/positive_number"
         additionalProperties: false
-        default: {rule: mean_distance, factor: 1.0}
+        default: {rule: max_min_distance, factor: 1.0}
       scaling:
         description: Coefficient scaling before the RBF (none, std per variable, minmax per coefficient).
         enum: [none, std, minmax]
@@ -155,6 +158,12 @@ $defs:
       solver:
         enum: [cholesky, lu]
         default: cholesky
+      pod_method:
+        description: >-
+          POD by the method of snapshots (eigenproblem of the n x n correlation matrix;
+          the cheap one when values >> snapshots) or a thin SVD (rombench.pod).
+        enum: [snapshots, svd]
+        default: snapshots
       range_tol:
         description: >-
           A roll-out state outside the training inputs' range widened by this fraction of

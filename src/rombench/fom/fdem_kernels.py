@@ -164,28 +164,31 @@ def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarra
 def contact_forces(x, v, mass, touching, penalty, damping, f):
     """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``.
 
-    Broad phase: triangles binned by their bounding boxes on a square lattice of the
-    largest triangle's size, restricted to the bounding box of the median-centred bulk
+    Broad phase: triangles binned by their bounding boxes on a square lattice (bins of
+    the median triangle's size, at most about 4 per triangle) over the median-centred bulk
     (triangles far outside, e.g. fragments that left the gas box, are skipped); each node
     tests the triangles of its bin.
     """
     nt = x.shape[0] // 3
     lo = np.empty((nt, 2))
     hi = np.empty((nt, 2))
-    size = 0.0
+    extent = np.empty(nt)
     for t in range(nt):
         for d in range(2):
             a, b, c = x[3 * t, d], x[3 * t + 1, d], x[3 * t + 2, d]
             lo[t, d] = min(a, b, c)
             hi[t, d] = max(a, b, c)
-            size = max(size, hi[t, d] - lo[t, d])
+        extent[t] = max(hi[t, 0] - lo[t, 0], hi[t, 1] - lo[t, 1])
+    size = np.median(extent)
     cx = np.median(0.5 * (lo[:, 0] + hi[:, 0]))
     cy = np.median(0.5 * (lo[:, 1] + hi[:, 1]))
     # the bulk: twice the distance from the median centre that holds 98 % of the triangles
     ext = np.sort(np.maximum(np.abs(0.5 * (lo[:, 0] + hi[:, 0]) - cx),
                              np.abs(0.5 * (lo[:, 1] + hi[:, 1]) - cy)))
     span = 2.0 * ext[min(nt - 1, int(0.98 * nt))] + 2.0 * size
-    n_bins = max(1, min(int(2.0 * span / size), 1024))
+    # bins of the median triangle's size (a larger triangle sits in every bin its box
+    # touches), at most about 4 per triangle
+    n_bins = max(1, min(int(2.0 * span / size), int(2.0 * math.sqrt(nt)) + 1))
     h = 2.0 * span / n_bins
     x0, y0 = cx - span, cy - span
     # count, then fill the bins (CSR)
@@ -220,15 +223,7 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
         b = j * n_bins + i
         for k in range(start[b], start[b + 1]):
             t = members[k]
-            if t == own:
-                continue
-            skip = False
-            for q in range(touching.shape[1]):
-                if touching[own, q] == t:
-                    skip = True
-            if skip:
-                continue
-            if px <= lo[t, 0] or px >= hi[t, 0] or py <= lo[t, 1] or py >= hi[t, 1]:
+            if t == own or px <= lo[t, 0] or px >= hi[t, 0] or py <= lo[t, 1] or py >= hi[t, 1]:
                 continue
             ax, ay = x[3 * t, 0], x[3 * t, 1]
             e1x, e1y = x[3 * t + 1, 0] - ax, x[3 * t + 1, 1] - ay
@@ -238,6 +233,12 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
             l2 = (e1x * (py - ay) - e1y * (px - ax)) / det
             l0 = 1.0 - l1 - l2
             if l0 <= 0.0 or l1 <= 0.0 or l2 <= 0.0:
+                continue
+            skip = False  # the cheap tests first: few candidates get this far
+            for q in range(touching.shape[1]):
+                if touching[own, q] == t:
+                    skip = True
+            if skip:
                 continue
             area2 = abs(det)
             best, bi = 1e300, 0
