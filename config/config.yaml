@@ -120,7 +120,8 @@ scenes:
   blasting:                               # [NIROM] case 2: rock blasting (SI units)
     methods: [pod, nirom]
     domain: {width: 3.0, height: 3.0}     # STUDY.md: our reading (a 2 m block in a 3 m box)
-    grid: {nx: 220, ny: 220}              # ours: 48400 cells (paper: 48600 nodes)
+    grid: {nx: 66, ny: 66}                # ours, reduced: 4356 cells (paper: 48600 nodes; 220 x 220
+                                          # is the paper-size grid, hours per run: see the README)
     gas: {gamma: 1.4, gas_constant: 287.05, viscosity: 0.1, prandtl: 0.72}  # paper: viscosity 0.1 Pa s
     ambient: {pressure: 101325.0, temperature: 273.15}     # paper
     borehole: {radius: 0.2, temperature: 1000.0}           # paper
@@ -137,8 +138,8 @@ scenes:
     boundaries: {left: open, right: open, bottom: open, top: open}   # ours: the gas leaves the box
     rock:
       half_width: 1.0
-      n_around: 180                       # ours: O-grid 180 x 45 quads, 16200 triangles (paper: 16200)
-      n_radial: 45
+      n_around: 48                        # ours, reduced: O-grid 48 x 12 quads, 1152 triangles
+      n_radial: 12                        # (paper: 16200 = our 180 x 45)
       density: 2340.0                     # paper
       youngs_modulus: 2.65e+10            # paper (our reading)
       poisson_ratio: 0.25                 # ours

@@ -11,7 +11,7 @@ Offline ([NIROM] Algorithms 2-3):
 
    - ``none``: as they are;
    - ``std``: each variable's coefficients divided by one scalar, the standard deviation of
-     all its training coefficients (a blast's pressure coefficients are orders of magnitude
+     all its training coefficients (1 if they do not vary) (a blast's pressure coefficients are orders of magnitude
      above the velocity ones, and the RBF measures Euclidean distances on ``x``);
    - ``minmax``: each coefficient mapped affinely so its training values span [-1, 1]
      (a coefficient that is constant in training is only shifted to 0).
@@ -178,11 +178,14 @@ def per_variable_pod(
     centering: str,
     modes: int | Mapping[str, int] | None,
     method: str = "svd",
+    cap: bool = False,
 ) -> dict[str, PODBasis]:
     """One POD basis per variable ([NIROM] Algorithm 2) from all snapshots of all runs.
 
     ``modes``: one count for every variable, a count per variable, or ``None`` for all
-    non-zero modes. Asking for more modes than the snapshots have is an error.
+    non-zero modes. Asking for more modes than the snapshots have is an error, unless
+    ``cap``: then a variable keeps the modes it has (none for a field that does not change,
+    e.g. a solid fraction under ``mean``: its reconstruction is its mean).
     """
     if centering not in CENTERINGS:
         raise ValueError(f"centering must be one of {CENTERINGS}, got {centering!r}")
@@ -194,10 +197,12 @@ def per_variable_pod(
         basis = pod(np.vstack([t[v] for t in trajs]), centering, method)
         l = counts[v]
         if l is not None:
-            if l > basis.size:
+            if l > basis.size and not cap:
                 raise ValueError(f"variable {v!r}: {l} modes asked, the snapshots have only "
                                  f"{basis.size} non-zero modes")
-            basis = basis.truncate(l)
+            l = min(l, basis.size)
+            basis = PODBasis(basis.modes[:, :l], basis.singular_values[:l], basis.shift,
+                             basis.centering, basis.energies)
         bases[v] = basis
     return bases
 
@@ -244,15 +249,15 @@ def fit_scaling(coefficients: Mapping[str, np.ndarray], kind: str) -> Coefficien
         raise ValueError(f"scaling must be one of {SCALINGS}, got {kind!r}")
     offsets, scales = [], []
     for v, c in coefficients.items():
+        if np.shape(c)[-1] == 0:  # a variable without modes (per_variable_pod's cap)
+            continue
         c = _check_2d_points(c, f"coefficients of {v!r}")
         if kind == "none":
             offsets.append(np.zeros(c.shape[1]))
             scales.append(np.ones(c.shape[1]))
         elif kind == "std":
             s = float(np.std(c))
-            if not s > 0:
-                raise ValueError(f"scaling 'std': the training coefficients of {v!r} are all "
-                                 f"equal (standard deviation 0)")
+            s = s if s > 0 else 1.0  # a field that does not change (e.g. a still solid)
             offsets.append(np.zeros(c.shape[1]))
             scales.append(np.full(c.shape[1], s))
         else:
@@ -260,7 +265,8 @@ def fit_scaling(coefficients: Mapping[str, np.ndarray], kind: str) -> Coefficien
             half = (hi - lo) / 2
             offsets.append((hi + lo) / 2)
             scales.append(np.where(half > 0, half, 1.0))
-    return CoefficientScaling(kind, np.concatenate(offsets), np.concatenate(scales))
+    return CoefficientScaling(kind, np.concatenate([np.zeros(0), *offsets]),
+                              np.concatenate([np.zeros(0), *scales]))
 
 
 # -------------------------------------------------------------------------- RBF surfaces
@@ -532,6 +538,7 @@ def fit_nirom(
     range_tol: float | None = DEFAULT_RANGE_TOL,
     condition_limit: float = CONDITION_LIMIT,
     pod_method: str = "svd",
+    cap_modes: bool = False,
 ) -> NIROM:
     """Offline stage ([NIROM] Algorithms 2-3) on one trajectory ``{variable: (n_levels,
     n_values)}`` or several (case 2c). ``sigma`` is a rule of :func:`shape_parameter`."""
@@ -545,7 +552,7 @@ def fit_nirom(
         if n < 2:
             raise ValueError(f"trajectory {k} has {n} level(s): at least 2 are needed to train "
                              f"the hypersurfaces")
-    bases = per_variable_pod(trajs, centering, modes, pod_method)
+    bases = per_variable_pod(trajs, centering, modes, pod_method, cap_modes)
     coeffs = [{v: b.project(t[v]) for v, b in bases.items()} for t in trajs]
     scaler = fit_scaling({v: np.vstack([c[v] for c in coeffs]) for v in bases}, scaling)
     states = [scaler.apply(np.hstack([c[v] for v in bases])) for c in coeffs]

@@ -141,7 +141,7 @@ def fit_case(scene_cfg: dict, trajectories: list[dict], centering: str, modes: i
     with Stopwatch(threads=1) as sw:
         model = nr.fit_nirom(trajectories, centering, modes, s["sigma"], s["scaling"],
                              s["ridge"], s["solver"], s["range_tol"],
-                             pod_method=s["pod_method"])
+                             pod_method=s["pod_method"], cap_modes=True)
     return model, sw.cpu_s
 
 
@@ -213,6 +213,7 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
         _, t_rec = time_call(model.reconstruct, x0, repeats=s["timing_repeats"], threads=1)
         data[f"{g}/timing"] = np.array([offline_s, t_proj.cpu_s, t_step.cpu_s, t_rec.cpu_s])
         data[f"{g}/condition_number"] = np.array([model.condition_number])
+        data[f"{g}/modes_per_variable"] = np.array([model.bases[v].size for v in VARIABLES])
         data[f"{g}/sigma"] = np.array([model.hypersurfaces.sigma])
         status.append({"modes": m, "status": "ok" if failed_level < 0 else "leaves range",
                        "level": failed_level, "message": message})
