@@ -41,7 +41,7 @@ def study(tmp_path_factory):
 
 
 def test_a_full_basis_rolls_out_the_training_run(study):
-    cfg, d, snapshots, _, cases = study
+    cfg, _, snapshots, _, cases = study
     with h5py.File(cases["b"]) as h5:
         rmse = h5["modes_25/rmse_pressure"][()]
         assert rmse.size == 26
@@ -66,7 +66,7 @@ def test_a_singular_kernel_is_recorded_with_its_remedy(study):
 
 
 def test_report_writes_tables_figures_and_summary(study, tmp_path):
-    cfg, d, snapshots, pod, cases = study
+    cfg, _, snapshots, pod, cases = study
     inputs = {"snapshots": snapshots, "pod": pod, **{f"case_{c}": p for c, p in cases.items()}}
     names = ["metrics", "fig_singular_values", "fig_rmse_correlation", "table1", "table2",
              "table3", "table4", "status", "summary_part", "fig_fields_a", "fig_fields_b"]

@@ -59,7 +59,7 @@ def main() -> None:
     for scene, (n_values, mode_list) in SIZES.items():
         traj = trajectory(n_values, 201)
 
-        def all_variables(method, m, k):
+        def all_variables(method, m, k, traj=traj):
             for v in VARIABLES:
                 pod(traj[v][:k], "mean", method, max_modes=m)
 
