@@ -69,7 +69,7 @@ def test_report_writes_tables_figures_and_summary(study, tmp_path):
     cfg, _, snapshots, pod, cases = study
     inputs = {"snapshots": snapshots, "pod": pod, **{f"case_{c}": p for c, p in cases.items()}}
     names = ["metrics", "fig_singular_values", "fig_rmse_correlation", "table1", "table2",
-             "table3", "table4", "status", "summary_part", "fig_fields_a", "fig_fields_b"]
+             "table3", "table4", "status", "summary_part", "fig_fields_a", "fig_fields_b", "fig_speed_a", "fig_speed_b"]
     ext = {"metrics": ".csv", "summary_part": ".md"}
     outputs = {n: tmp_path / f"{n}{ext.get(n, '.csv' if n.startswith(('table', 'status')) else '.png')}"
                for n in names}

@@ -60,9 +60,10 @@ def singular_values_figure(energies: dict, scene: str, path) -> None:
     save_figure(fig, path)
 
 
-def fields_figure(case: str, data: dict, attrs: dict, path, extent) -> None:
-    """FOM, NIROM and their difference (pressure) at the case's figure times, one row per
-    basis size ([NIROM] Figs. 4-5, 9-11, 19-23)."""
+def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str = "pressure"
+                  ) -> None:
+    """FOM, NIROM and their difference (``pressure`` or ``speed``) at the case's figure
+    times, one row per basis size ([NIROM] Figs. 4-5, 9-11, 19-23)."""
     ny, nx = (int(n) for n in attrs["grid_shape"])
     levels = data["figure_levels"]
     sizes = _basis_sizes(data)
@@ -73,8 +74,8 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent) -> None:
                              figsize=(w * 3 * len(levels), 0.9 + len(sizes) * (w * aspect + 0.7)))
     for r, m in enumerate(sizes):
         for k, t in enumerate(times):
-            fom = data[f"fom/pressure/{k}"].reshape(ny, nx)
-            key = f"modes_{m}/pressure/{k}"
+            fom = data[f"fom/{field}/{k}"].reshape(ny, nx)
+            key = f"modes_{m}/{field}/{k}"
             rom = data[key].reshape(ny, nx) if key in data else np.full_like(fom, np.nan)
             lo, hi = fom.min(), fom.max()
             diff = rom - fom
@@ -91,7 +92,8 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent) -> None:
                              fontsize=8)
                 ax.set_xticks([])
                 ax.set_yticks([])
-    fig.suptitle(f"case {case} ({attrs['centering']}): pressure, FOM against NIROM")
+    label = "|velocity|" if field == "speed" else field
+    fig.suptitle(f"case {case} ({attrs['centering']}): {label}, FOM against NIROM")
     save_figure(fig, path)
 
 
@@ -209,6 +211,7 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     singular_values_figure(energies, scene, outputs["fig_singular_values"])
     for c, (data, attrs) in cases.items():
         fields_figure(c, data, attrs, outputs[f"fig_fields_{c}"], extent)
+        fields_figure(c, data, attrs, outputs[f"fig_speed_{c}"], extent, "speed")
     rmse_correlation_figure(cases, scene, outputs["fig_rmse_correlation"])
     probe = scene_cfg["nirom"]["probe"]
     if probe is not None:
@@ -238,7 +241,7 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
         f"### Table 3: offline POD CPU time against modes (s, all four variables)\n\n{md3}\n"
         f"### Table 4: offline POD CPU time against snapshots (s)\n\n{md4}\n"
         f"Figures ({PAPER_FIGURES[scene]}): `{scene}/figures/` (singular_values, "
-        f"nirom_fields_*, pressure_rmse_correlation"
+        f"nirom_fields_* (pressure), nirom_speed_*, pressure_rmse_correlation"
         f"{', probe_speed' if probe is not None else ''}).\n"
     )
     io.atomic_write_text(outputs["summary_part"], part)

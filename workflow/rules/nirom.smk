@@ -37,7 +37,9 @@ def nirom_outputs(scene):
         "status": f"{base}/tables/rollout_status.csv",
         "summary_part": f"{base}/summary_part.md",
     }
-    out.update({f"fig_fields_{c}": f"{base}/figures/nirom_fields_{c}.png" for c in nirom_cases(scene)})
+    for c in nirom_cases(scene):
+        out[f"fig_fields_{c}"] = f"{base}/figures/nirom_fields_{c}.png"
+        out[f"fig_speed_{c}"] = f"{base}/figures/nirom_speed_{c}.png"
     if scene_cfg(scene)["nirom"]["probe"] is not None:
         out["fig_probe"] = f"{base}/figures/probe_speed.png"
     return out
