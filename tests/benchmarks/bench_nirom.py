@@ -32,15 +32,15 @@ SIZES = {"immersed_wall": (7500, (12, 18, 30)), "blasting": (48600, (6, 12, 50))
 
 
 def trajectory(n_values: int, n_levels: int, seed: int = 0) -> dict[str, np.ndarray]:
-    """Travelling, decaying waves: a spectrum that decays like a shock tube's."""
+    """Per variable, 60 smooth spatial modes with random-walk amplitudes decaying like
+    0.9^j: rank 60 in time, a decaying spectrum."""
     rng = np.random.default_rng(seed)
     x = np.linspace(0.0, 1.0, n_values)
-    t = np.linspace(0.0, 1.0, n_levels)[:, None]
     out = {}
     for v in VARIABLES:
-        k = rng.uniform(2, 8, size=6)
-        field = sum(np.exp(-(j + 1) * t) * np.sin(2 * np.pi * kj * (x - 0.3 * t) + j)
-                    for j, kj in enumerate(k))
+        shapes = np.sin(np.pi * np.arange(1, 61)[:, None] * x + rng.uniform(0, 1, (60, 1)))
+        walk = np.cumsum(rng.normal(size=(n_levels, 60)), axis=0) * 0.9 ** np.arange(60)
+        field = walk @ shapes
         out[v] = np.repeat(field, 2, axis=1) if v == "velocity" else field
     return out
 
@@ -71,8 +71,10 @@ def main() -> None:
                 _, t = time_call(all_variables, method, 12, k, repeats=3, threads=1)
                 add(f"pod_{method}_vs_snapshots", scene, n_values, 12, k, t)
         for m in mode_list:
-            model = nr.fit_nirom(traj, "nomean", m, {"rule": "max_min_distance", "factor": 1.0},
-                                 "std", pod_method="snapshots", range_tol=None)
+            # the ridge only keeps the kernel of these smooth synthetic states solvable; a
+            # time level costs the same with or without it
+            model = nr.fit_nirom(traj, "nomean", m, {"rule": "mean_distance", "factor": 0.1},
+                                 "std", ridge=1e-3, pod_method="snapshots", range_tol=None)
             initial = {v: traj[v][0] for v in VARIABLES}
             x0 = model.project(initial)
             for what, fn, arg in (("online_projection", model.project, initial),

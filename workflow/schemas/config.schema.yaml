@@ -131,10 +131,12 @@ $defs:
         description: >-
           Shape parameter rule of the Gaussian RBF (rombench.nirom.shape_parameter):
           {rule: fixed, value: s}, {rule: mean_distance, factor: c} or
-          {rule: max_min_distance, factor: c}. Default: c = 1 times the largest
-          nearest-neighbour distance (on immersed_wall: cond(A) 3e3 to 9e3 and every
-          roll-out completes; the mean distance gives 1e11 and roll-outs that leave the
-          training range within 10 to 30 levels).
+          {rule: max_min_distance, factor: c}. Default: 0.1 times the mean pairwise
+          distance of the training states (cond(A) 1 to 1e8 on both scenes and every
+          reconstructive roll-out completes; factor 1 gives cond 1e11 to 1e12 and
+          roll-outs that leave the training range within 10 to 30 levels; the largest
+          nearest-neighbour distance works on immersed_wall but not on blasting, whose
+          states crowd at late times).
         type: object
         required: [rule]
         properties:
@@ -145,7 +147,7 @@ $defs:
           factor:
             $ref: "#/$defs/positive_number"
         additionalProperties: false
-        default: {rule: max_min_distance, factor: 1.0}
+        default: {rule: mean_distance, factor: 0.1}
       scaling:
         description: Coefficient scaling before the RBF (none, std per variable, minmax per coefficient).
         enum: [none, std, minmax]
