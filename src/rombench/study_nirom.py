@@ -145,6 +145,46 @@ def fit_case(scene_cfg: dict, trajectories: list[dict], centering: str, modes: i
     return model, sw.cpu_s
 
 
+def _evaluate(model: nr.NIROM, initial: dict, truth: dict, fig_levels: list[int],
+              cell: int | None, repeats: int) -> tuple[dict, dict, list, dict]:
+    """Roll out one model from ``initial`` against ``truth``: its datasets, its errors
+    (metrics.csv kinds), its online timing (projection, one step, reconstruction) and
+    how the roll-out ended."""
+    n_levels = truth["pressure"].shape[0] - 1
+    outcome = {"status": "ok", "level": -1, "message": ""}
+    try:
+        states = model.rollout(initial, n_levels)
+    except nr.RolloutError as exc:
+        log.warning("%s", exc)
+        states = exc.states
+        outcome = {"status": "leaves range", "level": exc.level, "message": str(exc)}
+    rom = model.reconstruct(states)
+    reached = states.shape[0]
+    p_rom, p_fom = rom["pressure"], truth["pressure"][:reached]
+    rmse = nr.rmse_over_time(p_rom, p_fom)
+    corr = nr.correlation_over_time(p_rom, p_fom)  # NaN where a field is constant
+    entries = {"rmse_pressure": rmse, "corr_pressure": corr,
+               "condition_number": np.array([model.condition_number]),
+               "modes_per_variable": np.array([model.bases[v].size for v in VARIABLES]),
+               "sigma": np.array([model.hypersurfaces.sigma])}
+    for k, lev in enumerate(fig_levels):
+        if lev < reached:
+            entries[f"pressure/{k}"] = p_rom[lev]
+            entries[f"speed/{k}"] = _speed(rom["velocity"][lev])
+    if cell is not None:
+        entries["probe_speed"] = _speed(rom["velocity"])[:, cell]
+    re0 = nr.initial_errors(model, initial)
+    errors = {"E_total_pressure": float(np.sqrt(relative_squared_errors(p_rom, p_fom).sum())),
+              "rmse_pressure_mean": float(rmse.mean()),
+              "corr_pressure_min": float(np.nanmin(corr)) if np.isfinite(corr).any() else np.nan,
+              **{f"re_initial_{v}": re0[v] for v in VARIABLES}}
+    x0 = model.project(initial)
+    timing = [time_call(fn, arg, repeats=repeats, threads=1)[1].cpu_s
+              for fn, arg in ((model.project, initial), (model.interpolate_step, x0),
+                              (model.reconstruct, x0))]
+    return entries, errors, timing, outcome
+
+
 def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str | Path
                ) -> Path:
     """Run case ``case`` of ``scene_cfg['nirom']['cases']`` for all its basis sizes.
@@ -159,7 +199,6 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
     train = [trajectory(snaps, scene_cfg, r) for r in spec["train"]]
     truth = trajectory(snaps, scene_cfg, spec["predict"])
     times = level_times(snaps, scene_cfg, spec["predict"])
-    n_levels = times.size - 1
     initial = {v: truth[v][0] for v in VARIABLES}
     fig_times = spec.get("figure_times") or scene_cfg["figure_times"]
     fig_levels = [int(np.argmin(np.abs(times - t))) for t in fig_times]
@@ -177,59 +216,26 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
     bar = progress(total=len(spec["modes"]), desc=f"NIROM case {case}", unit="basis")
     for m in spec["modes"]:
         bar.update(1)
-        base = {"scene": snaps.scene, "method": "nirom", "variant": f"{case}-{spec['centering']}",
-                "basis_size": m, "width": 0, "depth": 0, "fold": -1, "split": split,
-                "threads": 1, "device": "cpu"}
         try:
             model, offline_s = fit_case(scene_cfg, train, spec["centering"], m)
-        except (nr.RBFConditioningError, ValueError) as exc:
+        except nr.RBFConditioningError as exc:
             log.warning("case %s, %d modes: %s", case, m, exc)
             status.append({"modes": m, "status": "fails", "level": -1, "message": str(exc)})
             continue
-        failed_level, message = -1, ""
-        try:
-            states = model.rollout(initial, n_levels)
-        except nr.RolloutError as exc:
-            log.warning("case %s, %d modes: %s", case, m, exc)
-            states, failed_level, message = exc.states, exc.level, str(exc)
-        rom = model.reconstruct(states)
-        reached = states.shape[0]
-        g = f"modes_{m}"
-        p_rom, p_fom = rom["pressure"], truth["pressure"][:reached]
-        rmse = nr.rmse_over_time(p_rom, p_fom)
-        corr = nr.correlation_over_time(p_rom, p_fom)
-        data[f"{g}/rmse_pressure"] = rmse
-        data[f"{g}/corr_pressure"] = corr  # NaN where a field is constant
-        for k, lev in enumerate(fig_levels):
-            if lev < reached:
-                data[f"{g}/pressure/{k}"] = p_rom[lev]
-                data[f"{g}/speed/{k}"] = _speed(rom["velocity"][lev])
-        if cell is not None:
-            data[f"{g}/probe_speed"] = _speed(rom["velocity"])[:, cell]
-        re0 = nr.initial_errors(model, initial)
-        x0 = model.project(initial)
-        _, t_proj = time_call(model.project, initial, repeats=s["timing_repeats"], threads=1)
-        _, t_step = time_call(model.interpolate_step, x0, repeats=s["timing_repeats"], threads=1)
-        _, t_rec = time_call(model.reconstruct, x0, repeats=s["timing_repeats"], threads=1)
-        data[f"{g}/timing"] = np.array([offline_s, t_proj.cpu_s, t_step.cpu_s, t_rec.cpu_s])
-        data[f"{g}/condition_number"] = np.array([model.condition_number])
-        data[f"{g}/modes_per_variable"] = np.array([model.bases[v].size for v in VARIABLES])
-        data[f"{g}/sigma"] = np.array([model.hypersurfaces.sigma])
-        status.append({"modes": m, "status": "ok" if failed_level < 0 else "leaves range",
-                       "level": failed_level, "message": message})
-        online = t_step.cpu_s + t_rec.cpu_s
-        e = relative_squared_errors(p_rom, p_fom)
-        errors = {"E_total_pressure": float(np.sqrt(e.sum())),
-                  "rmse_pressure_mean": float(rmse.mean()),
-                  "corr_pressure_min": float(np.nanmin(corr)) if np.isfinite(corr).any()
-                  else np.nan,
-                  **{f"re_initial_{v}": re0[v] for v in VARIABLES}}
-        for kind, value in errors.items():
-            rows.append({**base, "error": value, "error_kind": kind, "offline_s": offline_s,
-                         "online_s": online, "online_kind": "per_step", "n_eval": reached})
+        entries, errors, timing, outcome = _evaluate(model, initial, truth, fig_levels, cell,
+                                                     s["timing_repeats"])
+        data.update({f"modes_{m}/{k}": v for k, v in entries.items()})
+        data[f"modes_{m}/timing"] = np.array([offline_s, *timing])
+        status.append({"modes": m, **outcome})
+        base = {"scene": snaps.scene, "method": "nirom", "variant": f"{case}-{spec['centering']}",
+                "basis_size": m, "width": 0, "depth": 0, "fold": -1, "split": split,
+                "offline_s": offline_s, "online_s": timing[1] + timing[2],
+                "online_kind": "per_step", "threads": 1, "device": "cpu",
+                "n_eval": entries["rmse_pressure"].size}
+        rows += [{**base, "error": value, "error_kind": kind} for kind, value in errors.items()]
         log.info("case %s, %d modes: cond %.3g, RMSE %.4g, %s; online %.3g s per level "
-                 "(FOM %.3g s)", case, m, model.condition_number, rmse.mean(),
-                 status[-1]["status"], online, fom_level_s)
+                 "(FOM %.3g s)", case, m, model.condition_number, errors["rmse_pressure_mean"],
+                 outcome["status"], base["online_s"], fom_level_s)
     bar.close()
     out = Path(out)
     _write_h5(out, data, {"fom_cpu_s_per_level": fom_level_s, "case": case,
