@@ -23,6 +23,7 @@ include: "workflow/rules/fom.smk"
 include: "workflow/rules/grom.smk"
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/nirom.smk"
+include: "workflow/rules/stability.smk"
 
 
 rule all:

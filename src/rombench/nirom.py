@@ -11,7 +11,7 @@ Offline ([NIROM] Algorithms 2-3):
 
    - ``none``: as they are;
    - ``std``: each variable's coefficients divided by one scalar, the standard deviation of
-     all its training coefficients (1 if they do not vary) (a blast's pressure coefficients are orders of magnitude
+     all its training coefficients (1 if they do not vary beyond rounding) (a blast's pressure coefficients are orders of magnitude
      above the velocity ones, and the RBF measures Euclidean distances on ``x``);
    - ``minmax``: each coefficient mapped affinely so its training values span [-1, 1]
      (a coefficient that is constant in training is only shifted to 0).
@@ -257,14 +257,15 @@ def fit_scaling(coefficients: Mapping[str, np.ndarray], kind: str) -> Coefficien
             scales.append(np.ones(c.shape[1]))
         elif kind == "std":
             s = float(np.std(c))
-            s = s if s > 0 else 1.0  # a field that does not change (e.g. a still solid)
+            # a field that does not change (e.g. a still solid): its spread is rounding
+            s = s if s > 1e-12 * float(np.abs(c).max()) else 1.0
             offsets.append(np.zeros(c.shape[1]))
             scales.append(np.full(c.shape[1], s))
         else:
             lo, hi = c.min(axis=0), c.max(axis=0)
             half = (hi - lo) / 2
             offsets.append((hi + lo) / 2)
-            scales.append(np.where(half > 0, half, 1.0))
+            scales.append(np.where(half > 1e-12 * np.abs(c).max(axis=0), half, 1.0))
     return CoefficientScaling(kind, np.concatenate([np.zeros(0), *offsets]),
                               np.concatenate([np.zeros(0), *scales]))
 

@@ -47,6 +47,8 @@ def all_outputs():
             out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
             if "nirom" in scene_cfg(scene)["methods"]:
                 out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
+    if config["stability"]["enabled"] and has_scene("immersed_wall"):
+        out.append(f"{RESULTS}/stability/table.csv")
     return out
 
 

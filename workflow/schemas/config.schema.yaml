@@ -31,6 +31,64 @@ properties:
         $ref: "#/$defs/immersed_wall"
       blasting:
         $ref: "#/$defs/blasting"
+  stability:
+    description: >-
+      The stability stage (snakemake stability; rombench.stability): stiff and extreme
+      cases, each measured with a verdict, in results/{study}/stability/.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        type: boolean
+        default: true
+      pod:
+        description: Method of snapshots against SVD on a spectrum spanning 10^-decades.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_values: {type: integer, minimum: 2, default: 4000}
+          n_snapshots: {type: integer, minimum: 2, default: 60}
+          decades: {type: number, exclusiveMinimum: 0, default: 14}
+      nirom:
+        description: >-
+          RBF shape parameter sweep (factor x the mean distance of the training states;
+          ridge off and on) and a roll-out twice as long as its training window, on one
+          case of the immersed_wall scene.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          case: {type: string, default: 1b}
+          modes: {type: integer, minimum: 1, default: 12}
+          factors:
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/positive_number"}
+            default: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0]
+          ridges:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 0}
+            default: [0.0, 1.0e-8]
+      fluid:
+        description: >-
+          Explosive pressure ratios (borehole / ambient) in the blasting geometry, closed
+          box (walls), fracture on, on a small grid.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          ratios:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 1}
+            default: [1.0e+2, 1.0e+3, 1.0e+4, 1.0e+5]
+          grid: {type: integer, minimum: 8, default: 44}
+          n_around: {type: integer, minimum: 4, default: 24}
+          n_radial: {type: integer, minimum: 1, default: 6}
+          t_end: {$ref: "#/$defs/positive_number", default: 0.002}
 
 $defs:
   positive_number:

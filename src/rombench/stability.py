@@ -1,0 +1,140 @@
+"""Numerical stability on stiff and extreme cases: measured, with a verdict per case.
+
+Each family returns rows ``{family, case, measured..., verdict, note}`` with verdict
+``stable``, ``degraded`` (the figure or number that shows it in ``note``) or ``fails``
+(the message a user sees):
+
+- :func:`pod_spectrum`: the method of snapshots against the thin SVD on snapshots whose
+  singular values span ``10^-decades``: orthonormality and reconstruction errors;
+- :func:`rbf_shape_sweep`: the NIROM's shape parameter over decades (ridge off and on),
+  with the kernel's condition number and the roll-out error of each;
+- :func:`long_rollout`: a NIROM trained on the first half of a run and rolled out over all
+  of it (twice its training window): where and how it leaves the training range;
+- :func:`pressure_ratios`: the blasting geometry in a closed box at explosive pressure
+  ratios from 1e2 up: positivity margin, conservation of mass, and how the step shrinks.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from rombench import nirom as nr
+from rombench.fom import euler as eu
+from rombench.fom import fluid_solid as fs
+from rombench.pod import pod
+
+log = logging.getLogger(__name__)
+
+
+def pod_spectrum(n_values: int, n_snapshots: int, decades: float, seed: int = 0) -> list[dict]:
+    """Snapshots ``Q diag(s) V^T`` with ``s`` log-spaced from 1 to ``10^-decades``."""
+    rng = np.random.default_rng(seed)
+    Q, _ = np.linalg.qr(rng.normal(size=(n_values, n_snapshots)))
+    V, _ = np.linalg.qr(rng.normal(size=(n_snapshots, n_snapshots)))
+    s = np.logspace(0, -decades, n_snapshots)
+    X = (Q * s) @ V.T  # (values, snapshots)
+    rows = []
+    for method in ("svd", "snapshots"):
+        b = pod(X.T, "nomean", method)
+        ortho = float(np.abs(b.modes.T @ b.modes - np.eye(b.size)).max())
+        recon = float(np.linalg.norm(X - b.modes @ (b.modes.T @ X)) / np.linalg.norm(X))
+        smallest = float(b.singular_values[-1])
+        rel = np.abs(b.singular_values - s[:b.size]) / s[:b.size]
+        accurate = int(np.count_nonzero(rel < 1e-2))
+        ok = ortho < 1e-10 and recon < 1e-12
+        rows.append({"family": "pod", "case": f"{method}, spectrum to 1e-{decades:g}",
+                     "modes_kept": b.size, "modes_accurate_1pct": accurate,
+                     "smallest_sigma": smallest, "orthonormality_error": ortho,
+                     "reconstruction_error": recon,
+                     "verdict": "stable" if ok else "degraded",
+                     "note": (f"keeps {b.size} of {n_snapshots} modes, {accurate} with sigma "
+                              f"within 1 %; relative reconstruction error {recon:.1e}")})
+    return rows
+
+
+def _rollout_error(model: nr.NIROM, truth: dict) -> tuple[int, float, str]:
+    """Levels reached, mean pressure RMSE relative to the pressure's range, message."""
+    n = truth["pressure"].shape[0] - 1
+    initial = {v: a[0] for v, a in truth.items()}
+    message = ""
+    try:
+        states = model.rollout(initial, n)
+    except nr.RolloutError as exc:
+        states, message = exc.states, str(exc)
+    p = model.reconstruct(states)["pressure"]
+    ref = truth["pressure"][: p.shape[0]]
+    scale = float(np.ptp(truth["pressure"])) or 1.0
+    return p.shape[0] - 1, float(nr.rmse_over_time(p, ref).mean()) / scale, message
+
+
+def rbf_shape_sweep(train: dict, centering: str, modes: int, factors: list[float],
+                    ridges: list[float], scaling: str) -> list[dict]:
+    """Shape parameter ``factor x`` the mean distance of the training states."""
+    n = train["pressure"].shape[0] - 1
+    rows = []
+    for ridge in ridges:
+        for f in factors:
+            row = {"family": "nirom_sigma", "case": f"sigma {f:g} x mean distance, ridge {ridge:g}",
+                   "sigma_factor": f, "ridge": ridge}
+            try:
+                model = nr.fit_nirom(train, centering, modes, {"rule": "mean_distance", "factor": f},
+                                     scaling, ridge, pod_method="snapshots", cap_modes=True)
+            except nr.RBFConditioningError as exc:
+                rows.append({**row, "condition_number": exc.condition_number,
+                             "levels_reached": 0, "relative_rmse": np.nan, "verdict": "fails",
+                             "note": str(exc)})
+                continue
+            reached, err, message = _rollout_error(model, train)
+            verdict = "stable" if reached == n and err < 0.05 else "degraded"
+            rows.append({**row, "condition_number": model.condition_number,
+                         "levels_reached": reached, "relative_rmse": err, "verdict": verdict,
+                         "note": message or f"mean pressure RMSE {err:.2%} of the range "
+                                            f"(figure rbf_shape_parameter)"})
+    return rows
+
+
+def long_rollout(truth: dict, centering: str, modes: int, sigma: dict, scaling: str) -> dict:
+    """Train on the first half of the levels, roll out all of them."""
+    n = truth["pressure"].shape[0]
+    half = {v: a[: n // 2 + 1] for v, a in truth.items()}
+    model = nr.fit_nirom(half, centering, modes, sigma, scaling, pod_method="snapshots",
+                         cap_modes=True)
+    reached, err, message = _rollout_error(model, truth)
+    return {"family": "nirom_long", "case": f"trained on levels 0..{n // 2}, rolled out to {n - 1}",
+            "levels_reached": reached, "relative_rmse": err,
+            "verdict": "stable" if reached == n - 1 else "degraded",
+            "note": message or f"all {n - 1} levels, mean pressure RMSE {err:.2%} of the range"}
+
+
+def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
+    """``build(ratio)`` gives the closed-box problem; each is run to ``t_end`` and its
+    smallest pressure and density are taken over 11 equally spaced outputs."""
+    rows = []
+    for r in ratios:
+        problem = build(r)
+        problem.output_times = np.linspace(0.0, t_end, 11)  # positivity checked at each
+        gas = problem.gas
+        mass0 = problem.U0[0].sum()
+        row = {"family": "fluid", "case": f"pressure ratio {r:.0e}", "pressure_ratio": r}
+        try:
+            result = fs.simulate(problem)
+        except (eu.FlowStateError, FloatingPointError) as exc:
+            rows.append({**row, "verdict": "fails", "note": str(exc)})
+            continue
+        W = result.W.min(axis=(0, 2, 3))  # smallest density, ..., pressure over the outputs
+        dt = np.asarray(result.step_log.dt)
+        p0 = float(eu.primitive(problem.U0, gas)[3].min())
+        row.update({"gas_steps": dt.size, "fallback_steps": int(np.count_nonzero(result.step_log.fallback)),
+                    "dt_first": float(dt[0]), "dt_min": float(dt.min()),
+                    "min_pressure_ratio": float(W[3]) / p0,
+                    "min_density": float(W[0]),
+                    "mass_drift": float(abs(result.U[-1][0].sum() - mass0) / mass0),
+                    "cpu_s": result.cpu_s})
+        ok = row["mass_drift"] < 1e-12 and row["fallback_steps"] == 0
+        row["verdict"] = "stable" if ok else "degraded"
+        row["note"] = (f"min p / p_ambient {row['min_pressure_ratio']:.2e}, "
+                       f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}")
+        rows.append(row)
+    return rows

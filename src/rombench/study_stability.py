@@ -1,0 +1,91 @@
+"""The stability stage: run the families of :mod:`rombench.stability`, write the table and
+its figures (results/{study}/stability/)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench import stability as st
+from rombench.config import validate_config
+from rombench.fom import blasting as bl
+from rombench.nirom import CONDITION_LIMIT
+from rombench.plots import plt, save_figure
+from rombench.stages_fluid import read_fluid_snapshots
+from rombench.study_nirom import trajectory
+from rombench.tables import write_table
+
+COLUMNS = ["family", "case", "verdict", "note"]
+
+
+def blasting_closed_box(fluid_cfg: dict):
+    """``ratio -> problem``: the blasting geometry, walls all round, on a small grid."""
+    def build(ratio: float):
+        scene = {"methods": ["pod"], "grid": {"nx": fluid_cfg["grid"], "ny": fluid_cfg["grid"]},
+                 "rock": {"n_around": fluid_cfg["n_around"], "n_radial": fluid_cfg["n_radial"]},
+                 "boundaries": {k: "wall" for k in ("left", "right", "bottom", "top")},
+                 "runs": {"base": ratio * 101325.0 / 1e6}, "training_runs": [], "test_runs": [],
+                 "figure_times": [fluid_cfg["t_end"]],
+                 "time": {"t_end": fluid_cfg["t_end"], "output_interval": fluid_cfg["t_end"]}}
+        cfg = validate_config({"study": "s", "scenes": {"blasting": scene}})["scenes"]["blasting"]
+        return bl.build_from_config(cfg, "base")
+    return build
+
+
+def rbf_figure(rows: pd.DataFrame, path) -> None:
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
+    for ridge, g in rows.groupby("ridge"):
+        g = g.sort_values("sigma_factor")
+        a.loglog(g.sigma_factor, g.condition_number, "o-", label=f"ridge {ridge:g}")
+        b.loglog(g.sigma_factor, g.relative_rmse, "o-", label=f"ridge {ridge:g}")
+    a.axhline(CONDITION_LIMIT, color="k", ls=":", lw=0.8, label="limit (fit refused above)")
+    a.set_ylabel("cond(A + ridge I)")
+    b.set_ylabel("mean pressure RMSE / pressure range")
+    for ax in (a, b):
+        ax.set_xlabel("shape parameter / mean distance of the training states")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("NIROM: RBF shape parameter against conditioning and roll-out error "
+                 "(immersed_wall; missing points: fit refused)")
+    save_figure(fig, path)
+
+
+def positivity_figure(rows: pd.DataFrame, path) -> None:
+    ok = rows[rows.verdict != "fails"]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
+    a.loglog(ok.pressure_ratio, ok.min_pressure_ratio, "o-")
+    a.set_ylabel("min pressure / ambient pressure")
+    b.loglog(ok.pressure_ratio, ok.dt_min / ok.dt_first, "o-", label="dt_min / dt_first")
+    b.set_ylabel("smallest gas step / first gas step")
+    for ax in (a, b):
+        ax.set_xlabel("explosive pressure / ambient pressure")
+        ax.grid(alpha=0.3)
+    fig.suptitle("blasting geometry in a closed box: positivity margin and time step")
+    save_figure(fig, path)
+
+
+def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict) -> None:
+    """All families; ``outputs``: table (csv), fig_rbf, fig_positivity."""
+    s = cfg["stability"]
+    rows = st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
+    scene = cfg["scenes"]["immersed_wall"]
+    case = scene["nirom"]["cases"][s["nirom"]["case"]]
+    truth = trajectory(read_fluid_snapshots(immersed_wall_snapshots, scene), scene, "base")
+    sweep = st.rbf_shape_sweep(truth, case["centering"], s["nirom"]["modes"],
+                               s["nirom"]["factors"], s["nirom"]["ridges"],
+                               scene["nirom"]["scaling"])
+    rows += sweep
+    rows.append(st.long_rollout(truth, case["centering"], s["nirom"]["modes"],
+                                scene["nirom"]["sigma"], scene["nirom"]["scaling"]))
+    fluid = st.pressure_ratios(blasting_closed_box(s["fluid"]), s["fluid"]["ratios"],
+                               s["fluid"]["t_end"])
+    rows += fluid
+    table = pd.DataFrame(rows)
+    table = table[COLUMNS + [c for c in table.columns if c not in COLUMNS]]
+    write_table(table[COLUMNS], outputs["table"])
+    io.atomic_write_text(outputs["table_full"], table.to_csv(index=False))
+    rbf_figure(pd.DataFrame(sweep), outputs["fig_rbf"])
+    positivity_figure(pd.DataFrame(fluid), outputs["fig_positivity"])
+    if not np.all(table.verdict.isin(["stable", "degraded", "fails"])):
+        raise ValueError("stability: a row without a verdict")

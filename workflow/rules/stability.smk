@@ -1,0 +1,25 @@
+# Stiff and extreme cases, measured with a verdict each (`snakemake stability`).
+
+STAB = f"{RESULTS}/stability"
+
+
+rule stability:
+    input:
+        f"{RESULTS}/immersed_wall/fom/snapshots.h5",
+    output:
+        table=f"{STAB}/table.csv",
+        table_full=f"{STAB}/table_full.csv",
+        fig_rbf=f"{STAB}/figures/rbf_shape_parameter.png",
+        fig_positivity=f"{STAB}/figures/positivity_margin.png",
+    params:
+        cfg=lambda wc: {"stability": config["stability"],
+                        "scenes": {"immersed_wall": scene_cfg("immersed_wall")}},
+    threads: 1
+    resources:
+        mem_mb=4000,
+    log:
+        f"{RESULTS}/logs/stability.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/stability.tsv"
+    script:
+        "../scripts/stability.py"
