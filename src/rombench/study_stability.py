@@ -38,10 +38,10 @@ def rbf_figure(rows: pd.DataFrame, path) -> None:
     for ridge, g in rows.groupby("ridge"):
         g = g.sort_values("sigma_factor")
         a.loglog(g.sigma_factor, g.condition_number, "o-", label=f"ridge {ridge:g}")
-        b.loglog(g.sigma_factor, g.relative_rmse, "o-", label=f"ridge {ridge:g}")
+        b.semilogx(g.sigma_factor, g.levels_reached, "o-", label=f"ridge {ridge:g}")
     a.axhline(CONDITION_LIMIT, color="k", ls=":", lw=0.8, label="limit (fit refused above)")
     a.set_ylabel("cond(A + ridge I)")
-    b.set_ylabel("mean pressure RMSE / pressure range")
+    b.set_ylabel("levels rolled out before leaving the training range")
     for ax in (a, b):
         ax.set_xlabel("shape parameter / mean distance of the training states")
         ax.grid(alpha=0.3)
