@@ -19,8 +19,14 @@ RESULTS = f"results/{STUDY}"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/fom.smk"
-include: "workflow/rules/grom.smk"
+
+
+if has_scene("torn_spheroid"):  # its rules read the scene's config as they are defined
+
+    include: "workflow/rules/fom.smk"
+    include: "workflow/rules/grom.smk"
+
+
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/nirom.smk"
 include: "workflow/rules/stability.smk"
