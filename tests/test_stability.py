@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from rombench import stability as st
 from rombench.study_stability import blasting_closed_box
@@ -41,3 +42,17 @@ def test_closed_box_blast_conserves_mass_and_stays_positive():
     assert row["verdict"] == "stable", row["note"]
     assert row["mass_drift"] < 1e-13 and row["min_pressure_ratio"] > 0
     assert row["dt_min"] <= row["dt_first"]
+
+
+def test_ml_variants_report_every_precision_scaling_and_seed():
+    rng = np.random.default_rng(0)
+    x = rng.uniform(0, 1, size=(30, 2))
+    U = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1])], 1) + 2.0
+    rows = st.ml_variants(x, U, np.arange(3), [[8, 1]], epochs=50, n_seeds=3)
+    cases = [r["case"] for r in rows]
+    assert cases == ["8x1 float32 scaled", "8x1 float32 unscaled", "8x1 float64 scaled",
+                     "8x1 float32 scaled, 3 seeds"]
+    assert all(r["verdict"] in ("stable", "degraded") for r in rows)
+    assert rows[0]["E_total"] == pytest.approx(rows[2]["E_total"], rel=1e-3)  # same seed
+    seeds = rows[-1]
+    assert seeds["E_seed_min"] <= seeds["E_total"] <= seeds["E_seed_max"]

@@ -174,14 +174,22 @@ def train(
     arch: Architecture,
     settings: TrainSettings,
     seeds: list[int] | None = None,
+    scaled: bool = True,
 ) -> TrainedModel:
-    """Train one network per target array (n, n_out_k) on the same inputs x (n, n_in)."""
+    """Train one network per target array (n, n_out_k) on the same inputs x (n, n_in).
+
+    ``scaled=False`` feeds the raw inputs and outputs (the stability study's comparison);
+    the study always scales."""
     if not np.all(np.isfinite(x)) or not all(np.all(np.isfinite(t)) for t in targets):
         raise ValueError("training data contain NaN or inf")
     dtype = settings.torch_dtype
     seeds = [settings.seed] * len(targets) if seeds is None else seeds
-    x_scaler = Scaler.fit_inputs(x)
-    y_scalers = [Scaler.fit_outputs(t) for t in targets]
+    if scaled:
+        x_scaler = Scaler.fit_inputs(x)
+        y_scalers = [Scaler.fit_outputs(t) for t in targets]
+    else:
+        x_scaler = Scaler(np.zeros(x.shape[1]), np.ones(x.shape[1]))
+        y_scalers = [Scaler(np.zeros(t.shape[1]), np.ones(1)) for t in targets]
     n_out = [t.shape[1] for t in targets]
     n_max = max(n_out)
     Y = np.zeros((len(targets), x.shape[0], n_max))

@@ -11,7 +11,9 @@ Each family returns rows ``{family, case, measured..., verdict, note}`` with ver
 - :func:`long_rollout`: a NIROM trained on the first half of a run and rolled out over all
   of it (twice its training window): where and how it leaves the training range;
 - :func:`pressure_ratios`: the blasting geometry in a closed box at explosive pressure
-  ratios from 1e2 up: positivity margin, conservation of mass, and how the step shrinks.
+  ratios from 1e2 up: positivity margin, conservation of mass, and how the step shrinks;
+- :func:`ml_variants`: the [GROM] network on one fold, scaled against unscaled data,
+  float32 against float64, and the spread over seeds.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ import logging
 
 import numpy as np
 
+from rombench import metrics
+from rombench import ml as mlmod
 from rombench import nirom as nr
 from rombench.fom import euler as eu
 from rombench.fom import fluid_solid as fs
@@ -137,4 +141,51 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
         row["note"] = (f"min p / p_ambient {row['min_pressure_ratio']:.2e}, "
                        f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}")
         rows.append(row)
+    return rows
+
+
+def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, epochs: int,
+                n_seeds: int) -> list[dict]:
+    """Train inputs -> displacement on all but ``heldout``; E over all snapshots (eq. 14)."""
+    train_idx = np.setdiff1d(np.arange(x.shape[0]), heldout)
+    rows = []
+    for width, depth in archs:
+        arch = mlmod.Architecture(width, depth)
+        errors = {}
+        for dtype, scaled in (("float32", True), ("float32", False), ("float64", True)):
+            name = f"{width}x{depth} {dtype} {'scaled' if scaled else 'unscaled'}"
+            row = {"family": "ml", "case": name, "width": width, "depth": depth,
+                   "dtype": dtype, "scaled": scaled, "epochs": epochs}
+            try:
+                model = mlmod.train(x[train_idx], [U[train_idx]], arch,
+                                    mlmod.TrainSettings(epochs=epochs, dtype=dtype),
+                                    scaled=scaled)
+                e = metrics.relative_squared_errors(model.predict(x), U)
+            except (FloatingPointError, ValueError) as exc:
+                rows.append({**row, "verdict": "fails", "note": str(exc)})
+                continue
+            errors[(dtype, scaled)] = err = metrics.total_error(e)
+            rows.append({**row, "E_total": err,
+                         "E_heldout": metrics.total_error(e[heldout]),
+                         "final_loss": float(model.loss_history[-1])})
+        base = errors.get(("float32", True))
+        for row in rows[-3:]:
+            if "verdict" in row:
+                continue
+            ratio = row["E_total"] / base if base else np.inf
+            row["verdict"] = "stable" if ratio < 2.0 else "degraded"
+            row["note"] = f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 one)"
+        seeds = list(range(n_seeds))
+        model = mlmod.train(x[train_idx], [U[train_idx]] * n_seeds, arch,
+                            mlmod.TrainSettings(epochs=epochs), seeds=seeds)
+        e_seeds = np.array([metrics.total_error(metrics.relative_squared_errors(p, U))
+                            for p in model.predict_all(x)])
+        spread = float(np.ptp(e_seeds) / np.mean(e_seeds))
+        rows.append({"family": "ml", "case": f"{width}x{depth} float32 scaled, {n_seeds} seeds",
+                     "width": width, "depth": depth, "epochs": epochs,
+                     "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
+                     "E_seed_max": float(e_seeds.max()), "seed_spread": spread,
+                     "verdict": "stable" if spread < 1.0 else "degraded",
+                     "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
+                             f"(spread {spread:.0%} of the mean)"})
     return rows

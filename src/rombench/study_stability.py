@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
+from rombench import ml as mlmod
 from rombench import stability as st
 from rombench.config import validate_config
 from rombench.fom import blasting as bl
@@ -65,10 +66,19 @@ def positivity_figure(rows: pd.DataFrame, path) -> None:
     save_figure(fig, path)
 
 
-def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict) -> None:
+def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict,
+                    torn_spheroid_snapshots: str | None = None) -> None:
     """All families; ``outputs``: table (csv), fig_rbf, fig_positivity."""
     s = cfg["stability"]
     rows = st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
+    if torn_spheroid_snapshots is not None:
+        from rombench.study_grom import read_fom
+
+        ts = cfg["scenes"]["torn_spheroid"]
+        snaps = read_fom(torn_spheroid_snapshots, ts)
+        heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
+        rows += st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
+                               s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"])
     scene = cfg["scenes"]["immersed_wall"]
     case = scene["nirom"]["cases"][s["nirom"]["case"]]
     truth = trajectory(read_fluid_snapshots(immersed_wall_snapshots, scene), scene, "base")

@@ -5,7 +5,9 @@ STAB = f"{RESULTS}/stability"
 
 rule stability:
     input:
-        f"{RESULTS}/immersed_wall/fom/snapshots.h5",
+        immersed_wall=f"{RESULTS}/immersed_wall/fom/snapshots.h5",
+        **({"torn_spheroid": f"{RESULTS}/torn_spheroid/fom/snapshots.h5"}
+           if has_scene("torn_spheroid") else {}),
     output:
         table=f"{STAB}/table.csv",
         table_full=f"{STAB}/table_full.csv",
@@ -13,7 +15,8 @@ rule stability:
         fig_positivity=f"{STAB}/figures/positivity_margin.png",
     params:
         cfg=lambda wc: {"stability": config["stability"],
-                        "scenes": {"immersed_wall": scene_cfg("immersed_wall")}},
+                        "scenes": {s: scene_cfg(s) for s in ("immersed_wall", "torn_spheroid")
+                                   if has_scene(s)}},
     threads: 1
     resources:
         mem_mb=4000,

@@ -72,6 +72,25 @@ properties:
             minItems: 1
             items: {type: number, minimum: 0}
             default: [0.0, 1.0e-8]
+      ml:
+        description: >-
+          The [GROM] network on fold 0 of torn_spheroid: scaled against unscaled data,
+          float32 against float64, and the spread over seeds.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          architectures:
+            type: array
+            minItems: 1
+            items:
+              type: array
+              items: {type: integer, minimum: 1}
+              minItems: 2
+              maxItems: 2
+            default: [[8, 2], [128, 2]]
+          epochs: {type: integer, minimum: 1, default: 256}
+          seeds: {type: integer, minimum: 2, default: 5}
       fluid:
         description: >-
           Explosive pressure ratios (borehole / ambient) in the blasting geometry, closed
