@@ -39,8 +39,9 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
     wide = aspect < 0.6  # a long box: one column per time; a square one: one row per time
     width = 6.5 if wide else 3.6
     shape = (len(names), len(times)) if wide else (len(times), len(names))
-    fig, axes = plt.subplots(*shape, figsize=(width * shape[1], 0.8 + shape[0] * (0.85 * width * aspect + 0.5)),
-                             squeeze=False, layout="constrained")
+    height = 0.8 + shape[0] * (0.85 * width * aspect + 0.5)
+    fig, axes = plt.subplots(*shape, figsize=(width * shape[1], height), squeeze=False,
+                             layout="constrained")
     tri = snaps.extra["solid_triangles"]
     for r, t in enumerate(times):
         k = int(rows[np.argmin(np.abs(snaps.time[rows] - t))])
