@@ -91,6 +91,23 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("config")
     p.add_argument("out")
 
+    p = sub.add_parser("fom-blasting-run", help="blasting ([NIROM] case 2): one run's snapshots")
+    p.add_argument("config")
+    p.add_argument("run", help="a name of scenes.blasting.runs")
+    p.add_argument("out")
+
+    p = sub.add_parser("fom-blasting-gather", help="blasting: gather the runs into snapshots.h5")
+    p.add_argument("config")
+    p.add_argument("out")
+    p.add_argument("runs", nargs="+", help="NAME=FILE for every run")
+
+    p = sub.add_parser("nirom-case", help="[NIROM]: one case (all its basis sizes) on a fluid scene")
+    p.add_argument("config")
+    p.add_argument("scene", choices=["immersed_wall", "blasting"])
+    p.add_argument("case", help="a name of scenes.SCENE.nirom.cases")
+    p.add_argument("snapshots")
+    p.add_argument("out", help="the case's HDF5; its .csv and _status.csv go beside it")
+
     args = parser.parse_args(argv)
     setup_logging()
     try:
@@ -127,6 +144,27 @@ def main(argv: list[str] | None = None) -> int:
             from rombench.stages_fluid import fom_immersed_wall_run
 
             fom_immersed_wall_run(_scene(args.config, "immersed_wall"), args.out)
+        elif args.stage == "fom-blasting-run":
+            from rombench.stages_fluid import fom_blasting_run
+
+            scene = _scene(args.config, "blasting")
+            if args.run not in scene["runs"]:
+                raise ConfigError(f"{args.config}: scenes.blasting.runs has no run {args.run!r} "
+                                  f"({sorted(scene['runs'])})")
+            fom_blasting_run(scene, args.run, args.out)
+        elif args.stage == "fom-blasting-gather":
+            from rombench.stages_fluid import gather_blasting
+
+            runs = dict(item.split("=", 1) for item in args.runs)
+            gather_blasting(_scene(args.config, "blasting"), runs, args.out)
+        elif args.stage == "nirom-case":
+            from rombench.study_nirom import case_stage
+
+            scene = _scene(args.config, args.scene)
+            if args.case not in scene["nirom"]["cases"]:
+                raise ConfigError(f"{args.config}: scenes.{args.scene}.nirom.cases has no "
+                                  f"case {args.case!r} ({sorted(scene['nirom']['cases'])})")
+            case_stage(scene, args.snapshots, args.case, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -1,0 +1,32 @@
+"""``python -m rombench``: the stages run without Snakemake; bad input exits 2, named."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from rombench.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = str(ROOT / "config" / "smoke.yaml")
+
+
+def test_help_lists_the_fluid_stages(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    for stage in ("fom-immersed-wall", "fom-blasting-run", "fom-blasting-gather", "nirom-case"):
+        assert stage in out
+
+
+def test_unknown_case_and_run_exit_2_naming_them(capsys):
+    assert main(["nirom-case", SMOKE, "immersed_wall", "zz", "x.h5", "y.h5"]) == 2
+    assert "nirom.cases has no case 'zz'" in capsys.readouterr().err
+    assert main(["fom-blasting-run", SMOKE, "nope", "out.h5"]) == 2
+    assert "runs has no run 'nope'" in capsys.readouterr().err
+
+
+def test_validate_prints_the_filled_config(capsys):
+    assert main(["validate", SMOKE]) == 0
+    assert "stability:" in capsys.readouterr().out
