@@ -72,3 +72,9 @@ scenes:
       probe: [1.5, 1.6333]
       pod_cost: {modes: [3, 6], snapshots: [10, 21], base_modes: 6, base_snapshots: 21}
       timing_repeats: 3
+
+stability:                                # reduced: a few load steps, short training
+  torn_spheroid: {pressures_kpa: [25.0, 50.0, 75.0], h_fine_mm: 1.6}
+  ml: {epochs: 64, seeds: 3}
+  nirom: {factors: [0.01, 0.1, 1.0]}
+  fluid: {ratios: [1.0e+2, 1.0e+5], grid: 32, n_around: 16, n_radial: 4}

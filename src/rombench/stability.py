@@ -189,3 +189,55 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                      "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
                              f"(spread {spread:.0%} of the mean)"})
     return rows
+
+
+def _condition_1norm(K) -> float:
+    """1-norm condition estimate ``||K||_1 ||K^-1||_1`` (Hager-Higham, scipy's onenormest)."""
+    import scipy.sparse.linalg as spla
+
+    lu = spla.splu(K.tocsc())
+    inv = spla.LinearOperator(K.shape, matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"),
+                              dtype=float)
+    return float(spla.norm(K, 1) * spla.onenormest(inv))
+
+
+def torn_spheroid_case(cfg: dict, name: str, parameter_set: str, pressures: list[float],
+                       h: float, basis_sizes: list[int]) -> dict:
+    """One stiff variant of the [GROM] FOM: Newton per load step, the tangent's condition
+    at the last level, and the G-ROM (consistent load) on its own load path."""
+    from rombench import grom
+    from rombench.fom import torn_spheroid as ts
+    from rombench.fom.newton import ConvergenceError
+
+    row = {"family": "torn_spheroid", "case": name, "h_mm": h,
+           "max_pressure_kpa": max(pressures)}
+    problem = ts.build_from_config(cfg, parameter_set, h=h)
+    try:
+        result = ts.solve(problem, pressures, ts.newton_from_config(cfg))
+    except ConvergenceError as exc:
+        return {**row, "verdict": "fails", "note": str(exc)}
+    its = np.array([r.iterations for r in result.records])
+    subs = np.array([r.substeps for r in result.records])
+    U = result.displacement
+    row.update({"newton_iterations": its.tolist(), "substeps": subs.tolist(),
+                "tangent_condition": _condition_1norm(result.tangents[-1])})
+    modes = pod(U, "nomean").modes
+    free = problem.free
+    for l in basis_sizes:
+        l_eff = min(l, modes.shape[1])
+        e, cond = [], []
+        for u, p in zip(U, pressures):
+            K, f_ext = problem.tangent_and_load(u, p)
+            red = grom.reduced_system(np.ascontiguousarray(modes[free, :l_eff]), K,
+                                      grom.load_vector("consistent", K, f_ext, u[free]))
+            e.append(float(np.sum((modes[:, :l_eff] @ red.solve() - u) ** 2) / np.sum(u**2)))
+            cond.append(red.condition_number())
+        row[f"grom_E_l{l}"] = float(np.sqrt(np.sum(e)))
+        row[f"grom_cond_l{l}"] = float(np.max(cond))
+        row[f"grom_l{l}_used"] = l_eff
+    worst = int(subs.max())
+    row["verdict"] = "stable" if worst == 1 else "degraded"
+    row["note"] = (f"Newton {its.min()} to {its.max()} iterations per load step, at most "
+                   f"{worst} sub-increment(s) per step; cond_1(K) {row['tangent_condition']:.2e} at "
+                   f"{max(pressures):g} kPa (figure newton_iterations)")
+    return row

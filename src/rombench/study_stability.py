@@ -66,6 +66,37 @@ def positivity_figure(rows: pd.DataFrame, path) -> None:
     save_figure(fig, path)
 
 
+def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, float]]:
+    """Case name -> (scene config, pressures, h) of the stiff variants."""
+    def material(**factors):
+        m = dict(ts["material"])
+        m.update({k: (m[k] * v[1] if v[0] == "x" else v[1]) for k, v in factors.items()})
+        return {**ts, "material": m}
+
+    p, h = list(s["pressures_kpa"]), s["h_mm"]
+    return {"baseline": (ts, p, h),
+            "k1 x 10": (material(k1_mpa=("x", 10.0)), p, h),
+            "k2 x 2": (material(k2=("x", 2.0)), p, h),
+            "aligned fibres (kappa = 0)": (material(kappa=("=", 0.0)), p, h),
+            "near-incompressible (D = 0.0005)": (material(D_per_mpa=("=", 0.0005)), p, h),
+            f"pressures to {2 * p[-1]:g} kPa": (ts, p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)], h),
+            f"fine mesh (h = {s['h_fine_mm']:g} mm)": (ts, p, s["h_fine_mm"])}
+
+
+def newton_figure(rows: list[dict], path) -> None:
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    for r in rows:
+        if "newton_iterations" in r:
+            ax.plot(np.arange(1, len(r["newton_iterations"]) + 1), r["newton_iterations"], "o-",
+                    ms=3, label=r["case"])
+    ax.set_xlabel("load step")
+    ax.set_ylabel("Newton iterations (all sub-increments)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("torn_spheroid: Newton iterations per load step, stiff variants")
+    save_figure(fig, path)
+
+
 def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict,
                     torn_spheroid_snapshots: str | None = None) -> None:
     """All families; ``outputs``: table (csv), fig_rbf, fig_positivity."""
@@ -79,6 +110,11 @@ def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict,
         heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
         rows += st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
                                s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"])
+        t = s["torn_spheroid"]
+        stiff = [st.torn_spheroid_case(c, name, t["parameter_set"], p, h, t["basis_sizes"])
+                 for name, (c, p, h) in torn_spheroid_variants(ts, t).items()]
+        rows += stiff
+        newton_figure(stiff, outputs["fig_newton"])
     scene = cfg["scenes"]["immersed_wall"]
     case = scene["nirom"]["cases"][s["nirom"]["case"]]
     truth = trajectory(read_fluid_snapshots(immersed_wall_snapshots, scene), scene, "base")

@@ -13,6 +13,8 @@ rule stability:
         table_full=f"{STAB}/table_full.csv",
         fig_rbf=f"{STAB}/figures/rbf_shape_parameter.png",
         fig_positivity=f"{STAB}/figures/positivity_margin.png",
+        **({"fig_newton": f"{STAB}/figures/newton_iterations.png"}
+           if has_scene("torn_spheroid") else {}),
     params:
         cfg=lambda wc: {"stability": config["stability"],
                         "scenes": {s: scene_cfg(s) for s in ("immersed_wall", "torn_spheroid")

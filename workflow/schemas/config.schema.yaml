@@ -72,6 +72,27 @@ properties:
             minItems: 1
             items: {type: number, minimum: 0}
             default: [0.0, 1.0e-8]
+      torn_spheroid:
+        description: >-
+          Stiff variants of the [GROM] FOM on one parameter set: k1 x 10, k2 x 2, kappa = 0,
+          D = 0.0005, the pressures doubled, a finer mesh.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          parameter_set: {type: string, default: mu1}
+          h_mm: {$ref: "#/$defs/positive_number", default: 2.0}
+          h_fine_mm: {$ref: "#/$defs/positive_number", default: 1.2}
+          pressures_kpa:
+            type: array
+            minItems: 2
+            items: {$ref: "#/$defs/positive_number"}
+            default: [12.5, 25.0, 37.5, 50.0, 62.5, 75.0]
+          basis_sizes:
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+            default: [3, 11]
       ml:
         description: >-
           The [GROM] network on fold 0 of torn_spheroid: scaled against unscaled data,
