@@ -330,6 +330,20 @@ def test_arrays_nan_refused_on_read(tmp_path):
         read_arrays_h5(path)
 
 
+def test_arrays_nan_only_where_declared(tmp_path):
+    corr = np.array([0.9, np.nan, 0.5])
+    path = write_arrays_h5(tmp_path / "x.h5", {"m/corr": corr, "t": np.ones(3)},
+                           may_be_nan=("corr",))
+    arrays, _ = read_arrays_h5(path, may_be_nan=("corr",))
+    np.testing.assert_array_equal(arrays["m/corr"], corr)
+    with pytest.raises(SnapshotError, match="'/m/corr'"):
+        read_arrays_h5(path)  # undeclared on read: refused
+    with pytest.raises(SnapshotError, match="'/t'"):
+        write_arrays_h5(tmp_path / "y.h5", {"t": corr}, may_be_nan=("corr",))
+    with pytest.raises(SnapshotError, match="'/m/corr'.*inf"):
+        write_arrays_h5(tmp_path / "z.h5", {"m/corr": np.array([np.inf])}, may_be_nan=("corr",))
+
+
 def test_atomic_write_text(tmp_path, monkeypatch):
     path = tmp_path / "tables" / "t.csv"
     atomic_write_text(path, "a,b\n1,2\n")

@@ -152,12 +152,6 @@ def test_several_runs_pod_uses_all_snapshots_and_each_run_is_reproduced():
         assert all(relative_error(pred[v], run[v]) < 1e-8 for v in MAGNITUDES)
 
 
-def test_split_runs_keeps_order_within_each_run():
-    fields = {"pressure": np.arange(10.0)[:, None] * [1.0, 2.0]}
-    runs = nr.split_runs(fields, np.array([3, 3, 1, 1, 1, 3, 2, 2, 2, 2]))
-    assert [r["pressure"][:, 0].tolist() for r in runs] == [[0, 1, 5], [2, 3, 4], [6, 7, 8, 9]]
-
-
 @pytest.mark.parametrize("scaling", ["none", "std", "minmax"])
 @pytest.mark.parametrize("centering", ["nomean", "mean", "meanlast"])
 def test_centering_and_scaling_are_inverted_exactly_with_all_modes(centering, scaling):

@@ -58,6 +58,18 @@ def test_a_full_basis_rolls_out_the_training_run(study):
     assert few > many
 
 
+def test_trajectory_takes_every_stride_th_level_of_the_run(study):
+    cfg, _, snapshots, _, _ = study
+    from rombench.io import read_snapshots
+
+    snaps = read_snapshots(snapshots)
+    strided = {**cfg, "nirom": {**cfg["nirom"], "stride": 5}}
+    traj = trajectory(snaps, strided, "base")
+    np.testing.assert_array_equal(traj["pressure"], snaps.fields["pressure"][::5])
+    with pytest.raises(ValueError, match="no run 'other'"):
+        trajectory(snaps, cfg, "other")
+
+
 def test_a_singular_kernel_is_recorded_with_its_remedy(study):
     _, d, *_ = study
     status = pd.read_csv(d / "nirom" / "wide_status.csv", keep_default_na=False)

@@ -210,9 +210,9 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     return errors
 
 
-def _time_and_boundary_errors(scene: dict, where: str) -> list[str]:
+def _fluid_scene_errors(scene: dict, where: str) -> list[str]:
     """What every fluid scene needs: whole output intervals, figure times in range,
-    periodic boundaries in pairs."""
+    periodic boundaries in pairs, and (when it runs the NIROM) valid cases."""
     errors = []
     t = scene["time"]
     n = t["t_end"] / t["output_interval"]
@@ -254,7 +254,7 @@ def _nirom_errors(scene: dict, where: str) -> list[str]:
 
 def _semantic_errors_blasting(scene: dict, where: str) -> list[str]:
     """Block and borehole inside the box; named runs exist."""
-    errors = _time_and_boundary_errors(scene, where)
+    errors = _fluid_scene_errors(scene, where)
     W, H = scene["domain"]["width"], scene["domain"]["height"]
     half, radius = scene["rock"]["half_width"], scene["borehole"]["radius"]
     if not (radius < half and 2 * half < min(W, H)):
@@ -272,7 +272,7 @@ def _semantic_errors_blasting(scene: dict, where: str) -> list[str]:
 
 def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
     """Geometry inside the box, whole number of output intervals, figure times in range."""
-    errors = _time_and_boundary_errors(scene, where)
+    errors = _fluid_scene_errors(scene, where)
     W, H = scene["domain"]["width"], scene["domain"]["height"]
     if not scene["initial"]["interface_x"] < W:
         errors.append(f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "

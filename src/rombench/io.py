@@ -28,7 +28,7 @@ import json
 import os
 import subprocess
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -124,11 +124,12 @@ def atomic_write_text(path: str | Path, text: str, encoding: str = "utf-8") -> P
     return Path(path)
 
 
-def _check_finite(name: str, array: np.ndarray) -> None:
-    """Raise SnapshotError naming ``name`` and the first non-finite index, if any."""
+def _check_finite(name: str, array: np.ndarray, nan_ok: bool = False) -> None:
+    """Raise SnapshotError naming ``name`` and the first non-finite index, if any
+    (``nan_ok``: NaN is a value here, e.g. an undefined correlation; inf never is)."""
     if array.dtype.kind not in "fc":
         return
-    bad = ~np.isfinite(array)
+    bad = ~np.isfinite(array) & ~(np.isnan(array) if nan_ok else False)
     if bad.any():
         index = tuple(int(i) for i in np.argwhere(bad)[0])
         value = array[index]
@@ -339,8 +340,15 @@ def _check_snapshot_content(
     }
 
 
-def _check_arrays(arrays: Mapping[str, Any], prefix: str = "/") -> dict[str, np.ndarray]:
-    """Check generic named arrays (numeric or bool, finite); return contiguous copies."""
+def _nan_ok(name: str, may_be_nan: Iterable[str]) -> bool:
+    """Whether dataset ``name`` (``'group/name'``) may hold NaN: its last part is listed."""
+    return name.rsplit("/", 1)[-1] in may_be_nan
+
+
+def _check_arrays(arrays: Mapping[str, Any], prefix: str = "/",
+                  may_be_nan: Iterable[str] = ()) -> dict[str, np.ndarray]:
+    """Check generic named arrays (numeric or bool, finite, or NaN where ``may_be_nan``
+    names them); return contiguous copies."""
     out: dict[str, np.ndarray] = {}
     for name, value in arrays.items():
         _check_name(name)
@@ -350,7 +358,7 @@ def _check_arrays(arrays: Mapping[str, Any], prefix: str = "/") -> dict[str, np.
                 f"dataset '{prefix}{name}': only numeric or bool arrays are stored, "
                 f"got dtype {array.dtype}"
             )
-        _check_finite(f"{prefix}{name}", array)
+        _check_finite(f"{prefix}{name}", array, _nan_ok(name, may_be_nan))
         out[name] = np.ascontiguousarray(array)
     _check_no_prefix_clash(list(out), f"datasets under '{prefix}'")
     return out
@@ -601,15 +609,17 @@ def _check_attr(key: str, value: Any) -> Any:
 
 
 def write_arrays_h5(
-    path: str | Path, arrays: Mapping[str, np.ndarray], attrs: Mapping[str, Any] | None = None
+    path: str | Path, arrays: Mapping[str, np.ndarray], attrs: Mapping[str, Any] | None = None,
+    may_be_nan: Iterable[str] = (),
 ) -> Path:
     """Atomically write named arrays (``'group/name'`` nests) and root attributes.
 
-    Arrays must be numeric or bool and finite; raises SnapshotError before writing anything.
+    Arrays must be numeric or bool and finite (NaN allowed in the datasets whose last name
+    part is in ``may_be_nan``); raises SnapshotError before writing anything.
     """
     path = Path(path)
     try:
-        data = _check_arrays(arrays)
+        data = _check_arrays(arrays, may_be_nan=may_be_nan)
         checked_attrs = {key: _check_attr(key, value) for key, value in (attrs or {}).items()}
     except SnapshotError as exc:
         raise SnapshotError(f"{path}: {exc}") from None
@@ -621,10 +631,12 @@ def write_arrays_h5(
     return path
 
 
-def read_arrays_h5(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+def read_arrays_h5(path: str | Path, may_be_nan: Iterable[str] = ()
+                   ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Read a file of :func:`write_arrays_h5`: ``(arrays by 'group/name', root attrs)``.
 
-    Refuses a missing or non-HDF5 file and non-finite values (SnapshotError).
+    Refuses a missing or non-HDF5 file and non-finite values (SnapshotError), NaN excepted
+    in the datasets ``may_be_nan`` names (as for :func:`write_arrays_h5`).
     """
     path = Path(path)
     try:
@@ -632,7 +644,7 @@ def read_arrays_h5(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, A
             arrays = _read_datasets(h5)
             attrs = {key: _attr_value(value) for key, value in h5.attrs.items()}
         for name, array in arrays.items():
-            _check_finite(f"/{name}", np.asarray(array))
+            _check_finite(f"/{name}", np.asarray(array), _nan_ok(name, may_be_nan))
     except SnapshotError as exc:
         message = str(exc)
         raise SnapshotError(

@@ -157,20 +157,6 @@ def _check_2d_points(X: Any, what: str) -> np.ndarray:
     return X
 
 
-def split_runs(fields: Mapping[str, np.ndarray], run: np.ndarray) -> list[dict]:
-    """Stored snapshots (``/fields/{name}`` rows, ``/run`` labels) -> one trajectory per run,
-    in order of first appearance, rows of a run kept in stored (time) order."""
-    run = np.asarray(run)
-    if run.ndim != 1:
-        raise ValueError(f"run labels must be 1-D, got shape {run.shape}")
-    for v, a in fields.items():
-        if np.shape(a)[0] != run.size:
-            raise ValueError(f"variable {v!r} has {np.shape(a)[0]} rows, run has {run.size}")
-    _, first = np.unique(run, return_index=True)
-    labels = run[np.sort(first)]
-    return [{v: np.asarray(a)[run == r] for v, a in fields.items()} for r in labels]
-
-
 # ---------------------------------------------------------------------------------- POD
 
 def per_variable_pod(

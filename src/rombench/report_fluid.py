@@ -8,14 +8,14 @@ import numpy as np
 
 from rombench import io
 from rombench.plots import plt, save_figure
+from rombench.stages_fluid import speed
 
 
 def _grid_fields(snaps: io.Snapshots, k: int) -> dict[str, np.ndarray]:
     ny, nx = (int(v) for v in snaps.extra["grid_shape"])
-    vel = snaps.nodal("velocity")[k]
     return {"pressure": snaps.fields["pressure"][k].reshape(ny, nx),
             "density": snaps.fields["density"][k].reshape(ny, nx),
-            "speed": np.hypot(vel[:, 0], vel[:, 1]).reshape(ny, nx),
+            "speed": speed(snaps.fields["velocity"][k]).reshape(ny, nx),
             "solid_fraction": snaps.fields["solid_fraction"][k].reshape(ny, nx)}
 
 

@@ -9,14 +9,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pandas as pd
 
 from rombench import io
 from rombench.plots import plt, save_figure
 from rombench.pod import CENTERINGS
-from rombench.study_nirom import VARIABLES
+from rombench.study_nirom import MAY_BE_NAN, VARIABLES
 from rombench.tables import write_table
 
 PAPER_TABLE1 = {"velocity": (0.159, 0.0088), "pressure": (1.76, 0.0149),
@@ -32,12 +31,7 @@ PAPER_FIGURES = {"immersed_wall": "Figs. 3-7", "blasting": "Figs. 8-24"}
 
 
 def _read(path) -> tuple[dict, dict]:
-    out = {}
-    with h5py.File(path, "r") as h5:
-        h5.visititems(lambda n, o: out.__setitem__(n, o[()]) if isinstance(o, h5py.Dataset)
-                      else None)
-        attrs = dict(h5.attrs)
-    return out, attrs
+    return io.read_arrays_h5(path, may_be_nan=MAY_BE_NAN)
 
 
 def _basis_sizes(data: dict) -> list[int]:

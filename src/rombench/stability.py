@@ -151,10 +151,10 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
     rows = []
     for width, depth in archs:
         arch = mlmod.Architecture(width, depth)
-        errors = {}
+        variants = []
         for dtype, scaled in (("float32", True), ("float32", False), ("float64", True)):
-            name = f"{width}x{depth} {dtype} {'scaled' if scaled else 'unscaled'}"
-            row = {"family": "ml", "case": name, "width": width, "depth": depth,
+            row = {"family": "ml", "case": f"{width}x{depth} {dtype} "
+                   f"{'scaled' if scaled else 'unscaled'}", "width": width, "depth": depth,
                    "dtype": dtype, "scaled": scaled, "epochs": epochs}
             try:
                 model = mlmod.train(x[train_idx], [U[train_idx]], arch,
@@ -162,19 +162,18 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                                     scaled=scaled)
                 e = metrics.relative_squared_errors(model.predict(x), U)
             except (FloatingPointError, ValueError) as exc:
-                rows.append({**row, "verdict": "fails", "note": str(exc)})
+                variants.append({**row, "verdict": "fails", "note": str(exc)})
                 continue
-            errors[(dtype, scaled)] = err = metrics.total_error(e)
-            rows.append({**row, "E_total": err,
-                         "E_heldout": metrics.total_error(e[heldout]),
-                         "final_loss": float(model.loss_history[-1])})
-        base = errors.get(("float32", True))
-        for row in rows[-3:]:
-            if "verdict" in row:
-                continue
-            ratio = row["E_total"] / base if base else np.inf
-            row["verdict"] = "stable" if ratio < 2.0 else "degraded"
-            row["note"] = f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 one)"
+            variants.append({**row, "E_total": metrics.total_error(e),
+                             "E_heldout": metrics.total_error(e[heldout]),
+                             "final_loss": float(model.loss_history[-1])})
+        base = variants[0].get("E_total")  # scaled float32, what the study trains
+        for row in variants:
+            if "verdict" not in row:
+                ratio = row["E_total"] / base if base else np.inf
+                row["verdict"] = "stable" if ratio < 2.0 else "degraded"
+                row["note"] = f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 one)"
+        rows += variants
         seeds = list(range(n_seeds))
         model = mlmod.train(x[train_idx], [U[train_idx]] * n_seeds, arch,
                             mlmod.TrainSettings(epochs=epochs), seeds=seeds)

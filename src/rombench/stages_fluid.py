@@ -44,6 +44,12 @@ def blasting_run_config(scene_cfg: dict, run: str) -> dict:
     return {**fluid_fom_config(scene_cfg), "runs": {run: scene_cfg["runs"][run]}}
 
 
+def speed(velocity: np.ndarray) -> np.ndarray:
+    """``|u|`` per cell of node-major velocity rows (..., 2 n_cells) -> (..., n_cells)."""
+    v = velocity.reshape(*velocity.shape[:-1], -1, 2)
+    return np.hypot(v[..., 0], v[..., 1])
+
+
 def snapshot_fields(result: fs.FluidSolidResult) -> tuple[dict, dict]:
     """``/fields`` and their component counts from a coupled run."""
     n = result.times.size

@@ -17,7 +17,6 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pandas as pd
 
@@ -26,12 +25,16 @@ from rombench import nirom as nr
 from rombench.metrics import relative_squared_errors
 from rombench.pod import CENTERINGS, pod
 from rombench.progress import progress
-from rombench.stages_fluid import read_fluid_snapshots, run_names
+from rombench.stages_fluid import read_fluid_snapshots, run_names, speed
 from rombench.timing import Stopwatch, time_call
 
 log = logging.getLogger(__name__)
 
 VARIABLES = ("velocity", "pressure", "density", "solid_fraction")
+
+#: Datasets of a case file that hold NaN where a quantity is undefined (the correlation of
+#: a constant field).
+MAY_BE_NAN = ("corr_pressure",)
 
 
 def scene_runs(scene_cfg: dict) -> list[str]:
@@ -39,18 +42,22 @@ def scene_runs(scene_cfg: dict) -> list[str]:
     return run_names(scene_cfg) if "runs" in scene_cfg else ["base"]
 
 
-def trajectory(snaps: io.Snapshots, scene_cfg: dict, run: str) -> dict[str, np.ndarray]:
-    """``{variable: (levels, values)}`` of one run, every ``stride``-th snapshot."""
+def _level_rows(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
+    """Snapshot rows of ``run`` that are NIROM time levels (every ``stride``-th)."""
     names = scene_runs(scene_cfg)
     if run not in names:
-        raise ValueError(f"{scene_cfg.get('scene', 'scene')}: no run {run!r}; runs are {names}")
-    rows = np.flatnonzero(snaps.run == names.index(run))[:: scene_cfg["nirom"]["stride"]]
+        raise ValueError(f"no run {run!r}; runs are {names}")
+    return np.flatnonzero(snaps.run == names.index(run))[:: scene_cfg["nirom"]["stride"]]
+
+
+def trajectory(snaps: io.Snapshots, scene_cfg: dict, run: str) -> dict[str, np.ndarray]:
+    """``{variable: (levels, values)}`` of one run, every ``stride``-th snapshot."""
+    rows = _level_rows(snaps, scene_cfg, run)
     return {v: snaps.fields[v][rows] for v in VARIABLES}
 
 
 def level_times(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
-    rows = np.flatnonzero(snaps.run == scene_runs(scene_cfg).index(run))
-    return snaps.time[rows][:: scene_cfg["nirom"]["stride"]]
+    return snaps.time[_level_rows(snaps, scene_cfg, run)]
 
 
 def fom_cost_per_level(snaps: io.Snapshots, scene_cfg: dict, run: str) -> float:
@@ -61,6 +68,13 @@ def fom_cost_per_level(snaps: io.Snapshots, scene_cfg: dict, run: str) -> float:
 
 
 # ----------------------------------------------------------------------------- POD stage
+
+
+def pod_all_variables(traj: dict[str, np.ndarray], method: str, modes: int, k: int) -> None:
+    """The offline POD of [NIROM] Tables 3-4: every variable's first ``k`` levels, centred
+    by the mean, ``modes`` kept."""
+    for v in VARIABLES:
+        pod(traj[v][:k], "mean", method, max_modes=modes)
 
 
 def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> Path:
@@ -75,58 +89,32 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
             data[f"energies/{v}/{c}"] = pod(traj[v], c).energies
     cost = scene_cfg["nirom"]["pod_cost"]
     reps = scene_cfg["nirom"]["timing_repeats"]
-
-    def all_variables(m: int, k: int) -> None:
-        for v in VARIABLES:
-            pod(traj[v][:k], "mean", scene_cfg["nirom"]["pod_method"], max_modes=m)
+    method = scene_cfg["nirom"]["pod_method"]
 
     rows = []
     base_k = min(cost["base_snapshots"], n)
     for m in cost["modes"]:
-        _, t = time_call(all_variables, m, base_k, repeats=reps, threads=1)
+        _, t = time_call(pod_all_variables, traj, method, m, base_k, repeats=reps, threads=1)
         rows.append({"table": "modes", "modes": m, "snapshots": base_k, "cpu_s": t.cpu_s,
                      "wall_s": t.wall_s})
     for k in cost["snapshots"]:
         if k > n:
             log.warning("pod_cost: %d snapshots asked, the run has %d levels; skipped", k, n)
             continue
-        _, t = time_call(all_variables, cost["base_modes"], k, repeats=reps, threads=1)
+        _, t = time_call(pod_all_variables, traj, method, cost["base_modes"], k, repeats=reps,
+                         threads=1)
         rows.append({"table": "snapshots", "modes": cost["base_modes"], "snapshots": k,
                      "cpu_s": t.cpu_s, "wall_s": t.wall_s})
     table = pd.DataFrame(rows)
     table["values_per_variable"] = snaps.fields["pressure"].shape[1]
     table["threads"] = 1
     out = Path(out)
-    _write_h5(out, data)
+    io.write_arrays_h5(out, data)
     io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
     return out
 
 
-def _write_h5(path: Path, data: dict[str, np.ndarray], attrs: dict | None = None,
-              may_be_nan: tuple[str, ...] = ()) -> None:
-    """Write datasets atomically; every one must be finite except those whose last path
-    component is in ``may_be_nan`` (NaN there, never inf)."""
-    for name, a in data.items():
-        a = np.asarray(a)
-        ok = np.isfinite(a) | (np.isnan(a) if name.rsplit("/", 1)[-1] in may_be_nan else False)
-        if a.dtype.kind in "fc" and not np.all(ok):
-            raise ValueError(f"{path}: dataset {name} is not finite")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with h5py.File(tmp, "w") as h5:
-        for name, a in data.items():
-            h5.create_dataset(name, data=a)
-        for k, v in (attrs or {}).items():
-            h5.attrs[k] = v
-    tmp.replace(path)
-
-
 # ----------------------------------------------------------------------------- case stage
-
-
-def _speed(velocity: np.ndarray) -> np.ndarray:
-    v = velocity.reshape(*velocity.shape[:-1], -1, 2)
-    return np.hypot(v[..., 0], v[..., 1])
 
 
 def probe_cell(snaps: io.Snapshots, point) -> int:
@@ -170,9 +158,9 @@ def _evaluate(model: nr.NIROM, initial: dict, truth: dict, fig_levels: list[int]
     for k, lev in enumerate(fig_levels):
         if lev < reached:
             entries[f"pressure/{k}"] = p_rom[lev]
-            entries[f"speed/{k}"] = _speed(rom["velocity"][lev])
+            entries[f"speed/{k}"] = speed(rom["velocity"][lev])
     if cell is not None:
-        entries["probe_speed"] = _speed(rom["velocity"])[:, cell]
+        entries["probe_speed"] = speed(rom["velocity"])[:, cell]
     re0 = nr.initial_errors(model, initial)
     errors = {"E_total_pressure": float(np.sqrt(relative_squared_errors(p_rom, p_fom).sum())),
               "rmse_pressure_mean": float(rmse.mean()),
@@ -209,9 +197,9 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
     data: dict[str, np.ndarray] = {"time": times, "figure_levels": np.array(fig_levels)}
     for k, lev in enumerate(fig_levels):
         data[f"fom/pressure/{k}"] = truth["pressure"][lev]
-        data[f"fom/speed/{k}"] = _speed(truth["velocity"][lev])
+        data[f"fom/speed/{k}"] = speed(truth["velocity"][lev])
     if cell is not None:
-        data["fom/probe_speed"] = _speed(truth["velocity"])[:, cell]
+        data["fom/probe_speed"] = speed(truth["velocity"])[:, cell]
     rows, status = [], []
     bar = progress(total=len(spec["modes"]), desc=f"NIROM case {case}", unit="basis")
     for m in spec["modes"]:
@@ -238,9 +226,9 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
                  outcome["status"], base["online_s"], fom_level_s)
     bar.close()
     out = Path(out)
-    _write_h5(out, data, {"fom_cpu_s_per_level": fom_level_s, "case": case,
-                          "grid_shape": snaps.extra["grid_shape"],
-                          "centering": spec["centering"]}, may_be_nan=("corr_pressure",))
+    io.write_arrays_h5(out, data, {"fom_cpu_s_per_level": fom_level_s, "case": case,
+                                   "grid_shape": snaps.extra["grid_shape"],
+                                   "centering": spec["centering"]}, may_be_nan=MAY_BE_NAN)
     table = pd.DataFrame(rows)
     io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
     io.atomic_write_text(out.with_name(f"{out.stem}_status.csv"),

@@ -68,17 +68,17 @@ def positivity_figure(rows: pd.DataFrame, path) -> None:
 
 def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, float]]:
     """Case name -> (scene config, pressures, h) of the stiff variants."""
-    def material(**factors):
-        m = dict(ts["material"])
-        m.update({k: (m[k] * v[1] if v[0] == "x" else v[1]) for k, v in factors.items()})
-        return {**ts, "material": m}
+    m = ts["material"]
+
+    def material(**values):
+        return {**ts, "material": {**m, **values}}
 
     p, h = list(s["pressures_kpa"]), s["h_mm"]
     return {"baseline": (ts, p, h),
-            "k1 x 10": (material(k1_mpa=("x", 10.0)), p, h),
-            "k2 x 2": (material(k2=("x", 2.0)), p, h),
-            "aligned fibres (kappa = 0)": (material(kappa=("=", 0.0)), p, h),
-            "near-incompressible (D = 0.0005)": (material(D_per_mpa=("=", 0.0005)), p, h),
+            "k1 x 10": (material(k1_mpa=10 * m["k1_mpa"]), p, h),
+            "k2 x 2": (material(k2=2 * m["k2"]), p, h),
+            "aligned fibres (kappa = 0)": (material(kappa=0.0), p, h),
+            "near-incompressible (D = 0.0005)": (material(D_per_mpa=0.0005), p, h),
             f"pressures to {2 * p[-1]:g} kPa": (ts, p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)], h),
             f"fine mesh (h = {s['h_fine_mm']:g} mm)": (ts, p, s["h_fine_mm"])}
 

@@ -23,8 +23,7 @@ import pandas as pd
 
 from rombench import io
 from rombench import nirom as nr
-from rombench.pod import pod
-from rombench.study_nirom import VARIABLES
+from rombench.study_nirom import VARIABLES, pod_all_variables
 from rombench.timing import time_call
 
 OUT = Path("results/benchmarks")
@@ -59,16 +58,12 @@ def main() -> None:
     for scene, (n_values, mode_list) in SIZES.items():
         traj = trajectory(n_values, 201)
 
-        def all_variables(method, m, k, traj=traj):
-            for v in VARIABLES:
-                pod(traj[v][:k], "mean", method, max_modes=m)
-
         for method in ("snapshots", "svd"):
             for m in mode_list:
-                _, t = time_call(all_variables, method, m, 200, repeats=3, threads=1)
+                _, t = time_call(pod_all_variables, traj, method, m, 200, repeats=3, threads=1)
                 add(f"pod_{method}_vs_modes", scene, n_values, m, 200, t)
             for k in (50, 100, 200):
-                _, t = time_call(all_variables, method, 12, k, repeats=3, threads=1)
+                _, t = time_call(pod_all_variables, traj, method, 12, k, repeats=3, threads=1)
                 add(f"pod_{method}_vs_snapshots", scene, n_values, 12, k, t)
         for m in mode_list:
             # the ridge only keeps the kernel of these smooth synthetic states solvable; a

@@ -191,29 +191,28 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
     n_bins = max(1, min(int(2.0 * span / size), int(2.0 * math.sqrt(nt)) + 1))
     h = 2.0 * span / n_bins
     x0, y0 = cx - span, cy - span
-    # count, then fill the bins (CSR)
+    # count, then fill the bins (CSR): pass 0 counts, pass 1 places
     start = np.zeros(n_bins * n_bins + 1, np.int64)
-    for t in range(nt):
-        i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
-        j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
-        if i1 < 0 or j1 < 0 or i0 >= n_bins or j0 >= n_bins:
-            continue
-        for j in range(max(j0, 0), min(j1, n_bins - 1) + 1):
-            for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
-                start[j * n_bins + i + 1] += 1
-    for k in range(n_bins * n_bins):
-        start[k + 1] += start[k]
-    fill = start[:-1].copy()
-    members = np.empty(start[-1], np.int64)
-    for t in range(nt):
-        i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
-        j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
-        if i1 < 0 or j1 < 0 or i0 >= n_bins or j0 >= n_bins:
-            continue
-        for j in range(max(j0, 0), min(j1, n_bins - 1) + 1):
-            for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
-                members[fill[j * n_bins + i]] = t
-                fill[j * n_bins + i] += 1
+    members = np.empty(0, np.int64)
+    fill = start[:-1]
+    for fill_pass in range(2):
+        if fill_pass == 1:
+            start[1:] = np.cumsum(start[1:])
+            fill = start[:-1].copy()
+            members = np.empty(start[-1], np.int64)
+        for t in range(nt):
+            i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
+            j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
+            if i1 < 0 or j1 < 0 or i0 >= n_bins or j0 >= n_bins:
+                continue
+            for j in range(max(j0, 0), min(j1, n_bins - 1) + 1):
+                for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
+                    b = j * n_bins + i
+                    if fill_pass == 0:
+                        start[b + 1] += 1
+                    else:
+                        members[fill[b]] = t
+                        fill[b] += 1
     for node in range(3 * nt):
         px, py = x[node, 0], x[node, 1]
         i, j = int((px - x0) / h), int((py - y0) / h)
