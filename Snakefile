@@ -15,6 +15,10 @@ if not workflow.overwrite_configfiles:
 config.update(validate_config(config))
 
 STUDY = config["study"]
+
+
+report: "workflow/report/workflow.rst"  # snakemake --report results/{study}/report.html
+
 RESULTS = f"results/{STUDY}"
 
 
@@ -30,9 +34,26 @@ if has_scene("torn_spheroid"):  # its rules read the scene's config as they are 
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/nirom.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
     input:
         all_outputs(),
+        f"{RESULTS}/tables/stage_times.csv",
     default_target: True
+
+
+rule figures:
+    """Redraw every figure and table, and summary.md, from the stored results: no FOM or
+    model runs, and a missing result is named. Without outputs, it runs whenever asked."""
+    localrule: True
+    log:
+        f"{RESULTS}/logs/figures.log",
+    run:
+        from rombench.figures import draw
+        from rombench.logs import setup_logging
+
+        setup_logging(log)
+        for name in sorted(FIGURE_JOBS, key=lambda n: n == "summary"):  # summary.md last
+            draw(FIGURE_JOBS[name])

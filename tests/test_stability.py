@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from rombench import stability as st
@@ -56,3 +57,45 @@ def test_ml_variants_report_every_precision_scaling_and_seed():
     assert rows[0]["E_total"] == pytest.approx(rows[2]["E_total"], rel=1e-3)  # same seed
     seeds = rows[-1]
     assert seeds["E_seed_min"] <= seeds["E_total"] <= seeds["E_seed_max"]
+
+
+def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
+    from rombench.config import validate_config
+    from rombench.study_stability import families, stability_report, stability_stage
+
+    cfg = validate_config({"study": "s", "scenes": {"blasting": {
+        "methods": ["pod"], "grid": {"nx": 16, "ny": 16}, "rock": {"n_around": 8, "n_radial": 2},
+        "runs": {"base": 1000.0}, "training_runs": [], "test_runs": [],
+        "time": {"t_end": 0.002, "output_interval": 0.001}, "figure_times": [0.002]}},
+        "stability": {"pod": {"n_values": 200, "n_snapshots": 20},
+                      "fluid": {"ratios": [1e2, 1e4], "grid": 16, "n_around": 8,
+                                "n_radial": 2, "t_end": 2e-4}}})
+    assert families(cfg) == ["pod", "fluid"]  # no torn_spheroid or immersed_wall scene
+    measured = []
+    for family in families(cfg):
+        measured.append(str(tmp_path / f"{family}.csv"))
+        stability_stage(family, cfg, {}, measured[-1])
+    out = {"table": tmp_path / "table.csv", "table_full": tmp_path / "full.csv",
+           "fig_positivity": tmp_path / "positivity.png"}
+    stability_report(measured, out)
+    table = pd.read_csv(out["table"])
+    assert list(table.family) == ["pod", "pod", "fluid", "fluid"]
+    assert set(table.verdict) <= {"stable", "degraded", "fails"}
+    assert "mass_drift" in pd.read_csv(out["table_full"]).columns
+    assert out["fig_positivity"].exists() and out["fig_positivity"].with_suffix(".pdf").exists()
+    with pytest.raises(ValueError, match="unknown family 'gpu'"):
+        stability_stage("gpu", cfg, {}, str(tmp_path / "gpu.csv"))
+    assert not (tmp_path / "gpu.csv").exists()
+
+
+def test_variant_names_of_the_schema_are_those_of_the_code():
+    from pathlib import Path
+
+    import yaml
+
+    from rombench.study_stability import VARIANTS
+
+    schema = yaml.safe_load((Path(__file__).parents[1] / "workflow/schemas/config.schema.yaml")
+                            .read_text())
+    t = schema["properties"]["stability"]["properties"]["torn_spheroid"]["properties"]
+    assert tuple(t["variants"]["items"]["enum"]) == VARIANTS

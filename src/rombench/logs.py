@@ -18,3 +18,4 @@ def setup_logging(log_files=()) -> None:
         handlers=handlers,
         force=True,
     )
+    logging.getLogger("matplotlib").setLevel(logging.WARNING)  # font substitution notes

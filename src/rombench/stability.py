@@ -200,43 +200,59 @@ def _condition_1norm(K) -> float:
     return float(spla.norm(K, 1) * spla.onenormest(inv))
 
 
-def torn_spheroid_case(cfg: dict, name: str, parameter_set: str, pressures: list[float],
+def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressures: list[float],
                        h: float, basis_sizes: list[int]) -> dict:
-    """One stiff variant of the [GROM] FOM: Newton per load step, the tangent's condition
-    at the last level, and the G-ROM (consistent load) on its own load path."""
+    """One stiff variant of the [GROM] FOM: Newton per load step on ``parameter_sets[0]``
+    (iterations, sub-increments, the tangent's condition at the last level, the largest
+    displacement), then the G-ROM (consistent load, [GROM] eq. 9) at each basis size on the
+    variant's own snapshots: every pressure of every set in ``parameter_sets``."""
     from rombench import grom
     from rombench.fom import torn_spheroid as ts
     from rombench.fom.newton import ConvergenceError
 
     row = {"family": "torn_spheroid", "case": name, "h_mm": h,
-           "max_pressure_kpa": max(pressures)}
-    problem = ts.build_from_config(cfg, parameter_set, h=h)
-    try:
-        result = ts.solve(problem, pressures, ts.newton_from_config(cfg))
-    except ConvergenceError as exc:
-        return {**row, "verdict": "fails", "note": str(exc)}
-    its = np.array([r.iterations for r in result.records])
-    subs = np.array([r.substeps for r in result.records])
-    U = result.displacement
+           "max_pressure_kpa": max(pressures), "intorder": cfg["mesh"]["intorder"],
+           "rtol": cfg["newton"]["rtol"], "D_per_mpa": cfg["material"]["D_per_mpa"]}
+    problems, results = [], []
+    for k, pset in enumerate(parameter_sets):
+        problem = ts.build_from_config(cfg, pset, h=h)
+        try:
+            result = ts.solve(problem, pressures, ts.newton_from_config(cfg))
+        except ConvergenceError as exc:
+            return {**row, "verdict": "fails",
+                    "note": str(exc) if k == 0 else f"parameter set {pset}: {exc}"}
+        problems.append(problem)
+        results.append(result)
+    first = results[0]
+    its = np.array([r.iterations for r in first.records])
+    subs = np.array([r.substeps for r in first.records])
     row.update({"newton_iterations": its.tolist(), "substeps": subs.tolist(),
-                "tangent_condition": _condition_1norm(result.tangents[-1])})
+                "tangent_condition": _condition_1norm(first.tangents[-1]),
+                "max_displacement_mm": float(np.abs(first.displacement[-1]).max()),
+                "n_snapshots": len(parameter_sets) * len(pressures)})
+    U = np.concatenate([r.displacement for r in results])
     modes = pod(U, "nomean").modes
-    free = problem.free
+    free = problems[0].free
     for l in basis_sizes:
         l_eff = min(l, modes.shape[1])
+        V = np.ascontiguousarray(modes[free, :l_eff])
         e, cond = [], []
-        for u, p in zip(U, pressures):
-            K, f_ext = problem.tangent_and_load(u, p)
-            red = grom.reduced_system(np.ascontiguousarray(modes[free, :l_eff]), K,
-                                      grom.load_vector("consistent", K, f_ext, u[free]))
-            e.append(float(np.sum((modes[:, :l_eff] @ red.solve() - u) ** 2) / np.sum(u**2)))
-            cond.append(red.condition_number())
+        for problem, result in zip(problems, results):
+            for u, p in zip(result.displacement, pressures):
+                K, f_ext = problem.tangent_and_load(u, p)
+                red = grom.reduced_system(V, K, grom.load_vector("consistent", K, f_ext, u[free]))
+                e.append(float(np.sum((modes[:, :l_eff] @ red.solve() - u) ** 2) / np.sum(u**2)))
+                cond.append(red.condition_number())
         row[f"grom_E_l{l}"] = float(np.sqrt(np.sum(e)))
         row[f"grom_cond_l{l}"] = float(np.max(cond))
         row[f"grom_l{l}_used"] = l_eff
     worst = int(subs.max())
     row["verdict"] = "stable" if worst == 1 else "degraded"
+    grom_note = ", ".join(f"l = {row[f'grom_l{l}_used']}: E {row[f'grom_E_l{l}']:.2e}, "
+                          f"cond {row[f'grom_cond_l{l}']:.1e}" for l in basis_sizes)
     row["note"] = (f"Newton {its.min()} to {its.max()} iterations per load step, at most "
                    f"{worst} sub-increment(s) per step; cond_1(K) {row['tangent_condition']:.2e} at "
-                   f"{max(pressures):g} kPa (figure newton_iterations)")
+                   f"{max(pressures):g} kPa; max |u| {row['max_displacement_mm']:.3f} mm; "
+                   f"G-ROM on {row['n_snapshots']} snapshots: {grom_note} "
+                   f"(figure newton_iterations)")
     return row

@@ -1,7 +1,10 @@
-"""The stability stage: run the families of :mod:`rombench.stability`, write the table and
-its figures (results/{study}/stability/)."""
+"""The stability stage: run the families of :mod:`rombench.stability` into one table of
+measurements; the verdict table and the figures are drawn from it
+(results/{study}/stability/)."""
 
 from __future__ import annotations
+
+import json
 
 import numpy as np
 import pandas as pd
@@ -66,21 +69,38 @@ def positivity_figure(rows: pd.DataFrame, path) -> None:
     save_figure(fig, path)
 
 
+#: The stiff variants of the torn_spheroid FOM, by config name (stability.torn_spheroid.variants).
+VARIANTS = ("baseline", "k1x10", "k2x2", "kappa0", "D0005", "D0005_relaxed",
+            "reduced_quadrature", "D0005_reduced_quadrature", "pressures_doubled", "fine_mesh")
+
+
 def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, float]]:
-    """Case name -> (scene config, pressures, h) of the stiff variants."""
-    m = ts["material"]
+    """Case label -> (scene config, pressures, h) of the variants named in ``s["variants"]``
+    (all of :data:`VARIANTS` if null)."""
+    def changed(cfg: dict, section: str, **values) -> dict:
+        return {**cfg, section: {**cfg[section], **values}}
 
-    def material(**values):
-        return {**ts, "material": {**m, **values}}
-
-    p, h = list(s["pressures_kpa"]), s["h_mm"]
-    return {"baseline": (ts, p, h),
-            "k1 x 10": (material(k1_mpa=10 * m["k1_mpa"]), p, h),
-            "k2 x 2": (material(k2=2 * m["k2"]), p, h),
-            "aligned fibres (kappa = 0)": (material(kappa=0.0), p, h),
-            "near-incompressible (D = 0.0005)": (material(D_per_mpa=0.0005), p, h),
-            f"pressures to {2 * p[-1]:g} kPa": (ts, p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)], h),
-            f"fine mesh (h = {s['h_fine_mm']:g} mm)": (ts, p, s["h_fine_mm"])}
+    p = list(ts["pressures_kpa"] if s["pressures_kpa"] is None else s["pressures_kpa"])
+    h, m = s["h_mm"], ts["material"]
+    incompressible = changed(ts, "material", D_per_mpa=0.0005)
+    reduced = 3  # scikit-fem intorder 3: 2 x 2 x 2 Gauss points (Abaqus C3D20R)
+    every = {
+        "baseline": ("baseline", ts, p, h),
+        "k1x10": ("k1 x 10", changed(ts, "material", k1_mpa=10 * m["k1_mpa"]), p, h),
+        "k2x2": ("k2 x 2", changed(ts, "material", k2=2 * m["k2"]), p, h),
+        "kappa0": ("aligned fibres (kappa = 0)", changed(ts, "material", kappa=0.0), p, h),
+        "D0005": ("near-incompressible (D = 0.0005)", incompressible, p, h),
+        "D0005_relaxed": (f"near-incompressible, rtol {s['relaxed_rtol']:g}",
+                          changed(incompressible, "newton", rtol=s["relaxed_rtol"]), p, h),
+        "reduced_quadrature": ("reduced quadrature (2 x 2 x 2)",
+                               changed(ts, "mesh", intorder=reduced), p, h),
+        "D0005_reduced_quadrature": ("near-incompressible, reduced quadrature",
+                                     changed(incompressible, "mesh", intorder=reduced), p, h),
+        "pressures_doubled": (f"pressures to {2 * p[-1]:g} kPa", ts,
+                              p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)], h),
+        "fine_mesh": (f"fine mesh (h = {s['h_fine_mm']:g} mm)", ts, p, s["h_fine_mm"]),
+    }
+    return {every[k][0]: every[k][1:] for k in (s["variants"] or VARIANTS)}
 
 
 def newton_figure(rows: list[dict], path) -> None:
@@ -97,41 +117,77 @@ def newton_figure(rows: list[dict], path) -> None:
     save_figure(fig, path)
 
 
-def stability_stage(cfg: dict, immersed_wall_snapshots: str, outputs: dict,
-                    torn_spheroid_snapshots: str | None = None) -> None:
-    """All families; ``outputs``: table (csv), fig_rbf, fig_positivity."""
+#: The families of the stage, each its own job.
+FAMILIES = ("pod", "ml", "torn_spheroid", "nirom", "fluid")
+
+
+def families(cfg: dict) -> list[str]:
+    """The families the config can run: ml and torn_spheroid need that scene, nirom
+    the immersed_wall scene."""
+    needs = {"ml": "torn_spheroid", "torn_spheroid": "torn_spheroid", "nirom": "immersed_wall"}
+    return [f for f in FAMILIES if needs.get(f, True) is True or needs[f] in cfg["scenes"]]
+
+
+def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
+    """The rows of one family; ``inputs``: the snapshot files it reads
+    (``torn_spheroid`` for ml, ``immersed_wall`` for nirom)."""
     s = cfg["stability"]
-    rows = st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
-    if torn_spheroid_snapshots is not None:
+    if family == "pod":
+        return st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
+    if family == "ml":
         from rombench.study_grom import read_fom
 
         ts = cfg["scenes"]["torn_spheroid"]
-        snaps = read_fom(torn_spheroid_snapshots, ts)
+        snaps = read_fom(inputs["torn_spheroid"], ts)
         heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
-        rows += st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
-                               s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"])
-        t = s["torn_spheroid"]
-        stiff = [st.torn_spheroid_case(c, name, t["parameter_set"], p, h, t["basis_sizes"])
-                 for name, (c, p, h) in torn_spheroid_variants(ts, t).items()]
-        rows += stiff
-        newton_figure(stiff, outputs["fig_newton"])
-    scene = cfg["scenes"]["immersed_wall"]
-    case = scene["nirom"]["cases"][s["nirom"]["case"]]
-    truth = trajectory(read_fluid_snapshots(immersed_wall_snapshots, scene), scene, "base")
-    sweep = st.rbf_shape_sweep(truth, case["centering"], s["nirom"]["modes"],
-                               s["nirom"]["factors"], s["nirom"]["ridges"],
-                               scene["nirom"]["scaling"])
-    rows += sweep
-    rows.append(st.long_rollout(truth, case["centering"], s["nirom"]["modes"],
-                                scene["nirom"]["sigma"], scene["nirom"]["scaling"]))
-    fluid = st.pressure_ratios(blasting_closed_box(s["fluid"]), s["fluid"]["ratios"],
-                               s["fluid"]["t_end"])
-    rows += fluid
-    table = pd.DataFrame(rows)
+        return st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
+                              s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"])
+    if family == "torn_spheroid":
+        ts, t = cfg["scenes"]["torn_spheroid"], s["torn_spheroid"]
+        names = list(ts["parameter_sets"])
+        names = [t["parameter_set"]] + [n for n in names if n != t["parameter_set"]]
+        sets = names[:t["snapshot_sets"]] if t["snapshot_sets"] else names
+        return [st.torn_spheroid_case(c, name, sets, p, h, t["basis_sizes"])
+                for name, (c, p, h) in torn_spheroid_variants(ts, t).items()]
+    if family == "nirom":
+        scene = cfg["scenes"]["immersed_wall"]
+        case = scene["nirom"]["cases"][s["nirom"]["case"]]
+        truth = trajectory(read_fluid_snapshots(inputs["immersed_wall"], scene), scene, "base")
+        rows = st.rbf_shape_sweep(truth, case["centering"], s["nirom"]["modes"],
+                                  s["nirom"]["factors"], s["nirom"]["ridges"],
+                                  scene["nirom"]["scaling"])
+        return rows + [st.long_rollout(truth, case["centering"], s["nirom"]["modes"],
+                                       scene["nirom"]["sigma"], scene["nirom"]["scaling"])]
+    if family == "fluid":
+        return st.pressure_ratios(blasting_closed_box(s["fluid"]), s["fluid"]["ratios"],
+                                  s["fluid"]["t_end"])
+    raise ValueError(f"stability: unknown family {family!r} (one of {', '.join(FAMILIES)})")
+
+
+def stability_stage(family: str, cfg: dict, inputs: dict, out_csv: str) -> None:
+    """Measure one family; every measured column of every case into ``out_csv``."""
+    table = pd.DataFrame(measure(family, cfg, inputs))
+    if table.empty or not np.all(table.verdict.isin(["stable", "degraded", "fails"])):
+        raise ValueError(f"stability {family}: no rows, or a row without a verdict")
+    for column in ("newton_iterations", "substeps"):  # lists, stored as JSON
+        if column in table:
+            table[column] = [json.dumps(v) if isinstance(v, list) else v for v in table[column]]
     table = table[COLUMNS + [c for c in table.columns if c not in COLUMNS]]
+    io.atomic_write_text(out_csv, table.to_csv(index=False))
+
+
+def stability_report(measured: list[str], outputs: dict) -> None:
+    """The verdict table (csv, md), every measured column (table_full) and the figures from
+    the families' tables ``measured``; ``outputs``: table, table_full, fig_rbf,
+    fig_positivity and, with torn_spheroid rows, fig_newton."""
+    table = pd.concat([pd.read_csv(f) for f in measured], ignore_index=True)
     write_table(table[COLUMNS], outputs["table"])
     io.atomic_write_text(outputs["table_full"], table.to_csv(index=False))
-    rbf_figure(pd.DataFrame(sweep), outputs["fig_rbf"])
-    positivity_figure(pd.DataFrame(fluid), outputs["fig_positivity"])
-    if not np.all(table.verdict.isin(["stable", "degraded", "fails"])):
-        raise ValueError("stability: a row without a verdict")
+    if "fig_rbf" in outputs:
+        rbf_figure(table[table.family == "nirom_sigma"], outputs["fig_rbf"])
+    positivity_figure(table[table.family == "fluid"], outputs["fig_positivity"])
+    if "fig_newton" in outputs:
+        stiff = table[table.family == "torn_spheroid"]
+        newton_figure([{"case": r.case, "newton_iterations": json.loads(r.newton_iterations)}
+                       for r in stiff.itertuples() if isinstance(r.newton_iterations, str)],
+                      outputs["fig_newton"])

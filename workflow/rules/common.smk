@@ -1,4 +1,11 @@
-# Helpers shared by the rules. Scenes and their outputs come from the config only.
+# Helpers shared by the rules (the rule files hold rules only). Scenes and their outputs
+# come from the config only.
+
+IW = f"{RESULTS}/immersed_wall"
+BL = f"{RESULTS}/blasting"
+TS = f"{RESULTS}/torn_spheroid"
+STAB = f"{RESULTS}/stability"
+FLUID_SCENES = [s for s in ("immersed_wall", "blasting") if s in config["scenes"]]
 
 
 def scene_cfg(scene):
@@ -47,7 +54,7 @@ def all_outputs():
             out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
             if "nirom" in scene_cfg(scene)["methods"]:
                 out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
-    if config["stability"]["enabled"] and has_scene("immersed_wall"):
+    if config["stability"]["enabled"]:
         out.append(f"{RESULTS}/stability/table.csv")
     return out
 
@@ -62,16 +69,182 @@ def summary_parts():
     return parts
 
 
-rule summary:
-    input:
-        summary_parts(),
-    output:
-        f"{RESULTS}/summary.md",
-    params:
-        study=STUDY,
-    run:
-        from rombench.io import atomic_write_text
+# ----------------------------------------------------------------------------- the fluid scenes
 
-        text = f"# rombench study `{params.study}`: summary\n\n" + "\n".join(
-            open(p, encoding="utf-8").read() for p in input)
-        atomic_write_text(output[0], text)
+
+def immersed_wall_fom_params(wc=None):
+    from rombench.stages_fluid import fluid_fom_config
+
+    return fluid_fom_config(scene_cfg("immersed_wall"))
+
+
+def blasting_runs():
+    from rombench.stages_fluid import run_names
+
+    return run_names(scene_cfg("blasting")) if has_scene("blasting") else []
+
+
+def blasting_run_params(wc):
+    from rombench.stages_fluid import blasting_run_config
+
+    return blasting_run_config(scene_cfg("blasting"), wc.run)
+
+
+def blasting_fom_params(wc=None):
+    from rombench.stages_fluid import fluid_fom_config
+
+    return fluid_fom_config(scene_cfg("blasting"))
+
+
+# ----------------------------------------------------------------------------- torn_spheroid methods
+
+
+def ml_cfg():
+    return scene_cfg("torn_spheroid")["ml"]
+
+
+def ml_fold_files(wc=None):
+    return [
+        f"{TS}/ml/{w}x{d}/fold{k}.h5"
+        for w, d in ml_cfg()["architectures"]
+        for k in range(ml_cfg()["folds"])
+    ]
+
+
+def podml_fold_files(wc=None):
+    return [f"{TS}/podml/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+
+
+def nodal_error_cfg():
+    return scene_cfg("torn_spheroid")["nodal_error"]
+
+
+def nodal_error_vtus():
+    return [f"{TS}/nodal_error/p{p:g}kPa.vtu" for p in nodal_error_cfg()["pressures_kpa"]]
+
+
+def nodal_error_ml_files(wc=None):
+    w, d = nodal_error_cfg()["ml_architecture"]
+    return [f"{TS}/ml/{w}x{d}/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+
+
+# ----------------------------------------------------------------------------- the NIROM
+
+
+def nirom_params(scene, case=None):
+    """The FOM part of the scene config, its nirom section (with only ``case``, if given)
+    and what the figures need: a case's job does not rerun when another case changes."""
+
+    def params(wc=None):
+        from rombench.stages_fluid import fluid_fom_config
+
+        cfg = scene_cfg(scene)
+        nirom = dict(cfg["nirom"])
+        if case is not None:
+            nirom["cases"] = {case(wc): nirom["cases"][case(wc)]}
+        keep = {k: cfg[k] for k in ("figure_times", "figure_run") if k in cfg}
+        return {**fluid_fom_config(cfg), **keep, "nirom": nirom}
+
+    return params
+
+
+def nirom_cases(scene):
+    return list(scene_cfg(scene)["nirom"]["cases"]) if "nirom" in scene_cfg(scene)["methods"] else []
+
+
+def nirom_outputs(scene):
+    base = f"{RESULTS}/{scene}"
+    out = {
+        "metrics": f"{base}/metrics.csv",
+        "fig_singular_values": f"{base}/figures/singular_values.png",
+        "fig_rmse_correlation": f"{base}/figures/pressure_rmse_correlation.png",
+        "table1": f"{base}/tables/table1_initial_error.csv",
+        "table2": f"{base}/tables/table2_online_cost.csv",
+        "table3": f"{base}/tables/table3_pod_cost_modes.csv",
+        "table4": f"{base}/tables/table4_pod_cost_snapshots.csv",
+        "status": f"{base}/tables/rollout_status.csv",
+        "summary_part": f"{base}/summary_part.md",
+    }
+    for c in nirom_cases(scene):
+        out[f"fig_fields_{c}"] = f"{base}/figures/nirom_fields_{c}.png"
+        out[f"fig_speed_{c}"] = f"{base}/figures/nirom_speed_{c}.png"
+    if scene_cfg(scene)["nirom"]["probe"] is not None:
+        out["fig_probe"] = f"{base}/figures/probe_speed.png"
+    return out
+
+
+def nirom_report_files(scene):
+    """Captions and report categories of the scene's NIROM figures and tables."""
+    files = {
+        "fig_singular_values": ("nirom_singular_values.rst", scene, "NIROM"),
+        "fig_rmse_correlation": ("nirom_rmse_correlation.rst", scene, "NIROM"),
+        "table1": ("nirom_table1.rst", scene, "NIROM tables"),
+        "table2": ("nirom_table2.rst", scene, "NIROM tables"),
+        "table3": ("nirom_table3.rst", scene, "NIROM tables"),
+        "table4": ("nirom_table4.rst", scene, "NIROM tables"),
+        "status": ("nirom_status.rst", scene, "NIROM tables"),
+    }
+    for c in nirom_cases(scene):
+        files[f"fig_fields_{c}"] = ("nirom_fields.rst", scene, f"NIROM case {c}")
+        files[f"fig_speed_{c}"] = ("nirom_speed.rst", scene, f"NIROM case {c}")
+    if "fig_probe" in nirom_outputs(scene):
+        files["fig_probe"] = ("nirom_probe.rst", scene, "NIROM")
+    return files
+
+
+# ----------------------------------------------------------------------------- stability
+
+
+def stability_families():
+    from rombench.study_stability import families
+
+    return families(config)
+
+
+def stability_inputs(wc):
+    """The snapshots a family reads: torn_spheroid's for ml, immersed_wall's for nirom."""
+    scene = {"ml": "torn_spheroid", "nirom": "immersed_wall"}.get(wc.family)
+    return {scene: f"{RESULTS}/{scene}/fom/snapshots.h5"} if scene else {}
+
+
+def stability_params(wc):
+    """The family's own section of the stability config and the scene it needs, so that a
+    change to one family reruns only that family."""
+    scene = {"ml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
+             "nirom": "immersed_wall"}.get(wc.family)
+    return {"stability": {wc.family: config["stability"][wc.family]},
+            "scenes": {scene: scene_cfg(scene)} if scene else {}}
+
+
+# ----------------------------------------------------------------------------- figures
+# Rules that draw figures and tables from stored results only register here: each is an
+# ordinary rule of the study, and `snakemake figures` redraws them all (rule figures).
+FIGURE_JOBS = {}
+
+
+def figure_job(name, draw, input, output, params=None, report_files=None):
+    """Register the drawing job of the rule named ``name``, which calls
+    ``rombench.figures.DRAW[draw](input, output, params)``.
+
+    ``report_files``: output key -> (caption file under workflow/report/, category,
+    subcategory) for Snakemake's HTML report (see ``reported``)."""
+    FIGURE_JOBS[name] = {"draw": draw, "input": input, "output": output,
+                         "params": params or {}, "report": report_files or {}}
+    return FIGURE_JOBS[name]
+
+
+def reported(job):
+    """The job's outputs, those named in its ``report`` marked for the HTML report."""
+    out = dict(job["output"])
+    for key, (caption, category, subcategory) in job["report"].items():
+        out[key] = report(out[key], caption=f"../report/{caption}", category=category,
+                          subcategory=subcategory)
+    return out
+
+
+def draw_job(name, log=()):
+    from rombench.figures import draw
+    from rombench.logs import setup_logging
+
+    setup_logging(log)
+    draw(FIGURE_JOBS[name])

@@ -1,13 +1,5 @@
 # The fluid-solid scenes of [NIROM]: one FOM job per simulation, then its figures.
 
-IW = f"{RESULTS}/immersed_wall"
-
-
-def immersed_wall_fom_params(wc=None):
-    from rombench.stages_fluid import fluid_fom_config
-
-    return fluid_fom_config(scene_cfg("immersed_wall"))
-
 
 rule fom_immersed_wall:
     output:
@@ -22,43 +14,34 @@ rule fom_immersed_wall:
         f"{RESULTS}/logs/fom_immersed_wall.log",
     benchmark:
         f"{RESULTS}/benchmarks/fom_immersed_wall.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/fom_immersed_wall.py"
 
 
-rule figure_immersed_wall_fields:
-    input:
-        f"{IW}/fom/snapshots.h5",
-    output:
-        f"{IW}/figures/fom_fields.png",
-    params:
-        times=lambda wc: scene_cfg("immersed_wall")["figure_times"],
-        title="immersed_wall ([NIROM] case 1): FOM fields",
-    log:
-        f"{RESULTS}/logs/figure_immersed_wall_fields.log",
-    script:
-        "../scripts/figure_fluid_fields.py"
+if has_scene("immersed_wall"):
+
+    _job = figure_job(
+        "figure_immersed_wall_fields", "fluid_fields",
+        input={"snapshots": f"{IW}/fom/snapshots.h5"},
+        output={"png": f"{IW}/figures/fom_fields.png"},
+        params={"times": scene_cfg("immersed_wall")["figure_times"],
+                "title": "immersed_wall ([NIROM] case 1): FOM fields"},
+        report_files={"png": ("fom_fields.rst", "immersed_wall", "FOM")})
 
 
-BL = f"{RESULTS}/blasting"
-
-
-def blasting_runs():
-    from rombench.stages_fluid import run_names
-
-    return run_names(scene_cfg("blasting")) if has_scene("blasting") else []
-
-
-def blasting_run_params(wc):
-    from rombench.stages_fluid import blasting_run_config
-
-    return blasting_run_config(scene_cfg("blasting"), wc.run)
-
-
-def blasting_fom_params(wc=None):
-    from rombench.stages_fluid import fluid_fom_config
-
-    return fluid_fom_config(scene_cfg("blasting"))
+    rule figure_immersed_wall_fields:
+        input:
+            **_job["input"],
+        output:
+            **reported(_job),
+        params:
+            **_job["params"],
+        log:
+            f"{RESULTS}/logs/figure_immersed_wall_fields.log",
+        run:
+            draw_job(rule, log)
 
 
 rule fom_blasting_run:
@@ -76,6 +59,8 @@ rule fom_blasting_run:
         f"{RESULTS}/logs/fom_blasting_run_{{run}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/fom_blasting_run_{{run}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/fom_blasting_run.py"
 
@@ -91,21 +76,33 @@ rule gather_blasting:
         mem_mb=8000,
     log:
         f"{RESULTS}/logs/gather_blasting.log",
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/gather_blasting.py"
 
 
-rule figure_blasting_fields:
-    input:
-        f"{BL}/fom/snapshots.h5",
-    output:
-        f"{BL}/figures/fom_fields.png",
-    params:
-        times=lambda wc: scene_cfg("blasting")["figure_times"],
-        run=lambda wc: blasting_runs().index(scene_cfg("blasting")["figure_run"]),
-        title=lambda wc: (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"
-                          ": FOM fields (SI units)"),
-    log:
-        f"{RESULTS}/logs/figure_blasting_fields.log",
-    script:
-        "../scripts/figure_fluid_fields.py"
+if has_scene("blasting"):
+
+    _job = figure_job(
+        "figure_blasting_fields", "fluid_fields",
+        input={"snapshots": f"{BL}/fom/snapshots.h5"},
+        output={"png": f"{BL}/figures/fom_fields.png"},
+        params={"times": scene_cfg("blasting")["figure_times"],
+                "run": blasting_runs().index(scene_cfg("blasting")["figure_run"]),
+                "title": (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"
+                          ": FOM fields (SI units)")},
+        report_files={"png": ("fom_fields.rst", "blasting", "FOM")})
+
+
+    rule figure_blasting_fields:
+        input:
+            **_job["input"],
+        output:
+            **reported(_job),
+        params:
+            **_job["params"],
+        log:
+            f"{RESULTS}/logs/figure_blasting_fields.log",
+        run:
+            draw_job(rule, log)

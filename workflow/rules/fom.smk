@@ -1,7 +1,5 @@
 # Full-order models. One job per parameter set (or mesh size), gathered afterwards.
 
-TS = f"{RESULTS}/torn_spheroid"
-
 
 fom_params = torn_spheroid_params()
 mesh_convergence_params = torn_spheroid_params("mesh_convergence")
@@ -25,6 +23,8 @@ rule fom_torn_spheroid_run:
         f"{RESULTS}/logs/fom_torn_spheroid_run/{{pset}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/fom_torn_spheroid_run/{{pset}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/fom_torn_spheroid_run.py"
 
@@ -42,6 +42,8 @@ rule fom_torn_spheroid_gather:
     threads: 1
     log:
         f"{RESULTS}/logs/fom_torn_spheroid_gather.log",
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/fom_torn_spheroid_gather.py"
 
@@ -59,23 +61,30 @@ rule mesh_convergence_run:
         f"{RESULTS}/logs/mesh_convergence_run/h{{h}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/mesh_convergence_run/h{{h}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/mesh_convergence_run.py"
 
 
+_job = figure_job(
+    "mesh_convergence_gather", "mesh_convergence",
+    input={"runs": [f"{TS}/fom/mesh_convergence/h{fmt_h(h)}.h5"
+                    for h in scene_cfg("torn_spheroid")["mesh_convergence"]["h_mm"]]},
+    output={"csv": f"{TS}/fom/mesh_convergence.csv",
+            "png": f"{TS}/figures/mesh_convergence.png"},
+    params={"scene": mesh_convergence_params()},
+    report_files={"png": ("mesh_convergence.rst", "torn_spheroid", "FOM")})
+
+
 rule mesh_convergence_gather:
     input:
-        runs=lambda wc: [
-            f"{TS}/fom/mesh_convergence/h{fmt_h(h)}.h5"
-            for h in scene_cfg("torn_spheroid")["mesh_convergence"]["h_mm"]
-        ],
+        **_job["input"],
     output:
-        csv=f"{TS}/fom/mesh_convergence.csv",
-        png=f"{TS}/figures/mesh_convergence.png",
-        pdf=f"{TS}/figures/mesh_convergence.pdf",
+        **reported(_job),
     params:
-        scene=mesh_convergence_params,
+        **_job["params"],
     log:
         f"{RESULTS}/logs/mesh_convergence_gather.log",
-    script:
-        "../scripts/mesh_convergence_gather.py"
+    run:
+        draw_job(rule, log)

@@ -2,22 +2,6 @@
 # validation (one job per architecture and fold); gather; figures and tables.
 
 
-def ml_cfg():
-    return scene_cfg("torn_spheroid")["ml"]
-
-
-def ml_fold_files(wc=None):
-    return [
-        f"{TS}/ml/{w}x{d}/fold{k}.h5"
-        for w, d in ml_cfg()["architectures"]
-        for k in range(ml_cfg()["folds"])
-    ]
-
-
-def podml_fold_files(wc=None):
-    return [f"{TS}/podml/fold{k}.h5" for k in range(ml_cfg()["folds"])]
-
-
 rule pod_displacement:
     input:
         f"{TS}/fom/snapshots.h5",
@@ -30,6 +14,8 @@ rule pod_displacement:
         f"{RESULTS}/logs/pod_displacement.log",
     benchmark:
         f"{RESULTS}/benchmarks/pod_displacement.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/pod_displacement.py"
 
@@ -51,6 +37,8 @@ rule grom:
         f"{RESULTS}/logs/grom.log",
     benchmark:
         f"{RESULTS}/benchmarks/grom.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/grom.py"
 
@@ -74,6 +62,8 @@ rule ml_fold:
         f"{RESULTS}/logs/ml_fold/{{width}}x{{depth}}_fold{{fold}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/ml_fold/{{width}}x{{depth}}_fold{{fold}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/ml_fold.py"
 
@@ -95,6 +85,8 @@ rule podml_fold:
         f"{RESULTS}/logs/podml_fold/fold{{fold}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/podml_fold/fold{{fold}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/podml_fold.py"
 
@@ -112,48 +104,46 @@ rule ml_gather:
         scene=torn_spheroid_params("ml"),
     log:
         f"{RESULTS}/logs/ml_gather.log",
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/ml_gather.py"
 
 
+_job = figure_job(
+    "report_torn_spheroid", "grom_report",
+    input={"snapshots": f"{TS}/fom/snapshots.h5", "basis": f"{TS}/pod/displacement_nomean.h5",
+           "grom": f"{TS}/grom/metrics.csv", "grom_errors": f"{TS}/grom/errors.csv",
+           "ml": f"{TS}/ml/metrics.csv", "ml_errors": f"{TS}/ml/errors.csv",
+           "podml_errors": f"{TS}/podml/errors.csv"},
+    output={"metrics": f"{TS}/metrics.csv",
+            "table1": f"{TS}/tables/table1_parameter_sets.csv",
+            "table2": f"{TS}/tables/table2_cost_and_error.csv",
+            "fig6": f"{TS}/figures/fig6_pod_energy.png",
+            "fig7a": f"{TS}/figures/fig7a_pareto.png",
+            "fig7b": f"{TS}/figures/fig7b_grom_error.png",
+            "fig8": f"{TS}/figures/fig8_per_snapshot_error.png",
+            "summary": f"{TS}/summary_part.md"},
+    params={"scene": scene_cfg("torn_spheroid"), "study": STUDY},
+    report_files={"table1": ("grom_table1.rst", "torn_spheroid", "tables"),
+                  "table2": ("grom_table2.rst", "torn_spheroid", "tables"),
+                  "fig6": ("grom_fig6.rst", "torn_spheroid", "POD"),
+                  "fig7a": ("grom_fig7a.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
+                  "fig7b": ("grom_fig7b.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
+                  "fig8": ("grom_fig8.rst", "torn_spheroid", "G-ROM, ML, POD-ML")})
+
+
 rule report_torn_spheroid:
     input:
-        snapshots=f"{TS}/fom/snapshots.h5",
-        basis=f"{TS}/pod/displacement_nomean.h5",
-        grom=f"{TS}/grom/metrics.csv",
-        grom_errors=f"{TS}/grom/errors.csv",
-        ml=f"{TS}/ml/metrics.csv",
-        ml_errors=f"{TS}/ml/errors.csv",
-        podml_errors=f"{TS}/podml/errors.csv",
+        **_job["input"],
     output:
-        metrics=f"{TS}/metrics.csv",
-        table1=f"{TS}/tables/table1_parameter_sets.csv",
-        table2=f"{TS}/tables/table2_cost_and_error.csv",
-        fig6=f"{TS}/figures/fig6_pod_energy.png",
-        fig7a=f"{TS}/figures/fig7a_pareto.png",
-        fig7b=f"{TS}/figures/fig7b_grom_error.png",
-        fig8=f"{TS}/figures/fig8_per_snapshot_error.png",
-        summary=f"{TS}/summary_part.md",
+        **reported(_job),
     params:
-        scene=lambda wc: scene_cfg("torn_spheroid"),
-        study=STUDY,
+        **_job["params"],
     log:
         f"{RESULTS}/logs/report_torn_spheroid.log",
-    script:
-        "../scripts/report_torn_spheroid.py"
-
-
-def nodal_error_cfg():
-    return scene_cfg("torn_spheroid")["nodal_error"]
-
-
-def nodal_error_vtus():
-    return [f"{TS}/nodal_error/p{p:g}kPa.vtu" for p in nodal_error_cfg()["pressures_kpa"]]
-
-
-def nodal_error_ml_files(wc=None):
-    w, d = nodal_error_cfg()["ml_architecture"]
-    return [f"{TS}/ml/{w}x{d}/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+    run:
+        draw_job(rule, log)
 
 
 rule nodal_error_torn_spheroid:
@@ -165,10 +155,29 @@ rule nodal_error_torn_spheroid:
     output:
         fields=f"{TS}/nodal_error/fields.h5",
         vtu=nodal_error_vtus(),
-        fig9=f"{TS}/figures/fig9_nodal_error.png",
     params:
         scene=torn_spheroid_params("nodal_error"),
     log:
         f"{RESULTS}/logs/nodal_error_torn_spheroid.log",
+    conda:
+        "../envs/rombench.yaml"
     script:
         "../scripts/nodal_error_torn_spheroid.py"
+
+
+_job = figure_job(
+    "figure_nodal_error", "nodal_error",
+    input={"fields": f"{TS}/nodal_error/fields.h5"},
+    output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
+    report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")})
+
+
+rule figure_nodal_error:
+    input:
+        **_job["input"],
+    output:
+        **reported(_job),
+    log:
+        f"{RESULTS}/logs/figure_nodal_error.log",
+    run:
+        draw_job(rule, log)

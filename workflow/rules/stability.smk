@@ -1,30 +1,57 @@
-# Stiff and extreme cases, measured with a verdict each (`snakemake stability`).
+# Stiff and extreme cases, measured with a verdict each (`snakemake stability`): one job per
+# family measures (stability/measured/{family}.csv), one draws the verdict table, the full
+# table and the figures from them.
 
-STAB = f"{RESULTS}/stability"
 
+if config["stability"]["enabled"]:
 
-rule stability:
-    input:
-        immersed_wall=f"{RESULTS}/immersed_wall/fom/snapshots.h5",
-        **({"torn_spheroid": f"{RESULTS}/torn_spheroid/fom/snapshots.h5"}
-           if has_scene("torn_spheroid") else {}),
-    output:
-        table=f"{STAB}/table.csv",
-        table_full=f"{STAB}/table_full.csv",
-        fig_rbf=f"{STAB}/figures/rbf_shape_parameter.png",
-        fig_positivity=f"{STAB}/figures/positivity_margin.png",
-        **({"fig_newton": f"{STAB}/figures/newton_iterations.png"}
-           if has_scene("torn_spheroid") else {}),
-    params:
-        cfg=lambda wc: {"stability": config["stability"],
-                        "scenes": {s: scene_cfg(s) for s in ("immersed_wall", "torn_spheroid")
-                                   if has_scene(s)}},
-    threads: 1
-    resources:
-        mem_mb=4000,
-    log:
-        f"{RESULTS}/logs/stability.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/stability.tsv"
-    script:
-        "../scripts/stability.py"
+    rule stability_measure:
+        input:
+            unpack(stability_inputs),
+        output:
+            f"{STAB}/measured/{{family}}.csv",
+        params:
+            cfg=stability_params,
+        wildcard_constraints:
+            family="|".join(stability_families()),
+        threads: 1
+        resources:
+            mem_mb=4000,
+            runtime=120,
+        log:
+            f"{RESULTS}/logs/stability_measure/{{family}}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/stability_measure/{{family}}.tsv"
+        conda:
+            "../envs/rombench.yaml"
+        script:
+            "../scripts/stability.py"
+
+    _families = stability_families()
+    _job = figure_job(
+        "stability", "stability",
+        input={"measured": [f"{STAB}/measured/{f}.csv" for f in _families]},
+        output={"table": f"{STAB}/table.csv",
+                "table_full": f"{STAB}/table_full.csv",
+                **({"fig_rbf": f"{STAB}/figures/rbf_shape_parameter.png"}
+                   if "nirom" in _families else {}),
+                "fig_positivity": f"{STAB}/figures/positivity_margin.png",
+                **({"fig_newton": f"{STAB}/figures/newton_iterations.png"}
+                   if "torn_spheroid" in _families else {})},
+        report_files={"table": ("stability_table.rst", "Stability", "table"),
+                      **({"fig_rbf": ("stability_rbf.rst", "Stability", "NIROM")}
+                         if "nirom" in _families else {}),
+                      "fig_positivity": ("stability_positivity.rst", "Stability", "fluid FOM"),
+                      **({"fig_newton": ("stability_newton.rst", "Stability",
+                                         "torn_spheroid FOM")}
+                         if "torn_spheroid" in _families else {})})
+
+    rule stability:
+        input:
+            **_job["input"],
+        output:
+            **reported(_job),
+        log:
+            f"{RESULTS}/logs/stability.log",
+        run:
+            draw_job(rule, log)

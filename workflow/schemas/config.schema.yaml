@@ -74,8 +74,11 @@ properties:
             default: [0.0, 1.0e-8]
       torn_spheroid:
         description: >-
-          Stiff variants of the [GROM] FOM on one parameter set: k1 x 10, k2 x 2, kappa = 0,
-          D = 0.0005, the pressures doubled, a finer mesh.
+          Stiff variants of the [GROM] FOM: k1 x 10, k2 x 2, kappa = 0, D = 0.0005 (with the
+          study's and a relaxed Newton tolerance), the pressures doubled, a finer mesh, and
+          reduced (2 x 2 x 2) quadrature at the study's D and at D = 0.0005 (the locking
+          check). Newton is reported on parameter_set; the G-ROM is built from the
+          variant's own snapshots over the first snapshot_sets parameter sets.
         type: object
         additionalProperties: false
         default: {}
@@ -84,15 +87,36 @@ properties:
           h_mm: {$ref: "#/$defs/positive_number", default: 2.0}
           h_fine_mm: {$ref: "#/$defs/positive_number", default: 1.2}
           pressures_kpa:
-            type: array
+            description: "The load path; null: the scene's pressures_kpa."
+            type: [array, "null"]
             minItems: 2
             items: {$ref: "#/$defs/positive_number"}
-            default: [12.5, 25.0, 37.5, 50.0, 62.5, 75.0]
+            default: null
+          snapshot_sets:
+            description: "How many of the scene's parameter sets feed the G-ROM; null: all."
+            type: [integer, "null"]
+            minimum: 1
+            default: null
+          relaxed_rtol:
+            description: "Newton rtol of the relaxed near-incompressible variant."
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 1.0e-8
           basis_sizes:
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
-            default: [3, 11]
+            default: [3, 11, 100]
+          variants:
+            description: "Which variants to run (rombench.study_stability.VARIANTS); null: all."
+            type: [array, "null"]
+            minItems: 1
+            uniqueItems: true
+            items:
+              enum: [baseline, k1x10, k2x2, kappa0, D0005, D0005_relaxed, reduced_quadrature,
+                     D0005_reduced_quadrature, pressures_doubled, fine_mesh]
+            default: null
       ml:
         description: >-
           The [GROM] network on fold 0 of torn_spheroid: scaled against unscaled data,
@@ -109,7 +133,7 @@ properties:
               items: {type: integer, minimum: 1}
               minItems: 2
               maxItems: 2
-            default: [[8, 2], [128, 2]]
+            default: [[8, 2], [128, 2], [2048, 2]]
           epochs: {type: integer, minimum: 1, default: 256}
           seeds: {type: integer, minimum: 2, default: 5}
       fluid:

@@ -1,9 +1,7 @@
 from rombench.logs import setup_logging
-from rombench.report_grom import fig9
 from rombench.study_grom import nodal_error_stage
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)
 nodal_error_stage(sm.params.scene, sm.input.snapshots, sm.input.basis, list(sm.input.ml),
                   list(sm.input.podml), sm.output.fields, list(sm.output.vtu))
-fig9(sm.output.fields, sm.output.fig9)

@@ -3,5 +3,4 @@ from rombench.study_stability import stability_stage
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)
-stability_stage(sm.params.cfg, sm.input.immersed_wall, dict(sm.output.items()),
-                sm.input.get("torn_spheroid"))
+stability_stage(sm.wildcards.family, sm.params.cfg, dict(sm.input.items()), sm.output[0])

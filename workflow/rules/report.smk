@@ -1,0 +1,38 @@
+# The study-wide products: summary.md and the table of how long every job took.
+
+_job = figure_job("summary", "summary", input={"parts": summary_parts()},
+                  output={"summary": f"{RESULTS}/summary.md"}, params={"study": STUDY},
+                  report_files={"summary": ("summary.rst", "Summary", "study")})
+
+
+rule summary:
+    input:
+        **_job["input"],
+    output:
+        **reported(_job),
+    params:
+        **_job["params"],
+    log:
+        f"{RESULTS}/logs/summary.log",
+    run:
+        draw_job(rule, log)
+
+
+_job = figure_job("stage_times", "stage_times",
+                  input={"study": [f for f in all_outputs() if not f.endswith("stage_times.csv")]},
+                  output={"table": f"{RESULTS}/tables/stage_times.csv"},
+                  params={"benchmarks": f"{RESULTS}/benchmarks"},
+                  report_files={"table": ("stage_times.rst", "Run time", "jobs")})
+
+
+rule stage_times:
+    input:
+        **_job["input"],
+    output:
+        **reported(_job),
+    params:
+        **_job["params"],
+    log:
+        f"{RESULTS}/logs/stage_times.log",
+    run:
+        draw_job(rule, log)
