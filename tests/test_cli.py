@@ -16,7 +16,8 @@ def test_help_lists_the_fluid_stages(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])
     out = capsys.readouterr().out
-    for stage in ("fom-immersed-wall", "fom-blasting-run", "fom-blasting-gather", "nirom-case"):
+    for stage in ("fom-immersed-wall", "fom-blasting-run", "fom-blasting-gather", "nirom-pod",
+                  "nirom-case", "stability"):
         assert stage in out
 
 
@@ -30,3 +31,12 @@ def test_unknown_case_and_run_exit_2_naming_them(capsys):
 def test_validate_prints_the_filled_config(capsys):
     assert main(["validate", SMOKE]) == 0
     assert "stability:" in capsys.readouterr().out
+
+
+def test_one_stability_family_runs_from_a_config_file(tmp_path, capsys):
+    out = tmp_path / "pod.csv"
+    assert main(["stability", SMOKE, "pod", str(out)]) == 0
+    table = out.read_text()
+    assert table.startswith("family,case,verdict,note") and "svd, spectrum to 1e-14" in table
+    assert main(["stability", SMOKE, "gpu", str(tmp_path / "gpu.csv")]) == 2
+    assert "stability family 'gpu' cannot run" in capsys.readouterr().err

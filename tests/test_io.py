@@ -378,3 +378,29 @@ def test_vtu_round_trip_and_refusals(tmp_path):
     with pytest.raises(SnapshotError, match="has 7 rows"):
         rio.write_vtu(tmp_path / "c.vtu", points, cells, "hexahedron", {"u": u[:7]})
     assert not (tmp_path / "b.vtu").exists() and not (tmp_path / "c.vtu").exists()
+
+
+def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
+    """The quads rebuilt from cell centres sit on those centres (in any order) and the
+    VTU series reads back as written, with its times in the .pvd."""
+    import xml.etree.ElementTree as ET
+
+    import meshio
+
+    from rombench.report_fluid import grid_quads, write_paraview_series
+
+    x, y = np.meshgrid(np.linspace(0.05, 0.95, 10), np.linspace(0.1, 0.5, 3))
+    centres = np.column_stack([x.ravel(), y.ravel()])[np.random.default_rng(0).permutation(30)]
+    corners, quads = grid_quads(centres)
+    assert np.allclose(corners[quads].mean(axis=1), centres, atol=1e-15)
+    pressure = [centres[:, 0] + 10 * centres[:, 1], -centres[:, 0]]
+    pvd = write_paraview_series(tmp_path / "p.pvd", centres, [0.1, 0.2],
+                                [{"pressure": p} for p in pressure])
+    entries = ET.parse(pvd).getroot().findall("./Collection/DataSet")
+    assert [float(e.get("timestep")) for e in entries] == [0.1, 0.2]
+    for e, p in zip(entries, pressure):
+        mesh = meshio.read(tmp_path / e.get("file"))
+        assert np.array_equal(mesh.cell_data["pressure"][0], p)
+    with pytest.raises(rio.SnapshotError, match="'pressure'"):
+        write_paraview_series(tmp_path / "q.pvd", centres, [0.1],
+                              [{"pressure": np.full(30, np.nan)}])

@@ -108,6 +108,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("snapshots")
     p.add_argument("out", help="the case's HDF5; its .csv and _status.csv go beside it")
 
+    p = sub.add_parser("nirom-pod", help="[NIROM]: POD energies and costs on a fluid scene")
+    p.add_argument("config")
+    p.add_argument("scene", choices=["immersed_wall", "blasting"])
+    p.add_argument("snapshots")
+    p.add_argument("out", help="singular_values.h5; its .csv goes beside it")
+
+    p = sub.add_parser("stability", help="stability: measure one family of stiff cases")
+    p.add_argument("config")
+    p.add_argument("family", help="pod, ml, torn_spheroid, nirom or fluid")
+    p.add_argument("out", help="the family's CSV of measurements")
+    p.add_argument("--snapshots", nargs="*", default=[], metavar="SCENE=FILE",
+                   help="the snapshots a family reads: torn_spheroid=... (ml), "
+                        "immersed_wall=... (nirom)")
+
     args = parser.parse_args(argv)
     setup_logging()
     try:
@@ -165,6 +179,19 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(f"{args.config}: scenes.{args.scene}.nirom.cases has no "
                                   f"case {args.case!r} ({sorted(scene['nirom']['cases'])})")
             case_stage(scene, args.snapshots, args.case, args.out)
+        elif args.stage == "nirom-pod":
+            from rombench.study_nirom import pod_stage
+
+            pod_stage(_scene(args.config, args.scene), args.snapshots, args.out)
+        elif args.stage == "stability":
+            from rombench.study_stability import families, stability_stage
+
+            cfg = load_and_validate(args.config)
+            if args.family not in families(cfg):
+                raise ConfigError(f"{args.config}: stability family {args.family!r} cannot run "
+                                  f"with this config (it can run {families(cfg)})")
+            inputs = dict(item.split("=", 1) for item in args.snapshots)
+            stability_stage(args.family, cfg, inputs, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

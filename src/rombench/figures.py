@@ -18,7 +18,7 @@ def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
     from rombench.report_fluid import fields_figure
 
     fields_figure(inputs["snapshots"], list(params["times"]), outputs["png"], params["title"],
-                  params.get("run", 0))
+                  params.get("run", 0), outputs.get("paraview"))
 
 
 def nirom_report(inputs: dict, outputs: dict, params: dict) -> None:

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from rombench.progress import progress
+
 
 @dataclass(frozen=True)
 class Architecture:
@@ -201,12 +203,15 @@ def train(
     opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
     xb = xt.expand(len(targets), *xt.shape)
     history = np.empty(settings.epochs)
-    for epoch in range(settings.epochs):
-        opt.zero_grad(set_to_none=True)
-        loss = net.loss(xb, yt)
-        loss.backward()
-        opt.step()
-        history[epoch] = loss.item()
+    with progress(total=settings.epochs, desc=f"training {arch}",
+                  unit="epoch") as bar:
+        for epoch in range(settings.epochs):
+            opt.zero_grad(set_to_none=True)
+            loss = net.loss(xb, yt)
+            loss.backward()
+            opt.step()
+            history[epoch] = loss.item()
+            bar.update()
     if not np.all(np.isfinite(history)):
         raise FloatingPointError("training loss became non-finite")
     return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)

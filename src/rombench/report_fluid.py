@@ -19,11 +19,45 @@ def _grid_fields(snaps: io.Snapshots, k: int) -> dict[str, np.ndarray]:
             "solid_fraction": snaps.fields["solid_fraction"][k].reshape(ny, nx)}
 
 
+def grid_quads(centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Corner points and quads (VTK order) of the uniform grid whose cell centres are
+    ``centres`` (n, 2): quad ``k`` is the cell of centre ``k``, so cell fields keep their
+    snapshot order."""
+    xs, ys = np.unique(centres[:, 0]), np.unique(centres[:, 1])
+    if xs.size * ys.size != centres.shape[0]:
+        raise ValueError(f"{centres.shape[0]} cell centres do not form a {xs.size} x {ys.size} grid")
+    hx, hy = (xs[1] - xs[0]) / 2 if xs.size > 1 else 0.5, (ys[1] - ys[0]) / 2 if ys.size > 1 else 0.5
+    cx, cy = np.r_[xs - hx, xs[-1] + hx], np.r_[ys - hy, ys[-1] + hy]
+    corners = np.stack(np.meshgrid(cx, cy), -1).reshape(-1, 2)  # x fastest
+    i, j = np.searchsorted(xs, centres[:, 0]), np.searchsorted(ys, centres[:, 1])
+    n = cx.size
+    quads = np.stack([j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i], 1)
+    return corners, quads
+
+
+def _vector3(velocity: np.ndarray) -> np.ndarray:
+    """Node-major (2 n,) velocity rows as (n, 3) vectors, as ParaView's glyphs want them."""
+    v = velocity.reshape(-1, 2)
+    return np.column_stack([v, np.zeros(v.shape[0])])
+
+
+def write_paraview_series(out_pvd: str | Path, centres: np.ndarray, times,
+                          fields: list[dict[str, np.ndarray]]) -> Path:
+    """Cell fields on the fluid grid at ``times`` (one dict per time) as a ParaView time
+    series: ``out_pvd`` and one VTU per time beside it (``<stem>_<k>.vtu``)."""
+    out_pvd = Path(out_pvd)
+    corners, quads = grid_quads(centres)
+    files = [io.write_vtu(out_pvd.with_name(f"{out_pvd.stem}_{k}.vtu"), corners, quads, "quad",
+                          cell_data=f) for k, f in enumerate(fields)]
+    return io.write_pvd(out_pvd, times, files)
+
+
 def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Path,
-                  title: str, run: int = 0) -> None:
+                  title: str, run: int = 0, paraview: str | Path | None = None) -> None:
     """Pressure, density, speed and solid fraction of run ``run`` at ``times`` (nearest
     snapshots), the solid's triangles drawn over the pressure; broken joints' cracks show
-    as gaps."""
+    as gaps. ``paraview``: the same fields (and the velocity) as a ParaView series (.pvd),
+    and the solid's triangles at the same times beside it (``<stem>_solid.pvd``)."""
     snaps = io.read_snapshots(snapshots_path)
     rows = np.flatnonzero(snaps.run == run)
     if rows.size == 0:
@@ -63,3 +97,13 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
             ax.set_ylabel("y")
     fig.suptitle(title)
     save_figure(fig, path)
+    if paraview is not None:
+        picked = [int(rows[np.argmin(np.abs(snaps.time[rows] - t))]) for t in times]
+        fields = [{**{key: v.ravel() for key, v in _grid_fields(snaps, k).items()},
+                   "velocity": _vector3(snaps.fields["velocity"][k])} for k in picked]
+        write_paraview_series(paraview, x, snaps.time[picked], fields)
+        solid = Path(paraview).with_name(f"{Path(paraview).stem}_solid.pvd")
+        files = [io.write_vtu(solid.with_name(f"{solid.stem}_{j}.vtu"),
+                              snaps.extra["solid_x"][k].reshape(-1, 2), tri, "triangle")
+                 for j, k in enumerate(picked)]
+        io.write_pvd(solid, snaps.time[picked], files)

@@ -91,6 +91,27 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str =
     save_figure(fig, path)
 
 
+def paraview_series(data: dict, centres: np.ndarray, path) -> None:
+    """The fields of the case's figures as a ParaView series (.pvd + one VTU per figure
+    time): FOM, NIROM and NIROM - FOM of pressure and speed for every basis size reached."""
+    from rombench.report_fluid import write_paraview_series
+
+    levels = data["figure_levels"]
+    fields = []
+    for k in range(len(levels)):
+        f = {}
+        for field in ("pressure", "speed"):
+            fom = data[f"fom/{field}/{k}"]
+            f[f"{field}_fom"] = fom
+            for m in _basis_sizes(data):
+                key = f"modes_{m}/{field}/{k}"
+                if key in data:
+                    f[f"{field}_nirom_{m}modes"] = data[key]
+                    f[f"{field}_error_{m}modes"] = data[key] - fom
+        fields.append(f)
+    write_paraview_series(path, centres, data["time"][levels], fields)
+
+
 def rmse_correlation_figure(cases: dict, scene: str, path) -> None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4), layout="constrained")
     for case, (data, attrs) in cases.items():
@@ -206,6 +227,8 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     for c, (data, attrs) in cases.items():
         fields_figure(c, data, attrs, outputs[f"fig_fields_{c}"], extent)
         fields_figure(c, data, attrs, outputs[f"fig_speed_{c}"], extent, "speed")
+        if f"paraview_{c}" in outputs:
+            paraview_series(data, x, outputs[f"paraview_{c}"])
     rmse_correlation_figure(cases, scene, outputs["fig_rmse_correlation"])
     probe = scene_cfg["nirom"]["probe"]
     if probe is not None:

@@ -1,4 +1,8 @@
-"""Stages of the [GROM] study on ``torn_spheroid``: POD, linearized G-ROM, ML and POD-ML.
+"""Stages of the [GROM] study on a static scene: POD, linearized G-ROM, ML and POD-ML.
+
+A static scene (``torn_spheroid``, the paper's; ``spring_chain``, the worked example of
+README "How to add a scene") is a FOM module in :data:`STATIC_SCENES`; the stages find it
+from the ``scene`` stored in the snapshot file.
 
 Each function reads earlier stages' files and writes its own (atomically, finite-checked).
 Errors use one definition for every method (``rombench.metrics``): per snapshot
@@ -8,6 +12,7 @@ paper's evaluation on all snapshots), ``heldout`` (the validation fold only).
 
 from __future__ import annotations
 
+import importlib
 import logging
 from pathlib import Path
 
@@ -17,7 +22,6 @@ import pandas as pd
 from rombench import grom, io, metrics
 from rombench import ml as mlmod
 from rombench.config import config_hash
-from rombench.fom import torn_spheroid as ts
 from rombench.pod import pod
 from rombench.timing import Stopwatch, fixed_threads, time_call
 
@@ -27,12 +31,29 @@ METRIC_COLUMNS = [
     "scene", "method", "variant", "basis_size", "width", "depth", "fold", "split", "error",
     "error_kind", "offline_s", "online_s", "online_kind", "threads", "device", "n_eval",
 ]
-SCENE = "torn_spheroid"
+#: Static scenes by name: the FOM module of each. A module provides
+#: ``fom_config(scene_cfg)`` (the part of the config its snapshots depend on) and
+#: ``build_from_config(scene_cfg, parameter_set, mesh=None)``, a problem with ``free`` (the
+#: unconstrained dofs) and ``tangent_and_load(u, load) -> (K_free, f_ext_free)``; the
+#: snapshot parameters end with the load.
+STATIC_SCENES = {"torn_spheroid": "rombench.fom.torn_spheroid",
+                 "spring_chain": "rombench.fom.spring_chain"}
+
+
+def fom_module(scene: str):
+    if scene not in STATIC_SCENES:
+        raise ValueError(f"unknown static scene {scene!r} (known: {sorted(STATIC_SCENES)})")
+    return importlib.import_module(STATIC_SCENES[scene])
 
 
 def read_fom(path: str | Path, scene_cfg: dict) -> io.Snapshots:
-    """The FOM snapshots, refused if written for another config."""
-    return io.read_snapshots(path, expect_config_hash=config_hash(ts.fom_config(scene_cfg)))
+    """The FOM snapshots, refused if written for another config or an unknown scene."""
+    snaps = io.read_snapshots(path)
+    expected = config_hash(fom_module(snaps.scene).fom_config(scene_cfg))
+    if snaps.config_hash != expected:
+        raise io.SnapshotError(f"{path}: written for another config (stored config_hash "
+                               f"{snaps.config_hash}, this config {expected}); rerun the FOM")
+    return snaps
 
 
 # ----------------------------------------------------------------------------- POD
@@ -62,13 +83,14 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
 # ----------------------------------------------------------------------------- G-ROM
 
 
-def _problems(scene_cfg: dict, snaps: io.Snapshots) -> dict[int, ts.TornSpheroid]:
+def _problems(scene_cfg: dict, snaps: io.Snapshots) -> dict:
     """One assembled problem per FOM run (parameter set), sharing one mesh."""
+    fom = fom_module(snaps.scene)
     names = list(scene_cfg["parameter_sets"])
-    first = ts.build_from_config(scene_cfg, names[0])
+    first = fom.build_from_config(scene_cfg, names[0])
     out = {0: first}
     for k, name in enumerate(names[1:], start=1):
-        out[k] = ts.build_from_config(scene_cfg, name, mesh=first.mesh)
+        out[k] = fom.build_from_config(scene_cfg, name, mesh=first.mesh)
     return out
 
 
@@ -85,7 +107,7 @@ def grom_stage(
     L = min(gc["max_basis"], arrays["modes"].shape[1])
     Psi = arrays["modes"][:, :L]
     Psi_free = np.ascontiguousarray(Psi[free])
-    pressures = snaps.params[:, 3]
+    pressures = snaps.params[:, -1]  # the load is the last parameter
     rows, timing_inputs = [], []
     for i in range(snaps.n_snapshots):
         problem = problems[int(snaps.run[i])]
@@ -114,7 +136,7 @@ def grom_stage(
     for (load, l), g in errors.groupby(["variant", "basis_size"]):
         for kind, value in (("E_total", metrics.total_error(g["e"].to_numpy())),
                             ("rel_l2_median", metrics.median_relative_l2(g["e"].to_numpy()))):
-            mrows.append({"scene": SCENE, "method": "grom", "variant": load, "basis_size": l, "width": 0,
+            mrows.append({"scene": snaps.scene, "method": "grom", "variant": load, "basis_size": l, "width": 0,
                               "depth": 0, "fold": -1, "split": "all", "error": value, "error_kind": kind,
                               "offline_s": offline, "online_s": online[l], "online_kind": "per_snapshot",
                               "threads": 1, "device": "cpu", "n_eval": len(g)})
@@ -228,20 +250,20 @@ def ml_gather(scene_cfg: dict, snapshots_path, ml_files: list, podml_files: list
     mrows, err_ml, err_podml = [], [], []
     for f in ml_files:
         a, attrs = io.read_arrays_h5(f)
-        base = {"scene": SCENE, "method": "ml", "variant": "", "basis_size": 0, "width": attrs["width"],
+        base = {"scene": snaps.scene, "method": "ml", "variant": "", "basis_size": 0, "width": attrs["width"],
                     "depth": attrs["depth"], "fold": attrs["fold"],
                     "offline_s": float(a["offline_cpu_s"].item()), "online_s": float(a["online_cpu_s"].item()),
                     "online_kind": "per_snapshot", "threads": attrs["threads"], "device": "cpu"}
         mrows += _split_rows(a["e"], a["heldout"], base)
         err_ml.append(pd.DataFrame({"width": attrs["width"], "depth": attrs["depth"],
                                         "fold": attrs["fold"], "snapshot": np.arange(a["e"].size),
-                                        "run": snaps.run, "pressure_kpa": snaps.params[:, 3],
+                                        "run": snaps.run, "pressure_kpa": snaps.params[:, -1],
                                         "heldout": np.isin(np.arange(a["e"].size), a["heldout"]),
                                         "e": a["e"]}))
     for f in podml_files:
         a, attrs = io.read_arrays_h5(f)
         for l in range(1, a["e"].shape[0] + 1):
-            base = {"scene": SCENE, "method": "podml", "variant": "", "basis_size": l,
+            base = {"scene": snaps.scene, "method": "podml", "variant": "", "basis_size": l,
                         "width": attrs["width"], "depth": attrs["depth"], "fold": attrs["fold"],
                         "offline_s": float(a["offline_cpu_s"].item()),
                         "online_s": float(a["online_cpu_s"][l - 1]), "online_kind": "per_snapshot",
@@ -249,7 +271,7 @@ def ml_gather(scene_cfg: dict, snapshots_path, ml_files: list, podml_files: list
             mrows += _split_rows(a["e"][l - 1], a["heldout"], base)
             err_podml.append(pd.DataFrame({"basis_size": l, "fold": attrs["fold"],
                                                "snapshot": np.arange(a["e"].shape[1]), "run": snaps.run,
-                                               "pressure_kpa": snaps.params[:, 3], "e": a["e"][l - 1],
+                                               "pressure_kpa": snaps.params[:, -1], "e": a["e"][l - 1],
                                                "heldout": np.isin(np.arange(a["e"].shape[1]), a["heldout"])}))
     io.atomic_write_text(errors_ml_csv, pd.concat(err_ml).to_csv(index=False))
     io.atomic_write_text(errors_podml_csv, pd.concat(err_podml).to_csv(index=False))
@@ -285,7 +307,7 @@ def nodal_error_stage(scene_cfg: dict, snapshots_path, basis_path, ml_files: lis
     snaps = read_fom(snapshots_path, scene_cfg)
     U = snaps.fields["displacement"]
     first = next(iter(scene_cfg["parameter_sets"]))
-    problem = ts.build_from_config(scene_cfg, first)
+    problem = fom_module(snaps.scene).build_from_config(scene_cfg, first)
     run0 = np.flatnonzero(snaps.run == 0)
     modes = io.read_arrays_h5(basis_path)[0]["modes"][:, :l]
     if len(vtu_paths) != len(ne["pressures_kpa"]):
@@ -293,7 +315,7 @@ def nodal_error_stage(scene_cfg: dict, snapshots_path, basis_path, ml_files: lis
     fields = {m: [] for m in ("fom", "grom", "ml", "podml")}
     chosen = []
     for p in ne["pressures_kpa"]:
-        hit = np.flatnonzero(np.isclose(snaps.params[run0, 3], p))
+        hit = np.flatnonzero(np.isclose(snaps.params[run0, -1], p))
         if hit.size != 1:
             raise ValueError(f"nodal_error.pressures_kpa: no snapshot of {first} at {p} kPa")
         k, i = int(hit[0]), int(run0[hit[0]])

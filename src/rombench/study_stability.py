@@ -16,6 +16,7 @@ from rombench.config import validate_config
 from rombench.fom import blasting as bl
 from rombench.nirom import CONDITION_LIMIT
 from rombench.plots import plt, save_figure
+from rombench.progress import progress
 from rombench.stages_fluid import read_fluid_snapshots
 from rombench.study_nirom import trajectory
 from rombench.tables import write_table
@@ -147,8 +148,13 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
         names = list(ts["parameter_sets"])
         names = [t["parameter_set"]] + [n for n in names if n != t["parameter_set"]]
         sets = names[:t["snapshot_sets"]] if t["snapshot_sets"] else names
-        return [st.torn_spheroid_case(c, name, sets, p, h, t["basis_sizes"])
-                for name, (c, p, h) in torn_spheroid_variants(ts, t).items()]
+        variants = torn_spheroid_variants(ts, t)
+        rows = []
+        with progress(total=len(variants), desc="stiff variants", unit="case") as bar:
+            for name, (c, p, h) in variants.items():
+                rows.append(st.torn_spheroid_case(c, name, sets, p, h, t["basis_sizes"]))
+                bar.update()
+        return rows
     if family == "nirom":
         scene = cfg["scenes"]["immersed_wall"]
         case = scene["nirom"]["cases"][s["nirom"]["case"]]

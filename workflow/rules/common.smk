@@ -168,6 +168,7 @@ def nirom_outputs(scene):
     for c in nirom_cases(scene):
         out[f"fig_fields_{c}"] = f"{base}/figures/nirom_fields_{c}.png"
         out[f"fig_speed_{c}"] = f"{base}/figures/nirom_speed_{c}.png"
+        out[f"paraview_{c}"] = f"{base}/paraview/nirom_{c}.pvd"
     if scene_cfg(scene)["nirom"]["probe"] is not None:
         out["fig_probe"] = f"{base}/figures/probe_speed.png"
     return out

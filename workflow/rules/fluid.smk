@@ -25,7 +25,8 @@ if has_scene("immersed_wall"):
     _job = figure_job(
         "figure_immersed_wall_fields", "fluid_fields",
         input={"snapshots": f"{IW}/fom/snapshots.h5"},
-        output={"png": f"{IW}/figures/fom_fields.png"},
+        output={"png": f"{IW}/figures/fom_fields.png",
+                "paraview": f"{IW}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("immersed_wall")["figure_times"],
                 "title": "immersed_wall ([NIROM] case 1): FOM fields"},
         report_files={"png": ("fom_fields.rst", "immersed_wall", "FOM")})
@@ -87,7 +88,8 @@ if has_scene("blasting"):
     _job = figure_job(
         "figure_blasting_fields", "fluid_fields",
         input={"snapshots": f"{BL}/fom/snapshots.h5"},
-        output={"png": f"{BL}/figures/fom_fields.png"},
+        output={"png": f"{BL}/figures/fom_fields.png",
+                "paraview": f"{BL}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("blasting")["figure_times"],
                 "run": blasting_runs().index(scene_cfg("blasting")["figure_run"]),
                 "title": (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"

@@ -21,6 +21,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from rombench.fom.hgo import NonPhysicalStateError
+from rombench.progress import progress
 
 
 class NonlinearSystem(Protocol):
@@ -202,39 +203,41 @@ def solve_load_path(
     u, lam = u0.copy(), start_load
     previous: tuple[np.ndarray, float] | None = None  # last converged state before (u, lam)
     us, Ks, records = [], [], []
-    for target in loads:
-        rec = LevelRecord(load=float(target))
-        step, depth = target - lam, 0
-        while lam < target:
-            goal = min(lam + step, target)
-            if target - goal < 1e-12 * abs(target):
-                goal = target
-            state = None
-            # secant predictor from the last two converged states (not from the unloaded
-            # state: the response is too nonlinear there for the secant to help)
-            if previous is not None and previous[1] > start_load:
-                u_prev, lam_prev = previous
-                guess = u + (goal - lam) / (lam - lam_prev) * (u - u_prev)
-                state = _newton(system, guess, goal, settings, rec)
-            if state is None:
-                state = _newton(system, u, goal, settings, rec)
-            if state is None:
-                rec.failed_attempts += 1
-                depth += 1
-                if depth > settings.max_bisections:
-                    raise ConvergenceError(
-                        f"Newton failed to reach load {target:g} from {lam:g} after "
-                        f"{settings.max_bisections} bisections (last increment {step:.3e}, "
-                        f"relative residuals of the last attempt: "
-                        f"{', '.join(f'{r:.2e}' for r in rec.residuals[-5:])})"
-                    )
-                step *= 0.5
-                continue
-            previous = (u, lam)
-            u, lam = state.u, goal
-            rec.substeps += 1
-            last = state
-        us.append(u.copy())
-        Ks.append(last.K)
-        records.append(rec)
+    with progress(total=loads.size, desc="Newton load steps", unit="level") as bar:
+        for target in loads:
+            bar.update()
+            rec = LevelRecord(load=float(target))
+            step, depth = target - lam, 0
+            while lam < target:
+                goal = min(lam + step, target)
+                if target - goal < 1e-12 * abs(target):
+                    goal = target
+                state = None
+                # secant predictor from the last two converged states (not from the unloaded
+                # state: the response is too nonlinear there for the secant to help)
+                if previous is not None and previous[1] > start_load:
+                    u_prev, lam_prev = previous
+                    guess = u + (goal - lam) / (lam - lam_prev) * (u - u_prev)
+                    state = _newton(system, guess, goal, settings, rec)
+                if state is None:
+                    state = _newton(system, u, goal, settings, rec)
+                if state is None:
+                    rec.failed_attempts += 1
+                    depth += 1
+                    if depth > settings.max_bisections:
+                        raise ConvergenceError(
+                            f"Newton failed to reach load {target:g} from {lam:g} after "
+                            f"{settings.max_bisections} bisections (last increment {step:.3e}, "
+                            f"relative residuals of the last attempt: "
+                            f"{', '.join(f'{r:.2e}' for r in rec.residuals[-5:])})"
+                        )
+                    step *= 0.5
+                    continue
+                previous = (u, lam)
+                u, lam = state.u, goal
+                rec.substeps += 1
+                last = state
+            us.append(u.copy())
+            Ks.append(last.K)
+            records.append(rec)
     return us, Ks, records
