@@ -46,7 +46,8 @@ rule all:
 
 rule figures:
     """Redraw every figure and table, and summary.md, from the stored results: no FOM or
-    model runs, and a missing result is named. Without outputs, it runs whenever asked."""
+    model runs; a job whose stored results are missing is skipped, and named in the error
+    at the end. Without outputs, it runs whenever asked."""
     localrule: True
     log:
         f"{RESULTS}/logs/figures.log",
@@ -55,5 +56,11 @@ rule figures:
         from rombench.logs import setup_logging
 
         setup_logging(log)
+        missing = []
         for name in sorted(FIGURE_JOBS, key=lambda n: n == "summary"):  # summary.md last
-            draw(FIGURE_JOBS[name])
+            try:
+                draw(FIGURE_JOBS[name])
+            except FileNotFoundError as exc:  # draw the others, then say what was missing
+                missing.append(str(exc))
+        if missing:
+            raise FileNotFoundError("\n".join(missing))

@@ -1,21 +1,157 @@
-# Snakemake workflow profile for a SLURM cluster:
-#   pip install snakemake-executor-plugin-slurm
-#   snakemake --workflow-profile workflow/profiles/slurm
-# Each rule's `threads:` is its cpus_per_task; runtime (minutes) and mem_mb are set per rule
-# in workflow/rules/*.smk and can be overridden below.
+# Snakemake workflow profile for a SLURM cluster, for snakemake 9.27.1 with
+# snakemake-executor-plugin-slurm 2.8.0 (pins: requirements-slurm.txt):
+#   pip install -r requirements-slurm.txt
+#   snakemake --workflow-profile workflow/profiles/slurm                  # paper study
+#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/smoke.yaml
+# On the one-node test cluster of .ci/slurm/ (no slurmdbd, so no sacct) add
+#   --slurm-status-command squeue        (see .ci/slurm/run_smoke_on_slurm.sh).
+#
+# What the plugin makes of a job's resources (sbatch options):
+#   runtime        -> -t MINUTES         (an integer is minutes)
+#   mem_mb         -> --mem MB           (per job, i.e. per node: every job is 1 task)
+#   cpus_per_task  -> --cpus-per-task N  (when unset the plugin takes the rule's threads;
+#                     set explicitly below, equal to each rule's `threads:`, which is 1 for
+#                     every rule; a rule without `threads:` has 1)
+#   slurm_partition-> -p NAME            (unset: the cluster's default partition, the one
+#                     `sinfo` marks with *)
+#   slurm_account  -> -A NAME            (unset: the plugin guesses it from sacct, or
+#                     submits without one; the plugin validates a given account with
+#                     sacctmgr/sshare, which needs slurmdbd)
+# A cluster that needs a partition or an account: add slurm_partition / slurm_account to
+# default-resources below. Note that `--default-resources ...` on the command line
+# REPLACES this whole default-resources block (profile keys are merged only at the top
+# level), so repeat runtime, mem_mb and cpus_per_task there too.
 executor: slurm
 jobs: 100                     # jobs in the queue at once
-latency-wait: 60              # shared file systems lag
-retries: 1
+latency-wait: 60              # shared file systems lag: seconds to wait for an output file
+retries: 1                    # one resubmission of a failed job (node trouble, preemption)
 rerun-incomplete: true
+
+# Rules not listed under set-resources (e.g. the target rule `all`, which runs no job).
+# No cpus_per_task here: for a rule not listed below the plugin then passes the rule's
+# threads, whatever they are (a default of 1 would starve a rule with `threads: 4`).
 default-resources:
   runtime: 30                 # minutes
   mem_mb: 2000
-  cpus_per_task: 1
+
+# Every rule of workflow/rules/*.smk. set-resources overrides the rule's own `resources:`,
+# so these values repeat the rule files' values where a rule has them: change both
+# together. runtime in minutes, mem_mb in MB. "measured" is the largest elapsed time and
+# max RSS over the committed benchmark files (results/paper/benchmarks, paper study, one
+# core each); the requests leave a wide margin over them.
 set-resources:
-  fom_torn_spheroid_run:      # one parameter set at h = 1 mm: ~70 s CPU, < 1 GB
+  # --- torn_spheroid FOM (workflow/rules/fom.smk) ---
+  fom_torn_spheroid_run:      # threads 1; rule: 60 min, 2000 MB; measured 157 s, 790 MB
+    runtime: 60
+    mem_mb: 2000
+    cpus_per_task: 1
+  fom_torn_spheroid_gather:   # threads 1; rule: none; reads/writes the snapshot files
     runtime: 30
-    mem_mb: 3000
-  mesh_convergence_run:
+    mem_mb: 2000
+    cpus_per_task: 1
+  mesh_convergence_run:       # threads 1; rule: 30 min, 2000 MB; measured 72 s, 573 MB
     runtime: 30
-    mem_mb: 3000
+    mem_mb: 2000
+    cpus_per_task: 1
+  mesh_convergence_gather:    # threads (none) = 1; rule: none; a CSV and a figure
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  # --- torn_spheroid G-ROM / ML / POD-ML (workflow/rules/grom.smk) ---
+  pod_displacement:           # threads 1; rule: none; measured 3 s, 339 MB
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  grom:                       # threads 1; rule: 60 min, 4000 MB; measured 111 s, 904 MB
+    runtime: 60
+    mem_mb: 4000
+    cpus_per_task: 1
+  ml_fold:                    # threads 1; rule: 120 min, 4000 MB; measured 916 s, 1179 MB
+    runtime: 120
+    mem_mb: 4000
+    cpus_per_task: 1
+  podml_fold:                 # threads 1; rule: 60 min, 4000 MB; measured 117 s, 675 MB
+    runtime: 60
+    mem_mb: 4000
+    cpus_per_task: 1
+  ml_gather:                  # threads (none) = 1; rule: none
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  report_torn_spheroid:       # threads (none) = 1; rule: none; figures and tables
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  nodal_error_torn_spheroid:  # threads (none) = 1; rule: none; VTU files of Fig. 9
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  figure_nodal_error:         # threads (none) = 1; rule: none; one figure
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  # --- fluid-solid scenes (workflow/rules/fluid.smk) ---
+  fom_immersed_wall:          # threads 1; rule: 30 min, 2000 MB; measured 11 s, 999 MB
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  figure_immersed_wall_fields:  # threads (none) = 1; rule: none; one figure
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  fom_blasting_run:           # threads 1; rule: 600 min, 6000 MB; measured 810 s, 457 MB
+    runtime: 600
+    mem_mb: 6000
+    cpus_per_task: 1
+  gather_blasting:            # threads (none) = 1; rule: 8000 MB (all runs in memory)
+    runtime: 30
+    mem_mb: 8000
+    cpus_per_task: 1
+  figure_blasting_fields:     # threads (none) = 1; rule: none; one figure
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  # --- NIROM (workflow/rules/nirom.smk), one rule of each kind per fluid scene ---
+  nirom_pod_immersed_wall:    # threads 1; rule: 8000 MB; measured 8 s, 654 MB
+    runtime: 30
+    mem_mb: 8000
+    cpus_per_task: 1
+  nirom_pod_blasting:         # threads 1; rule: 8000 MB; measured 7 s, 748 MB
+    runtime: 30
+    mem_mb: 8000
+    cpus_per_task: 1
+  nirom_case_immersed_wall:   # threads 1; rule: 12000 MB; measured 8 s, 928 MB
+    runtime: 30
+    mem_mb: 12000
+    cpus_per_task: 1
+  nirom_case_blasting:        # threads 1; rule: 12000 MB; measured 12 s, 1295 MB
+    runtime: 30
+    mem_mb: 12000
+    cpus_per_task: 1
+  report_nirom_immersed_wall: # threads (none) = 1; rule: none; figures and tables
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  report_nirom_blasting:      # threads (none) = 1; rule: none; figures and tables
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  # --- stability study (workflow/rules/stability.smk) ---
+  stability_measure:          # threads 1; rule: 120 min, 4000 MB; one job per family
+    runtime: 120
+    mem_mb: 4000
+    cpus_per_task: 1
+  stability:                  # threads (none) = 1; rule: none; the verdict table and
+    runtime: 30               # figures from the families' measurements
+    mem_mb: 2000
+    cpus_per_task: 1
+  # --- study-wide products (workflow/rules/report.smk) ---
+  summary:                    # threads (none) = 1; rule: none; concatenates markdown
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
+  stage_times:                # threads (none) = 1; rule: none; a table of the benchmarks
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
+# Not here: `all` (no job) and `figures` (localrule: runs where snakemake runs).
