@@ -99,3 +99,16 @@ def test_variant_names_of_the_schema_are_those_of_the_code():
                             .read_text())
     t = schema["properties"]["stability"]["properties"]["torn_spheroid"]["properties"]
     assert tuple(t["variants"]["items"]["enum"]) == VARIANTS
+
+
+def test_a_network_no_better_than_the_training_mean_is_degraded():
+    """Targets that are noise, independent of the inputs: a small network can only learn
+    their mean, and the family must not call that stable; smooth targets it learns."""
+    rng = np.random.default_rng(1)
+    x = rng.uniform(0, 1, size=(40, 2))
+    noise = rng.normal(size=(40, 2)) + 2.0
+    rows = st.ml_variants(x, noise, np.arange(4), [[2, 1]], epochs=200, n_seeds=2)
+    assert all(r["verdict"] == "degraded" and "training mean" in r["note"] for r in rows)
+    smooth = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1])], 1) + 2.0
+    trained = st.ml_variants(x, smooth, np.arange(4), [[16, 2]], epochs=400, n_seeds=2)[0]
+    assert trained["verdict"] == "stable" and trained["E_total"] < 0.8 * trained["E_mean"]

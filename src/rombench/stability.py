@@ -146,8 +146,19 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
 
 def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, epochs: int,
                 n_seeds: int) -> list[dict]:
-    """Train inputs -> displacement on all but ``heldout``; E over all snapshots (eq. 14)."""
+    """Train inputs -> displacement on all but ``heldout``; E over all snapshots (eq. 14).
+
+    A network no better than the training mean (``E >= 0.95 E_mean``, the error of
+    predicting the mean training displacement everywhere) has not left the first plateau
+    of its loss in ``epochs``: degraded, whatever its spread."""
     train_idx = np.setdiff1d(np.arange(x.shape[0]), heldout)
+    E_mean = metrics.total_error(metrics.relative_squared_errors(
+        np.broadcast_to(U[train_idx].mean(axis=0), U.shape), U))
+
+    def plateau(E: float) -> str | None:
+        return (f"; no better than the training mean (E_mean = {E_mean:.3g}): still on the "
+                f"loss plateau after {epochs} epochs") if E >= 0.95 * E_mean else None
+
     rows = []
     for width, depth in archs:
         arch = mlmod.Architecture(width, depth)
@@ -171,8 +182,11 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
         for row in variants:
             if "verdict" not in row:
                 ratio = row["E_total"] / base if base else np.inf
-                row["verdict"] = "stable" if ratio < 2.0 else "degraded"
-                row["note"] = f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 one)"
+                stuck = plateau(row["E_total"])
+                row["E_mean"] = E_mean
+                row["verdict"] = "stable" if ratio < 2.0 and stuck is None else "degraded"
+                row["note"] = (f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 "
+                               f"one){stuck or ''}")
         rows += variants
         seeds = list(range(n_seeds))
         model = mlmod.train(x[train_idx], [U[train_idx]] * n_seeds, arch,
@@ -184,9 +198,11 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                      "width": width, "depth": depth, "epochs": epochs,
                      "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
                      "E_seed_max": float(e_seeds.max()), "seed_spread": spread,
-                     "verdict": "stable" if spread < 1.0 else "degraded",
+                     "E_mean": E_mean,
+                     "verdict": "stable" if spread < 1.0 and plateau(e_seeds.min()) is None
+                     else "degraded",
                      "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
-                             f"(spread {spread:.0%} of the mean)"})
+                             f"(spread {spread:.0%} of the mean){plateau(e_seeds.min()) or ''}"})
     return rows
 
 

@@ -1,5 +1,5 @@
-"""The stability stage: run the families of :mod:`rombench.stability` into one table of
-measurements; the verdict table and the figures are drawn from it
+"""The stability stage: each family of :mod:`rombench.stability` measured into its own
+table (one job each); the verdict table, the full table and the figures drawn from them
 (results/{study}/stability/)."""
 
 from __future__ import annotations
@@ -126,7 +126,7 @@ def families(cfg: dict) -> list[str]:
     """The families the config can run: ml and torn_spheroid need that scene, nirom
     the immersed_wall scene."""
     needs = {"ml": "torn_spheroid", "torn_spheroid": "torn_spheroid", "nirom": "immersed_wall"}
-    return [f for f in FAMILIES if needs.get(f, True) is True or needs[f] in cfg["scenes"]]
+    return [f for f in FAMILIES if f not in needs or needs[f] in cfg["scenes"]]
 
 
 def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
