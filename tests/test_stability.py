@@ -112,3 +112,22 @@ def test_a_network_no_better_than_the_training_mean_is_degraded():
     smooth = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1])], 1) + 2.0
     trained = st.ml_variants(x, smooth, np.arange(4), [[16, 2]], epochs=400, n_seeds=2)[0]
     assert trained["verdict"] == "stable" and trained["E_total"] < 0.8 * trained["E_mean"]
+
+
+def test_podml_variants_cannot_beat_their_basis():
+    """POD-ML predicts coefficients on the training rows' POD basis, so its error is at
+    least the basis' own truncation error of the snapshots."""
+    from rombench import metrics
+    from rombench.pod import pod
+
+    rng = np.random.default_rng(0)
+    x = rng.uniform(0, 1, size=(40, 2))
+    U = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1]), x[:, 0] * x[:, 1],
+                  x[:, 0] ** 2], 1) + 2.0
+    heldout = np.arange(4)
+    rows = st.ml_variants(x, U, heldout, [[16, 2]], epochs=300, n_seeds=2, basis_size=1)
+    assert [r["family"] for r in rows] == ["podml"] * 4
+    assert rows[0]["case"] == "POD-ML l = 1, 16x2 float32 scaled"
+    modes = pod(U[4:], "nomean", max_modes=1).modes
+    floor = metrics.total_error(metrics.relative_squared_errors(U @ modes @ modes.T, U))
+    assert all(r["E_total"] >= floor * (1 - 1e-6) for r in rows if "E_total" in r)

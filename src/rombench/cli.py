@@ -116,10 +116,10 @@ def main(argv: list[str] | None = None) -> int:
 
     p = sub.add_parser("stability", help="stability: measure one family of stiff cases")
     p.add_argument("config")
-    p.add_argument("family", help="pod, ml, torn_spheroid, nirom or fluid")
+    p.add_argument("family", help="pod, ml, podml, torn_spheroid, nirom or fluid")
     p.add_argument("out", help="the family's CSV of measurements")
     p.add_argument("--snapshots", nargs="*", default=[], metavar="SCENE=FILE",
-                   help="the snapshots a family reads: torn_spheroid=... (ml), "
+                   help="the snapshots a family reads: torn_spheroid=... (ml, podml), "
                         "immersed_wall=... (nirom)")
 
     args = parser.parse_args(argv)

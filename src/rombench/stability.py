@@ -145,13 +145,22 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
 
 
 def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, epochs: int,
-                n_seeds: int) -> list[dict]:
+                n_seeds: int, basis_size: int | None = None) -> list[dict]:
     """Train inputs -> displacement on all but ``heldout``; E over all snapshots (eq. 14).
 
-    A network no better than the training mean (``E >= 0.95 E_mean``, the error of
-    predicting the mean training displacement everywhere) has not left the first plateau
-    of its loss in ``epochs``: degraded, whatever its spread."""
+    With ``basis_size`` this is POD-ML ([GROM] eq. 18): the networks learn the
+    coefficients ``zeta = Psi^T u`` on the POD basis of the training rows (``nomean``),
+    and E is measured on ``Psi zeta``. A network no better than the training mean
+    (``E >= 0.95 E_mean``, the error of predicting the mean training displacement
+    everywhere) has not left the first plateau of its loss in ``epochs``: degraded,
+    whatever its spread."""
     train_idx = np.setdiff1d(np.arange(x.shape[0]), heldout)
+    family, label = "ml", ""
+    targets, lift = U, (lambda y: y)
+    if basis_size is not None:
+        modes = pod(U[train_idx], "nomean", max_modes=basis_size).modes
+        family, label = "podml", f"POD-ML l = {modes.shape[1]}, "
+        targets, lift = U @ modes, (lambda y: y @ modes.T)
     E_mean = metrics.total_error(metrics.relative_squared_errors(
         np.broadcast_to(U[train_idx].mean(axis=0), U.shape), U))
 
@@ -164,14 +173,14 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
         arch = mlmod.Architecture(width, depth)
         variants = []
         for dtype, scaled in (("float32", True), ("float32", False), ("float64", True)):
-            row = {"family": "ml", "case": f"{width}x{depth} {dtype} "
+            row = {"family": family, "case": f"{label}{width}x{depth} {dtype} "
                    f"{'scaled' if scaled else 'unscaled'}", "width": width, "depth": depth,
                    "dtype": dtype, "scaled": scaled, "epochs": epochs}
             try:
-                model = mlmod.train(x[train_idx], [U[train_idx]], arch,
+                model = mlmod.train(x[train_idx], [targets[train_idx]], arch,
                                     mlmod.TrainSettings(epochs=epochs, dtype=dtype),
                                     scaled=scaled)
-                e = metrics.relative_squared_errors(model.predict(x), U)
+                e = metrics.relative_squared_errors(lift(model.predict(x)), U)
             except (FloatingPointError, ValueError) as exc:
                 variants.append({**row, "verdict": "fails", "note": str(exc)})
                 continue
@@ -189,12 +198,13 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                                f"one){stuck or ''}")
         rows += variants
         seeds = list(range(n_seeds))
-        model = mlmod.train(x[train_idx], [U[train_idx]] * n_seeds, arch,
+        model = mlmod.train(x[train_idx], [targets[train_idx]] * n_seeds, arch,
                             mlmod.TrainSettings(epochs=epochs), seeds=seeds)
-        e_seeds = np.array([metrics.total_error(metrics.relative_squared_errors(p, U))
+        e_seeds = np.array([metrics.total_error(metrics.relative_squared_errors(lift(p), U))
                             for p in model.predict_all(x)])
         spread = float(np.ptp(e_seeds) / np.mean(e_seeds))
-        rows.append({"family": "ml", "case": f"{width}x{depth} float32 scaled, {n_seeds} seeds",
+        rows.append({"family": family,
+                     "case": f"{label}{width}x{depth} float32 scaled, {n_seeds} seeds",
                      "width": width, "depth": depth, "epochs": epochs,
                      "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
                      "E_seed_max": float(e_seeds.max()), "seed_spread": spread,

@@ -119,30 +119,33 @@ def newton_figure(rows: list[dict], path) -> None:
 
 
 #: The families of the stage, each its own job.
-FAMILIES = ("pod", "ml", "torn_spheroid", "nirom", "fluid")
+FAMILIES = ("pod", "ml", "podml", "torn_spheroid", "nirom", "fluid")
 
 
 def families(cfg: dict) -> list[str]:
-    """The families the config can run: ml and torn_spheroid need that scene, nirom
+    """The families the config can run: ml, podml and torn_spheroid need that scene, nirom
     the immersed_wall scene."""
-    needs = {"ml": "torn_spheroid", "torn_spheroid": "torn_spheroid", "nirom": "immersed_wall"}
+    needs = {"ml": "torn_spheroid", "podml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
+             "nirom": "immersed_wall"}
     return [f for f in FAMILIES if f not in needs or needs[f] in cfg["scenes"]]
 
 
 def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
     """The rows of one family; ``inputs``: the snapshot files it reads
-    (``torn_spheroid`` for ml, ``immersed_wall`` for nirom)."""
+    (``torn_spheroid`` for ml and podml, ``immersed_wall`` for nirom). ml and podml share
+    the config section ``stability.ml``."""
     s = cfg["stability"]
     if family == "pod":
         return st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
-    if family == "ml":
+    if family in ("ml", "podml"):
         from rombench.study_grom import read_fom
 
         ts = cfg["scenes"]["torn_spheroid"]
         snaps = read_fom(inputs["torn_spheroid"], ts)
         heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
         return st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
-                              s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"])
+                              s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"],
+                              s["ml"]["podml_basis_size"] if family == "podml" else None)
     if family == "torn_spheroid":
         ts, t = cfg["scenes"]["torn_spheroid"], s["torn_spheroid"]
         names = list(ts["parameter_sets"])

@@ -203,17 +203,23 @@ def stability_families():
 
 
 def stability_inputs(wc):
-    """The snapshots a family reads: torn_spheroid's for ml, immersed_wall's for nirom."""
-    scene = {"ml": "torn_spheroid", "nirom": "immersed_wall"}.get(wc.family)
+    """The snapshots a family reads: torn_spheroid's for ml and podml, immersed_wall's for
+    nirom."""
+    scene = {"ml": "torn_spheroid", "podml": "torn_spheroid",
+             "nirom": "immersed_wall"}.get(wc.family)
     return {scene: f"{RESULTS}/{scene}/fom/snapshots.h5"} if scene else {}
 
 
 def stability_params(wc):
     """The family's own section of the stability config and the scene it needs, so that a
     change to one family reruns only that family."""
-    scene = {"ml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
+    scene = {"ml": "torn_spheroid", "podml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
              "nirom": "immersed_wall"}.get(wc.family)
-    return {"stability": {wc.family: config["stability"][wc.family]},
+    section = "ml" if wc.family == "podml" else wc.family  # podml shares ml's settings
+    settings = dict(config["stability"][section])
+    if wc.family == "ml":
+        settings.pop("podml_basis_size")  # read by podml only
+    return {"stability": {section: settings},
             "scenes": {scene: scene_cfg(scene)} if scene else {}}
 
 

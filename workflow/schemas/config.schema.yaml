@@ -119,8 +119,9 @@ properties:
             default: null
       ml:
         description: >-
-          The [GROM] network on fold 0 of torn_spheroid: scaled against unscaled data,
-          float32 against float64, and the spread over seeds.
+          The [GROM] network (family ml) and POD-ML at podml_basis_size (family podml) on
+          fold 0 of torn_spheroid: scaled against unscaled data, float32 against float64,
+          and the spread over seeds.
         type: object
         additionalProperties: false
         default: {}
@@ -135,6 +136,11 @@ properties:
               maxItems: 2
             default: [[8, 2], [128, 2], [2048, 2]]
           epochs: {type: integer, minimum: 1, default: 256}
+          podml_basis_size:
+            description: "POD basis size l of the POD-ML family (paper Table 2: 11)."
+            type: integer
+            minimum: 1
+            default: 11
           seeds: {type: integer, minimum: 2, default: 5}
       fluid:
         description: >-
