@@ -52,15 +52,4 @@ rule figures:
     log:
         f"{RESULTS}/logs/figures.log",
     run:
-        from rombench.figures import draw
-        from rombench.logs import setup_logging
-
-        setup_logging(log)
-        missing = []
-        for name in sorted(FIGURE_JOBS, key=lambda n: n == "summary"):  # summary.md last
-            try:
-                draw(FIGURE_JOBS[name])
-            except FileNotFoundError as exc:  # draw the others, then say what was missing
-                missing.append(str(exc))
-        if missing:
-            raise FileNotFoundError("\n".join(missing))
+        draw_all(FIGURE_JOBS, log)

@@ -249,6 +249,23 @@ def reported(job):
     return out
 
 
+def draw_all(jobs, log=()):
+    """Every drawing job, summary.md last; those whose stored results are missing are
+    skipped and named in the error at the end."""
+    from rombench.figures import draw
+    from rombench.logs import setup_logging
+
+    setup_logging(log)
+    missing = []
+    for name in sorted(jobs, key=lambda n: n == "summary"):
+        try:
+            draw(jobs[name])
+        except FileNotFoundError as exc:  # draw the others, then say what was missing
+            missing.append(str(exc))
+    if missing:
+        raise FileNotFoundError("\n".join(missing))
+
+
 def draw_job(name, log=()):
     from rombench.figures import draw
     from rombench.logs import setup_logging
