@@ -111,10 +111,12 @@ def newton_figure(rows: list[dict], path) -> None:
             ax.plot(np.arange(1, len(r["newton_iterations"]) + 1), r["newton_iterations"], "o-",
                     ms=3, label=r["case"])
     ax.set_xlabel("load step")
+    ax.set_yscale("log")
     ax.set_ylabel("Newton iterations (all sub-increments)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    ax.set_title("torn_spheroid: Newton iterations per load step, stiff variants")
+    ax.set_title("torn_spheroid: Newton iterations per load step, stiff variants "
+                 "(a variant that fails has no line)", fontsize=10)
     save_figure(fig, path)
 
 
