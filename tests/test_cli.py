@@ -40,3 +40,5 @@ def test_one_stability_family_runs_from_a_config_file(tmp_path, capsys):
     assert table.startswith("family,case,verdict,note") and "svd, spectrum to 1e-14" in table
     assert main(["stability", SMOKE, "gpu", str(tmp_path / "gpu.csv")]) == 2
     assert "stability family 'gpu' cannot run" in capsys.readouterr().err
+    assert main(["stability", SMOKE, "ml", str(tmp_path / "ml.csv")]) == 2
+    assert "give --snapshots torn_spheroid=FILE" in capsys.readouterr().err

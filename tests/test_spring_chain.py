@@ -42,6 +42,9 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     snaps_path = sc.snapshots_stage(scene, tmp_path / "snapshots.h5")
     snaps = read_fom(snaps_path, scene)
     assert snaps.scene == "spring_chain" and snaps.n_snapshots == len(SETS) * 8
+    torn = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
+    with pytest.raises(io.SnapshotError, match="scene 'spring_chain'"):
+        read_fom(snaps_path, torn)
     pod_stage(scene, snaps_path, tmp_path / "pod.h5")
     grom = grom_stage(scene, snaps_path, tmp_path / "pod.h5", tmp_path / "grom_e.csv",
                       tmp_path / "grom.csv")

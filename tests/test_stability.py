@@ -116,7 +116,7 @@ def test_a_network_no_better_than_the_training_mean_is_degraded():
 
 def test_podml_variants_cannot_beat_their_basis():
     """POD-ML predicts coefficients on the training rows' POD basis, so its error is at
-    least the basis' own truncation error of the snapshots."""
+    least the basis' own truncation error of the snapshots, and near it once trained."""
     from rombench import metrics
     from rombench.pod import pod
 
@@ -131,3 +131,5 @@ def test_podml_variants_cannot_beat_their_basis():
     modes = pod(U[4:], "nomean", max_modes=1).modes
     floor = metrics.total_error(metrics.relative_squared_errors(U @ modes @ modes.T, U))
     assert all(r["E_total"] >= floor * (1 - 1e-6) for r in rows if "E_total" in r)
+    # and, trained on scaled data, it gets close to that floor (the coefficient is learnt)
+    assert rows[0]["E_total"] <= 1.1 * floor and rows[2]["E_total"] <= 1.1 * floor

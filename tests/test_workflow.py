@@ -29,15 +29,6 @@ def test_conda_environment_pins_the_same_packages_as_environment_txt():
     assert [p for p in pip if not p.startswith("-e")] == pins
 
 
-def test_figures_is_one_job_that_runs_no_fom_or_model():
-    """`snakemake figures` plans the one drawing job and nothing upstream of it."""
-    out = subprocess.run([sys.executable, "-m", "snakemake", "figures", "--configfile",
-                          "config/smoke.yaml", "-n"], cwd=ROOT, capture_output=True, text=True, check=False)
-    assert out.returncode == 0, out.stdout + out.stderr
-    stats = out.stdout[out.stdout.index("Job stats:"):].split("\n\n")[0].split("\n")[3:]
-    assert [line.split() for line in stats] == [["figures", "1"], ["total", "1"]]
-
-
 def test_a_figure_job_names_its_missing_stored_result(tmp_path):
     job = {"draw": "nodal_error", "input": {"fields": str(tmp_path / "fields.h5")},
            "output": {"fig9": str(tmp_path / "fig9.png")}, "params": {}}

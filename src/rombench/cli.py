@@ -184,13 +184,24 @@ def main(argv: list[str] | None = None) -> int:
 
             pod_stage(_scene(args.config, args.scene), args.snapshots, args.out)
         elif args.stage == "stability":
-            from rombench.study_stability import families, stability_stage
+            from rombench.study_stability import (
+                FAMILY_SCENE,
+                READS_SNAPSHOTS,
+                families,
+                stability_stage,
+            )
 
             cfg = load_and_validate(args.config)
             if args.family not in families(cfg):
                 raise ConfigError(f"{args.config}: stability family {args.family!r} cannot run "
                                   f"with this config (it can run {families(cfg)})")
+            if any("=" not in item for item in args.snapshots):
+                raise ConfigError(f"--snapshots {args.snapshots}: give SCENE=FILE items")
             inputs = dict(item.split("=", 1) for item in args.snapshots)
+            need = FAMILY_SCENE[args.family] if args.family in READS_SNAPSHOTS else None
+            if need is not None and need not in inputs:
+                raise ConfigError(f"stability family {args.family!r} reads the {need} "
+                                  f"snapshots: give --snapshots {need}=FILE")
             stability_stage(args.family, cfg, inputs, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -81,7 +81,7 @@ def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     if not rows:
         raise FileNotFoundError(f"no benchmark files under {root}")
     table = pd.DataFrame(rows)
-    total = {"job": "total (sum over jobs)", "wall_s": table.wall_s.sum(),
+    total = {"job": "total (time: sum over jobs; memory: the largest)", "wall_s": table.wall_s.sum(),
              "cpu_s": table.cpu_s.sum(), "max_rss_mb": table.max_rss_mb.max()}
     write_table(pd.concat([table, pd.DataFrame([total])], ignore_index=True).round(2),
                 outputs["table"])

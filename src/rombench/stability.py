@@ -209,10 +209,10 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                      "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
                      "E_seed_max": float(e_seeds.max()), "seed_spread": spread,
                      "E_mean": E_mean,
-                     "verdict": "stable" if spread < 1.0 and plateau(e_seeds.min()) is None
+                     "verdict": "stable" if spread < 1.0 and plateau(e_seeds.mean()) is None
                      else "degraded",
                      "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
-                             f"(spread {spread:.0%} of the mean){plateau(e_seeds.min()) or ''}"})
+                             f"(spread {spread:.0%} of the mean){plateau(e_seeds.mean()) or ''}"})
     return rows
 
 

@@ -49,7 +49,11 @@ def fom_module(scene: str):
 def read_fom(path: str | Path, scene_cfg: dict) -> io.Snapshots:
     """The FOM snapshots, refused if written for another config or an unknown scene."""
     snaps = io.read_snapshots(path)
-    expected = config_hash(fom_module(snaps.scene).fom_config(scene_cfg))
+    try:
+        expected = config_hash(fom_module(snaps.scene).fom_config(scene_cfg))
+    except KeyError as exc:
+        raise io.SnapshotError(f"{path}: snapshots of scene {snaps.scene!r}, but the config "
+                               f"has no {exc} (a config of another scene?)") from None
     if snaps.config_hash != expected:
         raise io.SnapshotError(f"{path}: written for another config (stored config_hash "
                                f"{snaps.config_hash}, this config {expected}); rerun the FOM")

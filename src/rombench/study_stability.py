@@ -122,14 +122,41 @@ def newton_figure(rows: list[dict], path) -> None:
 
 #: The families of the stage, each its own job.
 FAMILIES = ("pod", "ml", "podml", "torn_spheroid", "nirom", "fluid")
+#: The scene each family needs (its snapshots or its FOM); the others need none.
+FAMILY_SCENE = {"ml": "torn_spheroid", "podml": "torn_spheroid",
+                "torn_spheroid": "torn_spheroid", "nirom": "immersed_wall"}
+#: The families that read a scene's snapshots (torn_spheroid's family solves its own FOM).
+READS_SNAPSHOTS = ("ml", "podml", "nirom")
 
 
 def families(cfg: dict) -> list[str]:
     """The families the config can run: ml, podml and torn_spheroid need that scene, nirom
     the immersed_wall scene."""
-    needs = {"ml": "torn_spheroid", "podml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
-             "nirom": "immersed_wall"}
-    return [f for f in FAMILIES if f not in needs or needs[f] in cfg["scenes"]]
+    return [f for f in FAMILIES if FAMILY_SCENE.get(f, None) in (None, *cfg["scenes"])]
+
+
+def family_config(family: str, cfg: dict) -> dict:
+    """The part of the (validated) config that ``family`` reads: its stability section
+    (podml shares ml's) and the FOM part of the scene it needs, with the scene settings it
+    uses. A job's params, so that a change elsewhere does not rerun it."""
+    section = "ml" if family == "podml" else family
+    settings = dict(cfg["stability"][section])
+    if family == "ml":
+        settings.pop("podml_basis_size")  # read by podml only
+    out = {"stability": {section: settings}, "scenes": {}}
+    scene = FAMILY_SCENE.get(family)
+    if scene == "torn_spheroid":
+        from rombench.fom.torn_spheroid import fom_config
+
+        ts = cfg["scenes"][scene]
+        keep = {"ml": {k: ts["ml"][k] for k in ("folds", "seed")}} if section == "ml" else {}
+        out["scenes"][scene] = {**fom_config(ts), **keep}
+    elif scene == "immersed_wall":
+        from rombench.stages_fluid import fluid_fom_config
+
+        iw = cfg["scenes"][scene]
+        out["scenes"][scene] = {**fluid_fom_config(iw), "nirom": iw["nirom"]}
+    return out
 
 
 def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:

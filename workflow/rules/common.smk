@@ -204,23 +204,17 @@ def stability_families():
 
 def stability_inputs(wc):
     """The snapshots a family reads: torn_spheroid's for ml and podml, immersed_wall's for
-    nirom."""
-    scene = {"ml": "torn_spheroid", "podml": "torn_spheroid",
-             "nirom": "immersed_wall"}.get(wc.family)
+    nirom (torn_spheroid's own family solves its FOM)."""
+    from rombench.study_stability import FAMILY_SCENE, READS_SNAPSHOTS
+
+    scene = FAMILY_SCENE[wc.family] if wc.family in READS_SNAPSHOTS else None
     return {scene: f"{RESULTS}/{scene}/fom/snapshots.h5"} if scene else {}
 
 
 def stability_params(wc):
-    """The family's own section of the stability config and the scene it needs, so that a
-    change to one family reruns only that family."""
-    scene = {"ml": "torn_spheroid", "podml": "torn_spheroid", "torn_spheroid": "torn_spheroid",
-             "nirom": "immersed_wall"}.get(wc.family)
-    section = "ml" if wc.family == "podml" else wc.family  # podml shares ml's settings
-    settings = dict(config["stability"][section])
-    if wc.family == "ml":
-        settings.pop("podml_basis_size")  # read by podml only
-    return {"stability": {section: settings},
-            "scenes": {scene: scene_cfg(scene)} if scene else {}}
+    from rombench.study_stability import family_config
+
+    return family_config(wc.family, config)
 
 
 # ----------------------------------------------------------------------------- figures
@@ -229,15 +223,18 @@ def stability_params(wc):
 FIGURE_JOBS = {}
 
 
-def figure_job(name, draw, input, output, params=None, report_files=None):
-    """Register the drawing job of the rule named ``name``, which calls
-    ``rombench.figures.DRAW[draw](input, output, params)``.
+def figure_job(name, draw, input, output, params=None, report_files=None, when=True):
+    """The drawing job of the rule named ``name``, which calls
+    ``rombench.figures.DRAW[draw](input, output, params)``; registered for
+    `snakemake figures` if ``when`` (the study makes its outputs).
 
     ``report_files``: output key -> (caption file under workflow/report/, category,
     subcategory) for Snakemake's HTML report (see ``reported``)."""
-    FIGURE_JOBS[name] = {"draw": draw, "input": input, "output": output,
-                         "params": params or {}, "report": report_files or {}}
-    return FIGURE_JOBS[name]
+    job = {"draw": draw, "input": input, "output": output, "params": params or {},
+           "report": report_files or {}}
+    if when:
+        FIGURE_JOBS[name] = job
+    return job
 
 
 def reported(job):

@@ -130,7 +130,8 @@ _job = figure_job(
                   "fig6": ("grom_fig6.rst", "torn_spheroid", "POD"),
                   "fig7a": ("grom_fig7a.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
                   "fig7b": ("grom_fig7b.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
-                  "fig8": ("grom_fig8.rst", "torn_spheroid", "G-ROM, ML, POD-ML")})
+                  "fig8": ("grom_fig8.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
+    when=set(scene_cfg("torn_spheroid")["methods"]) & {"grom", "ml", "podml"})
 
 
 rule report_torn_spheroid:
@@ -169,7 +170,8 @@ _job = figure_job(
     "figure_nodal_error", "nodal_error",
     input={"fields": f"{TS}/nodal_error/fields.h5"},
     output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
-    report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")})
+    report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
+    when=set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"})
 
 
 rule figure_nodal_error:

@@ -56,7 +56,8 @@ for _scene in FLUID_SCENES:
                **{f"case_{c}": f"{RESULTS}/{_scene}/nirom/{c}.h5" for c in nirom_cases(_scene)}},
         output=nirom_outputs(_scene),
         params={"scene": nirom_params(_scene)(), "name": _scene},
-        report_files=nirom_report_files(_scene))
+        report_files=nirom_report_files(_scene),
+        when="nirom" in scene_cfg(_scene)["methods"])
 
     rule:
         name:

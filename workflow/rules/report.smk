@@ -18,8 +18,7 @@ rule summary:
         draw_job(rule, log)
 
 
-_job = figure_job("stage_times", "stage_times",
-                  input={"study": [f for f in all_outputs() if not f.endswith("stage_times.csv")]},
+_job = figure_job("stage_times", "stage_times", input={},  # reads the benchmark files only
                   output={"table": f"{RESULTS}/tables/stage_times.csv"},
                   params={"benchmarks": f"{RESULTS}/benchmarks"},
                   report_files={"table": ("stage_times.rst", "Run time", "jobs")})
@@ -27,7 +26,7 @@ _job = figure_job("stage_times", "stage_times",
 
 rule stage_times:
     input:
-        **_job["input"],
+        all_outputs(),  # last: after every job whose benchmark it reads
     output:
         **reported(_job),
     params:

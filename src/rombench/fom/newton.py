@@ -205,7 +205,6 @@ def solve_load_path(
     us, Ks, records = [], [], []
     with progress(total=loads.size, desc="Newton load steps", unit="level") as bar:
         for target in loads:
-            bar.update()
             rec = LevelRecord(load=float(target))
             step, depth = target - lam, 0
             while lam < target:
@@ -240,4 +239,5 @@ def solve_load_path(
             us.append(u.copy())
             Ks.append(last.K)
             records.append(rec)
+            bar.update()
     return us, Ks, records
