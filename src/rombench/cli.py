@@ -23,104 +23,59 @@ def _scene(path: str, scene: str = "torn_spheroid") -> dict:
     return config["scenes"][scene]
 
 
+#: Every stage: name, help, its arguments in order (a name, or (name, argparse keywords)).
+#: Every stage takes the config file first.
+FLUID_SCENE = ("scene", {"choices": ["immersed_wall", "blasting"]})
+STAGES = [
+    ("validate", "validate a config file and print it with defaults", ["config"]),
+    ("fom-run", "torn_spheroid FOM: solve one parameter set", ["config", "parameter_set", "out"]),
+    ("fom-gather", "torn_spheroid FOM: gather runs into snapshots.h5",
+     ["config", "out", ("runs", {"nargs": "+", "help": "NAME=FILE for every parameter set"})]),
+    ("mesh-convergence-run", "torn_spheroid: mesh energy at one h",
+     ["config", ("h", {"type": float}), "out"]),
+    ("mesh-convergence-gather", "torn_spheroid: Fig. 2 table and figure",
+     ["config", "csv", "figure", ("runs", {"nargs": "+"})]),
+    ("pod", "torn_spheroid: POD basis of the FOM snapshots", ["config", "snapshots", "out"]),
+    ("grom", "torn_spheroid: linearized G-ROM for l = 1..max_basis",
+     ["config", "snapshots", "basis", "errors_csv", "metrics_csv"]),
+    ("ml-fold", "torn_spheroid: train one ML network on one fold",
+     ["config", "snapshots", ("width", {"type": int}), ("depth", {"type": int}),
+      ("fold", {"type": int}), "out"]),
+    ("podml-fold", "torn_spheroid: POD-ML, all basis sizes, one fold",
+     ["config", "snapshots", ("fold", {"type": int}), "out"]),
+    ("nodal-error", "torn_spheroid: Fig. 9 fields, VTU files and figure",
+     ["config", "snapshots", "basis", "fields_h5", "figure",
+      ("--ml", {"nargs": "+", "required": True, "help": "ML fold files of the shown network"}),
+      ("--podml", {"nargs": "+", "required": True, "help": "POD-ML fold files"}),
+      ("--vtu", {"nargs": "+", "required": True, "help": "one VTU path per pressure"})]),
+    ("fom-immersed-wall", "immersed_wall ([NIROM] case 1): FOM snapshots", ["config", "out"]),
+    ("fom-blasting-run", "blasting ([NIROM] case 2): one run's snapshots",
+     ["config", ("run", {"help": "a name of scenes.blasting.runs"}), "out"]),
+    ("fom-blasting-gather", "blasting: gather the runs into snapshots.h5",
+     ["config", "out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})]),
+    ("nirom-case", "[NIROM]: one case (all its basis sizes) on a fluid scene",
+     ["config", FLUID_SCENE, ("case", {"help": "a name of scenes.SCENE.nirom.cases"}), "snapshots",
+      ("out", {"help": "the case's HDF5; its .csv and _status.csv go beside it"})]),
+    ("nirom-pod", "[NIROM]: POD energies and costs on a fluid scene",
+     ["config", FLUID_SCENE, "snapshots",
+      ("out", {"help": "singular_values.h5; its .csv goes beside it"})]),
+    ("stability", "stability: measure one family of stiff cases",
+     ["config", ("family", {"help": "pod, ml, podml, torn_spheroid, nirom or fluid"}),
+      ("out", {"help": "the family's CSV of measurements"}),
+      ("--snapshots", {"nargs": "*", "default": [], "metavar": "SCENE=FILE",
+                       "help": "the snapshots a family reads: torn_spheroid=... (ml, podml), "
+                               "immersed_wall=... (nirom)"})]),
+]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rombench", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="stage", required=True, metavar="STAGE")
-
-    p = sub.add_parser("validate", help="validate a config file and print it with defaults")
-    p.add_argument("config")
-
-    p = sub.add_parser("fom-run", help="torn_spheroid FOM: solve one parameter set")
-    p.add_argument("config")
-    p.add_argument("parameter_set")
-    p.add_argument("out")
-
-    p = sub.add_parser("fom-gather", help="torn_spheroid FOM: gather runs into snapshots.h5")
-    p.add_argument("config")
-    p.add_argument("out")
-    p.add_argument("runs", nargs="+", help="NAME=FILE for every parameter set")
-
-    p = sub.add_parser("mesh-convergence-run", help="torn_spheroid: mesh energy at one h")
-    p.add_argument("config")
-    p.add_argument("h", type=float)
-    p.add_argument("out")
-
-    p = sub.add_parser("mesh-convergence-gather", help="torn_spheroid: Fig. 2 table and figure")
-    p.add_argument("config")
-    p.add_argument("csv")
-    p.add_argument("figure")
-    p.add_argument("runs", nargs="+")
-
-    p = sub.add_parser("pod", help="torn_spheroid: POD basis of the FOM snapshots")
-    p.add_argument("config")
-    p.add_argument("snapshots")
-    p.add_argument("out")
-
-    p = sub.add_parser("grom", help="torn_spheroid: linearized G-ROM for l = 1..max_basis")
-    p.add_argument("config")
-    p.add_argument("snapshots")
-    p.add_argument("basis")
-    p.add_argument("errors_csv")
-    p.add_argument("metrics_csv")
-
-    p = sub.add_parser("ml-fold", help="torn_spheroid: train one ML network on one fold")
-    p.add_argument("config")
-    p.add_argument("snapshots")
-    p.add_argument("width", type=int)
-    p.add_argument("depth", type=int)
-    p.add_argument("fold", type=int)
-    p.add_argument("out")
-
-    p = sub.add_parser("podml-fold", help="torn_spheroid: POD-ML, all basis sizes, one fold")
-    p.add_argument("config")
-    p.add_argument("snapshots")
-    p.add_argument("fold", type=int)
-    p.add_argument("out")
-
-    p = sub.add_parser("nodal-error", help="torn_spheroid: Fig. 9 fields, VTU files and figure")
-    p.add_argument("config")
-    p.add_argument("snapshots")
-    p.add_argument("basis")
-    p.add_argument("fields_h5")
-    p.add_argument("figure")
-    p.add_argument("--ml", nargs="+", required=True, help="ML fold files of the shown network")
-    p.add_argument("--podml", nargs="+", required=True, help="POD-ML fold files")
-    p.add_argument("--vtu", nargs="+", required=True, help="one VTU path per pressure")
-
-    p = sub.add_parser("fom-immersed-wall", help="immersed_wall ([NIROM] case 1): FOM snapshots")
-    p.add_argument("config")
-    p.add_argument("out")
-
-    p = sub.add_parser("fom-blasting-run", help="blasting ([NIROM] case 2): one run's snapshots")
-    p.add_argument("config")
-    p.add_argument("run", help="a name of scenes.blasting.runs")
-    p.add_argument("out")
-
-    p = sub.add_parser("fom-blasting-gather", help="blasting: gather the runs into snapshots.h5")
-    p.add_argument("config")
-    p.add_argument("out")
-    p.add_argument("runs", nargs="+", help="NAME=FILE for every run")
-
-    p = sub.add_parser("nirom-case", help="[NIROM]: one case (all its basis sizes) on a fluid scene")
-    p.add_argument("config")
-    p.add_argument("scene", choices=["immersed_wall", "blasting"])
-    p.add_argument("case", help="a name of scenes.SCENE.nirom.cases")
-    p.add_argument("snapshots")
-    p.add_argument("out", help="the case's HDF5; its .csv and _status.csv go beside it")
-
-    p = sub.add_parser("nirom-pod", help="[NIROM]: POD energies and costs on a fluid scene")
-    p.add_argument("config")
-    p.add_argument("scene", choices=["immersed_wall", "blasting"])
-    p.add_argument("snapshots")
-    p.add_argument("out", help="singular_values.h5; its .csv goes beside it")
-
-    p = sub.add_parser("stability", help="stability: measure one family of stiff cases")
-    p.add_argument("config")
-    p.add_argument("family", help="pod, ml, podml, torn_spheroid, nirom or fluid")
-    p.add_argument("out", help="the family's CSV of measurements")
-    p.add_argument("--snapshots", nargs="*", default=[], metavar="SCENE=FILE",
-                   help="the snapshots a family reads: torn_spheroid=... (ml, podml), "
-                        "immersed_wall=... (nirom)")
+    for name, help_, args in STAGES:
+        p = sub.add_parser(name, help=help_)
+        for arg in args:
+            arg_name, kwargs = (arg, {}) if isinstance(arg, str) else arg
+            p.add_argument(arg_name, **kwargs)
 
     args = parser.parse_args(argv)
     setup_logging()

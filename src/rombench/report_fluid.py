@@ -41,6 +41,12 @@ def _vector3(velocity: np.ndarray) -> np.ndarray:
     return np.column_stack([v, np.zeros(v.shape[0])])
 
 
+def grid_extent(centres: np.ndarray) -> list[float]:
+    """``[x0, x1, y0, y1]`` of the grid's outer cell faces (for ``imshow``)."""
+    corners, _ = grid_quads(centres)
+    return [corners[:, 0].min(), corners[:, 0].max(), corners[:, 1].min(), corners[:, 1].max()]
+
+
 def write_paraview_series(out_pvd: str | Path, centres: np.ndarray, times,
                           fields: list[dict[str, np.ndarray]]) -> Path:
     """Cell fields on the fluid grid at ``times`` (one dict per time) as a ParaView time
@@ -63,10 +69,8 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
     if rows.size == 0:
         raise ValueError(f"{snapshots_path}: no snapshot of run {run}")
     x = snaps.mesh_points
-    extent = [x[:, 0].min(), x[:, 0].max(), x[:, 1].min(), x[:, 1].max()]
-    dx = np.diff(np.unique(x[:, 0]))[0] / 2
-    dy = np.diff(np.unique(x[:, 1]))[0] / 2
-    extent = [extent[0] - dx, extent[1] + dx, extent[2] - dy, extent[3] + dy]
+    extent = grid_extent(x)
+    picked = [int(rows[np.argmin(np.abs(snaps.time[rows] - t))]) for t in times]  # nearest
     names = [("pressure", "pressure"), ("density", "density"), ("speed", "|velocity|"),
              ("solid_fraction", "solid volume fraction")]
     aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
@@ -77,8 +81,7 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
     fig, axes = plt.subplots(*shape, figsize=(width * shape[1], height), squeeze=False,
                              layout="constrained")
     tri = snaps.extra["solid_triangles"]
-    for r, t in enumerate(times):
-        k = int(rows[np.argmin(np.abs(snaps.time[rows] - t))])
+    for r, k in enumerate(picked):
         f = _grid_fields(snaps, k)
         xs = snaps.extra["solid_x"][k].reshape(-1, 2)
         for c, (key, label) in enumerate(names):
@@ -98,7 +101,6 @@ def fields_figure(snapshots_path: str | Path, times: list[float], path: str | Pa
     fig.suptitle(title)
     save_figure(fig, path)
     if paraview is not None:
-        picked = [int(rows[np.argmin(np.abs(snaps.time[rows] - t))]) for t in times]
         fields = [{**{key: v.ravel() for key, v in _grid_fields(snaps, k).items()},
                    "velocity": _vector3(snaps.fields["velocity"][k])} for k in picked]
         write_paraview_series(paraview, x, snaps.time[picked], fields)

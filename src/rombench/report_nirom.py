@@ -15,6 +15,7 @@ import pandas as pd
 from rombench import io
 from rombench.plots import plt, save_figure
 from rombench.pod import CENTERINGS
+from rombench.report_fluid import grid_extent, write_paraview_series
 from rombench.study_nirom import MAY_BE_NAN, VARIABLES
 from rombench.tables import write_table
 
@@ -94,8 +95,6 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str =
 def paraview_series(data: dict, centres: np.ndarray, path) -> None:
     """The fields of the case's figures as a ParaView series (.pvd + one VTU per figure
     time): FOM, NIROM and NIROM - FOM of pressure and speed for every basis size reached."""
-    from rombench.report_fluid import write_paraview_series
-
     levels = data["figure_levels"]
     fields = []
     for k in range(len(levels)):
@@ -221,8 +220,7 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     energies, _ = _read(inputs["pod"])
     snaps = io.read_snapshots(inputs["snapshots"])
     x = snaps.mesh_points
-    dx, dy = (np.diff(np.unique(x[:, d]))[0] / 2 for d in (0, 1))
-    extent = [x[:, 0].min() - dx, x[:, 0].max() + dx, x[:, 1].min() - dy, x[:, 1].max() + dy]
+    extent = grid_extent(x)
     singular_values_figure(energies, scene, outputs["fig_singular_values"])
     for c, (data, attrs) in cases.items():
         fields_figure(c, data, attrs, outputs[f"fig_fields_{c}"], extent)

@@ -262,14 +262,15 @@ def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressure
     for l in basis_sizes:
         l_eff = min(l, modes.shape[1])
         V = np.ascontiguousarray(modes[free, :l_eff])
-        e, cond = [], []
+        approx, cond = [], []
         for problem, result in zip(problems, results):
             for u, p in zip(result.displacement, pressures):
                 K, f_ext = problem.tangent_and_load(u, p)
                 red = grom.reduced_system(V, K, grom.load_vector("consistent", K, f_ext, u[free]))
-                e.append(float(np.sum((modes[:, :l_eff] @ red.solve() - u) ** 2) / np.sum(u**2)))
+                approx.append(modes[:, :l_eff] @ red.solve())
                 cond.append(red.condition_number())
-        row[f"grom_E_l{l}"] = float(np.sqrt(np.sum(e)))
+        row[f"grom_E_l{l}"] = metrics.total_error(
+            metrics.relative_squared_errors(np.array(approx), U))
         row[f"grom_cond_l{l}"] = float(np.max(cond))
         row[f"grom_l{l}_used"] = l_eff
     worst = int(subs.max())

@@ -218,23 +218,24 @@ def stability_params(wc):
 
 
 # ----------------------------------------------------------------------------- figures
-# Rules that draw figures and tables from stored results only register here: each is an
-# ordinary rule of the study, and `snakemake figures` redraws them all (rule figures).
+# Jobs that draw figures and tables from stored results only register here: each becomes
+# an ordinary rule of the study (report.smk), and `snakemake figures` redraws them all.
 FIGURE_JOBS = {}
 
 
-def figure_job(name, draw, input, output, params=None, report_files=None, when=True):
-    """The drawing job of the rule named ``name``, which calls
-    ``rombench.figures.DRAW[draw](input, output, params)``; registered for
-    `snakemake figures` if ``when`` (the study makes its outputs).
+def figure_job(name, draw, input, output, params=None, report_files=None, when=True,
+               after=()):
+    """Register the drawing job ``name`` if ``when`` (the study makes its outputs): the
+    rule of that name (workflow/rules/report.smk makes one per job) and `snakemake figures`
+    call ``rombench.figures.DRAW[draw](input, output, params)``.
 
     ``report_files``: output key -> (caption file under workflow/report/, category,
-    subcategory) for Snakemake's HTML report (see ``reported``)."""
-    job = {"draw": draw, "input": input, "output": output, "params": params or {},
-           "report": report_files or {}}
+    subcategory) for Snakemake's HTML report (see ``reported``). ``after``: files the rule
+    waits for without reading them."""
     if when:
-        FIGURE_JOBS[name] = job
-    return job
+        FIGURE_JOBS[name] = {"draw": draw, "input": input, "output": output,
+                             "params": params or {}, "report": report_files or {},
+                             "after": list(after)}
 
 
 def reported(job):

@@ -22,7 +22,7 @@ rule fom_immersed_wall:
 
 if has_scene("immersed_wall"):
 
-    _job = figure_job(
+    figure_job(
         "figure_immersed_wall_fields", "fluid_fields",
         input={"snapshots": f"{IW}/fom/snapshots.h5"},
         output={"png": f"{IW}/figures/fom_fields.png",
@@ -30,19 +30,6 @@ if has_scene("immersed_wall"):
         params={"times": scene_cfg("immersed_wall")["figure_times"],
                 "title": "immersed_wall ([NIROM] case 1): FOM fields"},
         report_files={"png": ("fom_fields.rst", "immersed_wall", "FOM")})
-
-
-    rule figure_immersed_wall_fields:
-        input:
-            **_job["input"],
-        output:
-            **reported(_job),
-        params:
-            **_job["params"],
-        log:
-            f"{RESULTS}/logs/figure_immersed_wall_fields.log",
-        run:
-            draw_job(rule, log)
 
 
 rule fom_blasting_run:
@@ -85,7 +72,7 @@ rule gather_blasting:
 
 if has_scene("blasting"):
 
-    _job = figure_job(
+    figure_job(
         "figure_blasting_fields", "fluid_fields",
         input={"snapshots": f"{BL}/fom/snapshots.h5"},
         output={"png": f"{BL}/figures/fom_fields.png",
@@ -95,16 +82,3 @@ if has_scene("blasting"):
                 "title": (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"
                           ": FOM fields (SI units)")},
         report_files={"png": ("fom_fields.rst", "blasting", "FOM")})
-
-
-    rule figure_blasting_fields:
-        input:
-            **_job["input"],
-        output:
-            **reported(_job),
-        params:
-            **_job["params"],
-        log:
-            f"{RESULTS}/logs/figure_blasting_fields.log",
-        run:
-            draw_job(rule, log)

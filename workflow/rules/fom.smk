@@ -67,7 +67,7 @@ rule mesh_convergence_run:
         "../scripts/mesh_convergence_run.py"
 
 
-_job = figure_job(
+figure_job(
     "mesh_convergence_gather", "mesh_convergence",
     input={"runs": [f"{TS}/fom/mesh_convergence/h{fmt_h(h)}.h5"
                     for h in scene_cfg("torn_spheroid")["mesh_convergence"]["h_mm"]]},
@@ -75,16 +75,3 @@ _job = figure_job(
             "png": f"{TS}/figures/mesh_convergence.png"},
     params={"scene": mesh_convergence_params()},
     report_files={"png": ("mesh_convergence.rst", "torn_spheroid", "FOM")})
-
-
-rule mesh_convergence_gather:
-    input:
-        **_job["input"],
-    output:
-        **reported(_job),
-    params:
-        **_job["params"],
-    log:
-        f"{RESULTS}/logs/mesh_convergence_gather.log",
-    run:
-        draw_job(rule, log)

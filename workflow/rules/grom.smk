@@ -110,7 +110,7 @@ rule ml_gather:
         "../scripts/ml_gather.py"
 
 
-_job = figure_job(
+figure_job(
     "report_torn_spheroid", "grom_report",
     input={"snapshots": f"{TS}/fom/snapshots.h5", "basis": f"{TS}/pod/displacement_nomean.h5",
            "grom": f"{TS}/grom/metrics.csv", "grom_errors": f"{TS}/grom/errors.csv",
@@ -134,19 +134,6 @@ _job = figure_job(
     when=set(scene_cfg("torn_spheroid")["methods"]) & {"grom", "ml", "podml"})
 
 
-rule report_torn_spheroid:
-    input:
-        **_job["input"],
-    output:
-        **reported(_job),
-    params:
-        **_job["params"],
-    log:
-        f"{RESULTS}/logs/report_torn_spheroid.log",
-    run:
-        draw_job(rule, log)
-
-
 rule nodal_error_torn_spheroid:
     input:
         snapshots=f"{TS}/fom/snapshots.h5",
@@ -166,20 +153,9 @@ rule nodal_error_torn_spheroid:
         "../scripts/nodal_error_torn_spheroid.py"
 
 
-_job = figure_job(
+figure_job(
     "figure_nodal_error", "nodal_error",
     input={"fields": f"{TS}/nodal_error/fields.h5"},
     output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
     report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
     when=set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"})
-
-
-rule figure_nodal_error:
-    input:
-        **_job["input"],
-    output:
-        **reported(_job),
-    log:
-        f"{RESULTS}/logs/figure_nodal_error.log",
-    run:
-        draw_job(rule, log)

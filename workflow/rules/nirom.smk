@@ -49,7 +49,7 @@ for _scene in FLUID_SCENES:
         script:
             "../scripts/nirom_case.py"
 
-    _job = figure_job(
+    figure_job(
         f"report_nirom_{_scene}", "nirom_report",
         input={"snapshots": f"{RESULTS}/{_scene}/fom/snapshots.h5",
                "pod": f"{RESULTS}/{_scene}/pod/singular_values.h5",
@@ -58,17 +58,3 @@ for _scene in FLUID_SCENES:
         params={"scene": nirom_params(_scene)(), "name": _scene},
         report_files=nirom_report_files(_scene),
         when="nirom" in scene_cfg(_scene)["methods"])
-
-    rule:
-        name:
-            f"report_nirom_{_scene}"
-        input:
-            **_job["input"],
-        output:
-            **reported(_job),
-        params:
-            **_job["params"],
-        log:
-            f"{RESULTS}/logs/report_nirom_{_scene}.log",
-        run:
-            draw_job(rule, log)

@@ -28,7 +28,7 @@ if config["stability"]["enabled"]:
             "../scripts/stability.py"
 
     _families = stability_families()
-    _job = figure_job(
+    figure_job(
         "stability", "stability",
         input={"measured": [f"{STAB}/measured/{f}.csv" for f in _families]},
         output={"table": f"{STAB}/table.csv",
@@ -45,13 +45,3 @@ if config["stability"]["enabled"]:
                       **({"fig_newton": ("stability_newton.rst", "Stability",
                                          "torn_spheroid FOM")}
                          if "torn_spheroid" in _families else {})})
-
-    rule stability:
-        input:
-            **_job["input"],
-        output:
-            **reported(_job),
-        log:
-            f"{RESULTS}/logs/stability.log",
-        run:
-            draw_job(rule, log)
