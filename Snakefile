@@ -25,10 +25,21 @@ RESULTS = f"results/{STUDY}"
 include: "workflow/rules/common.smk"
 
 
-if has_scene("torn_spheroid"):  # its rules read the scene's config as they are defined
+# A scene's FOM rules read its config as they are defined: included only if it is run.
+if has_scene("torn_spheroid"):
 
     include: "workflow/rules/fom.smk"
+
+
+if has_scene("spring_chain"):
+
+    include: "workflow/rules/spring_chain.smk"
+
+
+if STATIC:
+
     include: "workflow/rules/grom.smk"
+
 
 
 include: "workflow/rules/fluid.smk"

@@ -3,33 +3,45 @@ solution, run through the study's own POD, G-ROM, ML and POD-ML stages."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from rombench import io
-from rombench.config import load_and_validate
+from rombench.config import load_and_validate, validate_config
 from rombench.fom import spring_chain as sc
 from rombench.study_grom import grom_stage, ml_fold_stage, pod_stage, podml_fold_stage, read_fom
 
-SETS = {"s1": [0.0, 0.0], "s2": [1.0, 0.0], "s3": [0.0, 2.0], "s4": [-0.5, 1.0],
-        "s5": [2.0, -1.0], "s6": [0.5, 0.5]}
+ROOT = Path(__file__).resolve().parents[1]
+# The toy study: the spring chain alone, through the workflow's own rules (README "How to
+# add a scene"); the networks are small and trained fast (a linear problem).
+TOY = """study: toy
+scenes:
+  spring_chain:
+    parameter_sets: {s1: [0.0, 0.0], s2: [1.0, 0.0], s3: [0.0, 2.0], s4: [-0.5, 1.0],
+                     s5: [2.0, -1.0], s6: [0.5, 0.5]}
+    grom: {max_basis: 6, timing_snapshots: 1, timing_repeats: 1}
+    ml: {architectures: [[16, 2]], podml_architecture: [16, 2], podml_max_basis: 4,
+         epochs: 400, learning_rate: 0.01, folds: 3}
+stability: {enabled: false}
+"""
 
 
 @pytest.fixture(scope="module")
 def scene():
-    study = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
-    cfg = {k: study[k] for k in ("pod", "grom", "ml")}  # the methods' settings, as validated
-    cfg["ml"] = {**cfg["ml"], "epochs": 400, "learning_rate": 1e-2, "podml_max_basis": 4}
-    cfg["grom"] = {**cfg["grom"], "max_basis": 6}
-    return {**cfg, "n_springs": 40, "stiffness": 2.0, "parameter_sets": SETS,
-            "pressures_kpa": [0.5 * k for k in range(1, 9)]}
+    return validate_config(yaml.safe_load(TOY))["scenes"]["spring_chain"]
 
 
 def test_assembled_chain_equals_the_closed_form(scene):
-    for name in SETS:
+    for name in scene["parameter_sets"]:
         problem = sc.build_from_config(scene, name)
-        for p, u in zip(scene["pressures_kpa"], sc.solve(problem, scene["pressures_kpa"])):
+        for p, u in zip(scene["loads"], sc.solve(problem, scene["loads"])):
             assert np.allclose(u, sc.exact(problem, p), rtol=1e-12, atol=0)
 
 
@@ -38,10 +50,17 @@ def test_bad_parameters_are_named(scene):
         sc.build_from_config({**scene, "parameter_sets": {"bad": [-3.0, 0.0]}}, "bad")
 
 
+def test_config_of_the_toy_scene_is_checked():
+    bad = yaml.safe_load(TOY)
+    bad["scenes"]["spring_chain"]["loads"] = [1.0, 3.0, 2.0]
+    with pytest.raises(ValueError, match=r"scenes.spring_chain.loads\[2\]: loads must be strictly"):
+        validate_config(bad)
+
+
 def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     snaps_path = sc.snapshots_stage(scene, tmp_path / "snapshots.h5")
     snaps = read_fom(snaps_path, scene)
-    assert snaps.scene == "spring_chain" and snaps.n_snapshots == len(SETS) * 8
+    assert snaps.scene == "spring_chain" and snaps.n_snapshots == 6 * 8
     torn = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
     with pytest.raises(io.SnapshotError, match="scene 'spring_chain'"):
         read_fom(snaps_path, torn)
@@ -61,3 +80,26 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     for e in (ml["e"], podml["e"][-1]):
         assert np.median(np.sqrt(e[ml["heldout"]])) < 0.05
     assert set(pd.read_csv(tmp_path / "grom.csv").scene) == {"spring_chain"}
+
+
+def test_toy_scene_runs_through_the_workflow(tmp_path):
+    """The scene's FOM rule and config section are all a new static scene needs: the
+    workflow's method rules and report run on it unchanged."""
+    (tmp_path / "toy.yaml").write_text(TOY)
+    done = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+         str(tmp_path), "--configfile", str(tmp_path / "toy.yaml"), "--cores", "2", "-q"],
+        cwd=tmp_path, env={**os.environ, "CI": "1"}, capture_output=True, text=True,
+        timeout=600, check=False)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    out = tmp_path / "results/toy"
+    m = pd.read_csv(out / "spring_chain/metrics.csv")
+    assert set(m.method) == {"grom", "ml", "podml"} and set(m.scene) == {"spring_chain"}
+    E = m[(m.method == "grom") & (m.variant == "consistent") & (m.error_kind == "E_total")
+          ].set_index("basis_size")["error"]
+    assert E.loc[6] < 1e-10 < E.loc[1]  # the rank of the snapshots: exact
+    t2 = pd.read_csv(out / "spring_chain/tables/table2_cost_and_error.csv")
+    assert not any(c.startswith("paper_") for c in t2)  # the paper's numbers: torn_spheroid only
+    assert "## spring_chain ([GROM])" in (out / "summary.md").read_text()
+    for fig in ("fig6_pod_energy", "fig7a_pareto", "fig7b_grom_error", "fig8_per_snapshot_error"):
+        assert (out / f"spring_chain/figures/{fig}.png").stat().st_size > 0

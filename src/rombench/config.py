@@ -161,15 +161,8 @@ def _normalise_numbers(instance: Any, schema: dict, root: dict) -> Any:
 
 def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     """Checks on a (schema-valid) torn_spheroid block that JSON Schema cannot express."""
-    errors = []
     pressures = scene["pressures_kpa"]
-    for i in range(1, len(pressures)):
-        if not pressures[i] > pressures[i - 1]:
-            errors.append(
-                f"{where}.pressures_kpa[{i}]: pressures must be strictly increasing, "
-                f"got {pressures[i]} after {pressures[i - 1]}"
-            )
-            break
+    errors = _static_scene_errors(scene, where, "pressures_kpa")
     sets = scene["parameter_sets"]
     seen: dict[tuple, str] = {}
     for name, angles in sets.items():
@@ -204,10 +197,27 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     if nodal["basis_size"] > limit:
         errors.append(f"{where}.nodal_error.basis_size: {nodal['basis_size']} exceeds "
                       f"min(grom.max_basis, ml.podml_max_basis) = {limit}")
+    return errors
+
+
+def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
+    """What every static scene needs: strictly increasing loads, and the POD basis for
+    the methods built on it."""
+    errors = []
+    loads = scene[loads_key]
+    for i in range(1, len(loads)):
+        if not loads[i] > loads[i - 1]:
+            errors.append(f"{where}.{loads_key}[{i}]: loads must be strictly increasing, "
+                          f"got {loads[i]} after {loads[i - 1]}")
+            break
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
         errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")
     return errors
+
+
+def _semantic_errors_spring_chain(scene: dict, where: str) -> list[str]:
+    return _static_scene_errors(scene, where, "loads")
 
 
 def _fluid_scene_errors(scene: dict, where: str) -> list[str]:
@@ -286,7 +296,8 @@ def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
 #: Scene name -> semantic checks of its block (adding a scene adds one entry here).
 SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid,
                    "immersed_wall": _semantic_errors_immersed_wall,
-                   "blasting": _semantic_errors_blasting}
+                   "blasting": _semantic_errors_blasting,
+                   "spring_chain": _semantic_errors_spring_chain}
 
 
 def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:

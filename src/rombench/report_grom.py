@@ -1,4 +1,5 @@
-"""Figures and tables of the [GROM] study on torn_spheroid, with the paper's numbers beside.
+"""Figures and tables of the [GROM] methods on a static scene, with the paper's numbers
+beside them on torn_spheroid (the paper's scene; :data:`PAPER`).
 
 Reads only tidy metrics, per-snapshot errors and the POD basis (DESIGN.md: plots read
 only tidy metrics and stored fields). Figure and table numbers are the paper's.
@@ -25,13 +26,17 @@ PAPER_TABLE2 = {
     ("ML", "2048x2"): (476.234, 0.127, 2.785e-1),
     ("POD-ML", "l=11"): (14.919, 0.009, 3.193e-1),
 }
+#: What the paper reports, by scene: Table 2 and the basis size at which RIC 0.9999 is reached.
+PAPER = {"torn_spheroid": {"table2": PAPER_TABLE2, "ric_basis_size": 42}}
 METHOD_LABEL = {"grom": "G-ROM", "ml": "ML", "podml": "POD-ML"}
+#: Axis labels of the load parameter (the last snapshot parameter), by its name.
+LOAD_LABEL = {"pressure_kpa": "luminal pressure (kPa)"}
 
 
-def table1(scene_cfg: dict) -> pd.DataFrame:
-    rows = [{"parameter_set": k, "beta_d": v[0], "beta_m": v[1], "beta_p": v[2]}
-            for k, v in scene_cfg["parameter_sets"].items()]
-    return pd.DataFrame(rows)
+def table1(scene_cfg: dict, param_names: list[str]) -> pd.DataFrame:
+    """The parameter sets, one column per parameter (the snapshots' names, less the load)."""
+    return pd.DataFrame([{"parameter_set": k, **dict(zip(param_names, v))}
+                         for k, v in scene_cfg["parameter_sets"].items()])
 
 
 def _fold_summary(m: pd.DataFrame) -> pd.DataFrame:
@@ -43,12 +48,17 @@ def _fold_summary(m: pd.DataFrame) -> pd.DataFrame:
                  n_folds=("fold", "nunique")).reset_index()
 
 
-def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str) -> pd.DataFrame:
+def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str,
+           paper_table2: dict | None = None) -> pd.DataFrame:
+    """[GROM] Table 2: offline / online time and error per method. With ``paper_table2``
+    the paper's rows, its columns beside ours; without, the smallest and largest basis and
+    every network of the study."""
     s = _fold_summary(m[m["error_kind"] == "E_total"])
     rows = []
+    published = paper_table2 or {}
 
     def add(method, config, sel, heldout=None):
-        paper = PAPER_TABLE2.get((method, config), (np.nan,) * 3)
+        paper = published.get((method, config), (np.nan,) * 3)
         r = sel.iloc[0] if len(sel) else None
         rows.append({
             "method": method, "configuration": config,
@@ -61,22 +71,31 @@ def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str) 
 
     rows.append({"method": "FEM", "configuration": "", "offline_s": fom_cpu_s,
                  "online_s": fom_cpu_s / n_snapshots, "error_all": 0.0, "error_heldout": np.nan,
-                 "paper_offline_s": PAPER_TABLE2[("FEM", "")][0], "paper_online_s": np.nan,
-                 "paper_error": 0.0})
-    for l in (1, 11, 100):
+                 "paper_offline_s": published.get(("FEM", ""), (np.nan,))[0],
+                 "paper_online_s": np.nan, "paper_error": 0.0})
+    grom_l, ml_arch, podml_l = (1, 11, 100), [(8, 2), (128, 2), (2048, 2)], 11
+    if not paper_table2:  # another scene: the smallest and largest basis, every network
+        grom_l = sorted({1, int(s.loc[s.method == "grom", "basis_size"].max())})
+        ml_arch = sorted({(int(w), int(d)) for w, d in s.loc[s.method == "ml", ["width", "depth"]]
+                          .itertuples(index=False)})
+        podml_l = int(s.loc[s.method == "podml", "basis_size"].max())
+    for l in grom_l:
         sel = s[(s.method == "grom") & (s.variant == grom_load) & (s.basis_size == l)]
         add("G-ROM", f"l={l}", sel)
-    for w in (8, 128, 2048):
-        base = s[(s.method == "ml") & (s.width == w) & (s.depth == 2)]
+    for w, d in ml_arch:
+        base = s[(s.method == "ml") & (s.width == w) & (s.depth == d)]
         held = base[base.split == "heldout"]
-        add("ML", f"{w}x2", base[base.split == "all"], held["error"].iloc[0] if len(held) else None)
-    base = s[(s.method == "podml") & (s.basis_size == 11)]
+        add("ML", f"{w}x{d}", base[base.split == "all"], held["error"].iloc[0] if len(held) else None)
+    base = s[(s.method == "podml") & (s.basis_size == podml_l)]
     held = base[base.split == "heldout"]
-    add("POD-ML", "l=11", base[base.split == "all"], held["error"].iloc[0] if len(held) else None)
-    return pd.DataFrame(rows)
+    add("POD-ML", f"l={podml_l}", base[base.split == "all"],
+        held["error"].iloc[0] if len(held) else None)
+    t = pd.DataFrame(rows)
+    return t if paper_table2 else t.drop(columns=[c for c in t if c.startswith("paper_")])
 
 
-def fig6(energies: np.ndarray, ric_level: float, path) -> None:
+def fig6(energies: np.ndarray, ric_level: float, path, unit: str = "mm",
+         paper_l: int | None = None) -> None:
     lam = energies[energies > 0]
     ric = np.cumsum(lam) / lam.sum()
     l = np.arange(1, lam.size + 1)
@@ -85,20 +104,22 @@ def fig6(energies: np.ndarray, ric_level: float, path) -> None:
     a.axhline(1 - ric_level, color="k", ls=":", label=f"RIC = {ric_level}")
     hit = np.flatnonzero(ric >= ric_level)
     if hit.size:
-        a.axvline(hit[0] + 1, color="C1", ls="--", label=f"l = {hit[0] + 1} (paper: 42)")
+        paper = f" (paper: {paper_l})" if paper_l else ""
+        a.axvline(hit[0] + 1, color="C1", ls="--", label=f"l = {hit[0] + 1}{paper}")
     a.set_xlabel("basis size l")
     a.set_ylabel("1 - RIC (unexplained energy)")
     a.legend()
     b.semilogy(l, lam, "o-", ms=3)
     b.set_xlabel("index i")
-    b.set_ylabel(r"eigenvalue $\lambda_i = \sigma_i^2$ (mm$^2$)")
+    b.set_ylabel(rf"eigenvalue $\lambda_i = \sigma_i^2$ ({unit}$^2$)")
     for ax in (a, b):
         ax.grid(alpha=0.3)
     fig.suptitle("POD of the displacement snapshots ([GROM] Fig. 6)")
     save_figure(fig, path)
 
 
-def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b) -> None:
+def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b,
+         paper_table2: dict | None = None) -> None:
     s = _fold_summary(m[(m["error_kind"] == "E_total") & (m["split"] == "all")])
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for load, mk in zip(grom_loads, ("o", "s")):
@@ -112,10 +133,11 @@ def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b) -> None:
         ax.errorbar(r["online_s"], r["error"],
                     yerr=[[r["error"] - r["error_min"]], [r["error_max"] - r["error"]]],
                     fmt="D", ms=5, capsize=2, label=f"ML {int(r['width'])}x{int(r['depth'])}")
-    for (method, conf), (_, on, err) in PAPER_TABLE2.items():
-        if method != "FEM":
-            ax.plot(on, err, "x", color="gray", ms=6)
-    ax.plot([], [], "x", color="gray", label="paper Table 2")
+    if paper_table2:
+        for (method, conf), (_, on, err) in paper_table2.items():
+            if method != "FEM":
+                ax.plot(on, err, "x", color="gray", ms=6)
+        ax.plot([], [], "x", color="gray", label="paper Table 2")
     ax.set_xlabel("online CPU time per snapshot (s, 1 thread)")
     ax.set_ylabel(r"$\mathcal{E} = \sqrt{\sum_i e_i}$ (all snapshots)")
     ax.set_title("Error vs online cost ([GROM] Fig. 7a); ML: mean and fold range")
@@ -135,13 +157,16 @@ def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b) -> None:
 
 
 def fig8(grom_e: pd.DataFrame, ml_e: pd.DataFrame, podml_e: pd.DataFrame, names: list[str],
-         grom_load: str, path) -> None:
-    """Per-snapshot relative L2 error by pressure, one line per parameter set."""
+         grom_load: str, path, load_label: str = LOAD_LABEL["pressure_kpa"]) -> None:
+    """Per-snapshot relative L2 error by load, one line per parameter set; ML: 128x2 (the
+    paper's) if the study ran it, else its first network."""
     l = min(11, int(grom_e["basis_size"].max()))
+    archs = list(dict.fromkeys(zip(ml_e.width, ml_e.depth)))
+    w, d = (128, 2) if (128, 2) in archs or not archs else archs[0]  # the paper's, if run
     panels = [
         (f"G-ROM l = {l} ({grom_load})",
          grom_e[(grom_e.basis_size == l) & (grom_e.variant == grom_load)]),
-        ("ML 128x2 (mean over folds)", ml_e[(ml_e.width == 128) & (ml_e.depth == 2)]),
+        (f"ML {w}x{d} (mean over folds)", ml_e[(ml_e.width == w) & (ml_e.depth == d)]),
         (f"POD-ML l = {min(11, int(podml_e['basis_size'].max()))} (mean over folds)",
          podml_e[podml_e.basis_size == min(11, int(podml_e["basis_size"].max()))]),
     ]
@@ -155,11 +180,11 @@ def fig8(grom_e: pd.DataFrame, ml_e: pd.DataFrame, podml_e: pd.DataFrame, names:
         else:
             ax.text(0.5, 0.5, "not in this study's config", ha="center", transform=ax.transAxes)
         ax.set_title(title)
-        ax.set_xlabel("luminal pressure (kPa)")
+        ax.set_xlabel(load_label)
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel(r"$\|u - u_{FOM}\| / \|u_{FOM}\|$")
     axes[0].legend(fontsize=7, ncol=2)
-    fig.suptitle("Per-snapshot error by pressure and parameter set ([GROM] Fig. 8)")
+    fig.suptitle("Per-snapshot error by load and parameter set ([GROM] Fig. 8)")
     save_figure(fig, path)
 
 
@@ -173,26 +198,32 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     loads = scene_cfg["grom"]["loads"]
     grom_load = "consistent" if "consistent" in loads else loads[0]
     fom_cpu = float(np.sum(snaps.extra["fom_cpu_s_per_run"]))
-    md1 = write_table(table1(scene_cfg), outputs["table1"])
-    t2 = table2(m, fom_cpu, snaps.n_snapshots, grom_load)
+    paper = PAPER.get(snaps.scene, {})
+    load_name = snaps.param_names[-1]
+    md1 = write_table(table1(scene_cfg, snaps.param_names[:-1]), outputs["table1"])
+    t2 = table2(m, fom_cpu, snaps.n_snapshots, grom_load, paper.get("table2"))
     md2 = write_table(t2, outputs["table2"])
-    fig6(basis["energies"], scene_cfg["pod"]["ric_level"], outputs["fig6"])
-    fig7(m, loads, outputs["fig7a"], outputs["fig7b"])
+    fig6(basis["energies"], scene_cfg["pod"]["ric_level"], outputs["fig6"],
+         snaps.units.get("displacement", ""), paper.get("ric_basis_size"))
+    fig7(m, loads, outputs["fig7a"], outputs["fig7b"], paper.get("table2"))
     names = list(scene_cfg["parameter_sets"])
     fig8(pd.read_csv(inputs["grom_errors"]), pd.read_csv(inputs["ml_errors"]),
-         pd.read_csv(inputs["podml_errors"]), names, grom_load, outputs["fig8"])
+         pd.read_csv(inputs["podml_errors"]), names, grom_load, outputs["fig8"],
+         LOAD_LABEL.get(load_name, f"{load_name} ({snaps.units.get(load_name, '')})"))
     ric = np.cumsum(basis["energies"]) / np.sum(basis["energies"])
     l_ric = int(np.argmax(ric >= scene_cfg["pod"]["ric_level"])) + 1
+    paper_l = f" (paper: {paper['ric_basis_size']})" if "ric_basis_size" in paper else ""
     summary = (
-        f"## torn_spheroid ([GROM])\n\n"
+        f"## {snaps.scene} ([GROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
-        f"FOM CPU time {fom_cpu:.1f} s (1 thread per run). POD: RIC "
-        f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric} (paper: 42).\n\n"
+        f"FOM CPU time {fom_cpu:.3g} s (1 thread per run). POD: RIC "
+        f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric}{paper_l}.\n\n"
         f"### Table 1: parameter sets\n\n{md1}\n"
         f"### Table 2: offline / online CPU time and error (G-ROM with the {grom_load} load; "
         f"ML and POD-ML: mean over {scene_cfg['ml']['folds']} folds, error on all snapshots "
         f"as the paper, and on the held-out fold alone)\n\n{md2}\n"
-        f"Figures: `torn_spheroid/figures/` (fig6, fig7a, fig7b, fig8, mesh_convergence).\n"
+        f"Figures: `{snaps.scene}/figures/` (fig6, fig7a, fig7b, fig8"
+        f"{', mesh_convergence' if snaps.scene == 'torn_spheroid' else ''}).\n"
     )
     io.atomic_write_text(outputs["summary"], summary)
 

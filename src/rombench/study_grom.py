@@ -1,8 +1,8 @@
 """Stages of the [GROM] study on a static scene: POD, linearized G-ROM, ML and POD-ML.
 
 A static scene (``torn_spheroid``, the paper's; ``spring_chain``, the worked example of
-README "How to add a scene") is a FOM module in :data:`STATIC_SCENES`; the stages find it
-from the ``scene`` stored in the snapshot file.
+README "How to add a scene") is a FOM module in :data:`rombench.fom.STATIC_SCENES`; the
+stages find it from the ``scene`` stored in the snapshot file.
 
 Each function reads earlier stages' files and writes its own (atomically, finite-checked).
 Errors use one definition for every method (``rombench.metrics``): per snapshot
@@ -12,7 +12,6 @@ paper's evaluation on all snapshots), ``heldout`` (the validation fold only).
 
 from __future__ import annotations
 
-import importlib
 import logging
 from pathlib import Path
 
@@ -22,6 +21,7 @@ import pandas as pd
 from rombench import grom, io, metrics
 from rombench import ml as mlmod
 from rombench.config import config_hash
+from rombench.fom import fom_module
 from rombench.pod import pod
 from rombench.timing import Stopwatch, fixed_threads, time_call
 
@@ -31,19 +31,6 @@ METRIC_COLUMNS = [
     "scene", "method", "variant", "basis_size", "width", "depth", "fold", "split", "error",
     "error_kind", "offline_s", "online_s", "online_kind", "threads", "device", "n_eval",
 ]
-#: Static scenes by name: the FOM module of each. A module provides
-#: ``fom_config(scene_cfg)`` (the part of the config its snapshots depend on) and
-#: ``build_from_config(scene_cfg, parameter_set, mesh=None)``, a problem with ``free`` (the
-#: unconstrained dofs) and ``tangent_and_load(u, load) -> (K_free, f_ext_free)``; the
-#: snapshot parameters end with the load.
-STATIC_SCENES = {"torn_spheroid": "rombench.fom.torn_spheroid",
-                 "spring_chain": "rombench.fom.spring_chain"}
-
-
-def fom_module(scene: str):
-    if scene not in STATIC_SCENES:
-        raise ValueError(f"unknown static scene {scene!r} (known: {sorted(STATIC_SCENES)})")
-    return importlib.import_module(STATIC_SCENES[scene])
 
 
 def read_fom(path: str | Path, scene_cfg: dict) -> io.Snapshots:

@@ -1,11 +1,14 @@
 # Helpers shared by the rules (the rule files hold rules only). Scenes and their outputs
 # come from the config only.
 
+from rombench.fom import STATIC_SCENES
+
 IW = f"{RESULTS}/immersed_wall"
 BL = f"{RESULTS}/blasting"
 TS = f"{RESULTS}/torn_spheroid"
 STAB = f"{RESULTS}/stability"
 FLUID_SCENES = [s for s in ("immersed_wall", "blasting") if s in config["scenes"]]
+STATIC = [s for s in config["scenes"] if s in STATIC_SCENES]  # the [GROM] methods' scenes
 
 
 def scene_cfg(scene):
@@ -16,15 +19,17 @@ def has_scene(scene):
     return scene in config["scenes"]
 
 
-def torn_spheroid_params(*sections):
-    """A rule's params: the FOM part of the scene config plus the named sections only, so
-    that a setting of one stage (a figure, another method) does not rerun the others."""
+def static_params(*sections, scene=None):
+    """A rule's params on a static scene (``scene``, else the {scene} wildcard): the FOM
+    part of the scene config plus the named sections only, so that a setting of one stage
+    (a figure, another method) does not rerun the others."""
 
     def params(wc=None):
-        from rombench.fom.torn_spheroid import fom_config
+        from rombench.fom import fom_module
 
-        cfg = scene_cfg("torn_spheroid")
-        return {**fom_config(cfg), **{s: cfg[s] for s in sections}}
+        name = scene or wc.scene
+        cfg = scene_cfg(name)
+        return {**fom_module(name).fom_config(cfg), **{s: cfg[s] for s in sections}}
 
     return params
 
@@ -36,24 +41,20 @@ def fmt_h(h):
 
 def all_outputs():
     out = []
-    if has_scene("torn_spheroid"):
-        base = f"{RESULTS}/torn_spheroid"
-        out += [
-            f"{base}/fom/snapshots.h5",
-            f"{base}/fom/mesh_convergence.csv",
-            f"{base}/figures/mesh_convergence.png",
-        ]
-        methods = set(scene_cfg("torn_spheroid")["methods"])
-        if methods & {"grom", "ml", "podml"}:
+    for scene in STATIC:
+        base = f"{RESULTS}/{scene}"
+        out.append(f"{base}/fom/snapshots.h5")
+        if set(scene_cfg(scene)["methods"]) & {"grom", "ml", "podml"}:
             out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
-        if methods >= {"grom", "ml", "podml"}:
-            out.append(f"{base}/figures/fig9_nodal_error.png")
-    for scene in ("immersed_wall", "blasting"):
-        if has_scene(scene):
-            base = f"{RESULTS}/{scene}"
-            out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
-            if "nirom" in scene_cfg(scene)["methods"]:
-                out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
+    if has_scene("torn_spheroid"):
+        out += [f"{TS}/fom/mesh_convergence.csv", f"{TS}/figures/mesh_convergence.png"]
+        if set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"}:
+            out.append(f"{TS}/figures/fig9_nodal_error.png")
+    for scene in FLUID_SCENES:
+        base = f"{RESULTS}/{scene}"
+        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
+        if "nirom" in scene_cfg(scene)["methods"]:
+            out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
     if config["stability"]["enabled"]:
         out.append(f"{RESULTS}/stability/table.csv")
     return out
@@ -96,23 +97,19 @@ def blasting_fom_params(wc=None):
     return fluid_fom_config(scene_cfg("blasting"))
 
 
-# ----------------------------------------------------------------------------- torn_spheroid methods
+# ----------------------------------------------------------------------------- [GROM] methods
 
 
-def ml_cfg():
-    return scene_cfg("torn_spheroid")["ml"]
+def ml_fold_files(wc=None, scene=None):
+    scene = scene or wc.scene
+    ml = scene_cfg(scene)["ml"]
+    return [f"{RESULTS}/{scene}/ml/{w}x{d}/fold{k}.h5"
+            for w, d in ml["architectures"] for k in range(ml["folds"])]
 
 
-def ml_fold_files(wc=None):
-    return [
-        f"{TS}/ml/{w}x{d}/fold{k}.h5"
-        for w, d in ml_cfg()["architectures"]
-        for k in range(ml_cfg()["folds"])
-    ]
-
-
-def podml_fold_files(wc=None):
-    return [f"{TS}/podml/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+def podml_fold_files(wc=None, scene=None):
+    scene = scene or wc.scene
+    return [f"{RESULTS}/{scene}/podml/fold{k}.h5" for k in range(scene_cfg(scene)["ml"]["folds"])]
 
 
 def nodal_error_cfg():
@@ -125,7 +122,8 @@ def nodal_error_vtus():
 
 def nodal_error_ml_files(wc=None):
     w, d = nodal_error_cfg()["ml_architecture"]
-    return [f"{TS}/ml/{w}x{d}/fold{k}.h5" for k in range(ml_cfg()["folds"])]
+    folds = scene_cfg("torn_spheroid")["ml"]["folds"]
+    return [f"{TS}/ml/{w}x{d}/fold{k}.h5" for k in range(folds)]
 
 
 # ----------------------------------------------------------------------------- the NIROM

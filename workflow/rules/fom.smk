@@ -1,8 +1,9 @@
-# Full-order models. One job per parameter set (or mesh size), gathered afterwards.
+# The torn_spheroid FOM of [GROM]: one job per parameter set (or mesh size), gathered
+# afterwards.
 
 
-fom_params = torn_spheroid_params()
-mesh_convergence_params = torn_spheroid_params("mesh_convergence")
+fom_params = static_params(scene="torn_spheroid")
+mesh_convergence_params = static_params("mesh_convergence", scene="torn_spheroid")
 
 
 wildcard_constraints:

@@ -1,19 +1,24 @@
-# The [GROM] study on torn_spheroid: POD -> G-ROM; ML and POD-ML with k-fold cross
-# validation (one job per architecture and fold); gather; figures and tables.
+# The [GROM] methods on every static scene of the config ({scene}: torn_spheroid, or a
+# scene added as README "How to add a scene" says): POD -> G-ROM; ML and POD-ML with k-fold
+# cross validation (one job per architecture and fold); gather; figures and tables.
+
+
+wildcard_constraints:
+    scene="|".join(STATIC),
 
 
 rule pod_displacement:
     input:
-        f"{TS}/fom/snapshots.h5",
+        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
     output:
-        f"{TS}/pod/displacement_nomean.h5",
+        f"{RESULTS}/{{scene}}/pod/displacement_nomean.h5",
     params:
-        scene=torn_spheroid_params("pod"),
+        scene=static_params("pod"),
     threads: 1
     log:
-        f"{RESULTS}/logs/pod_displacement.log",
+        f"{RESULTS}/logs/pod_displacement_{{scene}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/pod_displacement.tsv"
+        f"{RESULTS}/benchmarks/pod_displacement_{{scene}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -22,21 +27,21 @@ rule pod_displacement:
 
 rule grom:
     input:
-        snapshots=f"{TS}/fom/snapshots.h5",
-        basis=f"{TS}/pod/displacement_nomean.h5",
+        snapshots=f"{RESULTS}/{{scene}}/fom/snapshots.h5",
+        basis=f"{RESULTS}/{{scene}}/pod/displacement_nomean.h5",
     output:
-        errors=f"{TS}/grom/errors.csv",
-        metrics=f"{TS}/grom/metrics.csv",
+        errors=f"{RESULTS}/{{scene}}/grom/errors.csv",
+        metrics=f"{RESULTS}/{{scene}}/grom/metrics.csv",
     params:
-        scene=torn_spheroid_params("pod", "grom"),
+        scene=static_params("pod", "grom"),
     threads: 1
     resources:
         runtime=60,
         mem_mb=4000,
     log:
-        f"{RESULTS}/logs/grom.log",
+        f"{RESULTS}/logs/grom_{{scene}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/grom.tsv"
+        f"{RESULTS}/benchmarks/grom_{{scene}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -45,23 +50,23 @@ rule grom:
 
 rule ml_fold:
     input:
-        f"{TS}/fom/snapshots.h5",
+        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
     output:
-        f"{TS}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
+        f"{RESULTS}/{{scene}}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
     wildcard_constraints:
         width=r"[0-9]+",
         depth=r"[0-9]+",
         fold=r"[0-9]+",
     params:
-        scene=torn_spheroid_params("ml"),
+        scene=static_params("ml"),
     threads: 1
     resources:
         runtime=120,
         mem_mb=4000,
     log:
-        f"{RESULTS}/logs/ml_fold/{{width}}x{{depth}}_fold{{fold}}.log",
+        f"{RESULTS}/logs/ml_fold_{{scene}}/{{width}}x{{depth}}_fold{{fold}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/ml_fold/{{width}}x{{depth}}_fold{{fold}}.tsv"
+        f"{RESULTS}/benchmarks/ml_fold_{{scene}}/{{width}}x{{depth}}_fold{{fold}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -70,21 +75,21 @@ rule ml_fold:
 
 rule podml_fold:
     input:
-        f"{TS}/fom/snapshots.h5",
+        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
     output:
-        f"{TS}/podml/fold{{fold}}.h5",
+        f"{RESULTS}/{{scene}}/podml/fold{{fold}}.h5",
     wildcard_constraints:
         fold=r"[0-9]+",
     params:
-        scene=torn_spheroid_params("pod", "ml"),
+        scene=static_params("pod", "ml"),
     threads: 1
     resources:
         runtime=60,
         mem_mb=4000,
     log:
-        f"{RESULTS}/logs/podml_fold/fold{{fold}}.log",
+        f"{RESULTS}/logs/podml_fold_{{scene}}/fold{{fold}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/podml_fold/fold{{fold}}.tsv"
+        f"{RESULTS}/benchmarks/podml_fold_{{scene}}/fold{{fold}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -93,69 +98,73 @@ rule podml_fold:
 
 rule ml_gather:
     input:
-        snapshots=f"{TS}/fom/snapshots.h5",
+        snapshots=f"{RESULTS}/{{scene}}/fom/snapshots.h5",
         ml=ml_fold_files,
         podml=podml_fold_files,
     output:
-        errors_ml=f"{TS}/ml/errors.csv",
-        errors_podml=f"{TS}/podml/errors.csv",
-        metrics=f"{TS}/ml/metrics.csv",
+        errors_ml=f"{RESULTS}/{{scene}}/ml/errors.csv",
+        errors_podml=f"{RESULTS}/{{scene}}/podml/errors.csv",
+        metrics=f"{RESULTS}/{{scene}}/ml/metrics.csv",
     params:
-        scene=torn_spheroid_params("ml"),
+        scene=static_params("ml"),
     log:
-        f"{RESULTS}/logs/ml_gather.log",
+        f"{RESULTS}/logs/ml_gather_{{scene}}.log",
     conda:
         "../envs/rombench.yaml"
     script:
         "../scripts/ml_gather.py"
 
 
-figure_job(
-    "report_torn_spheroid", "grom_report",
-    input={"snapshots": f"{TS}/fom/snapshots.h5", "basis": f"{TS}/pod/displacement_nomean.h5",
-           "grom": f"{TS}/grom/metrics.csv", "grom_errors": f"{TS}/grom/errors.csv",
-           "ml": f"{TS}/ml/metrics.csv", "ml_errors": f"{TS}/ml/errors.csv",
-           "podml_errors": f"{TS}/podml/errors.csv"},
-    output={"metrics": f"{TS}/metrics.csv",
-            "table1": f"{TS}/tables/table1_parameter_sets.csv",
-            "table2": f"{TS}/tables/table2_cost_and_error.csv",
-            "fig6": f"{TS}/figures/fig6_pod_energy.png",
-            "fig7a": f"{TS}/figures/fig7a_pareto.png",
-            "fig7b": f"{TS}/figures/fig7b_grom_error.png",
-            "fig8": f"{TS}/figures/fig8_per_snapshot_error.png",
-            "summary": f"{TS}/summary_part.md"},
-    params={"scene": scene_cfg("torn_spheroid"), "study": STUDY},
-    report_files={"table1": ("grom_table1.rst", "torn_spheroid", "tables"),
-                  "table2": ("grom_table2.rst", "torn_spheroid", "tables"),
-                  "fig6": ("grom_fig6.rst", "torn_spheroid", "POD"),
-                  "fig7a": ("grom_fig7a.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
-                  "fig7b": ("grom_fig7b.rst", "torn_spheroid", "G-ROM, ML, POD-ML"),
-                  "fig8": ("grom_fig8.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
-    when=set(scene_cfg("torn_spheroid")["methods"]) & {"grom", "ml", "podml"})
+for _scene in STATIC:
+    _base = f"{RESULTS}/{_scene}"
+    figure_job(
+        f"report_{_scene}", "grom_report",
+        input={"snapshots": f"{_base}/fom/snapshots.h5",
+               "basis": f"{_base}/pod/displacement_nomean.h5",
+               "grom": f"{_base}/grom/metrics.csv", "grom_errors": f"{_base}/grom/errors.csv",
+               "ml": f"{_base}/ml/metrics.csv", "ml_errors": f"{_base}/ml/errors.csv",
+               "podml_errors": f"{_base}/podml/errors.csv"},
+        output={"metrics": f"{_base}/metrics.csv",
+                "table1": f"{_base}/tables/table1_parameter_sets.csv",
+                "table2": f"{_base}/tables/table2_cost_and_error.csv",
+                "fig6": f"{_base}/figures/fig6_pod_energy.png",
+                "fig7a": f"{_base}/figures/fig7a_pareto.png",
+                "fig7b": f"{_base}/figures/fig7b_grom_error.png",
+                "fig8": f"{_base}/figures/fig8_per_snapshot_error.png",
+                "summary": f"{_base}/summary_part.md"},
+        params={"scene": scene_cfg(_scene), "study": STUDY},
+        report_files={"table1": ("grom_table1.rst", _scene, "tables"),
+                      "table2": ("grom_table2.rst", _scene, "tables"),
+                      "fig6": ("grom_fig6.rst", _scene, "POD"),
+                      "fig7a": ("grom_fig7a.rst", _scene, "G-ROM, ML, POD-ML"),
+                      "fig7b": ("grom_fig7b.rst", _scene, "G-ROM, ML, POD-ML"),
+                      "fig8": ("grom_fig8.rst", _scene, "G-ROM, ML, POD-ML")},
+        when=set(scene_cfg(_scene)["methods"]) & {"grom", "ml", "podml"})
 
 
-rule nodal_error_torn_spheroid:
-    input:
-        snapshots=f"{TS}/fom/snapshots.h5",
-        basis=f"{TS}/pod/displacement_nomean.h5",
-        ml=nodal_error_ml_files,
-        podml=podml_fold_files,
-    output:
-        fields=f"{TS}/nodal_error/fields.h5",
-        vtu=nodal_error_vtus(),
-    params:
-        scene=torn_spheroid_params("nodal_error"),
-    log:
-        f"{RESULTS}/logs/nodal_error_torn_spheroid.log",
-    conda:
-        "../envs/rombench.yaml"
-    script:
-        "../scripts/nodal_error_torn_spheroid.py"
+if has_scene("torn_spheroid"):
 
+    rule nodal_error_torn_spheroid:
+        input:
+            snapshots=f"{TS}/fom/snapshots.h5",
+            basis=f"{TS}/pod/displacement_nomean.h5",
+            ml=nodal_error_ml_files,
+            podml=lambda wc: podml_fold_files(scene="torn_spheroid"),
+        output:
+            fields=f"{TS}/nodal_error/fields.h5",
+            vtu=nodal_error_vtus(),
+        params:
+            scene=static_params("nodal_error", scene="torn_spheroid"),
+        log:
+            f"{RESULTS}/logs/nodal_error_torn_spheroid.log",
+        conda:
+            "../envs/rombench.yaml"
+        script:
+            "../scripts/nodal_error_torn_spheroid.py"
 
-figure_job(
-    "figure_nodal_error", "nodal_error",
-    input={"fields": f"{TS}/nodal_error/fields.h5"},
-    output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
-    report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
-    when=set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"})
+    figure_job(
+        "figure_nodal_error", "nodal_error",
+        input={"fields": f"{TS}/nodal_error/fields.h5"},
+        output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
+        report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
+        when=set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"})

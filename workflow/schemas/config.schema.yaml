@@ -31,6 +31,8 @@ properties:
         $ref: "#/$defs/immersed_wall"
       blasting:
         $ref: "#/$defs/blasting"
+      spring_chain:
+        $ref: "#/$defs/spring_chain"
   stability:
     description: >-
       The stability stage (snakemake stability; rombench.stability): stiff and extreme
@@ -567,6 +569,159 @@ $defs:
           minimum: 0
         default: [0.3, 0.8]
 
+  static_pod:
+    description: POD of the displacement snapshots ([GROM] eqs. 4-5 and 17).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      method:
+        enum: [svd, snapshots]
+        default: svd
+      max_modes:
+        type: integer
+        minimum: 1
+        default: 100
+      ric_level:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.9999
+
+  static_grom:
+    description: Linearized G-ROM ([GROM] eq. 8), basis sizes 1..max_basis.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_basis:
+        type: integer
+        minimum: 1
+        default: 100
+      loads:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [consistent, external]
+        default: [consistent, external]
+      timing_snapshots:
+        description: Snapshots on which the online time of every basis size is measured.
+        type: integer
+        minimum: 1
+        default: 3
+      timing_repeats:
+        type: integer
+        minimum: 1
+        default: 3
+
+  static_ml:
+    description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      architectures:
+        description: "[width LS, depth ND] of every ML network."
+        type: array
+        minItems: 1
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: integer
+            minimum: 1
+        default: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
+      podml_architecture:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: integer
+          minimum: 1
+        default: [128, 2]
+      podml_max_basis:
+        type: integer
+        minimum: 1
+        default: 100
+      epochs:
+        type: integer
+        minimum: 1
+        default: 1024
+      learning_rate:
+        $ref: "#/$defs/positive_number"
+        default: 0.001
+      folds:
+        type: integer
+        minimum: 2
+        default: 10
+      seed:
+        type: integer
+        minimum: 0
+        default: 0
+      dtype:
+        enum: [float32, float64]
+        default: float32
+
+  spring_chain:
+    description: >-
+      The toy static scene of README "How to add a scene" (rombench.fom.spring_chain):
+      n springs in series, node 0 held, a force at the last node; spring j has stiffness
+      k0 (1 + a s_j + b s_j^2) at its midpoint s_j, (a, b) a parameter set. Closed form:
+      u_i = P sum_{j <= i} 1 / k_j.
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, grom, ml, podml]
+        default: [pod, grom, ml, podml]
+      n_springs:
+        type: integer
+        minimum: 1
+        default: 40
+      stiffness:
+        description: k0 (N/m).
+        $ref: "#/$defs/positive_number"
+        default: 2.0
+      parameter_sets:
+        description: "(a, b) of the stiffness profile, per named set."
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: number
+        default:
+          s1: [0.0, 0.0]
+          s2: [1.0, 0.0]
+          s3: [0.0, 2.0]
+          s4: [-0.5, 1.0]
+          s5: [2.0, -1.0]
+          s6: [0.5, 0.5]
+      loads:
+        description: End forces P (N) of every parameter set, strictly increasing.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
+      pod:
+        $ref: "#/$defs/static_pod"
+        default: {}
+      grom:
+        $ref: "#/$defs/static_grom"
+        default: {}
+      ml:
+        $ref: "#/$defs/static_ml"
+        default: {}
+
   torn_spheroid:
     description: >-
       Inflation of a torn hollow prolate spheroid, HGO material ([GROM], STUDY.md scene
@@ -739,97 +894,14 @@ $defs:
               $ref: "#/$defs/positive_number"
             default: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]
       pod:
-        description: POD of the displacement snapshots ([GROM] eqs. 4-5 and 17).
-        type: object
-        additionalProperties: false
+        $ref: "#/$defs/static_pod"
         default: {}
-        properties:
-          method:
-            enum: [svd, snapshots]
-            default: svd
-          max_modes:
-            type: integer
-            minimum: 1
-            default: 100
-          ric_level:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 1
-            default: 0.9999
       grom:
-        description: Linearized G-ROM ([GROM] eq. 8), basis sizes 1..max_basis.
-        type: object
-        additionalProperties: false
+        $ref: "#/$defs/static_grom"
         default: {}
-        properties:
-          max_basis:
-            type: integer
-            minimum: 1
-            default: 100
-          loads:
-            type: array
-            minItems: 1
-            uniqueItems: true
-            items:
-              enum: [consistent, external]
-            default: [consistent, external]
-          timing_snapshots:
-            description: Snapshots on which the online time of every basis size is measured.
-            type: integer
-            minimum: 1
-            default: 3
-          timing_repeats:
-            type: integer
-            minimum: 1
-            default: 3
       ml:
-        description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
-        type: object
-        additionalProperties: false
+        $ref: "#/$defs/static_ml"
         default: {}
-        properties:
-          architectures:
-            description: "[width LS, depth ND] of every ML network."
-            type: array
-            minItems: 1
-            items:
-              type: array
-              minItems: 2
-              maxItems: 2
-              items:
-                type: integer
-                minimum: 1
-            default: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
-          podml_architecture:
-            type: array
-            minItems: 2
-            maxItems: 2
-            items:
-              type: integer
-              minimum: 1
-            default: [128, 2]
-          podml_max_basis:
-            type: integer
-            minimum: 1
-            default: 100
-          epochs:
-            type: integer
-            minimum: 1
-            default: 1024
-          learning_rate:
-            $ref: "#/$defs/positive_number"
-            default: 0.001
-          folds:
-            type: integer
-            minimum: 2
-            default: 10
-          seed:
-            type: integer
-            minimum: 0
-            default: 0
-          dtype:
-            enum: [float32, float64]
-            default: float32
       nodal_error:
         description: >-
           Paper Fig. 9 - nodal error of G-ROM, ML and POD-ML on the deformed surface, for the

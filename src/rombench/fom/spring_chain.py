@@ -7,7 +7,7 @@ midpoint ``s_j = (j - 1/2) / n``, with ``(a, b)`` a parameter set. Equilibrium
 force ``P``), which the tests check the assembled solve against.
 
 The module is the interface a static scene gives the [GROM] stages
-(:data:`rombench.study_grom.STATIC_SCENES`): ``fom_config``, ``build_from_config`` and a
+(:data:`rombench.fom.STATIC_SCENES`): ``fom_config``, ``build_from_config`` and a
 problem with ``free`` and ``tangent_and_load``; :func:`snapshots_stage` writes its
 snapshots.h5 in the DESIGN.md schema.
 """
@@ -22,8 +22,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from rombench import io
+from rombench.timing import Stopwatch
 
-FOM_KEYS = ("n_springs", "stiffness", "parameter_sets", "pressures_kpa")
+FOM_KEYS = ("n_springs", "stiffness", "parameter_sets", "loads")
 PARAM_NAMES = ["a", "b", "load"]
 
 
@@ -97,12 +98,15 @@ def exact(problem: SpringChain, load: float) -> np.ndarray:
 
 
 def snapshots_stage(cfg: dict, out: str | Path) -> Path:
-    """Every load of every parameter set into one snapshots.h5 (run = parameter set)."""
-    U, params, run = [], [], []
-    loads = np.asarray(cfg["pressures_kpa"], dtype=float)
+    """Every load of every parameter set into one snapshots.h5 (run = parameter set), with
+the CPU time of each set's solves (``extra/fom_cpu_s_per_run``, as torn_spheroid's)."""
+    U, params, run, cpu_s = [], [], [], []
+    loads = np.asarray(cfg["loads"], dtype=float)
     for r, name in enumerate(cfg["parameter_sets"]):
-        problem = build_from_config(cfg, name)
-        U.append(solve(problem, loads))
+        with Stopwatch(threads=1) as sw:
+            problem = build_from_config(cfg, name)
+            U.append(solve(problem, loads))
+        cpu_s.append(sw.cpu_s)
         ab = np.asarray(cfg["parameter_sets"][name], dtype=float)
         params.append(np.column_stack([np.tile(ab, (loads.size, 1)), loads]))
         run.append(np.full(loads.size, r))
@@ -111,4 +115,5 @@ def snapshots_stage(cfg: dict, out: str | Path) -> Path:
         params=np.concatenate(params), param_names=PARAM_NAMES, run=np.concatenate(run),
         mesh_points=problem.mesh.points, mesh_cells=problem.mesh.cells,
         cell_type=problem.mesh.cell_type, scene="spring_chain", config=fom_config(cfg),
-        units={"displacement": "m", "load": "N"})
+        units={"displacement": "m", "load": "N"},
+        extra={"fom_cpu_s_per_run": np.asarray(cpu_s)})

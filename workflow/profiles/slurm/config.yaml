@@ -49,6 +49,10 @@ set-resources:
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
+  fom_spring_chain:           # threads 1; rule: none; the toy scene (workflow/rules/spring_chain.smk), seconds
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
   mesh_convergence_run:       # threads 1; rule: 30 min, 2000 MB; measured 72 s, 573 MB
     runtime: 30
     mem_mb: 2000
@@ -57,7 +61,7 @@ set-resources:
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  # --- torn_spheroid G-ROM / ML / POD-ML (workflow/rules/grom.smk) ---
+  # --- G-ROM / ML / POD-ML on every static scene (workflow/rules/grom.smk; measured: torn_spheroid) ---
   pod_displacement:           # threads 1; rule: none; measured 3 s, 339 MB
     runtime: 30
     mem_mb: 2000

@@ -1,0 +1,18 @@
+# The toy static scene of README "How to add a scene": its FOM rule. The [GROM] methods
+# (grom.smk) run on it unchanged.
+
+
+rule fom_spring_chain:
+    output:
+        f"{RESULTS}/spring_chain/fom/snapshots.h5",
+    params:
+        scene=static_params(scene="spring_chain"),
+    threads: 1
+    log:
+        f"{RESULTS}/logs/fom_spring_chain.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fom_spring_chain.tsv"
+    conda:
+        "../envs/rombench.yaml"
+    script:
+        "../scripts/fom_spring_chain.py"
