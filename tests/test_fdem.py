@@ -7,7 +7,7 @@ import pytest
 import skfem
 from skfem.models.elasticity import lame_parameters, linear_elasticity
 
-from rombench.fom import fdem
+from rombench.fom import fdem, fdem_kernels
 
 MAT = fdem.SolidMaterial(density=2340.0, youngs_modulus=2.65e10, poisson_ratio=0.25)
 LAW = fdem.JointLaw(penalty=2e10, tensile_strength=4e6, cohesion=1.4e7, friction_angle_deg=30.0,
@@ -189,13 +189,13 @@ def test_compiled_forces_equal_numpy_reference(breakable, contact):
         assert a.broken.any() and (a.damage > 0).any()
 
 
-def two_blocks(gap, speed):
+def two_blocks(gap, speed, backend="numba"):
     """Two separate 2 x 2 blocks on a line, closing at ``2 speed``."""
     left = fdem.rectangle_mesh(0.0, 0.1, 0.0, 0.1, 2, 2)
     right = fdem.rectangle_mesh(0.1 + gap, 0.2 + gap, 0.01, 0.11, 2, 2)
     mesh = fdem.TriMesh(np.vstack([left.points, right.points]),
                         np.vstack([left.triangles, right.triangles + left.points.shape[0]]))
-    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend="numba")
+    solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend=backend)
     solid.v[: 3 * left.triangles.shape[0], 0] = speed
     solid.v[3 * left.triangles.shape[0]:, 0] = -speed
     return solid
@@ -223,6 +223,28 @@ def test_fragments_bounce_off_each_other_conserving_momentum():
     assert energy < e0
     # the three facing nodes store the kinetic energy as penalty energy 3 p d^2 / 2
     assert 0 < deepest < 2 * np.sqrt(2 * e0 / (3 * LAW.penalty))
+
+
+def test_contact_verlet_list_follows_the_reference_through_a_collision(monkeypatch):
+    """The compiled contact reuses its candidate list until a node has moved half the skin:
+    through a whole impact the trajectory equals the numpy reference (which searches
+    every step) to round-off, with far fewer list builds than steps."""
+    monkeypatch.setattr(fdem_kernels, "CONTACT_SKIN", 0.1)  # 5 mm: rebuilds mid-impact
+    a, b = two_blocks(gap=1e-3, speed=50.0, backend="numpy"), two_blocks(gap=1e-3, speed=50.0)
+    dt = fdem.stable_time_step(a, safety=0.1)
+    steps = int(2e-4 / dt)  # 1 cm of travel: several rebuilds
+    touched = rebuilt_in_contact = 0
+    for _ in range(steps):
+        fdem.step(a, dt)
+        builds = b.contact_builds
+        fdem.step(b, dt)
+        in_contact = bool(fdem.contact_forces(a, a.x).any())
+        touched += in_contact
+        rebuilt_in_contact += in_contact and b.contact_builds > builds
+    np.testing.assert_allclose(b.x, a.x, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.v, a.v, rtol=0, atol=1e-9 * 50.0)
+    assert touched > 50 and rebuilt_in_contact >= 1  # a list built mid-impact, too
+    assert 3 <= b.contact_builds < steps / 10
 
 
 def test_contact_force_is_penalty_depth_minus_dashpot_along_the_nearest_edge():

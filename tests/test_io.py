@@ -404,3 +404,18 @@ def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
     with pytest.raises(rio.SnapshotError, match="'pressure'"):
         write_paraview_series(tmp_path / "q.pvd", centres, [0.1],
                               [{"pressure": np.full(30, np.nan)}])
+
+
+def test_shorter_series_leaves_no_files_of_the_longer_one(tmp_path):
+    """Rewriting a series with fewer times removes the VTUs only the old one named; a
+    series whose name extends this one's (``p_solid``) is left alone."""
+    from rombench.report_fluid import write_paraview_series
+
+    x, y = np.meshgrid(np.linspace(0.05, 0.95, 4), np.linspace(0.1, 0.5, 2))
+    centres = np.column_stack([x.ravel(), y.ravel()])
+    fields = [{"pressure": np.full(8, float(k))} for k in range(3)]
+    write_paraview_series(tmp_path / "p_solid.pvd", centres, [0.1, 0.2, 0.3], fields)
+    write_paraview_series(tmp_path / "p.pvd", centres, [0.1, 0.2, 0.3], fields)
+    write_paraview_series(tmp_path / "p.pvd", centres, [0.1], fields[:1])
+    assert sorted(f.name for f in tmp_path.glob("p_[0-9]*.vtu")) == ["p_0.vtu"]
+    assert len(list(tmp_path.glob("p_solid_*.vtu"))) == 3

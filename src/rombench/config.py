@@ -207,7 +207,7 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
     loads = scene[loads_key]
     for i in range(1, len(loads)):
         if not loads[i] > loads[i - 1]:
-            errors.append(f"{where}.{loads_key}[{i}]: loads must be strictly increasing, "
+            errors.append(f"{where}.{loads_key}[{i}]: {loads_key} must be strictly increasing, "
                           f"got {loads[i]} after {loads[i - 1]}")
             break
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]

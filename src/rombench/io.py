@@ -26,6 +26,7 @@ import contextlib
 import datetime
 import json
 import os
+import re
 import subprocess
 import tempfile
 from collections.abc import Iterable, Iterator, Mapping
@@ -698,13 +699,21 @@ def write_vtu(
 
 def write_pvd(path: str | Path, times, files) -> Path:
     """A ParaView collection (.pvd): the VTU ``files`` (beside ``path``) as a time series at
-    ``times``; ParaView opens it with a time slider."""
+    ``times``; ParaView opens it with a time slider. Files ``<stem>_<k>.vtu`` beside it that
+    the series does not name (left by an earlier, longer series of the same name) are
+    removed, so the folder holds what the collection says."""
     path = Path(path)
     times = np.asarray(times, dtype=float)
     if times.shape != (len(files),) or not np.all(np.isfinite(times)):
         raise SnapshotError(f"{path}: {len(files)} files need as many finite times, got {times}")
     rows = "\n".join(f'    <DataSet timestep="{t!r}" part="0" file="{Path(f).name}"/>'
                      for t, f in zip(times.tolist(), files))
-    return atomic_write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" '
-                             f'version="0.1">\n  <Collection>\n{rows}\n  </Collection>\n'
-                             '</VTKFile>\n')
+    out = atomic_write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" '
+                            f'version="0.1">\n  <Collection>\n{rows}\n  </Collection>\n'
+                            '</VTKFile>\n')
+    named = {Path(f).name for f in files}
+    member = re.compile(rf"{re.escape(path.stem)}_[0-9]+\.vtu")
+    for stale in path.parent.glob(f"{path.stem}_*.vtu"):
+        if member.fullmatch(stale.name) and stale.name not in named:
+            stale.unlink()
+    return out

@@ -35,7 +35,7 @@ LOAD_LABEL = {"pressure_kpa": "luminal pressure (kPa)"}
 
 def table1(scene_cfg: dict, param_names: list[str]) -> pd.DataFrame:
     """The parameter sets, one column per parameter (the snapshots' names, less the load)."""
-    return pd.DataFrame([{"parameter_set": k, **dict(zip(param_names, v))}
+    return pd.DataFrame([{"parameter_set": k, **dict(zip(param_names, v, strict=True))}
                          for k, v in scene_cfg["parameter_sets"].items()])
 
 
@@ -216,7 +216,7 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     summary = (
         f"## {snaps.scene} ([GROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
-        f"FOM CPU time {fom_cpu:.3g} s (1 thread per run). POD: RIC "
+        f"FOM CPU time {fom_cpu:.4g} s (1 thread per run). POD: RIC "
         f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric}{paper_l}.\n\n"
         f"### Table 1: parameter sets\n\n{md1}\n"
         f"### Table 2: offline / online CPU time and error (G-ROM with the {grom_load} load; "

@@ -7,7 +7,8 @@ Per kernel, on one core, median of repeats after a warm-up (``rombench.timing``)
   on the immersed_wall grid (172 x 43, inviscid) and the blasting grid (220 x 220,
   viscous), numpy reference vs compiled: cell updates per second = cells / time;
 - one FEMDEM solid step (forces of 16200 triangles and their joints, the paper's rock
-  mesh) and one coverage of the fluid grid by it, numpy vs compiled.
+  mesh; compiled: with the contact's Verlet list reused) and one coverage of the fluid
+  grid by it, numpy vs compiled; one build of the contact's Verlet list.
 Whole runs are timed by the pipeline (results/{study}/benchmarks/fom_*.tsv).
 """
 
@@ -23,7 +24,7 @@ from rombench import io
 from rombench.config import load_and_validate
 from rombench.fom import blasting as bl
 from rombench.fom import euler as eu
-from rombench.fom import fdem
+from rombench.fom import fdem, fdem_kernels
 from rombench.fom import immersed as im
 from rombench.fom import immersed_wall as iw
 from rombench.timing import time_call
@@ -61,9 +62,12 @@ def main() -> None:
     for backend in ("numpy", "numba"):
         solid.backend = backend
         _, t = time_call(fdem.internal_forces, solid, x, repeats=7, threads=1)
-        add(f"solid_forces_{backend}", "blasting", n_tri, t, n_tri)
+        add(f"solid_forces_{backend}", "blasting", n_tri, t, n_tri)  # numba: list reused
         _, t = time_call(im.coverage, x, grid, 3, backend, repeats=5, threads=1)
         add(f"coverage_{backend}", "blasting", n_tri, t, n_tri)
+    _, t = time_call(fdem_kernels.contact_candidates, x, solid.touching,
+                     fdem_kernels.CONTACT_SKIN, repeats=7, threads=1)
+    add("contact_list_build_numba", "blasting", n_tri, t, n_tri)
     io.atomic_write_text(OUT / "fluid_solid.csv", pd.DataFrame(rows).to_csv(index=False))
 
 

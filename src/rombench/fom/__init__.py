@@ -4,9 +4,9 @@ README "How to add a scene") and the fluid-solid scenes of [NIROM].
 :data:`STATIC_SCENES` names the FOM module of each static scene. A module provides
 ``fom_config(scene_cfg)`` (the part of the config its snapshots depend on),
 ``build_from_config(scene_cfg, parameter_set, mesh=None)`` (a problem with ``free``, the
-unconstrained dofs, and ``tangent_and_load(u, load) -> (K_free, f_ext_free)``),
-``PARAM_NAMES`` (the snapshot parameters, ending with the load) and
-``snapshots_stage(scene_cfg, out)`` or per-run stages writing ``snapshots.h5``. This module
+unconstrained dofs, and ``tangent_and_load(u, load) -> (K_free, f_ext_free)``); a stage
+(its own, e.g. ``spring_chain.snapshots_stage``, or in :mod:`rombench.stages` for
+torn_spheroid) writes ``snapshots.h5`` with parameters ending with the load. This module
 imports nothing heavy: the workflow reads the registry while it parses.
 """
 

@@ -261,6 +261,8 @@ class FDEMSolid:
     backend: str = "numpy"  # "numba": the compiled forces of rombench.fom.fdem_kernels
     contact: bool = False  # node-to-triangle penalty between fragments (contact_forces)
     touching: np.ndarray | None = None  # (nt, k) triangles sharing a mesh vertex, -1 padded
+    contact_list: object | None = None  # numba backend: fdem_kernels.ContactList (Verlet list)
+    contact_builds: int = 0  # how often it was built
 
     @property
     def n_triangles(self) -> int:
@@ -439,7 +441,7 @@ def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None)
     joints and feed energy into the body); pairs joined by a joint keep the joint's
     contact while broken. Held (``fixed``) triangles push but do not move. This is the
     reference (candidate pairs by bounding box, node chunk by chunk); the numba backend
-    bins the triangles and finds the same pairs.
+    finds the same pairs from a Verlet list (:func:`rombench.fom.fdem_kernels.contact_list`).
     """
     nt = solid.n_triangles
     P = x.reshape(nt, 3, 2)

@@ -8,6 +8,7 @@ stepped some 10^5 times). The tests check both agree to round-off.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -155,19 +156,64 @@ def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarra
         from rombench.fom.fdem import CONTACT_DAMPING
 
         damping = 0.0 if v is None else CONTACT_DAMPING
-        contact_forces(x, np.zeros_like(x) if v is None else v, solid.mass, solid.touching,
-                       solid.law.penalty, damping, f)
+        start, tri = contact_list(solid, x)
+        contact_from_candidates(x, np.zeros_like(x) if v is None else v, solid.mass, start, tri,
+                                solid.law.penalty, damping, f)
     return f, bad
 
 
-@njit(cache=True)
-def contact_forces(x, v, mass, touching, penalty, damping, f):
-    """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``.
+#: Skin of the contact's Verlet list, in median triangle sizes: the list is rebuilt once a
+#: node has moved by half of it (a few solid sub-steps of a km/s fragment).
+CONTACT_SKIN = 0.25
 
-    Broad phase: triangles binned by their bounding boxes on a square lattice (bins of
-    the median triangle's size, at most about 4 per triangle) over the median-centred bulk
-    (triangles far outside, e.g. fragments that left the gas box, are skipped); each node
-    tests the triangles of its bin.
+
+@dataclass
+class ContactList:
+    """Verlet list of the fragment contact: node -> candidate triangles (CSR), built at
+    ``x_ref`` with bounding boxes grown by ``skin``."""
+
+    x_ref: np.ndarray
+    skin: float
+    start: np.ndarray
+    triangle: np.ndarray
+
+
+def contact_list(solid, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The contact candidates at ``x``: the stored list while no node has moved by
+    ``skin / 2`` since it was built, else a new one (``solid.contact_builds`` counts them).
+
+    Every contact in the binned bulk is then among the candidates: a node inside triangle
+    ``t`` now was, at the build, inside ``t``'s box grown by ``skin`` (each coordinate of
+    the node and of the box moved by less than ``skin / 2``). A node outside the bulk at
+    the build has no candidates until the next one (the search this list replaced skipped
+    such nodes at every step)."""
+    cl = solid.contact_list
+    if cl is None or cl.x_ref.shape != x.shape or max_displacement(x, cl.x_ref) >= 0.5 * cl.skin:
+        start, tri, skin = contact_candidates(x, solid.touching, CONTACT_SKIN)
+        cl = solid.contact_list = ContactList(x.copy(), skin, start, tri)
+        solid.contact_builds += 1
+    return cl.start, cl.triangle
+
+
+@njit(cache=True)
+def max_displacement(x, x_ref):
+    """Largest coordinate change of any node."""
+    m = 0.0
+    for i in range(x.shape[0]):
+        m = max(m, abs(x[i, 0] - x_ref[i, 0]), abs(x[i, 1] - x_ref[i, 1]))
+    return m
+
+
+@njit(cache=True)
+def contact_candidates(x, touching, skin_factor):
+    """Verlet list of the node-to-triangle contact of rombench.fom.fdem.contact_forces:
+    for every node, the triangles, neither its own nor sharing a mesh vertex with it, whose
+    bounding box grown by the skin (``skin_factor`` median triangle sizes) contains it.
+
+    Broad phase: the grown boxes binned on a square lattice (bins of the median grown box's
+    size, at most about 4 per triangle) over the median-centred bulk (triangles far
+    outside, e.g. fragments that left the gas box, are skipped); each node tests the
+    triangles of its bin. Returns (start, triangle) in CSR form and the skin.
     """
     nt = x.shape[0] // 3
     lo = np.empty((nt, 2))
@@ -180,26 +226,30 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
             hi[t, d] = max(a, b, c)
         extent[t] = max(hi[t, 0] - lo[t, 0], hi[t, 1] - lo[t, 1])
     size = np.median(extent)
+    skin = skin_factor * size
+    lo -= skin
+    hi += skin
+    size += 2.0 * skin
     cx = np.median(0.5 * (lo[:, 0] + hi[:, 0]))
     cy = np.median(0.5 * (lo[:, 1] + hi[:, 1]))
     # the bulk: twice the distance from the median centre that holds 98 % of the triangles
     ext = np.sort(np.maximum(np.abs(0.5 * (lo[:, 0] + hi[:, 0]) - cx),
                              np.abs(0.5 * (lo[:, 1] + hi[:, 1]) - cy)))
     span = 2.0 * ext[min(nt - 1, int(0.98 * nt))] + 2.0 * size
-    # bins of the median triangle's size (a larger triangle sits in every bin its box
+    # bins of the median grown box's size (a larger triangle sits in every bin its box
     # touches), at most about 4 per triangle
     n_bins = max(1, min(int(2.0 * span / size), int(2.0 * math.sqrt(nt)) + 1))
     h = 2.0 * span / n_bins
     x0, y0 = cx - span, cy - span
     # count, then fill the bins (CSR): pass 0 counts, pass 1 places
-    start = np.zeros(n_bins * n_bins + 1, np.int64)
+    bin_start = np.zeros(n_bins * n_bins + 1, np.int64)
     members = np.empty(0, np.int64)
-    fill = start[:-1]
+    fill = bin_start[:-1]
     for fill_pass in range(2):
         if fill_pass == 1:
-            start[1:] = np.cumsum(start[1:])
-            fill = start[:-1].copy()
-            members = np.empty(start[-1], np.int64)
+            bin_start[1:] = np.cumsum(bin_start[1:])
+            fill = bin_start[:-1].copy()
+            members = np.empty(bin_start[-1], np.int64)
         for t in range(nt):
             i0, i1 = int((lo[t, 0] - x0) / h), int((hi[t, 0] - x0) / h)
             j0, j1 = int((lo[t, 1] - y0) / h), int((hi[t, 1] - y0) / h)
@@ -209,21 +259,51 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
                 for i in range(max(i0, 0), min(i1, n_bins - 1) + 1):
                     b = j * n_bins + i
                     if fill_pass == 0:
-                        start[b + 1] += 1
+                        bin_start[b + 1] += 1
                     else:
                         members[fill[b]] = t
                         fill[b] += 1
+    # the nodes' candidates, in one pass into room for every member of their bins
+    node_bin = np.full(3 * nt, -1, np.int64)
+    room = 0
     for node in range(3 * nt):
         px, py = x[node, 0], x[node, 1]
         i, j = int((px - x0) / h), int((py - y0) / h)
-        if px < x0 or py < y0 or i >= n_bins or j >= n_bins:
-            continue
-        own = node // 3
-        b = j * n_bins + i
-        for k in range(start[b], start[b + 1]):
-            t = members[k]
-            if t == own or px <= lo[t, 0] or px >= hi[t, 0] or py <= lo[t, 1] or py >= hi[t, 1]:
-                continue
+        if px >= x0 and py >= y0 and i < n_bins and j < n_bins:
+            node_bin[node] = j * n_bins + i
+            room += bin_start[node_bin[node] + 1] - bin_start[node_bin[node]]
+    start = np.zeros(3 * nt + 1, np.int64)
+    triangle = np.empty(room, np.int64)
+    n = 0
+    for node in range(3 * nt):
+        b = node_bin[node]
+        if b >= 0:
+            px, py = x[node, 0], x[node, 1]
+            own = node // 3
+            for k in range(bin_start[b], bin_start[b + 1]):
+                t = members[k]
+                if t == own or px <= lo[t, 0] or px >= hi[t, 0] or py <= lo[t, 1] or py >= hi[t, 1]:
+                    continue
+                skip = False  # a triangle sharing a vertex with the node's own never contacts
+                for q in range(touching.shape[1]):
+                    if touching[own, q] == t:
+                        skip = True
+                if not skip:
+                    triangle[n] = t
+                    n += 1
+        start[node + 1] = n
+    triangle = triangle[:n].copy()
+    return start, triangle, skin
+
+
+@njit(cache=True)
+def contact_from_candidates(x, v, mass, start, triangle, penalty, damping, f):
+    """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``, each
+    node tested against its candidates (:func:`contact_candidates`)."""
+    for node in range(x.shape[0]):
+        px, py = x[node, 0], x[node, 1]
+        for k in range(start[node], start[node + 1]):
+            t = triangle[k]
             ax, ay = x[3 * t, 0], x[3 * t, 1]
             e1x, e1y = x[3 * t + 1, 0] - ax, x[3 * t + 1, 1] - ay
             e2x, e2y = x[3 * t + 2, 0] - ax, x[3 * t + 2, 1] - ay
@@ -232,12 +312,6 @@ def contact_forces(x, v, mass, touching, penalty, damping, f):
             l2 = (e1x * (py - ay) - e1y * (px - ax)) / det
             l0 = 1.0 - l1 - l2
             if l0 <= 0.0 or l1 <= 0.0 or l2 <= 0.0:
-                continue
-            skip = False  # the cheap tests first: few candidates get this far
-            for q in range(touching.shape[1]):
-                if touching[own, q] == t:
-                    skip = True
-            if skip:
                 continue
             area2 = abs(det)
             best, bi = 1e300, 0

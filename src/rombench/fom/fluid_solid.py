@@ -119,8 +119,10 @@ def simulate(problem: FluidSolidProblem) -> FluidSolidResult:
                              on_output=record)
     bar.close()
     W = np.stack([eu.primitive(u, problem.gas) for u in U])
-    log.info("%d gas steps (%d fallbacks), %d solid substeps, %.1f s CPU",
+    builds = (f", {problem.solid.contact_builds} contact list builds"
+              if problem.solid.contact_list is not None else "")
+    log.info("%d gas steps (%d fallbacks), %d solid substeps%s, %.1f s CPU",
              len(step_log.t), int(np.count_nonzero(step_log.fallback)),
-             problem.coupling.substeps, sw.cpu_s)
+             problem.coupling.substeps, builds, sw.cpu_s)
     return FluidSolidResult(problem.output_times, U, W, fraction, solid_x, broken, step_log,
                             problem.coupling.substeps, sw.cpu_s, sw.wall_s)

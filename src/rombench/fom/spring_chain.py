@@ -99,7 +99,7 @@ def exact(problem: SpringChain, load: float) -> np.ndarray:
 
 def snapshots_stage(cfg: dict, out: str | Path) -> Path:
     """Every load of every parameter set into one snapshots.h5 (run = parameter set), with
-the CPU time of each set's solves (``extra/fom_cpu_s_per_run``, as torn_spheroid's)."""
+    the CPU time of each set's solves (``extra/fom_cpu_s_per_run``, as torn_spheroid's)."""
     U, params, run, cpu_s = [], [], [], []
     loads = np.asarray(cfg["loads"], dtype=float)
     for r, name in enumerate(cfg["parameter_sets"]):
