@@ -133,3 +133,17 @@ def test_podml_variants_cannot_beat_their_basis():
     assert all(r["E_total"] >= floor * (1 - 1e-6) for r in rows if "E_total" in r)
     # and, trained on scaled data, it gets close to that floor (the coefficient is learnt)
     assert rows[0]["E_total"] <= 1.1 * floor and rows[2]["E_total"] <= 1.1 * floor
+
+
+def test_stiff_variant_grom_is_exact_once_the_basis_spans_its_snapshots():
+    """With the consistent load, eq. (8) on a basis that spans the snapshots returns them
+    (six snapshots: exact at l = 6, and l = 10 is capped to the six modes there are)."""
+    from rombench.config import load_and_validate
+    from rombench.stability import torn_spheroid_case
+
+    cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
+    row = torn_spheroid_case(cfg, "baseline", ["mu1", "mu2"], [2.5, 5.0, 7.5], 2.0, [1, 6, 10])
+    assert row["verdict"] == "stable" and row["n_snapshots"] == 6
+    assert row["grom_E_l1"] > 1e-2 and row["grom_E_l6"] < 1e-10
+    assert row["grom_l10_used"] == 6 and row["grom_E_l10"] == row["grom_E_l6"]
+    assert row["grom_cond_l6"] >= row["grom_cond_l1"] == 1.0

@@ -23,6 +23,8 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
+from rombench.metrics import relative_squared_errors
+
 LOADS = ("consistent", "external")
 
 
@@ -80,6 +82,32 @@ def reduced_system(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> ReducedS
 def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
     """What the G-ROM does online for one snapshot: project, solve; returns zeta."""
     return reduced_system(modes, K, f).solve()
+
+
+def snapshot_errors(modes: np.ndarray, free: np.ndarray, snapshots: np.ndarray, system,
+                    loads, basis_sizes, keep: int = 0) -> tuple[list[tuple], list[tuple]]:
+    """Eq. (8) on every snapshot ``u_i`` (rows of ``snapshots``, all dofs; ``system(i)``
+    gives its tangent and external load on the ``free`` dofs): for each load variant and
+    basis size ``l`` (at most ``modes.shape[1]``), the squared relative error ``e_i`` of
+    ``Psi_l zeta_i`` against ``u_i`` and the condition number of the reduced matrix. One
+    tangent and one projection per snapshot and variant: the leading blocks give every l.
+
+    Returns rows ``(variant, l, i, e_i, cond)`` and the first ``keep`` ``(variant, K, f)``
+    (for timing the online stage)."""
+    modes_free = np.ascontiguousarray(modes[free])
+    rows, kept = [], []
+    for i, u in enumerate(snapshots):
+        K, f_ext = system(i)
+        for load in loads:
+            f = load_vector(load, K, f_ext, u[free])
+            big = reduced_system(modes_free, K, f)
+            for l in basis_sizes:
+                red = big.leading(l)
+                e = relative_squared_errors(modes[:, :l] @ red.solve(), u)[0]
+                rows.append((load, l, i, e, red.condition_number()))
+            if len(kept) < keep:
+                kept.append((load, K, f))
+    return rows, kept
 
 
 def load_vector(kind: str, K: sp.spmatrix, f_external: np.ndarray, u: np.ndarray) -> np.ndarray:

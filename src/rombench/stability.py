@@ -21,6 +21,7 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+import pandas as pd
 
 from rombench import metrics
 from rombench import ml as mlmod
@@ -258,20 +259,17 @@ def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressure
                 "n_snapshots": len(parameter_sets) * len(pressures)})
     U = np.concatenate([r.displacement for r in results])
     modes = pod(U, "nomean").modes
-    free = problems[0].free
-    for l in basis_sizes:
-        l_eff = min(l, modes.shape[1])
-        V = np.ascontiguousarray(modes[free, :l_eff])
-        approx, cond = [], []
-        for problem, result in zip(problems, results):
-            for u, p in zip(result.displacement, pressures):
-                K, f_ext = problem.tangent_and_load(u, p)
-                red = grom.reduced_system(V, K, grom.load_vector("consistent", K, f_ext, u[free]))
-                approx.append(modes[:, :l_eff] @ red.solve())
-                cond.append(red.condition_number())
-        row[f"grom_E_l{l}"] = metrics.total_error(
-            metrics.relative_squared_errors(np.array(approx), U))
-        row[f"grom_cond_l{l}"] = float(np.max(cond))
+    used = {l: min(l, modes.shape[1]) for l in basis_sizes}
+    n = len(pressures)
+    rows, _ = grom.snapshot_errors(
+        modes[:, :max(used.values())], problems[0].free, U,
+        lambda i: problems[i // n].tangent_and_load(U[i], pressures[i % n]),
+        ["consistent"], sorted(set(used.values())))
+    by_l = pd.DataFrame(rows, columns=["variant", "l", "i", "e", "cond"]).groupby("l")
+    for l, l_eff in used.items():
+        g = by_l.get_group(l_eff)
+        row[f"grom_E_l{l}"] = metrics.total_error(g["e"].to_numpy())
+        row[f"grom_cond_l{l}"] = float(g["cond"].max())
         row[f"grom_l{l}_used"] = l_eff
     worst = int(subs.max())
     row["verdict"] = "stable" if worst == 1 else "degraded"

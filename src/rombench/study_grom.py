@@ -97,28 +97,18 @@ def grom_stage(
     gc = scene_cfg["grom"]
     L = min(gc["max_basis"], arrays["modes"].shape[1])
     Psi = arrays["modes"][:, :L]
-    Psi_free = np.ascontiguousarray(Psi[free])
     pressures = snaps.params[:, -1]  # the load is the last parameter
-    rows, timing_inputs = [], []
-    for i in range(snaps.n_snapshots):
-        problem = problems[int(snaps.run[i])]
-        K, f_ext = problem.tangent_and_load(U[i], pressures[i])
-        for load in gc["loads"]:
-            f = grom.load_vector(load, K, f_ext, U[i][free])
-            big = grom.reduced_system(Psi_free, K, f)
-            for l in range(1, L + 1):
-                red = big.leading(l)
-                zeta = red.solve()
-                e = metrics.relative_squared_errors(Psi[:, :l] @ zeta, U[i])[0]
-                rows.append((load, l, i, int(snaps.run[i]), pressures[i], e, red.condition_number()))
-            if len(timing_inputs) < gc["timing_snapshots"] * len(gc["loads"]):
-                timing_inputs.append((load, K, f))
-    errors = pd.DataFrame(rows, columns=["variant", "basis_size", "snapshot", "run",
-                                         "pressure_kpa", "e", "condition_number"])
+    rows, timing_inputs = grom.snapshot_errors(
+        Psi, free, U, lambda i: problems[int(snaps.run[i])].tangent_and_load(U[i], pressures[i]),
+        gc["loads"], range(1, L + 1), keep=gc["timing_snapshots"] * len(gc["loads"]))
+    errors = pd.DataFrame(rows, columns=["variant", "basis_size", "snapshot", "e",
+                                         "condition_number"])
+    errors.insert(3, "run", snaps.run[errors["snapshot"]].astype(int))
+    errors.insert(4, "pressure_kpa", pressures[errors["snapshot"]])
     # online time of every l: form Psi_l^T K Psi_l, Psi_l^T f and solve (eq. 8)
     online = {}
     for l in range(1, L + 1):
-        P = np.ascontiguousarray(Psi_free[:, :l])
+        P = np.ascontiguousarray(Psi[free, :l])
         times = [time_call(grom.grom_online, P, K, f, repeats=gc["timing_repeats"], threads=1)[1]
                  for _, K, f in timing_inputs]
         online[l] = float(np.median([t.cpu_s for t in times]))
