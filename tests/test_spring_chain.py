@@ -19,18 +19,7 @@ from rombench.fom import spring_chain as sc
 from rombench.study_grom import grom_stage, ml_fold_stage, pod_stage, podml_fold_stage, read_fom
 
 ROOT = Path(__file__).resolve().parents[1]
-# The toy study: the spring chain alone, through the workflow's own rules (README "How to
-# add a scene"); the networks are small and trained fast (a linear problem).
-TOY = """study: toy
-scenes:
-  spring_chain:
-    parameter_sets: {s1: [0.0, 0.0], s2: [1.0, 0.0], s3: [0.0, 2.0], s4: [-0.5, 1.0],
-                     s5: [2.0, -1.0], s6: [0.5, 0.5]}
-    grom: {max_basis: 6, timing_snapshots: 1, timing_repeats: 1}
-    ml: {architectures: [[16, 2]], podml_architecture: [16, 2], podml_max_basis: 4,
-         epochs: 400, learning_rate: 0.01, folds: 3}
-stability: {enabled: false}
-"""
+TOY = (ROOT / "config/toy.yaml").read_text()  # the toy study (README "How to add a scene")
 
 
 @pytest.fixture(scope="module")

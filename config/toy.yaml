@@ -1,0 +1,14 @@
+# The toy study of README "How to add a scene": the spring chain (rombench.fom.spring_chain,
+# closed-form FOM) alone, through every [GROM] method rule of the workflow (about a minute):
+#   snakemake --configfile config/toy.yaml --cores 2
+# The networks are small and trained fast (the problem is linear). tests/test_spring_chain.py
+# runs this file.
+study: toy
+scenes:
+  spring_chain:
+    parameter_sets: {s1: [0.0, 0.0], s2: [1.0, 0.0], s3: [0.0, 2.0], s4: [-0.5, 1.0],
+                     s5: [2.0, -1.0], s6: [0.5, 0.5]}
+    grom: {max_basis: 6, timing_snapshots: 1, timing_repeats: 1}
+    ml: {architectures: [[16, 2]], podml_architecture: [16, 2], podml_max_basis: 4,
+         epochs: 400, learning_rate: 0.01, folds: 3}
+stability: {enabled: false}
