@@ -42,3 +42,16 @@ def test_one_stability_family_runs_from_a_config_file(tmp_path, capsys):
     assert "stability family 'gpu' cannot run" in capsys.readouterr().err
     assert main(["stability", SMOKE, "ml", str(tmp_path / "ml.csv")]) == 2
     assert "give --snapshots torn_spheroid=FILE" in capsys.readouterr().err
+
+
+def test_toy_scene_runs_fom_pod_and_grom_from_the_command_line(tmp_path, capsys):
+    toy = str(ROOT / "config" / "toy.yaml")
+    snaps, basis = str(tmp_path / "s.h5"), str(tmp_path / "pod.h5")
+    assert main(["fom-spring-chain", toy, snaps]) == 0
+    assert main(["pod", toy, snaps, basis, "--scene", "spring_chain"]) == 0
+    assert main(["grom", toy, snaps, basis, str(tmp_path / "e.csv"), str(tmp_path / "m.csv"),
+                 "--scene", "spring_chain"]) == 0
+    assert "spring_chain" in (tmp_path / "m.csv").read_text()
+    # the default scene is torn_spheroid, which the toy config does not have
+    assert main(["pod", toy, snaps, basis]) == 2
+    assert "scenes.torn_spheroid is not configured" in capsys.readouterr().err

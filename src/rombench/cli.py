@@ -13,6 +13,7 @@ import sys
 
 from rombench import stages, study_grom
 from rombench.config import ConfigError, load_and_validate
+from rombench.fom import STATIC_SCENES
 from rombench.logs import setup_logging
 
 
@@ -26,6 +27,8 @@ def _scene(path: str, scene: str = "torn_spheroid") -> dict:
 #: Every stage: name, help, its arguments in order (a name, or (name, argparse keywords)).
 #: Every stage takes the config file first.
 FLUID_SCENE = ("scene", {"choices": ["immersed_wall", "blasting"]})
+STATIC_SCENE = ("--scene", {"choices": sorted(STATIC_SCENES), "default": "torn_spheroid",
+                            "help": "the static scene (default torn_spheroid)"})
 STAGES = [
     ("validate", "validate a config file and print it with defaults", ["config"]),
     ("fom-run", "torn_spheroid FOM: solve one parameter set", ["config", "parameter_set", "out"]),
@@ -35,14 +38,16 @@ STAGES = [
      ["config", ("h", {"type": float}), "out"]),
     ("mesh-convergence-gather", "torn_spheroid: Fig. 2 table and figure",
      ["config", "csv", "figure", ("runs", {"nargs": "+"})]),
-    ("pod", "torn_spheroid: POD basis of the FOM snapshots", ["config", "snapshots", "out"]),
-    ("grom", "torn_spheroid: linearized G-ROM for l = 1..max_basis",
-     ["config", "snapshots", "basis", "errors_csv", "metrics_csv"]),
-    ("ml-fold", "torn_spheroid: train one ML network on one fold",
+    ("fom-spring-chain", "spring_chain (the toy scene): FOM snapshots", ["config", "out"]),
+    ("pod", "static scene: POD basis of the FOM snapshots",
+     ["config", "snapshots", "out", STATIC_SCENE]),
+    ("grom", "static scene: linearized G-ROM for l = 1..max_basis",
+     ["config", "snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE]),
+    ("ml-fold", "static scene: train one ML network on one fold",
      ["config", "snapshots", ("width", {"type": int}), ("depth", {"type": int}),
-      ("fold", {"type": int}), "out"]),
-    ("podml-fold", "torn_spheroid: POD-ML, all basis sizes, one fold",
-     ["config", "snapshots", ("fold", {"type": int}), "out"]),
+      ("fold", {"type": int}), "out", STATIC_SCENE]),
+    ("podml-fold", "static scene: POD-ML, all basis sizes, one fold",
+     ["config", "snapshots", ("fold", {"type": int}), "out", STATIC_SCENE]),
     ("nodal-error", "torn_spheroid: Fig. 9 fields, VTU files and figure",
      ["config", "snapshots", "basis", "fields_h5", "figure",
       ("--ml", {"nargs": "+", "required": True, "help": "ML fold files of the shown network"}),
@@ -93,16 +98,21 @@ def main(argv: list[str] | None = None) -> int:
             stages.mesh_convergence_run(_scene(args.config), args.h, args.out)
         elif args.stage == "mesh-convergence-gather":
             stages.mesh_convergence_gather(_scene(args.config), args.runs, args.csv, args.figure)
+        elif args.stage == "fom-spring-chain":
+            from rombench.fom.spring_chain import snapshots_stage
+
+            snapshots_stage(_scene(args.config, "spring_chain"), args.out)
         elif args.stage == "pod":
-            study_grom.pod_stage(_scene(args.config), args.snapshots, args.out)
+            study_grom.pod_stage(_scene(args.config, args.scene), args.snapshots, args.out)
         elif args.stage == "grom":
-            study_grom.grom_stage(_scene(args.config), args.snapshots, args.basis,
+            study_grom.grom_stage(_scene(args.config, args.scene), args.snapshots, args.basis,
                                   args.errors_csv, args.metrics_csv)
         elif args.stage == "ml-fold":
-            study_grom.ml_fold_stage(_scene(args.config), args.snapshots, args.width,
+            study_grom.ml_fold_stage(_scene(args.config, args.scene), args.snapshots, args.width,
                                      args.depth, args.fold, args.out)
         elif args.stage == "podml-fold":
-            study_grom.podml_fold_stage(_scene(args.config), args.snapshots, args.fold, args.out)
+            study_grom.podml_fold_stage(_scene(args.config, args.scene), args.snapshots,
+                                        args.fold, args.out)
         elif args.stage == "nodal-error":
             from rombench.report_grom import fig9
 
