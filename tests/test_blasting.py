@@ -57,3 +57,46 @@ def test_config_names_unknown_runs_and_a_block_outside_the_box():
         tiny_config(figure_run="nope")
     with pytest.raises(ConfigError, match="rock.half_width"):
         tiny_config(rock={"half_width": 1.6})
+
+
+def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(tmp_path,
+                                                                                monkeypatch):
+    """A run stopped midway (here: an error in its seventh output) leaves its checkpoint;
+    the rerun continues from it and writes bitwise the snapshots of a run never stopped,
+    then removes the checkpoint. A checkpoint of another config is not resumed."""
+    from rombench.fom import euler as eu
+
+    cfg = tiny_config(time={"t_end": 0.008, "output_interval": 0.0008})
+    clean = io.read_snapshots(fom_blasting_run(cfg, "base", tmp_path / "clean.h5"))
+    advance, calls = eu.advance, []
+
+    def dies_at_the_seventh_output(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 7:
+            raise KeyboardInterrupt("killed")
+        return advance(*args, **kwargs)
+
+    monkeypatch.setattr(eu, "advance", dies_at_the_seventh_output)
+    out = tmp_path / "killed.h5"
+    with pytest.raises(KeyboardInterrupt):
+        fom_blasting_run(cfg, "base", out, checkpoint_every_s=0.0)
+    ckpt = tmp_path / "killed.h5.ckpt"
+    assert ckpt.exists() and not out.exists()
+    monkeypatch.setattr(eu, "advance", advance)
+    resumed = io.read_snapshots(fom_blasting_run(cfg, "base", out, checkpoint_every_s=0.0))
+    assert not ckpt.exists()
+    for name, field in clean.fields.items():
+        assert np.array_equal(resumed.fields[name], field), name
+    for name in ("solid_x", "joints_broken", "step_dt", "solid_substeps"):
+        assert np.array_equal(resumed.extra[name], clean.extra[name]), name
+    # a checkpoint of another config is not resumed: the run starts afresh
+    monkeypatch.setattr(eu, "advance", dies_at_the_seventh_output)
+    calls.clear()
+    with pytest.raises(KeyboardInterrupt):
+        fom_blasting_run(cfg, "base", out, checkpoint_every_s=0.0)
+    monkeypatch.setattr(eu, "advance", advance)
+    weaker = tiny_config(time={"t_end": 0.008, "output_interval": 0.0008},
+                         runs={"base": 900.0, "train_400": 400.0})
+    fresh = io.read_snapshots(fom_blasting_run(weaker, "base", out))
+    assert fresh.params[0, 0] == 900.0 and not ckpt.exists()
+    assert not np.array_equal(fresh.fields["pressure"][1], clean.fields["pressure"][1])

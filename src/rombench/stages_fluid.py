@@ -90,12 +90,20 @@ def fom_immersed_wall_run(scene_cfg: dict, out: str | Path) -> Path:
                       UNITS_NONDIMENSIONAL)
 
 
-def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path) -> Path:
-    """Run one explosive pressure of [NIROM] case 2 and write its snapshots."""
+def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path,
+                     checkpoint_every_s: float = 600.0) -> Path:
+    """Run one explosive pressure of [NIROM] case 2 and write its snapshots.
+
+    The run saves its state to ``<out>.ckpt`` every ``checkpoint_every_s`` of wall time
+    and a rerun (after a kill, a cluster's time limit) continues from there; the file
+    goes once the snapshots are written."""
+    config = blasting_run_config(scene_cfg, run)
+    checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), config_hash(config), checkpoint_every_s)
     problem = bl.build_from_config(scene_cfg, run)
-    return _write_run(out, problem, fs.simulate(problem), scene_cfg["runs"][run],
-                      "explosive_pressure", "blasting", blasting_run_config(scene_cfg, run),
-                      UNITS_SI)
+    written = _write_run(out, problem, fs.simulate(problem, checkpoint), scene_cfg["runs"][run],
+                         "explosive_pressure", "blasting", config, UNITS_SI)
+    checkpoint.path.unlink(missing_ok=True)
+    return written
 
 
 #: Per-run records of /extra that the gather stacks (one entry per run).

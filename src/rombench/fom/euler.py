@@ -497,6 +497,21 @@ def advance(
     return U
 
 
+def check_run(U0: np.ndarray, output_times: Sequence[float], gas: Gas, grid: Grid,
+              bc: dict[str, str]) -> np.ndarray:
+    """What a run needs before its first step: output times strictly increasing from >= 0,
+    an initial state of the grid's shape, valid in every cell, and known boundaries."""
+    times = np.asarray(output_times, dtype=float)
+    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0) or times[0] < 0:
+        raise ValueError("output_times must be a non-empty, strictly increasing list >= 0")
+    if U0.shape != (4, grid.ny, grid.nx):
+        raise ValueError(f"initial state has shape {U0.shape}, grid needs (4, {grid.ny}, {grid.nx})")
+    if invalid_cells(U0, gas).any():
+        raise FlowStateError(_describe_invalid(U0, gas, grid, 0.0))
+    check_boundaries(bc)
+    return times
+
+
 def run(
     U0: np.ndarray,
     output_times: Sequence[float],
@@ -509,14 +524,7 @@ def run(
 ) -> tuple[np.ndarray, StepLog]:
     """States at ``output_times`` (strictly increasing, the first may be 0 = the initial
     state): returns ``(n_out, 4, ny, nx)`` and the step log."""
-    times = np.asarray(output_times, dtype=float)
-    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0) or times[0] < 0:
-        raise ValueError("output_times must be a non-empty, strictly increasing list >= 0")
-    if U0.shape != (4, grid.ny, grid.nx):
-        raise ValueError(f"initial state has shape {U0.shape}, grid needs (4, {grid.ny}, {grid.nx})")
-    if invalid_cells(U0, gas).any():
-        raise FlowStateError(_describe_invalid(U0, gas, grid, 0.0))
-    check_boundaries(bc)
+    times = check_run(U0, output_times, gas, grid, bc)
     log = StepLog.empty()
     out = np.empty((times.size, *U0.shape))
     U, t = U0.copy(), 0.0

@@ -8,7 +8,11 @@ with :class:`rombench.fom.immersed.Coupling` as its source) and records every ou
 from __future__ import annotations
 
 import logging
+import os
+import pickle
+import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -99,30 +103,103 @@ class FluidSolidResult:
     wall_s: float
 
 
-def simulate(problem: FluidSolidProblem) -> FluidSolidResult:
-    """March the coupled problem through its output times, recording every output."""
-    n = problem.output_times.size
-    fraction = np.empty((n, problem.grid.ny, problem.grid.nx))
-    solid_x = np.empty((n, *problem.solid.x.shape))
-    broken = np.empty((n, problem.solid.joints.shape[0]), bool)
-    bar = progress(total=n, desc="gas + solid", unit="output")
+@dataclass
+class Checkpoint:
+    """Where a run saves its state while it runs, and under which key (e.g. its config
+    hash: a file with another key is not resumed). Saved after an output once
+    ``every_s`` of wall time have passed since the last save."""
 
-    def record(k: int, t: float, U: np.ndarray) -> None:
-        fraction[k] = problem.coupling.fraction
-        solid_x[k] = problem.solid.x
-        broken[k] = problem.solid.broken
-        bar.update(1)
+    path: Path
+    key: str
+    every_s: float = 600.0
 
+
+@dataclass
+class _RunState:
+    """A run between two outputs: the problem (gas scheme, coupling and solid, whose
+    state moves on), the outputs recorded so far and the time spent on them."""
+
+    problem: FluidSolidProblem
+    done: int  # outputs recorded
+    U: np.ndarray  # state at t
+    t: float
+    log: eu.StepLog
+    states: list  # (4, ny, nx) per recorded output
+    fraction: list
+    solid_x: list
+    broken: list
+    cpu_s: float = 0.0  # spent before this process took over
+    wall_s: float = 0.0
+
+
+def _save(checkpoint: Checkpoint, state: _RunState) -> None:
+    """Pickle the run atomically (a killed save leaves the previous checkpoint)."""
+    checkpoint.path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = checkpoint.path.with_name(checkpoint.path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        pickle.dump({"key": checkpoint.key, "state": state}, f, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(tmp, checkpoint.path)
+
+
+def _resume(checkpoint: Checkpoint) -> _RunState | None:
+    """The saved run, if the file holds one of this key (else None: start afresh). The file
+    is this project's own, written by :func:`_save`."""
+    if not checkpoint.path.exists():
+        return None
+    with open(checkpoint.path, "rb") as f:
+        saved = pickle.load(f)  # our own checkpoint (see the docstring)
+    if saved.get("key") != checkpoint.key:
+        log.warning("%s: checkpoint of another config (key %s, this run %s); starting afresh",
+                    checkpoint.path, saved.get("key"), checkpoint.key)
+        return None
+    return saved["state"]
+
+
+def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
+             ) -> FluidSolidResult:
+    """March the coupled problem through its output times, recording every output.
+
+    With ``checkpoint`` the run is saved while it runs and a run that finds its checkpoint
+    continues from it, giving bitwise the result of an uninterrupted run (tested); CPU and
+    wall times add up over the pieces. The caller removes the file once the result is
+    written."""
+    times = eu.check_run(problem.U0, problem.output_times, problem.gas, problem.grid,
+                         problem.boundaries)
+    state = _resume(checkpoint) if checkpoint is not None else None
+    if state is None:
+        state = _RunState(problem, 0, problem.U0.copy(), 0.0, eu.StepLog.empty(), [], [], [], [])
+    else:
+        log.info("resuming from %s at t = %g (%d of %d outputs done)", checkpoint.path,
+                 state.t, state.done, times.size)
+    p = state.problem
+    spent_cpu, spent_wall = state.cpu_s, state.wall_s  # by the processes before this one
+    bar = progress(total=times.size, desc="gas + solid", unit="output", initial=state.done)
+    last_save = time.monotonic()
     with Stopwatch(threads=1) as sw:
-        U, step_log = eu.run(problem.U0, problem.output_times, problem.gas, problem.grid,
-                             problem.boundaries, problem.scheme, source=problem.coupling,
-                             on_output=record)
+        for k in range(state.done, times.size):
+            state.U = eu.advance(state.U, state.t, float(times[k]), p.gas, p.grid, p.boundaries,
+                                 p.scheme, p.coupling, state.log)
+            state.t = float(times[k])
+            state.states.append(state.U.copy())
+            state.fraction.append(p.coupling.fraction.copy())
+            state.solid_x.append(p.solid.x.copy())
+            state.broken.append(p.solid.broken)
+            state.done = k + 1
+            bar.update(1)
+            if (checkpoint is not None and state.done < times.size
+                    and time.monotonic() - last_save >= checkpoint.every_s):
+                state.cpu_s, state.wall_s = spent_cpu + sw.cpu_s, spent_wall + sw.wall_s
+                _save(checkpoint, state)
+                last_save = time.monotonic()
     bar.close()
-    W = np.stack([eu.primitive(u, problem.gas) for u in U])
-    builds = (f", {problem.solid.contact_builds} contact list builds"
-              if problem.solid.contact_list is not None else "")
+    cpu_s, wall_s = spent_cpu + sw.cpu_s, spent_wall + sw.wall_s
+    U = np.stack(state.states)
+    W = np.stack([eu.primitive(u, p.gas) for u in U])
+    builds = (f", {p.solid.contact_builds} contact list builds"
+              if p.solid.contact_list is not None else "")
     log.info("%d gas steps (%d fallbacks), %d solid substeps%s, %.1f s CPU",
-             len(step_log.t), int(np.count_nonzero(step_log.fallback)),
-             problem.coupling.substeps, builds, sw.cpu_s)
-    return FluidSolidResult(problem.output_times, U, W, fraction, solid_x, broken, step_log,
-                            problem.coupling.substeps, sw.cpu_s, sw.wall_s)
+             len(state.log.t), int(np.count_nonzero(state.log.fallback)),
+             p.coupling.substeps, builds, cpu_s)
+    return FluidSolidResult(times, U, W, np.stack(state.fraction), np.stack(state.solid_x),
+                            np.stack(state.broken), state.log, p.coupling.substeps, cpu_s,
+                            wall_s)

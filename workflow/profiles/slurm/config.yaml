@@ -24,7 +24,8 @@
 executor: slurm
 jobs: 100                     # jobs in the queue at once
 latency-wait: 60              # shared file systems lag: seconds to wait for an output file
-retries: 1                    # one resubmission of a failed job (node trouble, preemption)
+retries: 1                    # one resubmission of a failed job (node trouble, preemption;
+                              # a blasting run resumes from its checkpoint, see the README)
 rerun-incomplete: true
 
 # Rules not listed under set-resources (e.g. the target rule `all`, which runs no job).
