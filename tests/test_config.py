@@ -54,6 +54,15 @@ def test_shipped_configs_validate(path):
     assert ts["pressures_kpa"][-1] == 75.0
 
 
+def test_paper_size_blasting_config_is_the_papers_size():
+    """config/blasting_paper_size.yaml: the schema's defaults, i.e. the paper's mesh sizes."""
+    config = load_and_validate(ROOT / "config" / "blasting_paper_size.yaml")
+    assert list(config["scenes"]) == ["blasting"] and not config["stability"]["enabled"]
+    b = config["scenes"]["blasting"]
+    assert (b["grid"]["nx"], b["grid"]["ny"]) == (220, 220)  # 48400 cells (paper: 48600 nodes)
+    assert 2 * b["rock"]["n_around"] * b["rock"]["n_radial"] == 16200  # the paper's triangles
+
+
 def test_paper_config_is_the_paper_study():
     ts = scene(load_and_validate(CONFIGS[0]))
     assert len(ts["parameter_sets"]) == 8
