@@ -143,7 +143,8 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
 
 
 def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarray, int]:
-    """Element plus joint forces of ``solid`` at ``x``, and the first inverted triangle."""
+    """Element, joint and (with ``solid.contact``) fragment-contact forces of ``solid`` at
+    ``x``, and the first inverted triangle."""
     f = np.zeros_like(x)
     lam, mu = solid.material.lame
     bad = element_forces(x, solid.Dm_inv, solid.area0, lam, mu, f)
