@@ -100,3 +100,8 @@ def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(
     fresh = io.read_snapshots(fom_blasting_run(weaker, "base", out))
     assert fresh.params[0, 0] == 900.0 and not ckpt.exists()
     assert not np.array_equal(fresh.fields["pressure"][1], clean.fields["pressure"][1])
+    # a checkpoint that cannot be read back (a truncated file): started afresh as well
+    ckpt.write_bytes(b"\x80\x05truncated")
+    again = io.read_snapshots(fom_blasting_run(cfg, "base", out))
+    assert np.array_equal(again.fields["pressure"], clean.fields["pressure"])
+    assert not ckpt.exists()

@@ -55,3 +55,6 @@ def test_toy_scene_runs_fom_pod_and_grom_from_the_command_line(tmp_path, capsys)
     # the default scene is torn_spheroid, which the toy config does not have
     assert main(["pod", toy, snaps, basis]) == 2
     assert "scenes.torn_spheroid is not configured" in capsys.readouterr().err
+    # the chain's snapshots given to a torn_spheroid config: named, exit 2
+    assert main(["pod", SMOKE, snaps, basis]) == 2
+    assert "snapshots of scene 'spring_chain'" in capsys.readouterr().err

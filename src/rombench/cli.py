@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rombench import stages, study_grom
+from rombench import io, stages, study_grom
 from rombench.config import ConfigError, load_and_validate
 from rombench.fom import STATIC_SCENES
 from rombench.logs import setup_logging
@@ -168,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(f"stability family {args.family!r} reads the {need} "
                                   f"snapshots: give --snapshots {need}=FILE")
             stability_stage(args.family, cfg, inputs, args.out)
-    except ConfigError as exc:
+    except (ConfigError, io.SnapshotError) as exc:  # bad config or input file: named, exit 2
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -98,11 +98,11 @@ def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path,
     and a rerun (after a kill, a cluster's time limit) continues from there; the file
     goes once the snapshots are written."""
     config = blasting_run_config(scene_cfg, run)
-    checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), config_hash(config), checkpoint_every_s)
+    checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), fs.checkpoint_key(config), checkpoint_every_s)
     problem = bl.build_from_config(scene_cfg, run)
     written = _write_run(out, problem, fs.simulate(problem, checkpoint), scene_cfg["runs"][run],
                          "explosive_pressure", "blasting", config, UNITS_SI)
-    checkpoint.path.unlink(missing_ok=True)
+    checkpoint.remove()
     return written
 
 

@@ -7,6 +7,7 @@ with :class:`rombench.fom.immersed.Coupling` as its source) and records every ou
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import os
 import pickle
@@ -16,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rombench.config import config_hash
 from rombench.fom import euler as eu
 from rombench.fom import fdem
 from rombench.fom import immersed as im
@@ -105,13 +107,29 @@ class FluidSolidResult:
 
 @dataclass
 class Checkpoint:
-    """Where a run saves its state while it runs, and under which key (e.g. its config
-    hash: a file with another key is not resumed). Saved after an output once
-    ``every_s`` of wall time have passed since the last save."""
+    """Where a run saves its state while it runs, and under which key: a file with another
+    key is not resumed (:func:`checkpoint_key`: the run's config and the FOM code). Saved
+    after an output once ``every_s`` of wall time have passed since the last save."""
 
     path: Path
     key: str
     every_s: float = 600.0
+
+    @property
+    def tmp(self) -> Path:
+        return self.path.with_name(self.path.name + ".tmp")
+
+    def remove(self) -> None:
+        self.path.unlink(missing_ok=True)
+        self.tmp.unlink(missing_ok=True)
+
+
+def checkpoint_key(config: dict) -> str:
+    """Hash of the run's config and of the source of :mod:`rombench.fom`: a checkpoint
+    written by other code (a fix between a crash and its rerun) is not resumed."""
+    sources = sorted(Path(__file__).parent.glob("*.py"))
+    code = hashlib.sha256(b"".join(p.read_bytes() for p in sources)).hexdigest()
+    return config_hash({"config": config, "fom_code": code})
 
 
 @dataclass
@@ -135,22 +153,31 @@ class _RunState:
 def _save(checkpoint: Checkpoint, state: _RunState) -> None:
     """Pickle the run atomically (a killed save leaves the previous checkpoint)."""
     checkpoint.path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = checkpoint.path.with_name(checkpoint.path.name + ".tmp")
-    with open(tmp, "wb") as f:
+    with open(checkpoint.tmp, "wb") as f:
         pickle.dump({"key": checkpoint.key, "state": state}, f, protocol=pickle.HIGHEST_PROTOCOL)
-    os.replace(tmp, checkpoint.path)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(checkpoint.tmp, checkpoint.path)
 
 
 def _resume(checkpoint: Checkpoint) -> _RunState | None:
-    """The saved run, if the file holds one of this key (else None: start afresh). The file
-    is this project's own, written by :func:`_save`."""
+    """The saved run, if the file holds one of this key (else None: start afresh, also
+    from a file that cannot be read back). The file is this project's own, written by
+    :func:`_save`."""
     if not checkpoint.path.exists():
         return None
-    with open(checkpoint.path, "rb") as f:
-        saved = pickle.load(f)  # our own checkpoint (see the docstring)
-    if saved.get("key") != checkpoint.key:
-        log.warning("%s: checkpoint of another config (key %s, this run %s); starting afresh",
-                    checkpoint.path, saved.get("key"), checkpoint.key)
+    try:
+        with open(checkpoint.path, "rb") as f:
+            saved = pickle.load(f)  # our own checkpoint (see the docstring)
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError,
+            TypeError, ValueError) as exc:  # truncated, or classes that changed
+        log.warning("%s: unreadable checkpoint (%s: %s); starting afresh", checkpoint.path,
+                    type(exc).__name__, exc)
+        return None
+    key = saved.get("key") if isinstance(saved, dict) else None
+    if key != checkpoint.key:
+        log.warning("%s: checkpoint of another config or code (key %s, this run %s); "
+                    "starting afresh", checkpoint.path, key, checkpoint.key)
         return None
     return saved["state"]
 
@@ -160,9 +187,10 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
     """March the coupled problem through its output times, recording every output.
 
     With ``checkpoint`` the run is saved while it runs and a run that finds its checkpoint
-    continues from it, giving bitwise the result of an uninterrupted run (tested); CPU and
-    wall times add up over the pieces. The caller removes the file once the result is
-    written."""
+    continues from it, giving bitwise the result of an uninterrupted run (tested). Its CPU
+    and wall times are those of the work kept (each earlier piece up to its last save,
+    then this one), without the time the saves take. The caller removes the file once the
+    result is written."""
     times = eu.check_run(problem.U0, problem.output_times, problem.gas, problem.grid,
                          problem.boundaries)
     state = _resume(checkpoint) if checkpoint is not None else None
@@ -175,6 +203,7 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
     spent_cpu, spent_wall = state.cpu_s, state.wall_s  # by the processes before this one
     bar = progress(total=times.size, desc="gas + solid", unit="output", initial=state.done)
     last_save = time.monotonic()
+    saving = np.zeros(2)  # CPU and wall seconds spent on saves, not on the run
     with Stopwatch(threads=1) as sw:
         for k in range(state.done, times.size):
             state.U = eu.advance(state.U, state.t, float(times[k]), p.gas, p.grid, p.boundaries,
@@ -188,11 +217,14 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
             bar.update(1)
             if (checkpoint is not None and state.done < times.size
                     and time.monotonic() - last_save >= checkpoint.every_s):
-                state.cpu_s, state.wall_s = spent_cpu + sw.cpu_s, spent_wall + sw.wall_s
+                start = np.array([time.process_time(), time.perf_counter()])
+                state.cpu_s = spent_cpu + sw.cpu_s - saving[0]
+                state.wall_s = spent_wall + sw.wall_s - saving[1]
                 _save(checkpoint, state)
+                saving += np.array([time.process_time(), time.perf_counter()]) - start
                 last_save = time.monotonic()
     bar.close()
-    cpu_s, wall_s = spent_cpu + sw.cpu_s, spent_wall + sw.wall_s
+    cpu_s, wall_s = spent_cpu + sw.cpu_s - saving[0], spent_wall + sw.wall_s - saving[1]
     U = np.stack(state.states)
     W = np.stack([eu.primitive(u, p.gas) for u in U])
     builds = (f", {p.solid.contact_builds} contact list builds"
