@@ -147,9 +147,11 @@ def test_outputs_land_exactly_on_requested_times():
     grid = eu.Grid(20, 4, 0, 1, 0, 0.2)
     U0, _ = riemann_1d(grid, gas, State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), "x")
     times = [0.0, 0.013, 0.05, 0.0500001]
-    seen = []
-    eu.run(U0, times, gas, grid, WALLS, eu.Scheme(), on_output=lambda k, t, U: seen.append(t))
-    assert seen == times
+    out, log = eu.run(U0, times, gas, grid, WALLS, eu.Scheme())
+    assert out.shape[0] == len(times)
+    # every output time is the end of a step, exactly (not within round-off)
+    assert [t for t in times if t > 0] == [t for t in log.t if t in set(times)]
+    assert log.t[-1] == times[-1]
 
 
 def test_invalid_state_stops_with_time_and_cell():

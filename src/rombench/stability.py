@@ -204,16 +204,16 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
         e_seeds = np.array([metrics.total_error(metrics.relative_squared_errors(lift(p), U))
                             for p in model.predict_all(x)])
         spread = float(np.ptp(e_seeds) / np.mean(e_seeds))
+        stuck = plateau(e_seeds.mean())
         rows.append({"family": family,
                      "case": f"{label}{width}x{depth} float32 scaled, {n_seeds} seeds",
                      "width": width, "depth": depth, "epochs": epochs,
                      "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
                      "E_seed_max": float(e_seeds.max()), "seed_spread": spread,
                      "E_mean": E_mean,
-                     "verdict": "stable" if spread < 1.0 and plateau(e_seeds.mean()) is None
-                     else "degraded",
+                     "verdict": "stable" if spread < 1.0 and stuck is None else "degraded",
                      "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
-                             f"(spread {spread:.0%} of the mean){plateau(e_seeds.mean()) or ''}"})
+                             f"(spread {spread:.0%} of the mean){stuck or ''}"})
     return rows
 
 

@@ -520,7 +520,6 @@ def run(
     bc: dict[str, str],
     scheme: Scheme,
     source: Callable[[np.ndarray, float, float], np.ndarray] | None = None,
-    on_output: Callable[[int, float, np.ndarray], None] | None = None,
 ) -> tuple[np.ndarray, StepLog]:
     """States at ``output_times`` (strictly increasing, the first may be 0 = the initial
     state): returns ``(n_out, 4, ny, nx)`` and the step log."""
@@ -532,6 +531,4 @@ def run(
         U = advance(U, t, float(t_out), gas, grid, bc, scheme, source, log)
         t = float(t_out)
         out[k] = U
-        if on_output is not None:
-            on_output(k, t, U)
     return out, log
