@@ -1,6 +1,7 @@
 # rombench: FOM snapshots -> POD -> ROMs / ML -> metrics, figures and tables.
 # Run: snakemake --cores 2                        (the paper study, config/config.yaml)
 #      snakemake --configfile config/smoke.yaml --cores 2   (the reduced smoke study)
+from rombench import paths
 from rombench.config import validate_config
 
 # The paper study is the default; a --configfile replaces it (rather than being merged
@@ -19,7 +20,7 @@ STUDY = config["study"]
 
 report: "workflow/report/workflow.rst"  # snakemake --report results/{study}/report.html
 
-RESULTS = f"results/{STUDY}"
+RESULTS = paths.study(STUDY)
 
 
 include: "workflow/rules/common.smk"
@@ -51,7 +52,7 @@ include: "workflow/rules/report.smk"
 rule all:
     input:
         all_outputs(),
-        f"{RESULTS}/tables/stage_times.csv",
+        paths.stage_times(RESULTS),
     default_target: True
 
 

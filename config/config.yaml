@@ -1,5 +1,5 @@
 # The full study at the papers' sizes (the default config of the workflow).
-# Validated against workflow/schemas/config.schema.yaml; every value the schema would
+# Validated against src/rombench/config.schema.yaml; every value the schema would
 # default is written out here, each with where it comes from:
 #   paper    = [GROM] papers/grom-vs-ml-vaginal-deformation.txt
 #   STUDY.md = /work/shared/STUDY.md, our documented reading or choice for the scene

@@ -1,6 +1,6 @@
 # Smoke study: the torn_spheroid pipeline end to end on a coarse mesh and a short sweep,
 # for CI (.ci/run) and a first look. Outputs go to results/smoke/. Values not listed here
-# take the schema defaults (workflow/schemas/config.schema.yaml), which are the paper's.
+# take the schema defaults (src/rombench/config.schema.yaml), which are the paper's.
 
 study: smoke
 

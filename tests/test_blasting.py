@@ -7,7 +7,7 @@ import pytest
 
 from rombench import io
 from rombench.config import ConfigError, validate_config
-from rombench.stages_fluid import fom_blasting_run, gather_blasting, run_names
+from rombench.stages.fluid import fom_blasting_run, gather_blasting, run_names
 
 
 def tiny_config(**overrides):
@@ -64,7 +64,7 @@ def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(
     """A run stopped midway (here: an error in its seventh output) leaves its checkpoint;
     the rerun continues from it and writes bitwise the snapshots of a run never stopped,
     then removes the checkpoint. A checkpoint of another config is not resumed."""
-    from rombench.fom import euler as eu
+    from rombench.fom.gas import euler as eu
 
     cfg = tiny_config(time={"t_end": 0.008, "output_interval": 0.0008})
     clean = io.read_snapshots(fom_blasting_run(cfg, "base", tmp_path / "clean.h5"))

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rombench.fom import euler as eu
-from rombench.fom.riemann import State, sample, star_state
+from rombench.fom.gas import euler as eu
+from rombench.fom.gas.riemann import State, sample, star_state
 
 WALLS = {"left": "wall", "right": "wall", "bottom": "wall", "top": "wall"}
 PERIODIC = {"left": "periodic", "right": "periodic", "bottom": "periodic", "top": "periodic"}

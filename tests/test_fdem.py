@@ -7,7 +7,8 @@ import pytest
 import skfem
 from skfem.models.elasticity import lame_parameters, linear_elasticity
 
-from rombench.fom import fdem, fdem_kernels
+from rombench.fom import fdem
+from rombench.fom.fdem import kernels as fdem_kernels
 
 MAT = fdem.SolidMaterial(density=2340.0, youngs_modulus=2.65e10, poisson_ratio=0.25)
 LAW = fdem.JointLaw(penalty=2e10, tensile_strength=4e6, cohesion=1.4e7, friction_angle_deg=30.0,

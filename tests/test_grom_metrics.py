@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from rombench import grom, metrics
-from rombench.pod import pod
+from rombench.rom import grom, metrics
+from rombench.rom.pod import pod
 
 
 def test_consistent_load_with_full_rank_basis_reproduces_snapshots():
@@ -57,7 +57,7 @@ def test_error_measures_against_hand_computed_values():
 def test_compiled_sparse_times_dense_equals_scipy():
     import scipy.sparse as sp
 
-    from rombench.grom import sparse_times_dense
+    from rombench.rom.grom import sparse_times_dense
 
     rng = np.random.default_rng(2)
     K = sp.random(50, 50, density=0.1, random_state=3, format="csr")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rombench.fom.hexahedra import (
+from rombench.fom.solid.hexahedra import (
     HEX_REFERENCE_NODES,
     face_basis,
     jacobians,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rombench.fom.hgo import (
+from rombench.fom.solid.hgo import (
     HGOParameters,
     NonPhysicalStateError,
     first_elasticity,

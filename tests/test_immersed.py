@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rombench.fom import euler as eu
 from rombench.fom import fdem
-from rombench.fom import immersed as im
+from rombench.fom.coupling import immersed as im
+from rombench.fom.gas import euler as eu
 
 PERIODIC = {"left": "periodic", "right": "periodic", "bottom": "periodic", "top": "periodic"}
 MAT = fdem.SolidMaterial(density=20.0, youngs_modulus=2e3, poisson_ratio=0.3)

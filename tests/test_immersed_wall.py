@@ -7,8 +7,8 @@ import pytest
 
 from rombench import io
 from rombench.config import validate_config
-from rombench.fom import fluid_solid as fs
-from rombench.stages_fluid import fom_immersed_wall_run, read_fluid_snapshots
+from rombench.fom.coupling import fluid_solid as fs
+from rombench.stages.fluid import fom_immersed_wall_run, read_fluid_snapshots
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +49,7 @@ def test_output_times_land_on_the_interval():
 
 
 def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):
-    from rombench.fom import euler as eu
+    from rombench.fom.gas import euler as eu
 
     real_advance = eu.advance
     calls = []

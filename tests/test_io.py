@@ -12,14 +12,18 @@ import pytest
 import rombench
 from rombench import io as rio
 from rombench.config import config_hash
+from rombench.errors import ResultFileError
 from rombench.io import (
     SnapshotError,
+    Snapshots,
     atomic_write_text,
     read_arrays_h5,
     read_snapshots,
     write_arrays_h5,
     write_snapshots,
 )
+from rombench.io import files as files_module
+from rombench.io import snapshots as snapshots_module
 
 N_POINTS = 7
 N_SNAP = 5
@@ -56,7 +60,7 @@ def snapshot_kwargs(seed: int = 0) -> dict:
 @pytest.fixture
 def snap_file(tmp_path):
     path = tmp_path / "fom" / "snapshots.h5"
-    write_snapshots(path, **snapshot_kwargs())
+    write_snapshots(path, Snapshots(**snapshot_kwargs()))
     return path
 
 
@@ -118,7 +122,7 @@ def test_time_is_optional(tmp_path):
     kwargs = snapshot_kwargs()
     kwargs["time"] = None
     kwargs["extra"] = None
-    path = write_snapshots(tmp_path / "s.h5", **kwargs)
+    path = write_snapshots(tmp_path / "s.h5", Snapshots(**kwargs))
     snaps = read_snapshots(path)
     assert snaps.time is None and snaps.extra == {}
 
@@ -128,7 +132,7 @@ def test_nan_refused_on_write(tmp_path):
     kwargs["fields"]["displacement"][3, 10] = np.nan
     path = tmp_path / "s.h5"
     with pytest.raises(SnapshotError) as info:
-        write_snapshots(path, **kwargs)
+        write_snapshots(path, Snapshots(**kwargs))
     message = str(info.value)
     assert "/fields/displacement" in message and "(3, 10)" in message and str(path) in message
     assert not path.exists()
@@ -145,7 +149,7 @@ def test_inf_refused_on_write_in_any_array(tmp_path, target):
         kwargs[target].flat[1] = np.inf
         expected = {"params": "/params", "time": "/time", "mesh_points": "/mesh/points"}[target]
     with pytest.raises(SnapshotError, match=expected):
-        write_snapshots(tmp_path / "s.h5", **kwargs)
+        write_snapshots(tmp_path / "s.h5", Snapshots(**kwargs))
 
 
 def test_nan_refused_on_read_after_tampering(snap_file):
@@ -185,7 +189,7 @@ def test_wrong_shape_refused_on_write(tmp_path, change, fragment):
     change(kwargs)
     path = tmp_path / "s.h5"
     with pytest.raises(SnapshotError, match=fragment.replace("*", r"\*")):
-        write_snapshots(path, **kwargs)
+        write_snapshots(path, Snapshots(**kwargs))
     assert not path.exists()
 
 
@@ -202,7 +206,7 @@ def test_missing_dataset_and_attribute_refused(snap_file, tmp_path):
         del h5["mesh/points"]
     with pytest.raises(SnapshotError, match="missing dataset '/mesh/points'"):
         read_snapshots(snap_file)
-    other = write_snapshots(tmp_path / "other.h5", **snapshot_kwargs())
+    other = write_snapshots(tmp_path / "other.h5", Snapshots(**snapshot_kwargs()))
     with h5py.File(other, "r+") as h5:
         del h5["fields/displacement"].attrs["components"]
     with pytest.raises(SnapshotError, match="missing attribute 'components'"):
@@ -234,7 +238,7 @@ def test_edited_config_attribute_refused(snap_file):
 def test_crash_mid_write_leaves_no_file(tmp_path, monkeypatch):
     """An exception after some datasets are written leaves nothing at the final path."""
     calls = []
-    original = rio._write_dataset
+    original = snapshots_module._write_dataset
 
     def failing(h5, name, data, **attrs):
         calls.append(name)
@@ -242,10 +246,10 @@ def test_crash_mid_write_leaves_no_file(tmp_path, monkeypatch):
             raise RuntimeError("simulated crash")
         original(h5, name, data, **attrs)
 
-    monkeypatch.setattr(rio, "_write_dataset", failing)
+    monkeypatch.setattr(snapshots_module, "_write_dataset", failing)
     path = tmp_path / "out" / "snapshots.h5"
     with pytest.raises(RuntimeError, match="simulated crash"):
-        write_snapshots(path, **snapshot_kwargs())
+        write_snapshots(path, Snapshots(**snapshot_kwargs()))
     assert len(calls) == 3
     assert not path.exists()
     assert list(path.parent.iterdir()) == [], "temporary file removed"
@@ -255,9 +259,9 @@ def test_crash_mid_overwrite_keeps_old_file(snap_file, monkeypatch):
     def failing(*args, **kwargs):
         raise RuntimeError("simulated crash")
 
-    monkeypatch.setattr(rio, "_write_dataset", failing)
+    monkeypatch.setattr(snapshots_module, "_write_dataset", failing)
     with pytest.raises(RuntimeError):
-        write_snapshots(snap_file, **snapshot_kwargs(seed=1))
+        write_snapshots(snap_file, Snapshots(**snapshot_kwargs(seed=1)))
     monkeypatch.undo()
     snaps = read_snapshots(snap_file)
     np.testing.assert_array_equal(snaps.params, snapshot_kwargs(seed=0)["params"])
@@ -268,11 +272,11 @@ def test_written_file_mode_follows_umask(tmp_path):
     """mkstemp creates 0600 files; the final file gets the usual 0666 & ~umask."""
     old = os.umask(0o022)
     try:
-        rio._umask.cache_clear()
+        files_module._umask.cache_clear()
         path = write_arrays_h5(tmp_path / "m.h5", {"a": np.zeros(1)})
     finally:
         os.umask(old)
-        rio._umask.cache_clear()
+        files_module._umask.cache_clear()
     assert path.stat().st_mode & 0o777 == 0o644
 
 
@@ -307,17 +311,17 @@ def test_arrays_round_trip_nested_names(tmp_path):
 
 def test_arrays_refuse_nan_bad_names_and_types(tmp_path):
     path = tmp_path / "x.h5"
-    with pytest.raises(SnapshotError, match=r"'/a/b'.*index \(1,\)"):
+    with pytest.raises(ResultFileError, match=r"'/a/b'.*index \(1,\)"):
         write_arrays_h5(path, {"a/b": np.array([0.0, np.nan])})
-    with pytest.raises(SnapshotError, match="both a dataset and a group"):
+    with pytest.raises(ResultFileError, match="both a dataset and a group"):
         write_arrays_h5(path, {"a": np.zeros(2), "a/b": np.zeros(2)})
-    with pytest.raises(SnapshotError, match="segment"):
+    with pytest.raises(ResultFileError, match="segment"):
         write_arrays_h5(path, {"a//b": np.zeros(2)})
-    with pytest.raises(SnapshotError, match="dtype"):
+    with pytest.raises(ResultFileError, match="dtype"):
         write_arrays_h5(path, {"s": np.array(["x", "y"])})
-    with pytest.raises(SnapshotError, match="attribute 'meta'.*json.dumps"):
+    with pytest.raises(ResultFileError, match="attribute 'meta'.*json.dumps"):
         write_arrays_h5(path, {"a": np.zeros(2)}, {"meta": {"k": 1}})
-    with pytest.raises(SnapshotError, match="attribute 'tol'.*non-finite"):
+    with pytest.raises(ResultFileError, match="attribute 'tol'.*non-finite"):
         write_arrays_h5(path, {"a": np.zeros(2)}, {"tol": float("nan")})
     assert not path.exists()
 
@@ -326,7 +330,7 @@ def test_arrays_nan_refused_on_read(tmp_path):
     path = write_arrays_h5(tmp_path / "x.h5", {"g/a": np.zeros((2, 3))})
     with h5py.File(path, "r+") as h5:
         h5["g/a"][1, 2] = np.inf
-    with pytest.raises(SnapshotError, match=r"x\.h5.*'/g/a'.*\(1, 2\)"):
+    with pytest.raises(ResultFileError, match=r"x\.h5.*'/g/a'.*\(1, 2\)"):
         read_arrays_h5(path)
 
 
@@ -336,11 +340,11 @@ def test_arrays_nan_only_where_declared(tmp_path):
                            may_be_nan=("corr",))
     arrays, _ = read_arrays_h5(path, may_be_nan=("corr",))
     np.testing.assert_array_equal(arrays["m/corr"], corr)
-    with pytest.raises(SnapshotError, match="'/m/corr'"):
+    with pytest.raises(ResultFileError, match="'/m/corr'"):
         read_arrays_h5(path)  # undeclared on read: refused
-    with pytest.raises(SnapshotError, match="'/t'"):
+    with pytest.raises(ResultFileError, match="'/t'"):
         write_arrays_h5(tmp_path / "y.h5", {"t": corr}, may_be_nan=("corr",))
-    with pytest.raises(SnapshotError, match="'/m/corr'.*inf"):
+    with pytest.raises(ResultFileError, match="'/m/corr'.*inf"):
         write_arrays_h5(tmp_path / "z.h5", {"m/corr": np.array([np.inf])}, may_be_nan=("corr",))
 
 
@@ -352,7 +356,7 @@ def test_atomic_write_text(tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise OSError("disk full")
 
-    monkeypatch.setattr(rio.os, "replace", boom)
+    monkeypatch.setattr(files_module.os, "replace", boom)
     with pytest.raises(OSError, match="disk full"):
         atomic_write_text(path, "half")
     assert path.read_text() == "a,b\n1,2\n"
@@ -373,9 +377,9 @@ def test_vtu_round_trip_and_refusals(tmp_path):
     np.testing.assert_array_equal(mesh.point_data["u"], u)
     bad = u.copy()
     bad[3, 1] = np.nan
-    with pytest.raises(SnapshotError, match="u"):
+    with pytest.raises(ResultFileError, match="u"):
         rio.write_vtu(tmp_path / "b.vtu", points, cells, "hexahedron", {"u": bad})
-    with pytest.raises(SnapshotError, match="has 7 rows"):
+    with pytest.raises(ResultFileError, match="has 7 rows"):
         rio.write_vtu(tmp_path / "c.vtu", points, cells, "hexahedron", {"u": u[:7]})
     assert not (tmp_path / "b.vtu").exists() and not (tmp_path / "c.vtu").exists()
 
@@ -387,7 +391,7 @@ def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
 
     import meshio
 
-    from rombench.report_fluid import grid_quads, write_paraview_series
+    from rombench.report.fluid import grid_quads, write_paraview_series
 
     x, y = np.meshgrid(np.linspace(0.05, 0.95, 10), np.linspace(0.1, 0.5, 3))
     centres = np.column_stack([x.ravel(), y.ravel()])[np.random.default_rng(0).permutation(30)]
@@ -401,7 +405,7 @@ def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
     for e, p in zip(entries, pressure):
         mesh = meshio.read(tmp_path / e.get("file"))
         assert np.array_equal(mesh.cell_data["pressure"][0], p)
-    with pytest.raises(rio.SnapshotError, match="'pressure'"):
+    with pytest.raises(ResultFileError, match="'pressure'"):
         write_paraview_series(tmp_path / "q.pvd", centres, [0.1],
                               [{"pressure": np.full(30, np.nan)}])
 
@@ -409,7 +413,7 @@ def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
 def test_shorter_series_leaves_no_files_of_the_longer_one(tmp_path):
     """Rewriting a series with fewer times removes the VTUs only the old one named; a
     series whose name extends this one's (``p_solid``) is left alone."""
-    from rombench.report_fluid import write_paraview_series
+    from rombench.report.fluid import write_paraview_series
 
     x, y = np.meshgrid(np.linspace(0.05, 0.95, 4), np.linspace(0.1, 0.5, 2))
     centres = np.column_stack([x.ravel(), y.ravel()])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rombench import ml
+from rombench.rom import ml
 
 
 def test_folds_partition_the_snapshots_and_are_seeded():

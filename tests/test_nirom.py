@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from rombench import nirom as nr
-from rombench.pod import pod
+from rombench.rom import nirom as nr
+from rombench.rom.pod import pod
 
 # ------------------------------------------------------------------------ test problems
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rombench import io
+from rombench import io, paths
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = """study: tiny
@@ -34,7 +34,7 @@ scenes:
 stability: {enabled: false}
 """
 RUN = "results/tiny/blasting/fom/runs/base.h5"
-GATHERED = "results/tiny/blasting/fom/snapshots.h5"
+GATHERED = paths.snapshots(paths.study("tiny"), "blasting")
 
 
 def snakemake(workdir: Path, *extra: str) -> subprocess.Popen:

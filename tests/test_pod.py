@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rombench.pod import centered_matrix, pod
+from rombench.rom.pod import centered_matrix, pod
 
 
 def snapshot_set(n=30, m=200, decay=0.5, seed=0):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rombench.report_grom import boundary_quads
+from rombench.report.grom import boundary_quads
 
 
 def box_hexahedra(nx: int, ny: int, nz: int) -> tuple[np.ndarray, np.ndarray]:

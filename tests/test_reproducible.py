@@ -19,12 +19,12 @@ ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = textwrap.dedent("""
     import sys
     import numpy as np
-    from rombench import ml
+    from rombench.rom import ml
     import yaml
     from rombench.config import validate_config
-    from rombench.fom import fluid_solid as fs
-    from rombench.fom import immersed_wall as iw
-    from rombench.pod import pod
+    from rombench.fom.coupling import fluid_solid as fs
+    from rombench.fom.scenes import immersed_wall as iw
+    from rombench.rom.pod import pod
 
     seed, out = int(sys.argv[1]), sys.argv[2]
     scene = validate_config(yaml.safe_load(open("config/smoke.yaml")))["scenes"]["immersed_wall"]

@@ -22,8 +22,10 @@ from pathlib import Path
 import pytest
 import yaml
 
+from rombench import paths
+
 REPO = Path(__file__).resolve().parents[1]
-TARGET = "results/smoke/immersed_wall/fom/snapshots.h5"  # rule fom_immersed_wall, ~5 s
+TARGET = paths.snapshots(paths.study("smoke"), "immersed_wall")  # rule fom_immersed_wall, ~5 s
 RULE = "fom_immersed_wall"
 # What the workflow needs; results/ (large, generated) and tests/ stay behind.
 COPY = ["Snakefile", "config", "workflow", "src", "pyproject.toml"]

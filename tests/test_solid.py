@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from rombench.fom import solid
-from rombench.fom.hexahedra import HEX_REFERENCE_NODES
-from rombench.fom.hgo import HGOParameters, first_elasticity
+from rombench.fom.solid import assembly as solid
+from rombench.fom.solid.hexahedra import HEX_REFERENCE_NODES
+from rombench.fom.solid.hgo import HGOParameters, first_elasticity
 
 
 def two_cells(cell_type: str, rng) -> tuple[np.ndarray, np.ndarray]:

@@ -7,8 +7,13 @@ import pytest
 from scipy.integrate import quad
 from scipy.spatial import cKDTree
 
-from rombench.fom.hexahedra import HEX_REFERENCE_NODES, jacobians, shape_functions, volume_basis
-from rombench.fom.spheroid_mesh import (
+from rombench.fom.solid.hexahedra import (
+    HEX_REFERENCE_NODES,
+    jacobians,
+    shape_functions,
+    volume_basis,
+)
+from rombench.fom.solid.spheroid_mesh import (
     SpheroidGeometry,
     SpheroidMesh,
     spheroid_mesh,

@@ -15,8 +15,9 @@ import yaml
 
 from rombench import io
 from rombench.config import load_and_validate, validate_config
-from rombench.fom import spring_chain as sc
-from rombench.study_grom import grom_stage, ml_fold_stage, pod_stage, podml_fold_stage, read_fom
+from rombench.fom.scenes import spring_chain as sc
+from rombench.stages.grom import grom_stage, ml_fold_stage, pod_stage, podml_fold_stage, read_fom
+from rombench.stages.spring_chain import snapshots_stage
 
 ROOT = Path(__file__).resolve().parents[1]
 TOY = (ROOT / "config/toy.yaml").read_text()  # the toy study (README "How to add a scene")
@@ -47,7 +48,7 @@ def test_config_of_the_toy_scene_is_checked():
 
 
 def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
-    snaps_path = sc.snapshots_stage(scene, tmp_path / "snapshots.h5")
+    snaps_path = snapshots_stage(scene, tmp_path / "snapshots.h5")
     snaps = read_fom(snaps_path, scene)
     assert snaps.scene == "spring_chain" and snaps.n_snapshots == 6 * 8
     torn = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rombench import stability as st
-from rombench.study_stability import blasting_closed_box
+from rombench.stages import stiff_cases as st
+from rombench.stages.stability import blasting_closed_box
 
 
 def test_method_of_snapshots_loses_the_tail_of_a_wide_spectrum():
@@ -61,7 +61,8 @@ def test_ml_variants_report_every_precision_scaling_and_seed():
 
 def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
     from rombench.config import validate_config
-    from rombench.study_stability import families, stability_report, stability_stage
+    from rombench.report.stability import stability_report
+    from rombench.stages.stability import families, stability_stage
 
     cfg = validate_config({"study": "s", "scenes": {"blasting": {
         "methods": ["pod"], "grid": {"nx": 16, "ny": 16}, "rock": {"n_around": 8, "n_radial": 2},
@@ -89,14 +90,12 @@ def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
 
 
 def test_variant_names_of_the_schema_are_those_of_the_code():
-    from pathlib import Path
 
-    import yaml
 
-    from rombench.study_stability import VARIANTS
+    from rombench.config import load_schema
+    from rombench.stages.stability import VARIANTS
 
-    schema = yaml.safe_load((Path(__file__).parents[1] / "workflow/schemas/config.schema.yaml")
-                            .read_text())
+    schema = load_schema()
     t = schema["properties"]["stability"]["properties"]["torn_spheroid"]["properties"]
     assert tuple(t["variants"]["items"]["enum"]) == VARIANTS
 
@@ -117,8 +116,8 @@ def test_a_network_no_better_than_the_training_mean_is_degraded():
 def test_podml_variants_cannot_beat_their_basis():
     """POD-ML predicts coefficients on the training rows' POD basis, so its error is at
     least the basis' own truncation error of the snapshots, and near it once trained."""
-    from rombench import metrics
-    from rombench.pod import pod
+    from rombench.rom import metrics
+    from rombench.rom.pod import pod
 
     rng = np.random.default_rng(0)
     x = rng.uniform(0, 1, size=(40, 2))
@@ -139,7 +138,7 @@ def test_stiff_variant_grom_is_exact_once_the_basis_spans_its_snapshots():
     """With the consistent load, eq. (8) on a basis that spans the snapshots returns them
     (six snapshots: exact at l = 6, and l = 10 is capped to the six modes there are)."""
     from rombench.config import load_and_validate
-    from rombench.stability import torn_spheroid_case
+    from rombench.stages.stiff_cases import torn_spheroid_case
 
     cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
     row = torn_spheroid_case(cfg, "baseline", ["mu1", "mu2"], [2.5, 5.0, 7.5], 2.0, [1, 6, 10])

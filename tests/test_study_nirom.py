@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 
 from rombench.config import validate_config
-from rombench.report_nirom import report
-from rombench.stages_fluid import fom_immersed_wall_run
-from rombench.study_nirom import case_stage, pod_stage, trajectory
+from rombench.report.nirom import report
+from rombench.stages.fluid import fom_immersed_wall_run
+from rombench.stages.nirom import case_stage, pod_stage, trajectory
 
 CASES = {"a": {"centering": "mean", "modes": [4, 25]},
          "b": {"centering": "nomean", "modes": [25]},

@@ -1,4 +1,4 @@
-"""Tests of rombench.timing: the harness measures, returns and restores what it says.
+"""Tests of rombench.util.timing: the harness measures, returns and restores what it says.
 
 No assertions about speed (DESIGN.md: performance is measured by benchmarks).
 """
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from rombench.timing import Stopwatch, Timing, current_threads, fixed_threads, time_call
+from rombench.util.timing import Stopwatch, Timing, current_threads, fixed_threads, time_call
 
 torch = pytest.importorskip("torch")
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from rombench.config import load_and_validate
-from rombench.fom import torn_spheroid as ts
-from rombench.fom.newton import ConvergenceError, NewtonSettings, linear_solve
+from rombench.fom.scenes import torn_spheroid as ts
+from rombench.fom.solid.newton import ConvergenceError, NewtonSettings, linear_solve
 
 CFG = load_and_validate("config/config.yaml")["scenes"]["torn_spheroid"]
 H = 2.0  # coarse mesh: 128 cells, 3039 dofs

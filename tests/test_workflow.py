@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rombench import figures
+from rombench.report import draw as figures
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -4,171 +4,261 @@ Each subcommand takes the study config file, validates it, and calls the same fu
 as the Snakemake rule of that stage, e.g.::
 
     python -m rombench fom-run config/smoke.yaml mu1 results/smoke/torn_spheroid/fom/runs/mu1.h5
+
+Any :class:`rombench.errors.RombenchError` (a bad config key, a bad or missing input file,
+a solver that failed) is printed, naming the problem, and the exit status is 2.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 
-from rombench import io, stages, study_grom
-from rombench.config import ConfigError, load_and_validate
+from rombench.config import load_and_validate
+from rombench.errors import ConfigError, RombenchError
 from rombench.fom import STATIC_SCENES
-from rombench.logs import setup_logging
+from rombench.util.logs import setup_logging
 
 
-def _scene(path: str, scene: str = "torn_spheroid") -> dict:
+def _config_scene(path: str, scene: str = "torn_spheroid") -> dict:
     config = load_and_validate(path)
     if scene not in config["scenes"]:
         raise ConfigError(f"{path}: scenes.{scene} is not configured")
     return config["scenes"][scene]
 
 
-#: Every stage: name, help, its arguments in order (a name, or (name, argparse keywords)).
-#: Every stage takes the config file first.
+def _pairs(items: list[str], what: str) -> dict[str, str]:
+    """``NAME=FILE`` arguments as a dict."""
+    if any("=" not in item for item in items):
+        raise ConfigError(f"{what} {items}: give NAME=FILE items")
+    return dict(item.split("=", 1) for item in items)
+
+
+def _named(name: str, options: dict, where: str, what: str) -> str:
+    """``name`` if it is a key of ``options`` (the config section ``where``), else a
+    ConfigError naming it and the options."""
+    if name not in options:
+        raise ConfigError(f"{where} has no {what} {name!r} ({sorted(options)})")
+    return name
+
+
+# ----------------------------------------------------------------------------- handlers
+# Each takes the parsed arguments; the heavy modules are imported where they are used, so
+# that `--help` and `validate` stay quick.
+
+
+def _validate(a) -> None:
+    import yaml
+
+    print(yaml.safe_dump(load_and_validate(a.config), sort_keys=False))
+
+
+def _fom_run(a) -> None:
+    from rombench.stages import torn_spheroid
+
+    torn_spheroid.fom_torn_spheroid_run(_config_scene(a.config), a.parameter_set, a.out)
+
+
+def _fom_gather(a) -> None:
+    from rombench.stages import torn_spheroid
+
+    torn_spheroid.fom_torn_spheroid_gather(_config_scene(a.config), _pairs(a.runs, "runs"),
+                                           a.out)
+
+
+def _mesh_convergence_run(a) -> None:
+    from rombench.stages import torn_spheroid
+
+    torn_spheroid.mesh_convergence_run(_config_scene(a.config), a.h, a.out)
+
+
+def _mesh_convergence_gather(a) -> None:
+    from rombench.report.grom import mesh_convergence
+
+    mesh_convergence(_config_scene(a.config), a.runs, a.csv, a.figure)
+
+
+def _fom_spring_chain(a) -> None:
+    from rombench.stages.spring_chain import snapshots_stage
+
+    snapshots_stage(_config_scene(a.config, "spring_chain"), a.out)
+
+
+def _pod(a) -> None:
+    from rombench.stages import grom
+
+    grom.pod_stage(_config_scene(a.config, a.scene), a.snapshots, a.out)
+
+
+def _grom(a) -> None:
+    from rombench.stages import grom
+
+    grom.grom_stage(_config_scene(a.config, a.scene), a.snapshots, a.basis, a.errors_csv,
+                    a.metrics_csv)
+
+
+def _ml_fold(a) -> None:
+    from rombench.stages import grom
+
+    grom.ml_fold_stage(_config_scene(a.config, a.scene), a.snapshots, a.width, a.depth, a.fold,
+                       a.out)
+
+
+def _podml_fold(a) -> None:
+    from rombench.stages import grom
+
+    grom.podml_fold_stage(_config_scene(a.config, a.scene), a.snapshots, a.fold, a.out)
+
+
+def _nodal_error(a) -> None:
+    from rombench.report.grom import fig9
+    from rombench.stages import grom
+
+    grom.nodal_error_stage(_config_scene(a.config), a.snapshots, a.basis, a.ml, a.podml,
+                           a.fields_h5, a.vtu)
+    fig9(a.fields_h5, a.figure)
+
+
+def _fom_immersed_wall(a) -> None:
+    from rombench.stages.fluid import fom_immersed_wall_run
+
+    fom_immersed_wall_run(_config_scene(a.config, "immersed_wall"), a.out)
+
+
+def _fom_blasting_run(a) -> None:
+    from rombench.stages.fluid import fom_blasting_run
+
+    scene = _config_scene(a.config, "blasting")
+    run = _named(a.run, scene["runs"], f"{a.config}: scenes.blasting.runs", "run")
+    fom_blasting_run(scene, run, a.out)
+
+
+def _fom_blasting_gather(a) -> None:
+    from rombench.stages.fluid import gather_blasting
+
+    gather_blasting(_config_scene(a.config, "blasting"), _pairs(a.runs, "runs"), a.out)
+
+
+def _nirom_case(a) -> None:
+    from rombench.stages.nirom import case_stage
+
+    scene = _config_scene(a.config, a.scene)
+    case = _named(a.case, scene["nirom"]["cases"], f"{a.config}: scenes.{a.scene}.nirom.cases",
+                  "case")
+    case_stage(scene, a.snapshots, case, a.out)
+
+
+def _nirom_pod(a) -> None:
+    from rombench.stages.nirom import pod_stage
+
+    pod_stage(_config_scene(a.config, a.scene), a.snapshots, a.out)
+
+
+def _stability(a) -> None:
+    from rombench.stages.stability import FAMILY_SCENE, READS_SNAPSHOTS, families, stability_stage
+
+    cfg = load_and_validate(a.config)
+    if a.family not in families(cfg):
+        raise ConfigError(f"{a.config}: stability family {a.family!r} cannot run with this "
+                          f"config (it can run {families(cfg)})")
+    inputs = _pairs(a.snapshots, "--snapshots")
+    need = FAMILY_SCENE[a.family] if a.family in READS_SNAPSHOTS else None
+    if need is not None and need not in inputs:
+        raise ConfigError(f"stability family {a.family!r} reads the {need} snapshots: give "
+                          f"--snapshots {need}=FILE")
+    stability_stage(a.family, cfg, inputs, a.out)
+
+
+# ----------------------------------------------------------------------------- the stages
+
+
+@dataclass(frozen=True)
+class Stage:
+    """A subcommand: its name, help, arguments in order (a name, or (name, argparse
+    keywords)) after the config file, and the handler that runs it."""
+
+    name: str
+    help: str
+    args: tuple
+    run: Callable
+
+
 FLUID_SCENE = ("scene", {"choices": ["immersed_wall", "blasting"]})
 STATIC_SCENE = ("--scene", {"choices": sorted(STATIC_SCENES), "default": "torn_spheroid",
                             "help": "the static scene (default torn_spheroid)"})
 STAGES = [
-    ("validate", "validate a config file and print it with defaults", ["config"]),
-    ("fom-run", "torn_spheroid FOM: solve one parameter set", ["config", "parameter_set", "out"]),
-    ("fom-gather", "torn_spheroid FOM: gather runs into snapshots.h5",
-     ["config", "out", ("runs", {"nargs": "+", "help": "NAME=FILE for every parameter set"})]),
-    ("mesh-convergence-run", "torn_spheroid: mesh energy at one h",
-     ["config", ("h", {"type": float}), "out"]),
-    ("mesh-convergence-gather", "torn_spheroid: Fig. 2 table and figure",
-     ["config", "csv", "figure", ("runs", {"nargs": "+"})]),
-    ("fom-spring-chain", "spring_chain (the toy scene): FOM snapshots", ["config", "out"]),
-    ("pod", "static scene: POD basis of the FOM snapshots",
-     ["config", "snapshots", "out", STATIC_SCENE]),
-    ("grom", "static scene: linearized G-ROM for l = 1..max_basis",
-     ["config", "snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE]),
-    ("ml-fold", "static scene: train one ML network on one fold",
-     ["config", "snapshots", ("width", {"type": int}), ("depth", {"type": int}),
-      ("fold", {"type": int}), "out", STATIC_SCENE]),
-    ("podml-fold", "static scene: POD-ML, all basis sizes, one fold",
-     ["config", "snapshots", ("fold", {"type": int}), "out", STATIC_SCENE]),
-    ("nodal-error", "torn_spheroid: Fig. 9 fields, VTU files and figure",
-     ["config", "snapshots", "basis", "fields_h5", "figure",
-      ("--ml", {"nargs": "+", "required": True, "help": "ML fold files of the shown network"}),
-      ("--podml", {"nargs": "+", "required": True, "help": "POD-ML fold files"}),
-      ("--vtu", {"nargs": "+", "required": True, "help": "one VTU path per pressure"})]),
-    ("fom-immersed-wall", "immersed_wall ([NIROM] case 1): FOM snapshots", ["config", "out"]),
-    ("fom-blasting-run", "blasting ([NIROM] case 2): one run's snapshots",
-     ["config", ("run", {"help": "a name of scenes.blasting.runs"}), "out"]),
-    ("fom-blasting-gather", "blasting: gather the runs into snapshots.h5",
-     ["config", "out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})]),
-    ("nirom-case", "[NIROM]: one case (all its basis sizes) on a fluid scene",
-     ["config", FLUID_SCENE, ("case", {"help": "a name of scenes.SCENE.nirom.cases"}), "snapshots",
-      ("out", {"help": "the case's HDF5; its .csv and _status.csv go beside it"})]),
-    ("nirom-pod", "[NIROM]: POD energies and costs on a fluid scene",
-     ["config", FLUID_SCENE, "snapshots",
-      ("out", {"help": "singular_values.h5; its .csv goes beside it"})]),
-    ("stability", "stability: measure one family of stiff cases",
-     ["config", ("family", {"help": "pod, ml, podml, torn_spheroid, nirom or fluid"}),
-      ("out", {"help": "the family's CSV of measurements"}),
-      ("--snapshots", {"nargs": "*", "default": [], "metavar": "SCENE=FILE",
-                       "help": "the snapshots a family reads: torn_spheroid=... (ml, podml), "
-                               "immersed_wall=... (nirom)"})]),
+    Stage("validate", "validate a config file and print it with defaults", (), _validate),
+    Stage("fom-run", "torn_spheroid FOM: solve one parameter set", ("parameter_set", "out"),
+          _fom_run),
+    Stage("fom-gather", "torn_spheroid FOM: gather runs into snapshots.h5",
+          ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every parameter set"})),
+          _fom_gather),
+    Stage("mesh-convergence-run", "torn_spheroid: mesh energy at one h",
+          (("h", {"type": float}), "out"), _mesh_convergence_run),
+    Stage("mesh-convergence-gather", "torn_spheroid: Fig. 2 table and figure",
+          ("csv", "figure", ("runs", {"nargs": "+"})), _mesh_convergence_gather),
+    Stage("fom-spring-chain", "spring_chain (the toy scene): FOM snapshots", ("out",),
+          _fom_spring_chain),
+    Stage("pod", "static scene: POD basis of the FOM snapshots",
+          ("snapshots", "out", STATIC_SCENE), _pod),
+    Stage("grom", "static scene: linearized G-ROM for l = 1..max_basis",
+          ("snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE), _grom),
+    Stage("ml-fold", "static scene: train one ML network on one fold",
+          ("snapshots", ("width", {"type": int}), ("depth", {"type": int}),
+           ("fold", {"type": int}), "out", STATIC_SCENE), _ml_fold),
+    Stage("podml-fold", "static scene: POD-ML, all basis sizes, one fold",
+          ("snapshots", ("fold", {"type": int}), "out", STATIC_SCENE), _podml_fold),
+    Stage("nodal-error", "torn_spheroid: Fig. 9 fields, VTU files and figure",
+          ("snapshots", "basis", "fields_h5", "figure",
+           ("--ml", {"nargs": "+", "required": True, "help": "ML fold files of the shown network"}),
+           ("--podml", {"nargs": "+", "required": True, "help": "POD-ML fold files"}),
+           ("--vtu", {"nargs": "+", "required": True, "help": "one VTU path per pressure"})),
+          _nodal_error),
+    Stage("fom-immersed-wall", "immersed_wall ([NIROM] case 1): FOM snapshots", ("out",),
+          _fom_immersed_wall),
+    Stage("fom-blasting-run", "blasting ([NIROM] case 2): one run's snapshots",
+          (("run", {"help": "a name of scenes.blasting.runs"}), "out"), _fom_blasting_run),
+    Stage("fom-blasting-gather", "blasting: gather the runs into snapshots.h5",
+          ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})),
+          _fom_blasting_gather),
+    Stage("nirom-case", "[NIROM]: one case (all its basis sizes) on a fluid scene",
+          (FLUID_SCENE, ("case", {"help": "a name of scenes.SCENE.nirom.cases"}), "snapshots",
+           ("out", {"help": "the case's HDF5; its .csv and _status.csv go beside it"})),
+          _nirom_case),
+    Stage("nirom-pod", "[NIROM]: POD energies and costs on a fluid scene",
+          (FLUID_SCENE, "snapshots", ("out", {"help": "singular_values.h5; its .csv beside it"})),
+          _nirom_pod),
+    Stage("stability", "stability: measure one family of stiff cases",
+          (("family", {"help": "pod, ml, podml, torn_spheroid, nirom or fluid"}),
+           ("out", {"help": "the family's CSV of measurements"}),
+           ("--snapshots", {"nargs": "*", "default": [], "metavar": "SCENE=FILE",
+                            "help": "the snapshots a family reads: torn_spheroid=... (ml, "
+                                    "podml), immersed_wall=... (nirom)"})),
+          _stability),
 ]
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rombench", description=__doc__.split("\n")[0])
-    sub = parser.add_subparsers(dest="stage", required=True, metavar="STAGE")
-    for name, help_, args in STAGES:
-        p = sub.add_parser(name, help=help_)
-        for arg in args:
-            arg_name, kwargs = (arg, {}) if isinstance(arg, str) else arg
-            p.add_argument(arg_name, **kwargs)
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m rombench", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="stage", required=True, metavar="STAGE")
+    for stage in STAGES:
+        s = sub.add_parser(stage.name, help=stage.help)
+        s.add_argument("config", help="the study config file (YAML)")
+        for arg in stage.args:
+            name, kwargs = (arg, {}) if isinstance(arg, str) else arg
+            s.add_argument(name, **kwargs)
+        s.set_defaults(handler=stage.run)
+    return p
 
-    args = parser.parse_args(argv)
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     setup_logging()
     try:
-        if args.stage == "validate":
-            import yaml
-
-            print(yaml.safe_dump(load_and_validate(args.config), sort_keys=False))
-        elif args.stage == "fom-run":
-            stages.fom_torn_spheroid_run(_scene(args.config), args.parameter_set, args.out)
-        elif args.stage == "fom-gather":
-            runs = dict(item.split("=", 1) for item in args.runs)
-            stages.fom_torn_spheroid_gather(_scene(args.config), runs, args.out)
-        elif args.stage == "mesh-convergence-run":
-            stages.mesh_convergence_run(_scene(args.config), args.h, args.out)
-        elif args.stage == "mesh-convergence-gather":
-            stages.mesh_convergence_gather(_scene(args.config), args.runs, args.csv, args.figure)
-        elif args.stage == "fom-spring-chain":
-            from rombench.fom.spring_chain import snapshots_stage
-
-            snapshots_stage(_scene(args.config, "spring_chain"), args.out)
-        elif args.stage == "pod":
-            study_grom.pod_stage(_scene(args.config, args.scene), args.snapshots, args.out)
-        elif args.stage == "grom":
-            study_grom.grom_stage(_scene(args.config, args.scene), args.snapshots, args.basis,
-                                  args.errors_csv, args.metrics_csv)
-        elif args.stage == "ml-fold":
-            study_grom.ml_fold_stage(_scene(args.config, args.scene), args.snapshots, args.width,
-                                     args.depth, args.fold, args.out)
-        elif args.stage == "podml-fold":
-            study_grom.podml_fold_stage(_scene(args.config, args.scene), args.snapshots,
-                                        args.fold, args.out)
-        elif args.stage == "nodal-error":
-            from rombench.report_grom import fig9
-
-            study_grom.nodal_error_stage(_scene(args.config), args.snapshots, args.basis,
-                                         args.ml, args.podml, args.fields_h5, args.vtu)
-            fig9(args.fields_h5, args.figure)
-        elif args.stage == "fom-immersed-wall":
-            from rombench.stages_fluid import fom_immersed_wall_run
-
-            fom_immersed_wall_run(_scene(args.config, "immersed_wall"), args.out)
-        elif args.stage == "fom-blasting-run":
-            from rombench.stages_fluid import fom_blasting_run
-
-            scene = _scene(args.config, "blasting")
-            if args.run not in scene["runs"]:
-                raise ConfigError(f"{args.config}: scenes.blasting.runs has no run {args.run!r} "
-                                  f"({sorted(scene['runs'])})")
-            fom_blasting_run(scene, args.run, args.out)
-        elif args.stage == "fom-blasting-gather":
-            from rombench.stages_fluid import gather_blasting
-
-            runs = dict(item.split("=", 1) for item in args.runs)
-            gather_blasting(_scene(args.config, "blasting"), runs, args.out)
-        elif args.stage == "nirom-case":
-            from rombench.study_nirom import case_stage
-
-            scene = _scene(args.config, args.scene)
-            if args.case not in scene["nirom"]["cases"]:
-                raise ConfigError(f"{args.config}: scenes.{args.scene}.nirom.cases has no "
-                                  f"case {args.case!r} ({sorted(scene['nirom']['cases'])})")
-            case_stage(scene, args.snapshots, args.case, args.out)
-        elif args.stage == "nirom-pod":
-            from rombench.study_nirom import pod_stage
-
-            pod_stage(_scene(args.config, args.scene), args.snapshots, args.out)
-        elif args.stage == "stability":
-            from rombench.study_stability import (
-                FAMILY_SCENE,
-                READS_SNAPSHOTS,
-                families,
-                stability_stage,
-            )
-
-            cfg = load_and_validate(args.config)
-            if args.family not in families(cfg):
-                raise ConfigError(f"{args.config}: stability family {args.family!r} cannot run "
-                                  f"with this config (it can run {families(cfg)})")
-            if any("=" not in item for item in args.snapshots):
-                raise ConfigError(f"--snapshots {args.snapshots}: give SCENE=FILE items")
-            inputs = dict(item.split("=", 1) for item in args.snapshots)
-            need = FAMILY_SCENE[args.family] if args.family in READS_SNAPSHOTS else None
-            if need is not None and need not in inputs:
-                raise ConfigError(f"stability family {args.family!r} reads the {need} "
-                                  f"snapshots: give --snapshots {need}=FILE")
-            stability_stage(args.family, cfg, inputs, args.out)
-    except (ConfigError, io.SnapshotError) as exc:  # bad config or input file: named, exit 2
+        args.handler(args)
+    except RombenchError as exc:  # bad config, input file or solve: named, exit 2
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

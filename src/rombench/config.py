@@ -1,6 +1,6 @@
 """Study configuration: load, validate against the JSON Schema, fill defaults, hash.
 
-The schema lives in ``workflow/schemas/config.schema.yaml`` (one file for Snakemake and
+The schema lives in ``src/rombench/config.schema.yaml`` (package data) (one file for Snakemake and
 the library). :func:`validate_config` returns a new, complete config: every ``default`` of
 the schema filled in, numbers normalised to the schema's types (``75`` -> ``75.0`` where
 the schema says ``number``) so that :func:`config_hash` does not depend on how a value was
@@ -24,14 +24,14 @@ import numpy as np
 import yaml
 from jsonschema import validators
 
-SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+from rombench.errors import ConfigError
+
+#: The config schema, package data beside this module (one file for the workflow, the CLI
+#: and the tests).
+SCHEMA_PATH = Path(__file__).resolve().with_name("config.schema.yaml")
 
 #: Methods that need the scene's POD basis, hence ``pod`` in the same ``methods`` list.
-METHODS_NEEDING_POD = ("grom", "podml", "podrbf", "nirom")
-
-
-class ConfigError(ValueError):
-    """A study configuration is invalid; the message names the key path(s)."""
+METHODS_NEEDING_POD = ("grom", "podml", "nirom")
 
 
 # --------------------------------------------------------------------------- loading
@@ -210,6 +210,12 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
             errors.append(f"{where}.{loads_key}[{i}]: {loads_key} must be strictly increasing, "
                           f"got {loads[i]} after {loads[i - 1]}")
             break
+    for section, key, limit_key in (("grom", "table_basis_sizes", "max_basis"),
+                                    ("ml", "podml_table_basis_sizes", "podml_max_basis")):
+        sizes, limit = scene[section][key], scene[section][limit_key]
+        if sizes is not None and max(sizes) > limit:
+            errors.append(f"{where}.{section}.{key}: {max(sizes)} exceeds "
+                          f"{section}.{limit_key} = {limit}")
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
         errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")

@@ -2,7 +2,7 @@
 
     python tests/benchmarks/bench_fluid.py
 
-Per kernel, on one core, median of repeats after a warm-up (``rombench.timing``):
+Per kernel, on one core, median of repeats after a warm-up (``rombench.util.timing``):
 - the gas right-hand side (one Runge-Kutta stage: reconstruction, HLLC, viscous fluxes)
   on the immersed_wall grid (172 x 43, inviscid) and the blasting grid (220 x 220,
   viscous), numpy reference vs compiled: cell updates per second = cells / time;
@@ -22,12 +22,13 @@ import pandas as pd
 
 from rombench import io
 from rombench.config import load_and_validate
-from rombench.fom import blasting as bl
-from rombench.fom import euler as eu
-from rombench.fom import fdem, fdem_kernels
-from rombench.fom import immersed as im
-from rombench.fom import immersed_wall as iw
-from rombench.timing import time_call
+from rombench.fom import fdem
+from rombench.fom.coupling import immersed as im
+from rombench.fom.fdem import kernels as fdem_kernels
+from rombench.fom.gas import euler as eu
+from rombench.fom.scenes import blasting as bl
+from rombench.fom.scenes import immersed_wall as iw
+from rombench.util.timing import time_call
 
 OUT = Path("results/benchmarks")
 

@@ -19,9 +19,9 @@ import pandas as pd
 
 from rombench import io
 from rombench.config import load_and_validate
-from rombench.fom import torn_spheroid as ts
-from rombench.fom.newton import linear_solve
-from rombench.timing import time_call
+from rombench.fom.scenes import torn_spheroid as ts
+from rombench.fom.solid.newton import linear_solve
+from rombench.util.timing import time_call
 
 OUT = Path("results/benchmarks")
 

@@ -19,8 +19,9 @@ import numpy as np
 import pandas as pd
 import torch
 
-from rombench import io, ml
-from rombench.timing import fixed_threads
+from rombench import io
+from rombench.rom import ml
+from rombench.util.timing import fixed_threads
 
 OUT = Path("results/benchmarks")
 

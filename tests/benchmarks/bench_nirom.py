@@ -5,7 +5,7 @@
 The cost of the POD and of a roll-out depends on the sizes only (values per variable,
 snapshots, modes), not on the data, so this times them on smooth synthetic trajectories
 of the paper's sizes: 7500 values per variable (case 1) and 48600 (case 2), velocity with
-two components, 200 snapshots, one thread, median of repeats (``rombench.timing``):
+two components, 200 snapshots, one thread, median of repeats (``rombench.util.timing``):
 - offline POD of all four variables (method of snapshots and thin SVD) against the number
   of modes ([NIROM] Table 3) and of snapshots (Table 4);
 - online per time level ([NIROM] Table 2): projection of the initial condition, one
@@ -22,9 +22,9 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
-from rombench import nirom as nr
-from rombench.study_nirom import VARIABLES, pod_all_variables
-from rombench.timing import time_call
+from rombench.rom import nirom as nr
+from rombench.stages.nirom import VARIABLES, pod_all_variables
+from rombench.util.timing import time_call
 
 OUT = Path("results/benchmarks")
 SIZES = {"immersed_wall": (7500, (12, 18, 30)), "blasting": (48600, (6, 12, 50))}

@@ -43,18 +43,18 @@ def all_outputs():
     out = []
     for scene in STATIC:
         base = f"{RESULTS}/{scene}"
-        out.append(f"{base}/fom/snapshots.h5")
+        out.append(paths.snapshots(RESULTS, scene))
         if set(scene_cfg(scene)["methods"]) & {"grom", "ml", "podml"}:
-            out += [f"{base}/metrics.csv", f"{RESULTS}/summary.md"]
+            out += [paths.metrics(RESULTS, scene), paths.summary(RESULTS)]
     if has_scene("torn_spheroid"):
         out += [f"{TS}/fom/mesh_convergence.csv", f"{TS}/figures/mesh_convergence.png"]
         if set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"}:
             out.append(f"{TS}/figures/fig9_nodal_error.png")
     for scene in FLUID_SCENES:
         base = f"{RESULTS}/{scene}"
-        out += [f"{base}/fom/snapshots.h5", f"{base}/figures/fom_fields.png"]
+        out += [paths.snapshots(RESULTS, scene), f"{base}/figures/fom_fields.png"]
         if "nirom" in scene_cfg(scene)["methods"]:
-            out += [f"{base}/summary_part.md", f"{RESULTS}/summary.md"]
+            out += [paths.summary_part(RESULTS, scene), paths.summary(RESULTS)]
     if config["stability"]["enabled"]:
         out.append(f"{RESULTS}/stability/table.csv")
     return out
@@ -66,7 +66,7 @@ def summary_parts():
     for scene in config["scenes"]:
         methods = set(scene_cfg(scene)["methods"])
         if methods & {"grom", "ml", "podml", "nirom"}:
-            parts.append(f"{RESULTS}/{scene}/summary_part.md")
+            parts.append(paths.summary_part(RESULTS, scene))
     return parts
 
 
@@ -74,25 +74,25 @@ def summary_parts():
 
 
 def immersed_wall_fom_params(wc=None):
-    from rombench.stages_fluid import fluid_fom_config
+    from rombench.stages.fluid import fluid_fom_config
 
     return fluid_fom_config(scene_cfg("immersed_wall"))
 
 
 def blasting_runs():
-    from rombench.stages_fluid import run_names
+    from rombench.stages.fluid import run_names
 
     return run_names(scene_cfg("blasting")) if has_scene("blasting") else []
 
 
 def blasting_run_params(wc):
-    from rombench.stages_fluid import blasting_run_config
+    from rombench.stages.fluid import blasting_run_config
 
     return blasting_run_config(scene_cfg("blasting"), wc.run)
 
 
 def blasting_fom_params(wc=None):
-    from rombench.stages_fluid import fluid_fom_config
+    from rombench.stages.fluid import fluid_fom_config
 
     return fluid_fom_config(scene_cfg("blasting"))
 
@@ -134,7 +134,7 @@ def nirom_params(scene, case=None):
     and what the figures need: a case's job does not rerun when another case changes."""
 
     def params(wc=None):
-        from rombench.stages_fluid import fluid_fom_config
+        from rombench.stages.fluid import fluid_fom_config
 
         cfg = scene_cfg(scene)
         nirom = dict(cfg["nirom"])
@@ -153,7 +153,7 @@ def nirom_cases(scene):
 def nirom_outputs(scene):
     base = f"{RESULTS}/{scene}"
     out = {
-        "metrics": f"{base}/metrics.csv",
+        "metrics": paths.metrics(RESULTS, scene),
         "fig_singular_values": f"{base}/figures/singular_values.png",
         "fig_rmse_correlation": f"{base}/figures/pressure_rmse_correlation.png",
         "table1": f"{base}/tables/table1_initial_error.csv",
@@ -161,7 +161,7 @@ def nirom_outputs(scene):
         "table3": f"{base}/tables/table3_pod_cost_modes.csv",
         "table4": f"{base}/tables/table4_pod_cost_snapshots.csv",
         "status": f"{base}/tables/rollout_status.csv",
-        "summary_part": f"{base}/summary_part.md",
+        "summary_part": paths.summary_part(RESULTS, scene),
     }
     for c in nirom_cases(scene):
         out[f"fig_fields_{c}"] = f"{base}/figures/nirom_fields_{c}.png"
@@ -195,7 +195,7 @@ def nirom_report_files(scene):
 
 
 def stability_families():
-    from rombench.study_stability import families
+    from rombench.stages.stability import families
 
     return families(config)
 
@@ -203,14 +203,14 @@ def stability_families():
 def stability_inputs(wc):
     """The snapshots a family reads: torn_spheroid's for ml and podml, immersed_wall's for
     nirom (torn_spheroid's own family solves its FOM)."""
-    from rombench.study_stability import FAMILY_SCENE, READS_SNAPSHOTS
+    from rombench.stages.stability import FAMILY_SCENE, READS_SNAPSHOTS
 
     scene = FAMILY_SCENE[wc.family] if wc.family in READS_SNAPSHOTS else None
-    return {scene: f"{RESULTS}/{scene}/fom/snapshots.h5"} if scene else {}
+    return {scene: paths.snapshots(RESULTS, scene)} if scene else {}
 
 
 def stability_params(wc):
-    from rombench.study_stability import family_config
+    from rombench.stages.stability import family_config
 
     return family_config(wc.family, config)
 
@@ -225,7 +225,7 @@ def figure_job(name, draw, input, output, params=None, report_files=None, when=T
                after=()):
     """Register the drawing job ``name`` if ``when`` (the study makes its outputs): the
     rule of that name (workflow/rules/report.smk makes one per job) and `snakemake figures`
-    call ``rombench.figures.DRAW[draw](input, output, params)``.
+    call ``rombench.report.draw.DRAW[draw](input, output, params)``.
 
     ``report_files``: output key -> (caption file under workflow/report/, category,
     subcategory) for Snakemake's HTML report (see ``reported``). ``after``: files the rule
@@ -248,8 +248,8 @@ def reported(job):
 def draw_all(jobs, log=()):
     """Every drawing job, summary.md last; those whose stored results are missing are
     skipped and named in the error at the end."""
-    from rombench.figures import draw
-    from rombench.logs import setup_logging
+    from rombench.report.draw import draw
+    from rombench.util.logs import setup_logging
 
     setup_logging(log)
     missing = []
@@ -263,8 +263,8 @@ def draw_all(jobs, log=()):
 
 
 def draw_job(name, log=()):
-    from rombench.figures import draw
-    from rombench.logs import setup_logging
+    from rombench.report.draw import draw
+    from rombench.util.logs import setup_logging
 
     setup_logging(log)
     draw(FIGURE_JOBS[name])

@@ -3,13 +3,10 @@
 
 rule fom_immersed_wall:
     output:
-        f"{IW}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "immersed_wall"),
     params:
         scene=immersed_wall_fom_params,
     threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=30,
     log:
         f"{RESULTS}/logs/fom_immersed_wall.log",
     benchmark:
@@ -24,7 +21,7 @@ if has_scene("immersed_wall"):
 
     figure_job(
         "figure_immersed_wall_fields", "fluid_fields",
-        input={"snapshots": f"{IW}/fom/snapshots.h5"},
+        input={"snapshots": paths.snapshots(RESULTS, "immersed_wall")},
         output={"png": f"{IW}/figures/fom_fields.png",
                 "paraview": f"{IW}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("immersed_wall")["figure_times"],
@@ -40,9 +37,6 @@ rule fom_blasting_run:
         scene=blasting_run_params,
         run=lambda wc: wc.run,
     threads: 1
-    resources:
-        mem_mb=6000,
-        runtime=600,
     log:
         f"{RESULTS}/logs/fom_blasting_run_{{run}}.log",
     benchmark:
@@ -57,11 +51,9 @@ rule gather_blasting:
     input:
         unpack(lambda wc: {r: f"{BL}/fom/runs/{r}.h5" for r in blasting_runs()}),
     output:
-        f"{BL}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "blasting"),
     params:
         scene=blasting_fom_params,
-    resources:
-        mem_mb=8000,
     log:
         f"{RESULTS}/logs/gather_blasting.log",
     conda:
@@ -74,7 +66,7 @@ if has_scene("blasting"):
 
     figure_job(
         "figure_blasting_fields", "fluid_fields",
-        input={"snapshots": f"{BL}/fom/snapshots.h5"},
+        input={"snapshots": paths.snapshots(RESULTS, "blasting")},
         output={"png": f"{BL}/figures/fom_fields.png",
                 "paraview": f"{BL}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("blasting")["figure_times"],

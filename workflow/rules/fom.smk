@@ -17,9 +17,6 @@ rule fom_torn_spheroid_run:
     params:
         scene=fom_params,
     threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=60,
     log:
         f"{RESULTS}/logs/fom_torn_spheroid_run/{{pset}}.log",
     benchmark:
@@ -36,7 +33,7 @@ rule fom_torn_spheroid_gather:
             f"{TS}/fom/runs/{{pset}}.h5", pset=list(scene_cfg("torn_spheroid")["parameter_sets"])
         ),
     output:
-        f"{TS}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "torn_spheroid"),
     params:
         scene=fom_params,
         names=lambda wc: list(scene_cfg("torn_spheroid")["parameter_sets"]),
@@ -55,9 +52,6 @@ rule mesh_convergence_run:
     params:
         scene=mesh_convergence_params,
     threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=30,
     log:
         f"{RESULTS}/logs/mesh_convergence_run/h{{h}}.log",
     benchmark:

@@ -9,9 +9,9 @@ wildcard_constraints:
 
 rule pod_displacement:
     input:
-        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "{scene}"),
     output:
-        f"{RESULTS}/{{scene}}/pod/displacement_nomean.h5",
+        paths.displacement_basis(RESULTS, "{scene}"),
     params:
         scene=static_params("pod"),
     threads: 1
@@ -27,17 +27,14 @@ rule pod_displacement:
 
 rule grom:
     input:
-        snapshots=f"{RESULTS}/{{scene}}/fom/snapshots.h5",
-        basis=f"{RESULTS}/{{scene}}/pod/displacement_nomean.h5",
+        snapshots=paths.snapshots(RESULTS, "{scene}"),
+        basis=paths.displacement_basis(RESULTS, "{scene}"),
     output:
         errors=f"{RESULTS}/{{scene}}/grom/errors.csv",
         metrics=f"{RESULTS}/{{scene}}/grom/metrics.csv",
     params:
         scene=static_params("pod", "grom"),
     threads: 1
-    resources:
-        runtime=60,
-        mem_mb=4000,
     log:
         f"{RESULTS}/logs/grom_{{scene}}.log",
     benchmark:
@@ -50,7 +47,7 @@ rule grom:
 
 rule ml_fold:
     input:
-        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "{scene}"),
     output:
         f"{RESULTS}/{{scene}}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
     wildcard_constraints:
@@ -60,9 +57,6 @@ rule ml_fold:
     params:
         scene=static_params("ml"),
     threads: 1
-    resources:
-        runtime=120,
-        mem_mb=4000,
     log:
         f"{RESULTS}/logs/ml_fold_{{scene}}/{{width}}x{{depth}}_fold{{fold}}.log",
     benchmark:
@@ -75,7 +69,7 @@ rule ml_fold:
 
 rule podml_fold:
     input:
-        f"{RESULTS}/{{scene}}/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "{scene}"),
     output:
         f"{RESULTS}/{{scene}}/podml/fold{{fold}}.h5",
     wildcard_constraints:
@@ -83,9 +77,6 @@ rule podml_fold:
     params:
         scene=static_params("pod", "ml"),
     threads: 1
-    resources:
-        runtime=60,
-        mem_mb=4000,
     log:
         f"{RESULTS}/logs/podml_fold_{{scene}}/fold{{fold}}.log",
     benchmark:
@@ -98,7 +89,7 @@ rule podml_fold:
 
 rule ml_gather:
     input:
-        snapshots=f"{RESULTS}/{{scene}}/fom/snapshots.h5",
+        snapshots=paths.snapshots(RESULTS, "{scene}"),
         ml=ml_fold_files,
         podml=podml_fold_files,
     output:
@@ -119,19 +110,19 @@ for _scene in STATIC:
     _base = f"{RESULTS}/{_scene}"
     figure_job(
         f"report_{_scene}", "grom_report",
-        input={"snapshots": f"{_base}/fom/snapshots.h5",
-               "basis": f"{_base}/pod/displacement_nomean.h5",
+        input={"snapshots": paths.snapshots(RESULTS, _scene),
+               "basis": paths.displacement_basis(RESULTS, _scene),
                "grom": f"{_base}/grom/metrics.csv", "grom_errors": f"{_base}/grom/errors.csv",
                "ml": f"{_base}/ml/metrics.csv", "ml_errors": f"{_base}/ml/errors.csv",
                "podml_errors": f"{_base}/podml/errors.csv"},
-        output={"metrics": f"{_base}/metrics.csv",
+        output={"metrics": paths.metrics(RESULTS, _scene),
                 "table1": f"{_base}/tables/table1_parameter_sets.csv",
                 "table2": f"{_base}/tables/table2_cost_and_error.csv",
                 "fig6": f"{_base}/figures/fig6_pod_energy.png",
                 "fig7a": f"{_base}/figures/fig7a_pareto.png",
                 "fig7b": f"{_base}/figures/fig7b_grom_error.png",
                 "fig8": f"{_base}/figures/fig8_per_snapshot_error.png",
-                "summary": f"{_base}/summary_part.md"},
+                "summary": paths.summary_part(RESULTS, _scene)},
         params={"scene": scene_cfg(_scene), "study": STUDY},
         report_files={"table1": ("grom_table1.rst", _scene, "tables"),
                       "table2": ("grom_table2.rst", _scene, "tables"),
@@ -146,8 +137,8 @@ if has_scene("torn_spheroid"):
 
     rule nodal_error_torn_spheroid:
         input:
-            snapshots=f"{TS}/fom/snapshots.h5",
-            basis=f"{TS}/pod/displacement_nomean.h5",
+            snapshots=paths.snapshots(RESULTS, "torn_spheroid"),
+            basis=paths.displacement_basis(RESULTS, "torn_spheroid"),
             ml=nodal_error_ml_files,
             podml=lambda wc: podml_fold_files(scene="torn_spheroid"),
         output:

@@ -7,15 +7,13 @@ for _scene in FLUID_SCENES:
         name:
             f"nirom_pod_{_scene}"
         input:
-            f"{RESULTS}/{_scene}/fom/snapshots.h5",
+            paths.snapshots(RESULTS, _scene),
         output:
-            h5=f"{RESULTS}/{_scene}/pod/singular_values.h5",
+            h5=paths.fluid_pod(RESULTS, _scene),
             csv=f"{RESULTS}/{_scene}/pod/singular_values.csv",
         params:
             scene=nirom_params(_scene),
         threads: 1
-        resources:
-            mem_mb=8000,
         log:
             f"{RESULTS}/logs/nirom_pod_{_scene}.log",
         benchmark:
@@ -29,7 +27,7 @@ for _scene in FLUID_SCENES:
         name:
             f"nirom_case_{_scene}"
         input:
-            f"{RESULTS}/{_scene}/fom/snapshots.h5",
+            paths.snapshots(RESULTS, _scene),
         output:
             h5=f"{RESULTS}/{_scene}/nirom/{{case}}.h5",
             csv=f"{RESULTS}/{_scene}/nirom/{{case}}.csv",
@@ -38,8 +36,6 @@ for _scene in FLUID_SCENES:
             scene=nirom_params(_scene, case=lambda wc: wc.case),
             case=lambda wc: wc.case,
         threads: 1
-        resources:
-            mem_mb=12000,
         log:
             f"{RESULTS}/logs/nirom_case_{_scene}_{{case}}.log",
         benchmark:
@@ -51,8 +47,8 @@ for _scene in FLUID_SCENES:
 
     figure_job(
         f"report_nirom_{_scene}", "nirom_report",
-        input={"snapshots": f"{RESULTS}/{_scene}/fom/snapshots.h5",
-               "pod": f"{RESULTS}/{_scene}/pod/singular_values.h5",
+        input={"snapshots": paths.snapshots(RESULTS, _scene),
+               "pod": paths.fluid_pod(RESULTS, _scene),
                **{f"case_{c}": f"{RESULTS}/{_scene}/nirom/{c}.h5" for c in nirom_cases(_scene)}},
         output=nirom_outputs(_scene),
         params={"scene": nirom_params(_scene)(), "name": _scene},

@@ -2,10 +2,10 @@
 # rule per registered drawing job (figure_job in common.smk).
 
 figure_job("summary", "summary", input={"parts": summary_parts()},
-           output={"summary": f"{RESULTS}/summary.md"}, params={"study": STUDY},
+           output={"summary": paths.summary(RESULTS)}, params={"study": STUDY},
            report_files={"summary": ("summary.rst", "Summary", "study")})
 figure_job("stage_times", "stage_times", input={},  # reads the benchmark files only
-           output={"table": f"{RESULTS}/tables/stage_times.csv"},
+           output={"table": paths.stage_times(RESULTS)},
            params={"benchmarks": f"{RESULTS}/benchmarks"},
            report_files={"table": ("stage_times.rst", "Run time", "jobs")},
            after=all_outputs())  # last: after every job whose benchmark it reads

@@ -4,7 +4,7 @@
 
 rule fom_spring_chain:
     output:
-        f"{RESULTS}/spring_chain/fom/snapshots.h5",
+        paths.snapshots(RESULTS, "spring_chain"),
     params:
         scene=static_params(scene="spring_chain"),
     threads: 1

@@ -15,9 +15,6 @@ if config["stability"]["enabled"]:
         wildcard_constraints:
             family="|".join(stability_families()),
         threads: 1
-        resources:
-            mem_mb=4000,
-            runtime=120,
         log:
             f"{RESULTS}/logs/stability_measure/{{family}}.log",
         benchmark:

@@ -1,5 +1,5 @@
-from rombench.logs import setup_logging
-from rombench.stages_fluid import fom_immersed_wall_run
+from rombench.stages.fluid import fom_immersed_wall_run
+from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)

@@ -1,5 +1,5 @@
-from rombench.fom.spring_chain import snapshots_stage
-from rombench.logs import setup_logging
+from rombench.stages.spring_chain import snapshots_stage
+from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)

@@ -1,5 +1,5 @@
-from rombench.logs import setup_logging
-from rombench.stages_fluid import gather_blasting
+from rombench.stages.fluid import gather_blasting
+from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)

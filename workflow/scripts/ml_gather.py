@@ -1,5 +1,5 @@
-from rombench.logs import setup_logging
-from rombench.study_grom import ml_gather
+from rombench.stages.grom import ml_gather
+from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)

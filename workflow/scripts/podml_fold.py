@@ -1,5 +1,5 @@
-from rombench.logs import setup_logging
-from rombench.study_grom import podml_fold_stage
+from rombench.stages.grom import podml_fold_stage
+from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)

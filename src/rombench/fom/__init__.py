@@ -1,25 +1,56 @@
-"""Full-order models: the static scenes of [GROM] (torn_spheroid, and the spring chain of
-README "How to add a scene") and the fluid-solid scenes of [NIROM].
+"""Full-order models: the solid (:mod:`~rombench.fom.solid`), the gas
+(:mod:`~rombench.fom.gas`), the fracturing rock (:mod:`~rombench.fom.fdem`), gas and solid
+coupled (:mod:`~rombench.fom.coupling`), and the study's scenes built from them
+(:mod:`~rombench.fom.scenes`).
 
-:data:`STATIC_SCENES` names the FOM module of each static scene. A module provides
-``fom_config(scene_cfg)`` (the part of the config its snapshots depend on),
-``build_from_config(scene_cfg, parameter_set, mesh=None)`` (a problem with ``free``, the
-unconstrained dofs, and ``tangent_and_load(u, load) -> (K_free, f_ext_free)``); a stage
-(its own, e.g. ``spring_chain.snapshots_stage``, or in :mod:`rombench.stages` for
-torn_spheroid) writes ``snapshots.h5`` with parameters ending with the load. This module
-imports nothing heavy: the workflow reads the registry while it parses.
+:data:`STATIC_SCENES` names the module of each static scene of [GROM]; each module is a
+:class:`StaticScene`, which is all the G-ROM, ML and POD-ML stages and the figures need
+(docs/extending.md adds one). This module imports nothing heavy: the workflow reads the
+registry while it parses.
 """
 
 from __future__ import annotations
 
 import importlib
+from typing import Any, Protocol, runtime_checkable
 
-STATIC_SCENES = {"torn_spheroid": "rombench.fom.torn_spheroid",
-                 "spring_chain": "rombench.fom.spring_chain"}
+from rombench.errors import ConfigError
+
+STATIC_SCENES = {"torn_spheroid": "rombench.fom.scenes.torn_spheroid",
+                 "spring_chain": "rombench.fom.scenes.spring_chain"}
 
 
-def fom_module(scene: str):
-    """The FOM module of a static scene."""
+@runtime_checkable
+class StaticProblem(Protocol):
+    """One parameter set of a static scene, as the G-ROM sees it."""
+
+    free: Any  # the unconstrained dofs (int array); K and f live on them
+
+    def tangent_and_load(self, u: Any, load: float) -> tuple[Any, Any]:
+        """``(K_free, f_ext_free)`` at displacement ``u`` (all dofs) and ``load``: the
+        tangent stiffness and external load of [GROM] eq. (8) (sparse matrix, array)."""
+
+
+@runtime_checkable
+class StaticScene(Protocol):
+    """What a static scene module provides (torn_spheroid, spring_chain)."""
+
+    #: the names of a snapshot's parameters, the load last (snapshots.h5 /params)
+    PARAM_NAMES: list[str]
+
+    def fom_config(self, cfg: dict) -> dict:
+        """The part of the scene config its snapshots depend on (hashed into them)."""
+
+    def build_from_config(self, cfg: dict, parameter_set: str, mesh: Any = None
+                          ) -> StaticProblem:
+        """The problem of one parameter set of ``cfg["parameter_sets"]``."""
+
+    def view_point(self, problem: StaticProblem) -> Any:
+        """The point the nodal-error figure ([GROM] Fig. 9) looks at."""
+
+
+def fom_module(scene: str) -> StaticScene:
+    """The module of a static scene."""
     if scene not in STATIC_SCENES:
-        raise ValueError(f"unknown static scene {scene!r} (known: {sorted(STATIC_SCENES)})")
+        raise ConfigError(f"unknown static scene {scene!r} (known: {sorted(STATIC_SCENES)})")
     return importlib.import_module(STATIC_SCENES[scene])

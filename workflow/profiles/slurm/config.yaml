@@ -35,127 +35,126 @@ default-resources:
   runtime: 30                 # minutes
   mem_mb: 2000
 
-# Every rule of workflow/rules/*.smk. set-resources overrides the rule's own `resources:`,
-# so these values repeat the rule files' values where a rule has them: change both
-# together. runtime in minutes, mem_mb in MB. "measured" is the largest elapsed time and
+# Every rule of workflow/rules/*.smk: the one place where a job's requests are set (the
+# rules declare threads only). runtime in minutes, mem_mb in MB. "measured" is the largest elapsed time and
 # max RSS over the committed benchmark files (results/paper/benchmarks, paper study, one
 # core each); the requests leave a wide margin over them.
 set-resources:
   # --- torn_spheroid FOM (workflow/rules/fom.smk) ---
-  fom_torn_spheroid_run:      # threads 1; rule: 60 min, 2000 MB; measured 157 s, 790 MB
+  fom_torn_spheroid_run:      # threads 1; measured 157 s, 790 MB
     runtime: 60
     mem_mb: 2000
     cpus_per_task: 1
-  fom_torn_spheroid_gather:   # threads 1; rule: none; reads/writes the snapshot files
+  fom_torn_spheroid_gather:   # threads 1; reads/writes the snapshot files
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  fom_spring_chain:           # threads 1; rule: none; the toy scene (workflow/rules/spring_chain.smk), seconds
+  fom_spring_chain:           # threads 1; the toy scene (workflow/rules/spring_chain.smk), seconds
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1
-  mesh_convergence_run:       # threads 1; rule: 30 min, 2000 MB; measured 72 s, 573 MB
+  mesh_convergence_run:       # threads 1; measured 72 s, 573 MB
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  mesh_convergence_gather:    # threads (none) = 1; rule: none; a CSV and a figure
+  mesh_convergence_gather:    # threads (none) = 1; a CSV and a figure
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
   # --- G-ROM / ML / POD-ML on every static scene (workflow/rules/grom.smk; measured: torn_spheroid) ---
-  pod_displacement:           # threads 1; rule: none; measured 3 s, 339 MB
+  pod_displacement:           # threads 1; measured 3 s, 339 MB
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  grom:                       # threads 1; rule: 60 min, 4000 MB; measured 111 s, 904 MB
+  grom:                       # threads 1; measured 111 s, 904 MB
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
-  ml_fold:                    # threads 1; rule: 120 min, 4000 MB; measured 916 s, 1179 MB
+  ml_fold:                    # threads 1; measured 916 s, 1179 MB
     runtime: 120
     mem_mb: 4000
     cpus_per_task: 1
-  podml_fold:                 # threads 1; rule: 60 min, 4000 MB; measured 117 s, 675 MB
+  podml_fold:                 # threads 1; measured 117 s, 675 MB
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
-  ml_gather:                  # threads (none) = 1; rule: none
+  ml_gather:                  # threads (none) = 1
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  report_torn_spheroid:       # threads (none) = 1; rule: none; figures and tables
+  report_torn_spheroid:       # threads (none) = 1; figures and tables
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  nodal_error_torn_spheroid:  # threads (none) = 1; rule: none; VTU files of Fig. 9
+  nodal_error_torn_spheroid:  # threads (none) = 1; VTU files of Fig. 9
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  figure_nodal_error:         # threads (none) = 1; rule: none; one figure
+  figure_nodal_error:         # threads (none) = 1; one figure
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
   # --- fluid-solid scenes (workflow/rules/fluid.smk) ---
-  fom_immersed_wall:          # threads 1; rule: 30 min, 2000 MB; measured 11 s, 999 MB
+  fom_immersed_wall:          # threads 1; measured 11 s, 999 MB
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  figure_immersed_wall_fields:  # threads (none) = 1; rule: none; one figure
+  figure_immersed_wall_fields:  # threads (none) = 1; one figure
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  fom_blasting_run:           # threads 1; rule: 600 min, 6000 MB; measured 810 s, 457 MB
+  fom_blasting_run:           # threads 1; measured 810 s, 457 MB
     runtime: 600
     mem_mb: 6000
     cpus_per_task: 1
-  gather_blasting:            # threads (none) = 1; rule: 8000 MB (all runs in memory)
+  gather_blasting:            # threads (none) = 1; all runs in memory
     runtime: 30
     mem_mb: 8000
     cpus_per_task: 1
-  figure_blasting_fields:     # threads (none) = 1; rule: none; one figure
+  figure_blasting_fields:     # threads (none) = 1; one figure
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
   # --- NIROM (workflow/rules/nirom.smk), one rule of each kind per fluid scene ---
-  nirom_pod_immersed_wall:    # threads 1; rule: 8000 MB; measured 8 s, 654 MB
+  nirom_pod_immersed_wall:    # threads 1; measured 8 s, 654 MB
     runtime: 30
     mem_mb: 8000
     cpus_per_task: 1
-  nirom_pod_blasting:         # threads 1; rule: 8000 MB; measured 7 s, 748 MB
+  nirom_pod_blasting:         # threads 1; measured 7 s, 748 MB
     runtime: 30
     mem_mb: 8000
     cpus_per_task: 1
-  nirom_case_immersed_wall:   # threads 1; rule: 12000 MB; measured 8 s, 928 MB
+  nirom_case_immersed_wall:   # threads 1; measured 8 s, 928 MB
     runtime: 30
     mem_mb: 12000
     cpus_per_task: 1
-  nirom_case_blasting:        # threads 1; rule: 12000 MB; measured 12 s, 1295 MB
+  nirom_case_blasting:        # threads 1; measured 12 s, 1295 MB
     runtime: 30
     mem_mb: 12000
     cpus_per_task: 1
-  report_nirom_immersed_wall: # threads (none) = 1; rule: none; figures and tables
+  report_nirom_immersed_wall: # threads (none) = 1; figures and tables
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  report_nirom_blasting:      # threads (none) = 1; rule: none; figures and tables
+  report_nirom_blasting:      # threads (none) = 1; figures and tables
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
   # --- stability study (workflow/rules/stability.smk) ---
-  stability_measure:          # threads 1; rule: 120 min, 4000 MB; one job per family
+  stability_measure:          # threads 1; one job per family
     runtime: 120
     mem_mb: 4000
     cpus_per_task: 1
-  stability:                  # threads (none) = 1; rule: none; the verdict table and
+  stability:                  # threads (none) = 1; the verdict table and
     runtime: 30               # figures from the families' measurements
     mem_mb: 2000
     cpus_per_task: 1
   # --- study-wide products (workflow/rules/report.smk) ---
-  summary:                    # threads (none) = 1; rule: none; concatenates markdown
+  summary:                    # threads (none) = 1; concatenates markdown
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1
-  stage_times:                # threads (none) = 1; rule: none; a table of the benchmarks
+  stage_times:                # threads (none) = 1; a table of the benchmarks
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1

@@ -1,0 +1,1197 @@
+# JSON Schema of the rombench study configuration (config/config.yaml, config/smoke.yaml).
+#
+# Validated at start-up by rombench.config.validate_config, which also fills every
+# `default` below into the config (so a config may omit e.g. `newton`) and runs the checks
+# JSON Schema cannot express (pressures strictly increasing, mesh_convergence naming an
+# existing parameter set, distinct mesh sizes). Every object has additionalProperties:
+# false, so a misspelt key fails instead of being silently ignored.
+#
+# Units: mm, N, MPa (material), kPa (luminal pressure), degrees (fibre angles).
+# Adding a scene = adding one property block under `scenes` (and its $defs entry).
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "https://rombench.invalid/schemas/config.schema.yaml"
+title: rombench study configuration
+type: object
+additionalProperties: false
+required: [study, scenes]
+properties:
+  study:
+    description: Name of the study; outputs go to results/{study}/.
+    type: string
+    pattern: "^[a-z0-9_]+$"
+  scenes:
+    description: One entry per scene to run; a scene not listed is not run.
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    properties:
+      torn_spheroid:
+        $ref: "#/$defs/torn_spheroid"
+      immersed_wall:
+        $ref: "#/$defs/immersed_wall"
+      blasting:
+        $ref: "#/$defs/blasting"
+      spring_chain:
+        $ref: "#/$defs/spring_chain"
+  stability:
+    description: >-
+      The stability stage (snakemake stability; rombench.stages.stiff_cases): stiff and extreme
+      cases, each measured with a verdict, in results/{study}/stability/.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        type: boolean
+        default: true
+      pod:
+        description: Method of snapshots against SVD on a spectrum spanning 10^-decades.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_values: {type: integer, minimum: 2, default: 4000}
+          n_snapshots: {type: integer, minimum: 2, default: 60}
+          decades: {type: number, exclusiveMinimum: 0, default: 14}
+      nirom:
+        description: >-
+          RBF shape parameter sweep (factor x the mean distance of the training states;
+          ridge off and on) and a roll-out twice as long as its training window, on one
+          case of the immersed_wall scene.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          case: {type: string, default: 1b}
+          modes: {type: integer, minimum: 1, default: 12}
+          factors:
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/positive_number"}
+            default: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0]
+          ridges:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 0}
+            default: [0.0, 1.0e-8]
+      torn_spheroid:
+        description: >-
+          Stiff variants of the [GROM] FOM: k1 x 10, k2 x 2, kappa = 0, D = 0.0005 (with the
+          study's and a relaxed Newton tolerance), the pressures doubled, a finer mesh, and
+          reduced (2 x 2 x 2) quadrature at the study's D and at D = 0.0005 (the locking
+          check). Newton is reported on parameter_set; the G-ROM is built from the
+          variant's own snapshots over the first snapshot_sets parameter sets.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          parameter_set: {type: string, default: mu1}
+          h_mm: {$ref: "#/$defs/positive_number", default: 2.0}
+          h_fine_mm: {$ref: "#/$defs/positive_number", default: 1.2}
+          pressures_kpa:
+            description: "The load path; null: the scene's pressures_kpa."
+            type: [array, "null"]
+            minItems: 2
+            items: {$ref: "#/$defs/positive_number"}
+            default: null
+          snapshot_sets:
+            description: "How many of the scene's parameter sets feed the G-ROM; null: all."
+            type: [integer, "null"]
+            minimum: 1
+            default: null
+          relaxed_rtol:
+            description: "Newton rtol of the relaxed near-incompressible variant."
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 1.0e-8
+          basis_sizes:
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+            default: [3, 11, 100]
+          variants:
+            description: "Which variants to run (rombench.stages.stability.VARIANTS); null: all."
+            type: [array, "null"]
+            minItems: 1
+            uniqueItems: true
+            items:
+              enum: [baseline, k1x10, k2x2, kappa0, D0005, D0005_relaxed, reduced_quadrature,
+                     D0005_reduced_quadrature, pressures_doubled, fine_mesh]
+            default: null
+      ml:
+        description: >-
+          The [GROM] network (family ml) and POD-ML at podml_basis_size (family podml) on
+          fold 0 of torn_spheroid: scaled against unscaled data, float32 against float64,
+          and the spread over seeds.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          architectures:
+            type: array
+            minItems: 1
+            items:
+              type: array
+              items: {type: integer, minimum: 1}
+              minItems: 2
+              maxItems: 2
+            default: [[8, 2], [128, 2], [2048, 2]]
+          epochs: {type: integer, minimum: 1, default: 256}
+          podml_basis_size:
+            description: "POD basis size l of the POD-ML family (paper Table 2: 11)."
+            type: integer
+            minimum: 1
+            default: 11
+          seeds: {type: integer, minimum: 2, default: 5}
+      fluid:
+        description: >-
+          Explosive pressure ratios (borehole / ambient) in the blasting geometry, closed
+          box (walls), fracture on, on a small grid.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          ratios:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 1}
+            default: [1.0e+2, 1.0e+3, 1.0e+4, 1.0e+5]
+          grid: {type: integer, minimum: 8, default: 44}
+          n_around: {type: integer, minimum: 4, default: 24}
+          n_radial: {type: integer, minimum: 1, default: 6}
+          t_end: {$ref: "#/$defs/positive_number", default: 0.002}
+
+$defs:
+  positive_number:
+    type: number
+    exclusiveMinimum: 0
+
+  gas_state:
+    type: object
+    additionalProperties: false
+    required: [density, pressure]
+    properties:
+      density:
+        $ref: "#/$defs/positive_number"
+      pressure:
+        $ref: "#/$defs/positive_number"
+
+  boundary_kind:
+    enum: [wall, open, periodic]
+
+  flow_scheme:
+    description: Finite-volume scheme (rombench.fom.gas.euler); ours, documented in the README.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      limiter:
+        enum: [minmod, vanleer, mc, none]
+        default: minmod
+      rk_order:
+        enum: [1, 2, 3]
+        default: 2
+      cfl:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.4
+      backend:
+        description: numpy (the reference) or numba (the same fluxes compiled, faster).
+        enum: [numpy, numba]
+        default: numba
+
+  nirom_case:
+    description: >-
+      One [NIROM] case: a centering, the basis sizes (modes per variable) to run, the runs
+      it trains on and the run it predicts (blasting; immersed_wall has one run, `base`).
+    type: object
+    additionalProperties: false
+    required: [centering, modes]
+    properties:
+      centering:
+        enum: [mean, nomean, meanlast]
+      modes:
+        type: array
+        minItems: 1
+        items:
+          type: integer
+          minimum: 1
+      train:
+        description: Runs to train on (default [base]).
+        type: array
+        minItems: 1
+        items:
+          type: string
+        default: [base]
+      predict:
+        description: Run to predict from its initial condition (default base).
+        type: string
+        default: base
+      figure_times:
+        description: Times of the field figure (default the section's figure_times).
+        type: array
+        items:
+          type: number
+          minimum: 0
+
+  nirom_section:
+    description: >-
+      The POD-RBF NIROM of [NIROM] (Algorithms 2-4; rombench.rom.nirom): its cases, the RBF
+      shape-parameter rule, scaling and solver, and what the figures and tables show.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      stride:
+        description: Every stride-th FOM snapshot is a NIROM time level.
+        type: integer
+        minimum: 1
+        default: 1
+      cases:
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^[a-z0-9_]+$"
+        additionalProperties:
+          $ref: "#/$defs/nirom_case"
+        default: {a: {centering: mean, modes: [12]}, b: {centering: nomean, modes: [12]}}
+      sigma:
+        description: >-
+          Shape parameter rule of the Gaussian RBF (rombench.rom.nirom.shape_parameter):
+          {rule: fixed, value: s}, {rule: mean_distance, factor: c} or
+          {rule: max_min_distance, factor: c}. Default: 0.1 times the mean pairwise
+          distance of the training states (cond(A) 1 to 1e8 on both scenes and every
+          reconstructive roll-out completes; factor 1 gives cond 1e11 to 1e12 and
+          roll-outs that leave the training range within 10 to 30 levels; the largest
+          nearest-neighbour distance works on immersed_wall but not on blasting, whose
+          states crowd at late times).
+        type: object
+        required: [rule]
+        properties:
+          rule:
+            enum: [fixed, mean_distance, max_min_distance]
+          value:
+            $ref: "#/$defs/positive_number"
+          factor:
+            $ref: "#/$defs/positive_number"
+        additionalProperties: false
+        default: {rule: mean_distance, factor: 0.1}
+      scaling:
+        description: Coefficient scaling before the RBF (none, std per variable, minmax per coefficient).
+        enum: [none, std, minmax]
+        default: std
+      ridge:
+        description: Ridge term lambda of (A + lambda I) w = y (0 in the paper).
+        type: number
+        minimum: 0
+        default: 0.0
+      solver:
+        enum: [cholesky, lu]
+        default: cholesky
+      pod_method:
+        description: >-
+          POD by the method of snapshots (eigenproblem of the n x n correlation matrix;
+          the cheap one when values >> snapshots) or a thin SVD (rombench.rom.pod).
+        enum: [snapshots, svd]
+        default: snapshots
+      range_tol:
+        description: >-
+          A roll-out state outside the training inputs' range widened by this fraction of
+          its width stops the roll-out (null: no check).
+        type: [number, "null"]
+        minimum: 0
+        default: 0.5
+      probe:
+        description: Point (x, y) of the velocity time series (Fig. 13); null for none.
+        type: [array, "null"]
+        items:
+          type: number
+        minItems: 2
+        maxItems: 2
+        default: null
+      pod_cost:
+        description: Tables 3 and 4 (offline POD cost against modes and against snapshots).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          modes:
+            type: array
+            items: {type: integer, minimum: 1}
+            minItems: 1
+            default: [12, 18, 30]
+          snapshots:
+            type: array
+            items: {type: integer, minimum: 2}
+            minItems: 1
+            default: [50, 100, 200]
+          base_modes:
+            type: integer
+            minimum: 1
+            default: 12
+          base_snapshots:
+            type: integer
+            minimum: 2
+            default: 200
+      timing_repeats:
+        type: integer
+        minimum: 1
+        default: 7
+
+  joint_law:
+    description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      penalty:
+        $ref: "#/$defs/positive_number"
+        default: 1.0e+5
+      tensile_strength:
+        $ref: "#/$defs/positive_number"
+        default: 50.0
+      cohesion:
+        $ref: "#/$defs/positive_number"
+        default: 100.0
+      friction_angle_deg:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 90
+        default: 30.0
+      fracture_energy:
+        $ref: "#/$defs/positive_number"
+        default: 1.0
+      softening:
+        enum: [calibrated, published]
+        default: calibrated
+
+  immersed_wall:
+    description: >-
+      [NIROM] case 1: a shock tube with a solid beam standing on its floor (non-dimensional;
+      STUDY.md scene immersed_wall).
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, nirom]
+        default: [pod, nirom]
+      domain:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 4.0
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+      grid:
+        description: Finite-volume cells (the paper's snapshots hold 7500 values per variable).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx:
+            type: integer
+            minimum: 4
+            default: 172
+          ny:
+            type: integer
+            minimum: 4
+            default: 43
+      gas:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          gamma:
+            type: number
+            exclusiveMinimum: 1
+            default: 1.4
+          gas_constant:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          viscosity:
+            type: number
+            minimum: 0
+            default: 0.0
+          prandtl:
+            $ref: "#/$defs/positive_number"
+            default: 0.72
+      initial:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          interface_x:
+            $ref: "#/$defs/positive_number"
+            default: 1.5
+          high:
+            $ref: "#/$defs/gas_state"
+            default: {density: 8.0, pressure: 116.5}
+          low:
+            $ref: "#/$defs/gas_state"
+            default: {density: 1.5, pressure: 1.0}
+      boundaries:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          left:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+          right:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          bottom:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+          top:
+            $ref: "#/$defs/boundary_kind"
+            default: wall
+      solid:
+        description: The beam, clamped at its foot; linear triangles on an nx x ny grid.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          x_centre:
+            $ref: "#/$defs/positive_number"
+            default: 2.0
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 0.6
+          nx:
+            type: integer
+            minimum: 1
+            default: 8
+          ny:
+            type: integer
+            minimum: 1
+            default: 24
+          density:
+            $ref: "#/$defs/positive_number"
+            default: 100.0
+          youngs_modulus:
+            $ref: "#/$defs/positive_number"
+            default: 1.0e+4
+          poisson_ratio:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 0.5
+            default: 0.3
+          contact:
+            description: Penalty contact between fragments (needs fracture to matter).
+            type: boolean
+            default: false
+          fracture:
+            description: Joints may break (off in the paper's case 1).
+            type: boolean
+            default: false
+          joints:
+            $ref: "#/$defs/joint_law"
+            default: {penalty: 1.0e+5, tensile_strength: 50.0, cohesion: 100.0,
+                      friction_angle_deg: 30.0, fracture_energy: 1.0, softening: calibrated}
+      coupling:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          relaxation_time:
+            description: Brinkman relaxation time eta of the immersed-body source.
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-4
+          samples:
+            description: Sample points per cell and direction for the solid fraction.
+            type: integer
+            minimum: 1
+            default: 4
+          seal:
+            description: >-
+              Close the faces between cells the solid covers completely (no seepage
+              through the body; rombench.fom.coupling.immersed).
+            type: boolean
+            default: false
+          margin:
+            description: >-
+              Coverage tolerance in sample spacings: a sample this close to a triangle is
+              in it, so joints open to the gas only beyond twice that gap.
+            type: number
+            minimum: 0
+            maximum: 0.5
+            default: 0.25
+          solid_safety:
+            description: >-
+              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.3
+      scheme:
+        $ref: "#/$defs/flow_scheme"
+        default: {}
+      time:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          t_end:
+            $ref: "#/$defs/positive_number"
+            default: 0.8
+          output_interval:
+            description: Snapshots at t = 0, dt_out, 2 dt_out, ... t_end.
+            $ref: "#/$defs/positive_number"
+            default: 0.001
+      nirom:
+        $ref: "#/$defs/nirom_section"
+        default:
+          stride: 4
+          cases:
+            1a: {centering: mean, modes: [12, 18, 30]}
+            1b: {centering: nomean, modes: [12, 18, 30]}
+            1c: {centering: meanlast, modes: [12, 18, 30]}
+      figure_times:
+        description: Times of the field figure (paper Figs. 4-5 at 0.3 and 0.8).
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [0.3, 0.8]
+
+  static_pod:
+    description: POD of the displacement snapshots ([GROM] eqs. 4-5 and 17).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      method:
+        enum: [svd, snapshots]
+        default: svd
+      max_modes:
+        type: integer
+        minimum: 1
+        default: 100
+      ric_level:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.9999
+
+  static_grom:
+    description: Linearized G-ROM ([GROM] eq. 8), basis sizes 1..max_basis.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_basis:
+        type: integer
+        minimum: 1
+        default: 100
+      loads:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [consistent, external]
+        default: [consistent, external]
+      timing_snapshots:
+        description: Snapshots on which the online time of every basis size is measured.
+        type: integer
+        minimum: 1
+        default: 3
+      timing_repeats:
+        type: integer
+        minimum: 1
+        default: 3
+      table_basis_sizes:
+        description: >-
+          The G-ROM basis sizes of Table 2, each at most max_basis; null: the paper's
+          (1, 11, 100) that are at most max_basis, and max_basis.
+        type: [array, "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: null
+
+  static_ml:
+    description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      architectures:
+        description: "[width LS, depth ND] of every ML network."
+        type: array
+        minItems: 1
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: integer
+            minimum: 1
+        default: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
+      podml_architecture:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: integer
+          minimum: 1
+        default: [128, 2]
+      podml_max_basis:
+        type: integer
+        minimum: 1
+        default: 100
+      podml_table_basis_sizes:
+        description: >-
+          The POD-ML basis sizes of Table 2, each at most podml_max_basis; null: the paper's
+          11 if it is at most podml_max_basis, else podml_max_basis.
+        type: [array, "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: null
+      timing_repeats:
+        description: Repeats of the timed online prediction (the median is kept).
+        type: integer
+        minimum: 1
+        default: 5
+      epochs:
+        type: integer
+        minimum: 1
+        default: 1024
+      learning_rate:
+        $ref: "#/$defs/positive_number"
+        default: 0.001
+      folds:
+        type: integer
+        minimum: 2
+        default: 10
+      seed:
+        type: integer
+        minimum: 0
+        default: 0
+      dtype:
+        enum: [float32, float64]
+        default: float32
+
+  spring_chain:
+    description: >-
+      The toy static scene of README "How to add a scene" (rombench.fom.scenes.spring_chain):
+      n springs in series, node 0 held, a force at the last node; spring j has stiffness
+      k0 (1 + a s_j + b s_j^2) at its midpoint s_j, (a, b) a parameter set. Closed form:
+      u_i = P sum_{j <= i} 1 / k_j.
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, grom, ml, podml]
+        default: [pod, grom, ml, podml]
+      n_springs:
+        type: integer
+        minimum: 1
+        default: 40
+      stiffness:
+        description: k0 (N/m).
+        $ref: "#/$defs/positive_number"
+        default: 2.0
+      parameter_sets:
+        description: "(a, b) of the stiffness profile, per named set."
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: number
+        default:
+          s1: [0.0, 0.0]
+          s2: [1.0, 0.0]
+          s3: [0.0, 2.0]
+          s4: [-0.5, 1.0]
+          s5: [2.0, -1.0]
+          s6: [0.5, 0.5]
+      loads:
+        description: End forces P (N) of every parameter set, strictly increasing.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
+      pod:
+        $ref: "#/$defs/static_pod"
+        default: {}
+      grom:
+        $ref: "#/$defs/static_grom"
+        default: {}
+      ml:
+        $ref: "#/$defs/static_ml"
+        default: {}
+
+  torn_spheroid:
+    description: >-
+      Inflation of a torn hollow prolate spheroid, HGO material ([GROM], STUDY.md scene
+      torn_spheroid).
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        description: Reduction methods run on this scene (only those that have rules).
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, grom, ml, podml]
+        default: [pod, grom, ml, podml]
+
+      geometry:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          axial_semi_axis_mm:
+            $ref: "#/$defs/positive_number"
+            default: 10.0
+          equatorial_semi_axis_mm:
+            $ref: "#/$defs/positive_number"
+            default: 4.5
+          wall_thickness_mm:
+            $ref: "#/$defs/positive_number"
+            default: 0.6
+          truncation:
+            description: Ends cut at +-truncation * axial semi-axis.
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.8
+          tear_length_mm:
+            $ref: "#/$defs/positive_number"
+            default: 5.0
+          tear_width_mm:
+            description: Hoop width of the tear at mid-span; 0 means an intact wall.
+            type: number
+            minimum: 0
+            default: 1.08
+
+      mesh:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          h_mm:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          cell_type:
+            enum: [hexahedron20, hexahedron27]
+            default: hexahedron20
+          layers:
+            description: Elements through the wall thickness.
+            type: integer
+            minimum: 1
+            default: 1
+          intorder:
+            description: Quadrature order (4 gives 27 points per hexahedron, like C3D20).
+            type: integer
+            minimum: 2
+            maximum: 8
+            default: 4
+
+      material:
+        description: Compressible HGO, Abaqus form (STUDY.md); MPa, MPa^-1.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          C10_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 0.006
+          k1_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 15.0
+          k2:
+            type: number
+            minimum: 0
+            default: 15.0
+          D_per_mpa:
+            $ref: "#/$defs/positive_number"
+            default: 0.05
+          kappa:
+            description: Fibre dispersion, 0 (aligned) to 1/3 (isotropic).
+            type: number
+            minimum: 0
+            maximum: 0.3333333333333333
+            default: 0.25
+
+      parameter_sets:
+        description: >-
+          Fibre angles (beta_d, beta_m, beta_p) in degrees, measured from the hoop
+          direction, for the distal, mid and proximal thirds.
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^mu[0-9]+$"
+        additionalProperties:
+          type: array
+          minItems: 3
+          maxItems: 3
+          items:
+            type: number
+            minimum: 0
+            maximum: 90
+        default:
+          mu1: [35, 35, 55]
+          mu2: [35, 35, 65]
+          mu3: [25, 25, 65]
+          mu4: [35, 25, 55]
+          mu5: [25, 35, 55]
+          mu6: [35, 25, 65]
+          mu7: [25, 35, 65]
+          mu8: [25, 25, 55]
+
+      pressures_kpa:
+        description: Luminal pressures of the load continuation, strictly increasing.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [2.5, 5.0, 7.5, 10.0, 12.5, 15.0, 17.5, 20.0, 22.5, 25.0,
+                  27.5, 30.0, 32.5, 35.0, 37.5, 40.0, 42.5, 45.0, 47.5, 50.0,
+                  52.5, 55.0, 57.5, 60.0, 62.5, 65.0, 67.5, 70.0, 72.5, 75.0]
+
+      newton:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          rtol:
+            description: Residual norm relative to the first iterate's.
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-10
+          max_iterations:
+            type: integer
+            minimum: 1
+            default: 30
+          max_bisections:
+            description: Load-step halvings allowed when Newton fails.
+            type: integer
+            minimum: 0
+            default: 8
+          line_search:
+            type: boolean
+            default: true
+
+      mesh_convergence:
+        description: Paper Fig. 2 - one parameter set at one pressure on a sequence of meshes.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          parameter_set:
+            type: string
+            pattern: "^mu[0-9]+$"
+            default: mu1
+          pressure_kpa:
+            $ref: "#/$defs/positive_number"
+            default: 75.0
+          h_mm:
+            type: array
+            minItems: 2
+            items:
+              $ref: "#/$defs/positive_number"
+            default: [2.0, 1.8, 1.6, 1.4, 1.2, 1.0]
+      pod:
+        $ref: "#/$defs/static_pod"
+        default: {}
+      grom:
+        $ref: "#/$defs/static_grom"
+        default: {}
+      ml:
+        $ref: "#/$defs/static_ml"
+        default: {}
+      nodal_error:
+        description: >-
+          Paper Fig. 9 - nodal error of G-ROM, ML and POD-ML on the deformed surface, for the
+          first parameter set (the paper's mu1) at the given pressures.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          pressures_kpa:
+            description: Pressures of the snapshots shown; each must be in pressures_kpa.
+            type: array
+            minItems: 1
+            items:
+              $ref: "#/$defs/positive_number"
+            default: [2.5, 55.0]
+          basis_size:
+            description: l of the G-ROM and POD-ML shown (paper 11).
+            type: integer
+            minimum: 1
+            default: 11
+          ml_architecture:
+            description: "[LS, ND] of the ML network shown (paper [128, 2]); one of ml.architectures."
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: integer
+              minimum: 1
+            default: [128, 2]
+
+  blasting:
+    description: >-
+      [NIROM] case 2: a borehole of explosive gas in a rock block that fractures (SI units;
+      STUDY.md scene blasting). One FOM run per explosive pressure in `runs`.
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum: [pod, nirom]
+        default: [pod, nirom]
+      domain:
+        description: The gas box (m); the rock block is centred in it.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width:
+            $ref: "#/$defs/positive_number"
+            default: 3.0
+          height:
+            $ref: "#/$defs/positive_number"
+            default: 3.0
+      grid:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx:
+            type: integer
+            minimum: 4
+            default: 220
+          ny:
+            type: integer
+            minimum: 4
+            default: 220
+      gas:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          gamma:
+            type: number
+            exclusiveMinimum: 1
+            default: 1.4
+          gas_constant:
+            $ref: "#/$defs/positive_number"
+            default: 287.05
+          viscosity:
+            type: number
+            minimum: 0
+            default: 0.1
+          prandtl:
+            $ref: "#/$defs/positive_number"
+            default: 0.72
+      ambient:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          pressure:
+            $ref: "#/$defs/positive_number"
+            default: 101325.0
+          temperature:
+            $ref: "#/$defs/positive_number"
+            default: 273.15
+      borehole:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          radius:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          temperature:
+            $ref: "#/$defs/positive_number"
+            default: 1000.0
+      runs:
+        description: >-
+          Run name -> explosive pressure in MPa. `base` is cases 2a/2b (1e9 Pa); the others
+          are the parametric family of case 2c.
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^[a-z][a-z0-9_]*$"
+        additionalProperties:
+          $ref: "#/$defs/positive_number"
+        default: {base: 1000.0, train_328: 328.0, train_387: 387.45, train_672: 671.58,
+                  train_723: 723.24, test_465: 464.95}
+      training_runs:
+        description: The runs case 2c trains on (the others are unseen).
+        type: array
+        items:
+          type: string
+        default: [train_328, train_387, train_672, train_723]
+      test_runs:
+        description: The unseen runs of case 2c.
+        type: array
+        items:
+          type: string
+        default: [test_465]
+      figure_run:
+        description: The run whose fields the FOM figure shows (cases 2a/2b by default).
+        type: string
+        default: base
+      boundaries:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          left:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          right:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          bottom:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+          top:
+            $ref: "#/$defs/boundary_kind"
+            default: open
+      rock:
+        description: The block, an O-grid of n_around x n_radial x 2 triangles around the borehole.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          half_width:
+            $ref: "#/$defs/positive_number"
+            default: 1.0
+          n_around:
+            type: integer
+            minimum: 8
+            multipleOf: 4
+            default: 180
+          n_radial:
+            type: integer
+            minimum: 1
+            default: 45
+          density:
+            $ref: "#/$defs/positive_number"
+            default: 2340.0
+          youngs_modulus:
+            $ref: "#/$defs/positive_number"
+            default: 2.65e+10
+          poisson_ratio:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 0.5
+            default: 0.25
+          contact:
+            description: >-
+              Penalty contact between fragments (node in triangle; rombench.fom.fdem.contact_forces).
+            type: boolean
+            default: true
+          fracture:
+            type: boolean
+            default: true
+          held_outer_edge:
+            description: >-
+              Hold the block's outer edge (ours: it stands for the surrounding rock mass;
+              free, the 1 GPa borehole throws the shattered block out of the gas box).
+            type: boolean
+            default: true
+          joints:
+            $ref: "#/$defs/joint_law"
+            default: {penalty: 2.0e+10, tensile_strength: 4.0e+6, cohesion: 1.4e+7,
+                      friction_angle_deg: 30.0, fracture_energy: 20.0, softening: calibrated}
+      coupling:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          relaxation_time:
+            description: >-
+              Brinkman eta (s), about 2 gas steps; 1e-6 s inverts the borehole's triangles
+              (the exchange of part-covered cells lands on few nodes).
+            $ref: "#/$defs/positive_number"
+            default: 1.0e-5
+          samples:
+            type: integer
+            minimum: 1
+            default: 3
+          seal:
+            description: >-
+              Close the faces between fully covered cells (see immersed_wall). Off: with
+              fracture on, every joint is open within about 1 ms at 1e9 Pa, and at that
+              pressure with seal on a borehole triangle inverted on a reduced block.
+            type: boolean
+            default: false
+          margin:
+            description: >-
+              Coverage tolerance in sample spacings: a sample this close to a triangle is
+              in it, so joints open to the gas only beyond twice that gap.
+            type: number
+            minimum: 0
+            maximum: 0.5
+            default: 0.25
+          solid_safety:
+            description: >-
+              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step); at 0.3 fast fragments near the borehole crossed a triangle in a few sub-steps and the contact inverted triangles on a reduced block.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.1
+      scheme:
+        $ref: "#/$defs/flow_scheme"
+        default: {}
+      time:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          t_end:
+            $ref: "#/$defs/positive_number"
+            default: 0.2
+          output_interval:
+            $ref: "#/$defs/positive_number"
+            default: 8.0e-4
+      nirom:
+        $ref: "#/$defs/nirom_section"
+        default:
+          cases:
+            2a: {centering: mean, modes: [100]}
+            2b: {centering: nomean, modes: [6, 12, 50]}
+            2c: {centering: nomean, modes: [24], train: [train_328, train_387, train_672, train_723],
+                 predict: test_465, figure_times: [0.12]}
+          probe: [1.5, 1.6333]
+          pod_cost: {modes: [6, 12, 50]}
+      figure_times:
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [0.04, 0.16]

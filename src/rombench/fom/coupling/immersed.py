@@ -1,0 +1,274 @@
+"""Immersed-body coupling of the FEMDEM solid and the finite-volume gas ([NIROM] sec. 2.3).
+
+The solid lives on its own triangle mesh; the gas sees it through three fields on the
+fluid grid, taken from the solid's current geometry (the velocity after every step, the
+coverage whenever the solid has moved by a fraction of a sample spacing or a joint broke):
+
+- solid volume fraction ``b`` of each cell, from ``S x S`` sample points per cell tested
+  against the (exploded, possibly cracked) triangles; a point on an opened crack is gas;
+- solid velocity ``u_s``, the mean over a cell's covered samples of the triangles'
+  linearly interpolated nodal velocities;
+- a Brinkman momentum source ([NIROM] eqs. 6, 7 and 11 are of this kind; STUDY.md
+  appendix) ``s = b rho (u_s - u) / eta``, integrated exactly over a step for the pair of
+  the cell's gas and the solid in it (:func:`brinkman`; stable for any relaxation time
+  ``eta`` and any ratio of gas to solid mass). The momentum given to the gas,
+  ``dM = rho (u_new - u)`` per unit volume, is taken from the solid: ``-dM`` times the
+  cell area is split equally over the cell's covered samples and passed to the nodes
+  with the samples' barycentric weights, so gas + solid momentum is conserved to
+  round-off. The gas energy changes by minus the kinetic energy the solid in the cell
+  gains, so the kinetic energy the exchange dissipates stays in the gas as heat and the
+  source never makes a pressure negative.
+
+Relaxation alone leaves the body porous: a pressure difference ``dp`` across it drives a
+Darcy-like seepage of speed about ``eta dp / (rho dx)`` (a 1 GPa borehole empties through
+0.8 m of rock in milliseconds). With ``seal=True`` the faces between two cells the solid
+covers completely (every sample covered) carry no flux at all (:func:`rombench.fom.gas.euler.rhs`):
+the body is impermeable at the grid's resolution and gas reaches its inside only through
+part-covered cells, i.e. where it is within a cell of a surface or of an opened crack.
+The pressure still acts on the body: the gas of a surface cell, pushed toward the closed
+face, is stopped by the relaxation, whose reaction is the surface force. This is the
+zero-porosity limit of the porous-continuity cure of Liu and Vasilyev (2007), taken on
+faces so that it costs no time-step reduction (their finite porosity raises the wave
+speed inside the body by ``1 / sqrt(phi)``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rombench.fom import fdem
+from rombench.fom.gas import euler as eu
+from rombench.fom.gas.euler import Grid
+
+
+@dataclass(frozen=True)
+class Coverage:
+    """Which sample points of the fluid grid lie in which solid triangle."""
+
+    fraction: np.ndarray  # (ny, nx) solid volume fraction b
+    cell: np.ndarray  # (k,) flat cell index of each covered sample
+    triangle: np.ndarray  # (k,) triangle that covers it
+    weights: np.ndarray  # (k, 3) barycentric weights of the triangle's nodes
+    count: np.ndarray  # (ny * nx,) covered samples per cell
+
+
+def coverage(x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy",
+             margin: float = 0.0) -> Coverage:
+    """Rasterize triangles ``x[3 t : 3 t + 3]`` (exploded node positions) on the grid.
+
+    Sample ``(p, q)`` of the fine lattice sits at ``x0 + (p + 1/2) dx / S``; a sample inside
+    two triangles (a shared edge, contact overlap) counts once, for the lower triangle index.
+    A sample within distance ``margin`` of a triangle counts as inside it (weights clipped
+    to the triangle): joints opened by less than ``2 margin`` stay closed to the gas.
+    """
+    S = samples
+    ds_x, ds_y = grid.dx / S, grid.dy / S
+    nsx, nsy = grid.nx * S, grid.ny * S
+    if backend == "numba":
+        from rombench.fom.fdem import kernels as fdem_kernels
+
+        sample, tri, w = fdem_kernels.coverage_samples(x, grid.x0, grid.y0, ds_x, ds_y, nsx, nsy,
+                                                       margin)
+        return _coverage_from_samples(sample, tri, w, grid, S)
+    P = x.reshape(-1, 3, 2)
+    lo, hi = P.min(axis=1) - margin, P.max(axis=1) + margin
+    p0 = np.ceil((lo[:, 0] - grid.x0) / ds_x - 0.5).astype(int)
+    q0 = np.ceil((lo[:, 1] - grid.y0) / ds_y - 0.5).astype(int)
+    p1 = np.floor((hi[:, 0] - grid.x0) / ds_x - 0.5).astype(int)
+    q1 = np.floor((hi[:, 1] - grid.y0) / ds_y - 0.5).astype(int)
+    wx, wy = int(max(0, (p1 - p0).max()) + 1), int(max(0, (q1 - q0).max()) + 1)
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    # barycentric l_i >= -tol_i puts a point up to ``margin`` beyond the edge opposite node i
+    tol = margin * np.stack([np.hypot(*(e2 - e1).T), np.hypot(*e2.T), np.hypot(*e1.T)], 1) \
+        / np.abs(det)[:, None]
+    tri_all = np.arange(P.shape[0])
+    found_sample, found_tri, found_w = [], [], []
+    for a in range(wx):
+        for b in range(wy):
+            p, q = p0 + a, q0 + b
+            ok = (p <= p1) & (q <= q1) & (p >= 0) & (q >= 0) & (p < nsx) & (q < nsy)
+            if not ok.any():
+                continue
+            t = tri_all[ok]
+            px = grid.x0 + (p[ok] + 0.5) * ds_x - P[t, 0, 0]
+            py = grid.y0 + (q[ok] + 0.5) * ds_y - P[t, 0, 1]
+            l1 = (px * e2[t, 1] - py * e2[t, 0]) / det[t]
+            l2 = (e1[t, 0] * py - e1[t, 1] * px) / det[t]
+            lam = np.stack([1 - l1 - l2, l1, l2], 1)
+            inside = np.all(lam >= -tol[t], axis=1)
+            lam = np.maximum(lam[inside], 0.0)
+            found_sample.append(q[ok][inside] * nsx + p[ok][inside])
+            found_tri.append(t[inside])
+            found_w.append(lam / lam.sum(axis=1, keepdims=True))
+    if found_sample:
+        sample = np.concatenate(found_sample)
+        tri = np.concatenate(found_tri)
+        w = np.concatenate(found_w)
+        order = np.lexsort((tri, sample))  # by sample, then triangle: the lowest index first
+        sample, tri, w = sample[order], tri[order], w[order]
+        sample, first = np.unique(sample, return_index=True)
+        tri, w = tri[first], w[first]
+    else:
+        sample, tri, w = np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3))
+    return _coverage_from_samples(sample, tri, w, grid, S)
+
+
+def _coverage_from_samples(sample, tri, w, grid: Grid, S: int) -> Coverage:
+    sq, sp = np.divmod(sample, grid.nx * S)
+    cell = (sq // S) * grid.nx + sp // S
+    count = np.bincount(cell, minlength=grid.nx * grid.ny)
+    return Coverage(fraction=(count / S**2).reshape(grid.ny, grid.nx), cell=cell, triangle=tri,
+                    weights=w, count=count)
+
+
+def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid, backend: str = "numpy") -> np.ndarray:
+    """Mean solid velocity over each cell's covered samples: (2, ny, nx), 0 where none."""
+    if backend == "numba":
+        from rombench.fom.fdem import kernels as fdem_kernels
+
+        out = fdem_kernels.sample_velocity_sum(cov.cell, cov.triangle, cov.weights, v,
+                                               grid.nx * grid.ny).T
+    else:
+        nodes = 3 * cov.triangle[:, None] + np.arange(3)
+        vs = np.einsum("ka,kad->kd", cov.weights, v[nodes])
+        out = np.zeros((2, grid.nx * grid.ny))
+        for d in range(2):
+            out[d] = np.bincount(cov.cell, weights=vs[:, d], minlength=grid.nx * grid.ny)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(cov.count > 0, out / cov.count, 0.0)
+    return out.reshape(2, grid.ny, grid.nx)
+
+
+def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int, backend: str = "numpy"
+               ) -> np.ndarray:
+    """Nodal impulses (n_nodes, 2) from per-cell impulses (2, ny, nx): each cell's share
+    is split equally over its covered samples, then by barycentric weights."""
+    flat = impulse.reshape(2, -1)
+    if backend == "numba":
+        from rombench.fom.fdem import kernels as fdem_kernels
+
+        return fdem_kernels.distribute_samples(cov.cell, cov.triangle, cov.weights, cov.count,
+                                               np.ascontiguousarray(flat), n_nodes)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        per_sample = (flat[:, cov.cell] / cov.count[cov.cell]).T  # (k, 2)
+    out = np.zeros((n_nodes, 2))
+    nodes = 3 * cov.triangle[:, None] + np.arange(3)
+    np.add.at(out, nodes.ravel(), (cov.weights[:, :, None] * per_sample[:, None, :]).reshape(-1, 2))
+    return out
+
+
+def brinkman(U: np.ndarray, fraction: np.ndarray, us: np.ndarray, dt: float, eta: float,
+             solid_density: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Exact relaxation of the gas velocity toward the solid's where ``fraction > 0``.
+
+    Per cell, the gas (density ``rho``, velocity ``u``) and the solid in it (density
+    ``rho_s b``, velocity ``u_s``) exchange momentum at the rate ``b rho (u - u_s) / eta``,
+    solved exactly for the pair: the relative velocity decays by
+    ``a = exp(-b dt (1 + r) / eta)``, ``r = rho / (rho_s b)``, about the pair's common
+    velocity ``(r u + u_s) / (1 + r)``. Taking the solid's inertia into the exchange keeps
+    it stable when a cell's gas outweighs the solid in it (a light fragment in a dense
+    jet: the explicit one-sided form, ``r = 0``, overshoots by ``1 + r`` per step).
+    ``solid_density=None`` is the infinitely heavy solid, ``u <- u_s + (u - u_s) exp(-b dt / eta)``.
+
+    The gas energy changes by minus the solid's kinetic energy gain, ``dM . u_s - r rho |du|^2 / 2``
+    per unit volume, so the pair's loss of kinetic energy stays in the gas as heat.
+    Returns the new state and the momentum per unit volume given to the gas (2, ny, nx).
+    """
+    rho = U[0]
+    u = U[1:3] / rho
+    covered = fraction > 0
+    if solid_density is None:
+        r = np.zeros_like(rho)
+    else:
+        r = np.where(covered, rho / (solid_density * np.where(covered, fraction, 1.0)), 0.0)
+    a = np.exp(-fraction * (1.0 + r) * dt / eta)
+    u_new = (r * u + us) / (1.0 + r) + a / (1.0 + r) * (u - us)
+    du = u_new - u
+    dM = rho * du
+    out = U.copy()
+    out[1:3] = rho * u_new
+    out[3] = U[3] + np.sum(dM * us, axis=0) - 0.5 * r * rho * np.sum(du**2, axis=0)
+    return out, dM
+
+
+class Coupling:
+    """The solid as a source of the gas: called by :func:`rombench.fom.gas.euler.advance`
+    after every accepted gas step of size ``dt`` (Lie splitting).
+
+    Each call relaxes the gas toward the solid velocity (with the coverage of the solid at
+    the start of the step), advances the solid over ``dt`` in ``ceil(dt / dt_solid)``
+    central-difference substeps under the reaction force, and updates the solid velocity
+    on the grid. With ``seal``, :attr:`sealed_faces` closes the faces between fully
+    covered cells (module docstring); ``margin`` (in sample spacings) is the coverage's
+    tolerance (:func:`coverage`), so that joints opened elastically by a fraction of a
+    millimetre do not open a row of samples that happens to lie on them. The coverage itself is recomputed when a node has moved by more than
+    ``refresh_tolerance`` times the sample spacing since it was last computed, or a joint broke (a
+    finer update could not change which samples are covered by more than that).
+    """
+
+    def __init__(self, solid: fdem.FDEMSolid, grid: Grid, relaxation_time: float,
+                 samples: int = 4, seal: bool = False, margin: float = 0.0,
+                 solid_safety: float = 0.3, refresh_tolerance: float = 0.25) -> None:
+        if not relaxation_time > 0:
+            raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
+        self.solid, self.grid, self.eta, self.samples = solid, grid, relaxation_time, samples
+        self.seal = seal
+        self.margin = margin * min(grid.dx, grid.dy) / samples
+        self.dt_solid = fdem.stable_time_step(solid, solid_safety)
+        self.tolerance = refresh_tolerance * min(grid.dx, grid.dy) / samples
+        self.substeps = 0
+        self.coverage_updates = 0
+        self.escaped = np.zeros(solid.n_triangles, bool)
+        self._update_coverage()
+        self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
+
+    def _update_coverage(self) -> None:
+        self.cov = coverage(self.solid.x, self.grid, self.samples, self.solid.backend,
+                            self.margin)
+        self.sealed_faces = eu.sealed_faces(self.cov.fraction >= 1.0) if self.seal else None
+        self._x_cov = self.solid.x.copy()
+        self._n_broken = int(np.count_nonzero(self.solid.broken))
+        self.coverage_updates += 1
+
+    def refresh(self) -> None:
+        moved = np.abs(self.solid.x - self._x_cov).max()
+        if moved > self.tolerance or np.count_nonzero(self.solid.broken) != self._n_broken:
+            self._update_coverage()
+        self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
+
+    @property
+    def fraction(self) -> np.ndarray:
+        return self.cov.fraction
+
+    def __call__(self, U: np.ndarray, t: float, dt: float) -> np.ndarray:
+        U_new, dM = brinkman(U, self.cov.fraction, self.us, dt, self.eta,
+                             self.solid.material.density)
+        reaction = -distribute(self.cov, dM * self.grid.cell_area, self.solid.x.shape[0],
+                               self.solid.backend)
+        n_sub = max(1, math.ceil(dt / self.dt_solid))
+        force = reaction / dt
+        for _ in range(n_sub):
+            fdem.step(self.solid, dt / n_sub, force)
+        self.substeps += n_sub
+        self._retire_escaped()
+        self.refresh()
+        return U_new
+
+    def _retire_escaped(self) -> None:
+        """Hold still the triangles whose centroid has left the gas box by a cell: no gas
+        acts on them any more, and a free spinning fragment would otherwise outrun the
+        explicit solid step (their kinetic energy leaves the model; :attr:`escaped`)."""
+        g = self.grid
+        c = self.solid.x.reshape(-1, 3, 2).mean(axis=1)
+        out = ((c[:, 0] < g.x0 - g.dx) | (c[:, 0] > g.x1 + g.dx)
+               | (c[:, 1] < g.y0 - g.dy) | (c[:, 1] > g.y1 + g.dy))
+        new = out & ~self.escaped
+        if new.any():
+            nodes = (3 * np.flatnonzero(new)[:, None] + np.arange(3)).ravel()
+            self.escaped |= new
+            self.solid.fixed[nodes] = True
+            self.solid.v[nodes] = 0.0

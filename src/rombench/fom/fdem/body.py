@@ -1,0 +1,430 @@
+"""Combined finite-discrete element solid (FEMDEM, [NIROM] sec. 2.4 and Algorithm 1).
+
+The solid is a mesh of linear triangles whose nodes are *not* shared: each triangle has its
+own three nodes, and every interior edge of the original mesh carries a 4-noded joint
+element that ties the two copies of the edge together (Munjiza's combined single and
+smeared crack model). Before failure the joints are stiff penalty springs, so the body
+behaves as a continuum; a joint whose damage reaches 1 breaks, and the edge becomes two free
+surfaces (with a frictionless contact penalty against interpenetration).
+
+- Triangles: plane strain, compressible neo-Hookean (Lame constants of E and nu), so that
+  rigid rotations of fragments carry no stress and a crushed triangle stiffens (St.
+  Venant-Kirchhoff softens in compression and let boundary triangles of the blast
+  invert); in the small-strain limit the
+  nodal forces are ``-K u`` with K the linear-elastic stiffness (checked against
+  scikit-fem's in the tests). Lumped mass ``rho A / 3`` per node.
+- Joints: opening ``o`` and sliding ``s`` of the two edge copies at the edge's end points,
+  normal stress (STUDY.md appendix; Munjiza, "The combined finite-discrete element
+  method", 2004, ch. 7) ``sigma = 2 o f_t / o_p`` for ``o < 0`` (contact penalty),
+  ``(2 o/o_p - (o/o_p)^2) z f_t`` for ``o <= o_p``, ``z f_t`` beyond, with
+  ``o_p = 2 h f_t / p``; shear the same with ``s``, ``s_p = 2 h f_s / p`` and the
+  Mohr-Coulomb shear strength ``f_s = c - sigma tan(phi)`` for ``sigma < 0`` and ``c``
+  otherwise ([NIROM] eq. 12, with the tension cut-off ``sigma <= f_t`` built into the
+  normal law); damage ``D = sqrt(<(o - o_p)/o_t>^2 + <(|s| - s_p)/s_t>^2)``, irreversible,
+  softening factor ``z(D)`` with ``a = 0.63, b = 1.8, c = 6``.
+- Softening lengths: ``published`` uses ``o_t = max(2 o_p, 3 G_f / f_t)`` (and ``s_t`` alike)
+  as written, whose softening branch dissipates ``3 * 0.3863 = 1.159 G_f`` per unit crack
+  length; ``calibrated`` (our default) uses ``G_f / (f_t int_0^1 z)`` so that it dissipates
+  exactly ``G_f`` (both floored at ``2 o_p``).
+- Time: explicit central differences (velocities at half steps).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rombench.errors import SolidStateError
+from rombench.fom.fdem.laws import (
+    CONTACT_DAMPING,
+    JointLaw,
+    joint_stresses,
+)
+
+
+@dataclass(frozen=True)
+class SolidMaterial:
+    """Linear-elastic constants of the triangles (plane strain) and their density."""
+
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not (self.density > 0 and self.youngs_modulus > 0 and -1 < self.poisson_ratio < 0.5):
+            raise ValueError(f"invalid solid material {self}")
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        E, nu = self.youngs_modulus, self.poisson_ratio
+        return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+    @property
+    def p_wave_speed(self) -> float:
+        lam, mu = self.lame
+        return float(np.sqrt((lam + 2 * mu) / self.density))
+
+
+# ----------------------------------------------------------------------------- meshes
+
+
+@dataclass(frozen=True)
+class TriMesh:
+    """A conforming triangle mesh: points (n, 2) and counter-clockwise triangles (nt, 3)."""
+
+    points: np.ndarray
+    triangles: np.ndarray
+
+    def __post_init__(self) -> None:
+        area = triangle_areas(self.points, self.triangles)
+        if np.any(area <= 0):
+            raise ValueError(f"{int(np.sum(area <= 0))} triangles are degenerate or clockwise")
+
+
+def triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    p = points[triangles]
+    d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    return 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+
+
+def counter_clockwise(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """``triangles`` with the clockwise ones reordered to run counter-clockwise."""
+    out = triangles.copy()
+    cw = triangle_areas(points, triangles) < 0
+    out[cw] = out[cw][:, [0, 2, 1]]
+    return out
+
+
+def rectangle_mesh(x0: float, x1: float, y0: float, y1: float, nx: int, ny: int) -> TriMesh:
+    """Structured triangulation of a rectangle, diagonals alternating (no bias)."""
+    x, y = np.linspace(x0, x1, nx + 1), np.linspace(y0, y1, ny + 1)
+    P = np.stack(np.meshgrid(x, y), -1).reshape(-1, 2)
+    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    tris = []
+    for j in range(ny):
+        for i in range(nx):
+            a, b, c, d = idx[j, i], idx[j, i + 1], idx[j + 1, i + 1], idx[j + 1, i]
+            tris += [[a, b, c], [a, c, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, c, d]]
+    return TriMesh(P, np.array(tris))
+
+
+def square_with_hole_mesh(half_width: float, radius: float, n_around: int, n_radial: int,
+                          centre: tuple[float, float] = (0.0, 0.0)) -> TriMesh:
+    """O-grid triangulation of a square ``[-w, w]^2`` with a central circular hole.
+
+    Rings blend linearly from the circle to the square at the same polar angle; the radial
+    spacing grows geometrically so that cells stay near square.
+    """
+    if n_around % 4:
+        raise ValueError("n_around must be a multiple of 4 (corners on grid lines)")
+    theta = 2 * np.pi * np.arange(n_around) / n_around
+    circle = radius * np.stack([np.cos(theta), np.sin(theta)], -1)
+    c, s = np.cos(theta), np.sin(theta)
+    square = half_width * np.stack([c, s], -1) / np.maximum(np.abs(c), np.abs(s))[:, None]
+    ratio = (np.linalg.norm(square, axis=1).mean() / radius) ** (1.0 / n_radial)
+    t = (ratio ** np.arange(n_radial + 1) - 1.0) / (ratio**n_radial - 1.0)
+    P = (circle[None] * (1 - t)[:, None, None] + square[None] * t[:, None, None]).reshape(-1, 2)
+    idx = np.arange((n_radial + 1) * n_around).reshape(n_radial + 1, n_around)
+    tris = []
+    for j in range(n_radial):
+        for i in range(n_around):
+            k = (i + 1) % n_around
+            a, b, cc, d = idx[j, i], idx[j, k], idx[j + 1, k], idx[j + 1, i]
+            tris += [[a, b, cc], [a, cc, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, cc, d]]
+    return TriMesh(P + np.asarray(centre), counter_clockwise(P, np.array(tris)))
+
+
+def interior_edges(triangles: np.ndarray) -> np.ndarray:
+    """Edges shared by two triangles: rows ``(t1, e1, t2, e2)``, ``e`` the local edge
+    (edge ``e`` joins local nodes ``e`` and ``(e + 1) % 3``)."""
+    nt = triangles.shape[0]
+    a = triangles
+    b = np.roll(triangles, -1, axis=1)
+    key = np.sort(np.stack([a, b], -1), axis=-1).reshape(-1, 2)
+    owner = np.repeat(np.arange(nt), 3)
+    local = np.tile(np.arange(3), nt)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    k = key[order]
+    same = np.all(k[1:] == k[:-1], axis=1)
+    i = np.flatnonzero(same)
+    first, second = order[i], order[i + 1]
+    return np.stack([owner[first], local[first], owner[second], local[second]], 1)
+
+
+# ----------------------------------------------------------------------------- the solid
+
+
+@dataclass
+class FDEMSolid:
+    """State and precomputed geometry of a FEMDEM solid (exploded triangles + joints)."""
+
+    X: np.ndarray  # (3 nt, 2) reference positions of the exploded nodes
+    x: np.ndarray  # current positions
+    v: np.ndarray  # velocities (at the last half step)
+    mass: np.ndarray  # (3 nt,) lumped nodal mass
+    fixed: np.ndarray  # (3 nt,) bool: nodes held at zero velocity
+    Dm_inv: np.ndarray  # (nt, 2, 2) inverse reference edge matrices
+    area0: np.ndarray  # (nt,)
+    joints: np.ndarray  # (nj, 4) nodes a1, b1, a2, b2 (a1, a2 copies of one point)
+    joint_h: np.ndarray  # (nj,) element size of the joint's two triangles
+    joint_sign: np.ndarray  # (nj,) +-1: normal n = sign * R90 t points from side 1 to 2
+    damage: np.ndarray  # (nj, 2) irreversible damage at the two ends
+    material: SolidMaterial
+    law: JointLaw
+    breakable: bool  # False: joints are linear penalty springs p/h that never break
+    backend: str = "numpy"  # "numba": the compiled forces of rombench.fom.fdem.kernels
+    contact: bool = False  # node-to-triangle penalty between fragments (contact_forces)
+    touching: np.ndarray | None = None  # (nt, k) triangles sharing a mesh vertex, -1 padded
+    contact_list: object | None = None  # numba backend: fdem_kernels.ContactList (Verlet list)
+    contact_builds: int = 0  # how often it was built
+
+    @property
+    def n_triangles(self) -> int:
+        return self.area0.shape[0]
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return np.arange(3 * self.n_triangles).reshape(-1, 3)
+
+    @property
+    def broken(self) -> np.ndarray:
+        """(nj,) joints broken at either end."""
+        return np.any(self.damage >= 1.0, axis=1)
+
+
+def touching_triangles(tri: np.ndarray) -> np.ndarray:
+    """(nt, k) for each triangle the others that share a vertex with it, padded with -1."""
+    nt = tri.shape[0]
+    point = tri.ravel()
+    owner = np.repeat(np.arange(nt), 3)
+    order = np.argsort(point, kind="stable")
+    point, owner = point[order], owner[order]
+    starts = np.flatnonzero(np.r_[True, point[1:] != point[:-1]])
+    groups = np.split(owner, starts[1:])
+    sets = [set() for _ in range(nt)]
+    for g in groups:
+        for t in g:
+            sets[t].update(g)
+    k = max(len(q) for q in sets) - 1
+    out = np.full((nt, max(k, 1)), -1, np.int64)
+    for t, q in enumerate(sets):
+        q.discard(t)
+        out[t, :len(q)] = sorted(q)
+    return out
+
+
+def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable: bool = True,
+                fixed: np.ndarray | None = None, backend: str = "numpy",
+                contact: bool = False) -> FDEMSolid:
+    """Explode ``mesh`` into independent triangles and join every interior edge.
+
+    ``fixed``: mask over the *original* points (every copy is held at zero velocity).
+    """
+    tri = mesh.triangles
+    nt = tri.shape[0]
+    X = mesh.points[tri].reshape(-1, 2)
+    Dm = np.stack([X[1::3] - X[0::3], X[2::3] - X[0::3]], axis=-1)  # columns are edges
+    area0 = triangle_areas(mesh.points, tri)
+    edges = interior_edges(tri)
+    t1, e1, t2, e2 = edges.T
+    a1, b1 = 3 * t1 + e1, 3 * t1 + (e1 + 1) % 3
+    # the second triangle runs the shared edge the other way: its copy of a1's point is b2
+    a2, b2 = 3 * t2 + (e2 + 1) % 3, 3 * t2 + e2
+    if not (np.allclose(X[a1], X[a2]) and np.allclose(X[b1], X[b2])):
+        raise ValueError("mesh triangles are not consistently oriented")
+    t = X[b1] - X[a1]
+    n = np.stack([-t[:, 1], t[:, 0]], -1)
+    centroid = X.reshape(-1, 3, 2).mean(axis=1)
+    sign = np.sign(np.sum((centroid[t2] - centroid[t1]) * n, axis=1))
+    fixed_nodes = np.zeros(3 * nt, bool) if fixed is None else np.asarray(fixed)[tri.reshape(-1)]
+    return FDEMSolid(
+        X=X, x=X.copy(), v=np.zeros_like(X),
+        mass=np.repeat(material.density * area0 / 3.0, 3), fixed=fixed_nodes,
+        Dm_inv=np.linalg.inv(Dm), area0=area0, joints=np.stack([a1, b1, a2, b2], 1),
+        joint_h=np.sqrt(area0[t1] + area0[t2]),  # sqrt(2 * mean area)
+        joint_sign=sign, damage=np.zeros((edges.shape[0], 2)), material=material, law=law,
+        breakable=breakable, backend=backend, contact=contact, touching=touching_triangles(tri))
+
+
+# ----------------------------------------------------------------------------- forces
+
+
+def deformation_gradients(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """``F = Ds Dm^-1`` per triangle (nt, 2, 2)."""
+    Ds = np.stack([x[1::3] - x[0::3], x[2::3] - x[0::3]], axis=-1)
+    return Ds @ solid.Dm_inv
+
+
+def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
+    """Internal nodal forces of the triangles, compressible neo-Hookean, plane strain.
+
+    ``P = mu (F - F^-T) + lambda ln(J) F^-T`` (energy ``mu/2 (I1 - 3) - mu ln J +
+    lambda/2 (ln J)^2``, which is linear elasticity for small strains and, unlike St.
+    Venant-Kirchhoff, resists crushing); the forces on nodes 1 and 2 are the columns of
+    ``-A0 P Dm^-T`` and node 0 balances them.
+    """
+    F = deformation_gradients(solid, x)
+    J = F[:, 0, 0] * F[:, 1, 1] - F[:, 0, 1] * F[:, 1, 0]
+    if np.any(~(J > 0.0)) or not np.all(np.isfinite(F)):
+        bad = int(np.flatnonzero(~(J > 0.0))[0])
+        raise SolidStateError(f"triangle {bad} inverted or non-finite (det F = {J[bad]:.3g})")
+    lam, mu = solid.material.lame
+    F_inv_T = np.stack([np.stack([F[:, 1, 1], -F[:, 1, 0]], -1),
+                        np.stack([-F[:, 0, 1], F[:, 0, 0]], -1)], -2) / J[:, None, None]
+    P = mu * (F - F_inv_T) + (lam * np.log(J))[:, None, None] * F_inv_T
+    H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
+    f = np.empty_like(x)
+    f[1::3] = H[:, :, 0]
+    f[2::3] = H[:, :, 1]
+    f[0::3] = -H[:, :, 0] - H[:, :, 1]
+    return f
+
+
+def strain_energy(solid: FDEMSolid, x: np.ndarray) -> float:
+    """``sum_e A0 (mu/2 (|F|^2 - 2) - mu ln J + lambda/2 (ln J)^2)`` of the triangles."""
+    F = deformation_gradients(solid, x)
+    lam, mu = solid.material.lame
+    lnJ = np.log(F[:, 0, 0] * F[:, 1, 1] - F[:, 0, 1] * F[:, 1, 0])
+    W = 0.5 * mu * (np.sum(F * F, axis=(1, 2)) - 2.0) - mu * lnJ + 0.5 * lam * lnJ**2
+    return float(np.sum(solid.area0 * W))
+
+
+def joint_kinematics(solid: FDEMSolid, x: np.ndarray):
+    """Edge length, tangent, normal and the (opening, sliding) at both ends (nj, 2)."""
+    a1, b1, a2, b2 = solid.joints.T
+    xa, xb = 0.5 * (x[a1] + x[a2]), 0.5 * (x[b1] + x[b2])
+    d = xb - xa
+    L = np.linalg.norm(d, axis=1)
+    t = d / L[:, None]
+    n = solid.joint_sign[:, None] * np.stack([-t[:, 1], t[:, 0]], -1)
+    delta = np.stack([x[a2] - x[a1], x[b2] - x[b1]], 1)  # (nj, 2 ends, 2)
+    o = np.einsum("jkd,jd->jk", delta, n)
+    s = np.einsum("jkd,jd->jk", delta, t)
+    return L, t, n, o, s
+
+
+def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) -> np.ndarray:
+    """Nodal forces of the joints (traction times half the edge length at each end)."""
+    L, t, n, o, s = joint_kinematics(solid, x)
+    h = solid.joint_h[:, None]
+    if solid.breakable:
+        sigma, tau, D = joint_stresses(o, s, np.broadcast_to(h, o.shape), solid.law,
+                                       solid.damage, np.broadcast_to(L[:, None], o.shape))
+        if update_damage:
+            solid.damage = D
+    else:
+        k = solid.law.penalty / h
+        sigma, tau = k * o, k * s
+    T = sigma[:, :, None] * n[:, None, :] + tau[:, :, None] * t[:, None, :]  # (nj, 2, 2)
+    T *= 0.5 * L[:, None, None]
+    f = np.zeros_like(x)
+    a1, b1, a2, b2 = solid.joints.T
+    np.add.at(f, a1, T[:, 0])
+    np.add.at(f, b1, T[:, 1])
+    np.add.at(f, a2, -T[:, 0])
+    np.add.at(f, b2, -T[:, 1])
+    return f
+
+
+def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
+    """Penalty energy ``sum (L/2) (p / 2h)(o^2 + s^2)`` of unbreakable (linear) joints."""
+    L, _, _, o, s = joint_kinematics(solid, x)
+    k = solid.law.penalty / solid.joint_h
+    return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
+
+
+def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+    """Frictionless node-to-triangle penalty between triangles not joined by a joint.
+
+    A node inside another triangle (all barycentric coordinates positive) at depth ``d``
+    below that triangle's nearest edge (normal ``n``, outward) is pushed out by
+    ``(p d - c w) n`` (``p`` the joint penalty, per unit thickness; ``w`` the normal
+    velocity of the node relative to the triangle's point under it, if velocities ``v``
+    are given; ``c = 2 xi sqrt(p m)`` with the node's mass ``m`` and ``xi =``
+    :data:`CONTACT_DAMPING`: without the dashpot, a node that crosses the middle of a
+    triangle in a fast impact is pushed out of the far edge and gains energy), and the
+    triangle's nodes take the opposite force with the node's barycentric weights, so
+    momentum is conserved. Triangles
+    that share a vertex of the mesh never contact (a node of one sits on the other's
+    corner, and the joints around the vertex hold them: a corner contact would fight the
+    joints and feed energy into the body); pairs joined by a joint keep the joint's
+    contact while broken. Held (``fixed``) triangles push but do not move. This is the
+    reference (candidate pairs by bounding box, node chunk by chunk); the numba backend
+    finds the same pairs from a Verlet list (:func:`rombench.fom.fdem.kernels.contact_list`).
+    """
+    nt = solid.n_triangles
+    P = x.reshape(nt, 3, 2)
+    lo, hi = P.min(axis=1), P.max(axis=1)
+    own = np.arange(3 * nt) // 3
+    f = np.zeros_like(x)
+    for start in range(0, 3 * nt, 1024):  # candidate pairs by bounding box, in chunks
+        nodes = np.arange(start, min(start + 1024, 3 * nt))
+        xn = x[nodes]
+        box = ((xn[:, None, 0] > lo[None, :, 0]) & (xn[:, None, 0] < hi[None, :, 0])
+               & (xn[:, None, 1] > lo[None, :, 1]) & (xn[:, None, 1] < hi[None, :, 1]))
+        ni, t = np.nonzero(box)
+        node = nodes[ni]
+        keep = (t != own[node]) & ~np.any(solid.touching[own[node]] == t[:, None], axis=1)
+        node, t = node[keep], t[keep]
+        e1, e2 = P[t, 1] - P[t, 0], P[t, 2] - P[t, 0]
+        det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        d = x[node] - P[t, 0]
+        l1 = (d[:, 0] * e2[:, 1] - d[:, 1] * e2[:, 0]) / det
+        l2 = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
+        lam = np.stack([1.0 - l1 - l2, l1, l2], 1)
+        inside = np.all(lam > 0.0, axis=1)
+        node, t, lam = node[inside], t[inside], lam[inside]
+        if node.size == 0:
+            continue
+        edges = np.roll(P[t], -1, axis=1) - P[t]  # edge i runs from node i to node i + 1
+        length = np.linalg.norm(edges, axis=2)
+        depth = lam[:, [2, 0, 1]] * np.abs(det[inside])[:, None] / length  # opposite i + 2
+        i = np.argmin(depth, axis=1)
+        k = np.arange(node.size)
+        tangent = edges[k, i] / length[k, i, None]
+        n = np.stack([tangent[:, 1], -tangent[:, 0]], 1)  # outward (counter-clockwise)
+        w = np.zeros_like(n) if v is None else v[node] - np.einsum(
+            "ka,kad->kd", lam, v[3 * t[:, None] + np.arange(3)])
+        c = 2.0 * CONTACT_DAMPING * np.sqrt(solid.law.penalty * solid.mass[node])
+        force = (solid.law.penalty * depth[k, i] - c * np.sum(w * n, axis=1))[:, None] * n
+        np.add.at(f, node, force)
+        np.add.at(f, 3 * t[:, None] + np.arange(3), -lam[:, :, None] * force[:, None, :])
+    return f
+
+
+def internal_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+    """Element plus joint (plus contact, damped with velocities ``v``) forces (updates the
+    joints' damage), by the solid's backend."""
+    if solid.backend == "numba":
+        from rombench.fom.fdem import kernels as fdem_kernels
+
+        f, bad = fdem_kernels.forces(solid, x, v)
+        if bad >= 0:
+            raise SolidStateError(f"triangle {bad} inverted or non-finite")
+        return f
+    f = element_forces(solid, x) + joint_forces(solid, x)
+    return f + contact_forces(solid, x, v) if solid.contact else f
+
+
+def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
+    """Explicit limit: ``safety * h_min / c`` with ``c`` from the stiffer of E and the
+    joint penalty."""
+    lam, mu = solid.material.lame
+    modulus = max(lam + 2 * mu, solid.law.penalty)
+    h = np.sqrt(2 * solid.area0.min())
+    return float(safety * h / np.sqrt(modulus / solid.material.density))
+
+
+def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
+    """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place)."""
+    f = internal_forces(solid, solid.x, solid.v)
+    if f_external is not None:
+        f = f + f_external
+    a = f / solid.mass[:, None]
+    a[solid.fixed] = 0.0
+    solid.v = solid.v + dt * a
+    solid.v[solid.fixed] = 0.0
+    solid.x = solid.x + dt * solid.v
+    if not np.all(np.isfinite(solid.x)):
+        raise SolidStateError("solid positions became non-finite")

@@ -1,0 +1,286 @@
+"""The ``torn_spheroid`` scene: inflation of a torn, fibre-reinforced hollow spheroid.
+
+Full-order model of [GROM] sec. 2.1 (their FOM: Abaqus, C3D20, HGO), built here on our own
+mesh (``spheroid_mesh``), compressible HGO material (``hgo``) and total-Lagrangian kernels
+(``solid``). Boundary conditions (STUDY.md):
+
+- proximal end (z = -0.8 a): all displacement components fixed;
+- distal end (z = +0.8 a): hoop and radial components fixed (u_x = u_y = 0), axial free,
+  loaded by the end-cap force of the luminal pressure, ``F = p pi r_i^2`` with ``r_i`` the
+  inner radius of the distal end (constant, since that end cannot move radially), applied
+  as a uniform axial traction over the end annulus (a dead load: the annulus cannot
+  change its area);
+- luminal pressure ``p`` on the current inner surface (follower load).
+
+Fibres: two families ``a1,2 = cos(b) e_hoop +/- sin(b) e_axial`` in the local (radial,
+hoop, axial) frame of the mid-surface at each quadrature point, with the angle ``b``
+(from the hoop direction) set per region: beta_p in the proximal, beta_m in the mid and
+beta_d in the distal third.
+
+The discrete problem of one parameter set is ``R(u; p) = f_int(u) - f_p(u; p) - f_cap(p)``
+restricted to the free dofs; ``tangent_and_load`` rebuilds the tangent ``K = dR/du`` and
+the external load ``f = f_p + f_cap`` from (parameters, u, p) exactly as the solver
+formed them at its final iterate, so the G-ROM (eq. 8 of [GROM]) needs no stored matrices.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from rombench.fom.solid import assembly as solid
+from rombench.fom.solid.hexahedra import HEX_REFERENCE_NODES, shape_functions
+from rombench.fom.solid.hgo import HGOParameters, first_elasticity, second_piola_kirchhoff
+from rombench.fom.solid.newton import LevelRecord, NewtonSettings, solve_load_path
+from rombench.fom.solid.spheroid_mesh import SpheroidGeometry, SpheroidMesh, spheroid_mesh
+
+KPA_TO_MPA = 1e-3
+
+#: The part of the scene config that determines the FOM snapshots (and only that part is
+#: hashed into them, so changing a ROM or ML setting does not invalidate the FOM).
+FOM_KEYS = ("geometry", "mesh", "material", "parameter_sets", "pressures_kpa", "newton")
+
+
+#: The parameters of a snapshot, the load last: the fibre angles (deg) and the pressure.
+PARAM_NAMES = ["beta_d", "beta_m", "beta_p", "pressure_kpa"]
+
+
+def fom_config(cfg: dict) -> dict:
+    """The FOM-relevant subset of a (validated) ``scenes.torn_spheroid`` config."""
+    return {k: cfg[k] for k in FOM_KEYS}
+
+
+def geometry_from_config(cfg: dict) -> SpheroidGeometry:
+    g = cfg["geometry"]
+    return SpheroidGeometry(
+        axial_semi_axis=g["axial_semi_axis_mm"],
+        equatorial_semi_axis=g["equatorial_semi_axis_mm"],
+        wall_thickness=g["wall_thickness_mm"],
+        truncation=g["truncation"],
+        tear_length=g["tear_length_mm"],
+        tear_width=g["tear_width_mm"],
+    )
+
+
+def material_from_config(cfg: dict) -> HGOParameters:
+    m = cfg["material"]
+    return HGOParameters(
+        C10=m["C10_mpa"], k1=m["k1_mpa"], k2=m["k2"], D=m["D_per_mpa"], kappa=m["kappa"]
+    )
+
+
+def newton_from_config(cfg: dict) -> NewtonSettings:
+    n = cfg["newton"]
+    return NewtonSettings(
+        rtol=n["rtol"],
+        max_iterations=n["max_iterations"],
+        max_bisections=n["max_bisections"],
+        line_search=n["line_search"],
+    )
+
+
+def local_axes(X: np.ndarray, geometry: SpheroidGeometry) -> np.ndarray:
+    """Unit (radial, hoop, axial) vectors at reference points X (..., 3) -> (..., 3, 3).
+
+    ``axial`` is the meridian tangent of the mid-surface ``r(z) = b sqrt(1 - z^2/a^2)``,
+    ``hoop`` the circumferential direction, ``radial = hoop x axial`` (outward normal).
+    """
+    a, b = geometry.axial_semi_axis, geometry.equatorial_semi_axis
+    theta = np.arctan2(X[..., 1], X[..., 0])
+    z = X[..., 2]
+    drdz = -b * z / (a**2 * np.sqrt(1.0 - (z / a) ** 2))
+    e_r = np.stack([np.cos(theta), np.sin(theta), np.zeros_like(theta)], -1)
+    hoop = np.stack([-np.sin(theta), np.cos(theta), np.zeros_like(theta)], -1)
+    axial = drdz[..., None] * e_r + np.array([0.0, 0.0, 1.0])
+    axial /= np.linalg.norm(axial, axis=-1, keepdims=True)
+    radial = np.cross(hoop, axial)
+    return np.stack([radial, hoop, axial], -2)
+
+
+def fibre_directions(
+    X: np.ndarray, region: np.ndarray, beta_deg: tuple[float, float, float], geometry
+) -> np.ndarray:
+    """Reference fibre directions (n_cells, nq, 2, 3) for angles (beta_d, beta_m, beta_p).
+
+    ``region`` is 0 proximal, 1 mid, 2 distal, so region r takes ``beta[2 - r]``.
+    """
+    beta = np.deg2rad(np.asarray(beta_deg, dtype=float))[2 - region]  # (n_cells,)
+    axes = local_axes(X, geometry)
+    hoop, axial = axes[..., 1, :], axes[..., 2, :]
+    c, s = np.cos(beta)[:, None, None], np.sin(beta)[:, None, None]
+    return np.stack([c * hoop + s * axial, c * hoop - s * axial], -2)
+
+
+def _end_faces(cells: np.ndarray, cell_type: str, nodes: np.ndarray):
+    """(cell, axis, side) of every cell face whose nodes all lie in ``nodes``."""
+    ref = HEX_REFERENCE_NODES[cell_type]
+    on = np.isin(cells, nodes)
+    faces = []
+    for axis in range(3):
+        for side in (-1.0, 1.0):
+            local = np.flatnonzero(np.isclose(ref[:, axis], side))
+            for e in np.flatnonzero(on[:, local].all(axis=1)):
+                faces.append((e, axis, side))
+    return faces
+
+
+def face_integrals_of_shape_functions(
+    points: np.ndarray, cells: np.ndarray, cell_type: str, nodes: np.ndarray, n_gauss: int = 4
+) -> tuple[np.ndarray, float]:
+    """Nodal weights ``int N_a dA`` over the cell faces lying on ``nodes``, and their area."""
+    g, w = np.polynomial.legendre.leggauss(n_gauss)
+    G1, G2 = np.meshgrid(g, g, indexing="ij")
+    W = np.outer(w, w).ravel()
+    weights = np.zeros(points.shape[0])
+    for e, axis, side in _end_faces(cells, cell_type, nodes):
+        tang = [k for k in range(3) if k != axis]
+        xi = np.empty((W.size, 3))
+        xi[:, axis], xi[:, tang[0]], xi[:, tang[1]] = side, G1.ravel(), G2.ravel()
+        N, dN = shape_functions(cell_type, xi)
+        x = points[cells[e]]
+        t1, t2 = dN[:, :, tang[0]] @ x, dN[:, :, tang[1]] @ x
+        dA = np.linalg.norm(np.cross(t1, t2), axis=1) * W
+        np.add.at(weights, cells[e], N.T @ dA)
+    return weights, float(weights.sum())
+
+
+@dataclass
+class TornSpheroid:
+    """One parameter set of the scene, ready for Newton: a ``NonlinearSystem``."""
+
+    mesh: SpheroidMesh
+    disc: solid.Discretisation
+    material: HGOParameters
+    fibres: np.ndarray
+    free: np.ndarray
+    fixed: np.ndarray
+    endcap_per_mpa: np.ndarray  # nodal forces of the end cap per unit pressure (MPa)
+    pattern: solid.SparsityPattern  # restricted to the free dofs
+
+    @property
+    def n_dofs(self) -> int:
+        return self.disc.n_dofs
+
+    def _parts(self, u: np.ndarray, p_mpa: float, with_tangent: bool):
+        F = solid.deformation_gradient(self.disc, u)
+        if with_tangent:
+            P, AA = first_elasticity(F, self.fibres, self.material)
+            Ke = solid.material_stiffness_elements(self.disc, AA)
+        else:
+            P, Ke = F @ second_piola_kirchhoff(F, self.fibres, self.material), None
+        f_int = solid.scatter_vector(self.disc, solid.internal_force_elements(self.disc, P))
+        fp_e, Kp_e = solid.follower_pressure_elements(self.disc, u, p_mpa, with_tangent)
+        f_ext = solid.scatter_vector(self.disc, fp_e, self.disc.pressure_cells)
+        f_ext += p_mpa * self.endcap_per_mpa
+        if with_tangent:
+            Ke[self.disc.pressure_cells] -= Kp_e  # K = d(f_int - f_ext)/du
+        return f_int, f_ext, Ke
+
+    def residual_and_tangent(self, u: np.ndarray, load: float):
+        """R_free, K_free, ||f_ext,free|| at displacement u and pressure ``load`` (kPa)."""
+        f_int, f_ext, Ke = self._parts(u, load * KPA_TO_MPA, True)
+        R = (f_int - f_ext)[self.free]
+        return R, self.pattern.assemble(Ke), float(np.linalg.norm(f_ext[self.free]))
+
+    def forces(self, u: np.ndarray, pressure_kpa: float) -> tuple[np.ndarray, np.ndarray]:
+        """Full internal and external force vectors (N) at (u, p)."""
+        f_int, f_ext, _ = self._parts(u, pressure_kpa * KPA_TO_MPA, False)
+        return f_int, f_ext
+
+    def tangent_and_load(self, u: np.ndarray, pressure_kpa: float):
+        """Rebuild the free-dof tangent K and external load f at (u, p) (the G-ROM's K_i, f_i)."""
+        _, f_ext, Ke = self._parts(u, pressure_kpa * KPA_TO_MPA, True)
+        return self.pattern.assemble(Ke), f_ext[self.free]
+
+
+def build(
+    geometry: SpheroidGeometry,
+    material: HGOParameters,
+    beta_deg: tuple[float, float, float],
+    h: float,
+    cell_type: str = "hexahedron20",
+    layers: int = 1,
+    intorder: int = 4,
+    mesh: SpheroidMesh | None = None,
+) -> TornSpheroid:
+    """Assemble-ready torn spheroid for one fibre-angle set (beta_d, beta_m, beta_p)."""
+    if mesh is None:
+        mesh = spheroid_mesh(h, geometry, cell_type=cell_type, n_layers=layers)
+    inner = np.flatnonzero(mesh.layer == 0)
+    disc = solid.discretise(mesh.points, mesh.cells, mesh.cell_type, intorder, inner)
+    n_dofs = disc.n_dofs
+    fixed_mask = np.zeros(n_dofs, dtype=bool)
+    for c in range(3):
+        fixed_mask[3 * mesh.proximal_nodes + c] = True
+    for c in range(2):
+        fixed_mask[3 * mesh.distal_nodes + c] = True
+    free = np.flatnonzero(~fixed_mask)
+    free_index = np.full(n_dofs, -1, dtype=np.int64)
+    free_index[free] = np.arange(free.size)
+    pattern = solid.sparsity_pattern(free_index[disc.edofs], free.size)
+    weights, area = face_integrals_of_shape_functions(
+        mesh.points, mesh.cells, mesh.cell_type, mesh.distal_nodes
+    )
+    zt = geometry.truncation * geometry.axial_semi_axis
+    r_inner = (
+        geometry.equatorial_semi_axis * np.sqrt(1.0 - (zt / geometry.axial_semi_axis) ** 2)
+        - geometry.wall_thickness / 2
+    )
+    endcap = np.zeros(n_dofs)
+    endcap[3 * np.arange(mesh.points.shape[0]) + 2] = np.pi * r_inner**2 / area * weights
+    fibres = fibre_directions(disc.x_quadrature, mesh.region, beta_deg, geometry)
+    return TornSpheroid(
+        mesh=mesh,
+        disc=disc,
+        material=material,
+        fibres=fibres,
+        free=free,
+        fixed=np.flatnonzero(fixed_mask),
+        endcap_per_mpa=endcap,
+        pattern=pattern,
+    )
+
+
+def build_from_config(
+    cfg: dict, parameter_set: str, h: float | None = None, mesh: SpheroidMesh | None = None
+) -> TornSpheroid:
+    """The scene of config ``cfg`` (``scenes.torn_spheroid``) for one named parameter set."""
+    m = cfg["mesh"]
+    return build(
+        geometry_from_config(cfg),
+        material_from_config(cfg),
+        tuple(cfg["parameter_sets"][parameter_set]),
+        h=m["h_mm"] if h is None else h,
+        cell_type=m["cell_type"],
+        layers=m["layers"],
+        intorder=m["intorder"],
+        mesh=mesh,
+    )
+
+
+@dataclass
+class LoadPathResult:
+    pressures_kpa: np.ndarray
+    displacement: np.ndarray  # (n_pressures, n_dofs)
+    records: list[LevelRecord]
+    tangents: list[sp.csr_matrix]
+
+
+def solve(problem: TornSpheroid, pressures_kpa, settings: NewtonSettings) -> LoadPathResult:
+    """Newton with load continuation over the pressures (kPa), from the unloaded state."""
+    p = np.asarray(pressures_kpa, dtype=float)
+    us, Ks, records = solve_load_path(problem, p, settings, n_dofs=problem.n_dofs)
+    return LoadPathResult(p, np.array(us), records, Ks)
+
+
+def mesh_energy(problem: TornSpheroid, u: np.ndarray, K_free: sp.csr_matrix) -> float:
+    """``E_h = 1/2 u^T K u`` on the free-dof system (the measure of [GROM] Fig. 2)."""
+    uf = u[problem.free]
+    return 0.5 * float(uf @ (K_free @ uf))
+
+
+def view_point(problem: TornSpheroid) -> np.ndarray:
+    """The point Fig. 9 looks at: the centre of the tear."""
+    return problem.mesh.points[problem.mesh.hole_nodes].mean(axis=0)

@@ -1,0 +1,47 @@
+"""Where the study's files live: results/{study}/{scene}/... (docs/design.md, "Paths").
+
+The contract files that one stage writes and others read are named here once, and the
+workflow rules, ``all_outputs()``, ``.ci/run`` and the tests take them from here. A
+path may hold Snakemake wildcards: ``snapshots(results, "{scene}")`` is the pattern of
+every scene's snapshot file. Paths are strings, as Snakemake wants them.
+"""
+
+from __future__ import annotations
+
+
+def study(study_name: str, root: str = "results") -> str:
+    """The results folder of a study (the config's ``study`` key)."""
+    return f"{root}/{study_name}"
+
+
+def snapshots(results: str, scene_name: str) -> str:
+    """The FOM's snapshots.h5 (:mod:`rombench.io.snapshots`): every method's input."""
+    return f"{results}/{scene_name}/fom/snapshots.h5"
+
+
+def displacement_basis(results: str, scene_name: str) -> str:
+    """The POD basis of a static scene's displacement snapshots (uncentred, as [GROM])."""
+    return f"{results}/{scene_name}/pod/displacement_nomean.h5"
+
+
+def fluid_pod(results: str, scene_name: str) -> str:
+    """The singular values and POD costs of a fluid scene (its .csv beside it)."""
+    return f"{results}/{scene_name}/pod/singular_values.h5"
+
+
+def metrics(results: str, scene_name: str) -> str:
+    """A scene's metrics.csv (:mod:`rombench.io.tables`): every method's rows."""
+    return f"{results}/{scene_name}/metrics.csv"
+
+
+def summary_part(results: str, scene_name: str) -> str:
+    return f"{results}/{scene_name}/summary_part.md"
+
+
+def summary(results: str) -> str:
+    """The study's summary.md: the scenes' parts in the config's order."""
+    return f"{results}/summary.md"
+
+
+def stage_times(results: str) -> str:
+    return f"{results}/tables/stage_times.csv"

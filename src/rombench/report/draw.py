@@ -1,0 +1,104 @@
+"""Every figure and table of the study, drawn from stored results only.
+
+Each function here takes the ``inputs``, ``outputs`` and ``params`` of one drawing job as
+plain dicts (file paths, config sections) and reads nothing else, so the same call serves
+the job's own rule and ``snakemake figures`` (which redraws them all without running a
+FOM or a model). The functions themselves live with their scenes; these are the adapters.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rombench.io import atomic_write_text
+
+
+def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
+    """FOM fields of a fluid scene at the paper's times ([NIROM] Figs. 3, 9, 10)."""
+    from rombench.report.fluid import fields_figure
+
+    fields_figure(inputs["snapshots"], list(params["times"]), outputs["png"], params["title"],
+                  params.get("run", 0), outputs.get("paraview"))
+
+
+def nirom_report(inputs: dict, outputs: dict, params: dict) -> None:
+    """[NIROM] figures, Tables 1-4, metrics and the scene's part of summary.md."""
+    from rombench.report.nirom import report
+
+    report(params["scene"], params["name"], inputs, outputs)
+
+
+def grom_report(inputs: dict, outputs: dict, params: dict) -> None:
+    """[GROM] Figs. 6-8, Tables 1-2, metrics and the scene's part of summary.md."""
+    from rombench.report.grom import report
+
+    report(params["scene"], params["study"], inputs, outputs)
+
+
+def mesh_convergence(inputs: dict, outputs: dict, params: dict) -> None:
+    """[GROM] Fig. 2 and its table from the stored mesh-convergence runs."""
+    from rombench.report.grom import mesh_convergence
+
+    mesh_convergence(params["scene"], list(inputs["runs"]), outputs["csv"], outputs["png"])
+
+
+def nodal_error(inputs: dict, outputs: dict, params: dict) -> None:
+    """[GROM] Fig. 9 from the stored nodal-error fields."""
+    from rombench.report.grom import fig9
+
+    fig9(inputs["fields"], outputs["fig9"])
+
+
+def stability(inputs: dict, outputs: dict, params: dict) -> None:
+    """The stability verdict table and figures from the stored measurements."""
+    from rombench.report.stability import stability_report
+
+    stability_report(list(inputs["measured"]), outputs)
+
+
+def summary(inputs: dict, outputs: dict, params: dict) -> None:
+    """summary.md: the scenes' parts, in the config's order."""
+    text = f"# rombench study `{params['study']}`: summary\n\n" + "\n".join(
+        Path(p).read_text(encoding="utf-8") for p in inputs["parts"])
+    atomic_write_text(outputs["summary"], text)
+
+
+def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
+    """How long every job took: one row per benchmark file (Snakemake's ``benchmark:``
+    directive) under ``params["benchmarks"]``, wall and CPU seconds and peak memory."""
+    import pandas as pd
+
+    from rombench.report.tables import write_table
+
+    root = Path(params["benchmarks"])
+    rows = []
+    for f in sorted(root.rglob("*.tsv")):
+        b = pd.read_csv(f, sep="\t").iloc[-1]  # the last of repeated measurements
+        rows.append({"job": f.relative_to(root).with_suffix("").as_posix(),
+                     "wall_s": float(b["s"]), "cpu_s": float(b["cpu_time"]),
+                     "max_rss_mb": float(b["max_rss"]) if b["max_rss"] != "-" else float("nan")})
+    if not rows:
+        raise FileNotFoundError(f"no benchmark files under {root}")
+    table = pd.DataFrame(rows)
+    total = {"job": "total (time: sum over jobs; memory: the largest)", "wall_s": table.wall_s.sum(),
+             "cpu_s": table.cpu_s.sum(), "max_rss_mb": table.max_rss_mb.max()}
+    write_table(pd.concat([table, pd.DataFrame([total])], ignore_index=True).round(2),
+                outputs["table"])
+
+
+def draw(job: dict) -> None:
+    """Run one drawing job ``{"draw": name, "input": ..., "output": ..., "params": ...}``
+    (``name`` a function of this module), after checking its stored inputs exist."""
+    missing = [str(p) for v in job["input"].values() for p in ([v] if isinstance(v, str) else v)
+               if not Path(p).exists()]
+    if missing:
+        raise FileNotFoundError(
+            f"figure job {job['draw']!r}: stored result(s) missing, run the study first: "
+            + ", ".join(missing))
+    DRAW[job["draw"]](dict(job["input"]), dict(job["output"]), dict(job["params"]))
+
+
+#: The drawing jobs by name.
+DRAW = {f.__name__: f for f in (fluid_fields, nirom_report, grom_report, mesh_convergence,
+                                nodal_error, stability, summary,
+                                stage_times)}

@@ -1,0 +1,119 @@
+"""Linearized Galerkin ROM of [GROM] sec. 2.2.
+
+For snapshot i with final-Newton tangent ``K_i`` and load ``f_i`` (free dofs), and a POD
+basis ``Psi_l`` of the displacement snapshots, eq. (8) of [GROM]::
+
+    Psi_l^T K_i Psi_l zeta_i = Psi_l^T f_i,      u_i ~ Psi_l zeta_i      (eq. 6)
+
+Two loads (STUDY.md): ``consistent`` uses ``f_i := K_i u_i``, the load for which the
+paper's eq. (1) ``K_i u_i = f_i`` holds, so eq. (8) is the Galerkin projection of a
+linear system that ``u_i`` solves exactly; ``external`` uses the assembled pressure and end-cap
+load, for which eq. (1) does not hold for a nonlinear problem (``K(u) u != f_ext``).
+
+The reduced matrix for basis size l is the leading l x l block of the one for the largest
+size, so errors for every l come from one projection per snapshot; the online time of
+each l is measured separately by forming and solving the system at that l.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+
+from rombench.rom.metrics import relative_squared_errors
+
+LOADS = ("consistent", "external")
+
+
+@dataclass(frozen=True)
+class ReducedSystem:
+    """``Psi^T K Psi`` (l x l) and ``Psi^T f`` (l,) of one snapshot."""
+
+    matrix: np.ndarray
+    rhs: np.ndarray
+
+    def leading(self, l: int) -> ReducedSystem:
+        return ReducedSystem(self.matrix[:l, :l], self.rhs[:l])
+
+    def solve(self) -> np.ndarray:
+        return np.linalg.solve(self.matrix, self.rhs)
+
+    def condition_number(self) -> float:
+        return float(np.linalg.cond(self.matrix))
+
+
+@njit(cache=True)
+def _csr_times_dense(indptr, indices, data, P, out):
+    """``out = K P`` for CSR ``K`` and C-ordered ``P``: one pass over K, rows of P
+    accumulated contiguously (faster than scipy's generic loop for ~100 columns)."""
+    for i in range(out.shape[0]):
+        out[i, :] = 0.0
+        for jj in range(indptr[i], indptr[i + 1]):
+            a = data[jj]
+            j = indices[jj]
+            for k in range(out.shape[1]):
+                out[i, k] += a * P[j, k]
+    return out
+
+
+#: From this many columns on the compiled product beats scipy's (measured on the paper
+#: mesh: l = 100 15.8 ms against 22 ms; at l = 1 and 11 scipy's matvec loop is faster).
+COMPILED_MIN_COLUMNS = 32
+
+
+def sparse_times_dense(K: sp.spmatrix, P: np.ndarray) -> np.ndarray:
+    """``K @ P`` (CSR ``K``, C-contiguous float64 ``P``), compiled for wide ``P``."""
+    K = K.tocsr()
+    P = np.ascontiguousarray(P, dtype=float)
+    if P.shape[1] < COMPILED_MIN_COLUMNS:
+        return K @ P
+    return _csr_times_dense(K.indptr, K.indices, K.data, P, np.empty((K.shape[0], P.shape[1])))
+
+
+def reduced_system(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> ReducedSystem:
+    """Galerkin projection of ``K u = f`` onto the columns of ``modes`` (eq. 8)."""
+    KPsi = sparse_times_dense(K, modes)
+    return ReducedSystem(modes.T @ KPsi, modes.T @ f)
+
+
+def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
+    """What the G-ROM does online for one snapshot: project, solve; returns zeta."""
+    return reduced_system(modes, K, f).solve()
+
+
+def snapshot_errors(modes: np.ndarray, free: np.ndarray, snapshots: np.ndarray, system,
+                    loads, basis_sizes, keep: int = 0) -> tuple[list[tuple], list[tuple]]:
+    """Eq. (8) on every snapshot ``u_i`` (rows of ``snapshots``, all dofs; ``system(i)``
+    gives its tangent and external load on the ``free`` dofs): for each load variant and
+    basis size ``l`` (at most ``modes.shape[1]``), the squared relative error ``e_i`` of
+    ``Psi_l zeta_i`` against ``u_i`` and the condition number of the reduced matrix. One
+    tangent and one projection per snapshot and variant: the leading blocks give every l.
+
+    Returns rows ``(variant, l, i, e_i, cond)`` and the first ``keep`` ``(variant, K, f)``
+    (for timing the online stage)."""
+    modes_free = np.ascontiguousarray(modes[free])
+    rows, kept = [], []
+    for i, u in enumerate(snapshots):
+        K, f_ext = system(i)
+        for load in loads:
+            f = load_vector(load, K, f_ext, u[free])
+            big = reduced_system(modes_free, K, f)
+            for l in basis_sizes:
+                red = big.leading(l)
+                e = relative_squared_errors(modes[:, :l] @ red.solve(), u)[0]
+                rows.append((load, l, i, e, red.condition_number()))
+            if len(kept) < keep:
+                kept.append((load, K, f))
+    return rows, kept
+
+
+def load_vector(kind: str, K: sp.spmatrix, f_external: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The right-hand side of eq. (1) for the chosen load variant."""
+    if kind == "consistent":
+        return K @ u
+    if kind == "external":
+        return f_external
+    raise ValueError(f"G-ROM load must be one of {LOADS}, got {kind!r}")

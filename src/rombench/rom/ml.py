@@ -1,0 +1,225 @@
+"""Dense neural networks of [GROM] sec. 2.3 (ML) and 2.4 (POD-ML), in PyTorch.
+
+The network maps the inputs ``x = (beta_d, beta_m, beta_p, p)`` (eq. 11) through ``ND``
+hidden layers of ``LS`` sigmoid units (eq. 12) to a linear output layer: the full
+displacement vector (ML) or the first l POD coefficients (POD-ML). Training: Adam
+(learning rate 1e-3, TensorFlow's default), full batch, mean squared error (eqs. 13, 16),
+a fixed number of epochs (1024 in the paper), Glorot-uniform weights and zero biases
+(TensorFlow's Dense defaults), seeded.
+
+Scaling (fitted on the training rows only): inputs are standardised per feature; outputs
+have their training mean subtracted and are divided by one overall standard deviation, so
+the loss is the paper's MSE up to a constant factor (per-output scaling would reweight it).
+
+``BatchedMLP`` trains B independent networks at once (stacked weights, ``torch.bmm``):
+POD-ML trains every basis size of a fold together. Member k has ``n_out[k]`` outputs; its
+output layer is zero-padded to the largest size and masked in the loss, so its padding
+never receives a gradient and stays zero, and Adam (elementwise) keeps the members
+independent: a member trains exactly as the same network alone (tested).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from rombench.util.progress import progress
+
+
+@dataclass(frozen=True)
+class Architecture:
+    width: int  # LS
+    depth: int  # ND
+
+    def __post_init__(self) -> None:
+        if self.width < 1 or self.depth < 1:
+            raise ValueError(f"network width and depth must be >= 1, got {self}")
+
+    @property
+    def name(self) -> str:
+        return f"{self.width}x{self.depth}"
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    epochs: int = 1024
+    learning_rate: float = 1e-3
+    seed: int = 0
+    dtype: str = "float32"
+
+    @property
+    def torch_dtype(self) -> torch.dtype:
+        return {"float32": torch.float32, "float64": torch.float64}[self.dtype]
+
+
+@dataclass(frozen=True)
+class Scaler:
+    """``(y - mean) / scale``; ``scale`` per feature (inputs) or one number (outputs)."""
+
+    mean: np.ndarray
+    scale: np.ndarray
+
+    @classmethod
+    def fit_inputs(cls, x: np.ndarray) -> Scaler:
+        std = x.std(axis=0)
+        return cls(x.mean(axis=0), np.where(std > 0, std, 1.0))
+
+    @classmethod
+    def fit_outputs(cls, y: np.ndarray) -> Scaler:
+        mean = y.mean(axis=0)
+        std = float(np.sqrt(np.mean((y - mean) ** 2)))
+        return cls(mean, np.array(std if std > 0 else 1.0))
+
+    def transform(self, y: np.ndarray) -> np.ndarray:
+        return (y - self.mean) / self.scale
+
+    def inverse(self, z: np.ndarray) -> np.ndarray:
+        return z * self.scale + self.mean
+
+
+def _glorot(generator: torch.Generator, n_in: int, n_out: int, dtype) -> torch.Tensor:
+    limit = np.sqrt(6.0 / (n_in + n_out))
+    return (torch.rand(n_in, n_out, generator=generator, dtype=torch.float64) * 2 - 1).mul(
+        limit
+    ).to(dtype)
+
+
+def init_network(arch: Architecture, n_in: int, n_out: int, seed: int, dtype) -> list:
+    """[(W, b), ...] of one network: W (fan_in, fan_out) Glorot-uniform, b = 0."""
+    g = torch.Generator().manual_seed(seed)
+    sizes = [n_in] + [arch.width] * arch.depth + [n_out]
+    return [
+        (_glorot(g, a, b, dtype), torch.zeros(b, dtype=dtype)) for a, b in itertools.pairwise(sizes)
+    ]
+
+
+class BatchedMLP(torch.nn.Module):
+    """B independent MLPs with the same hidden architecture; member k has n_out[k] outputs."""
+
+    def __init__(self, arch: Architecture, n_in: int, n_out: list[int], seeds: list[int], dtype):
+        super().__init__()
+        if len(n_out) != len(seeds):
+            raise ValueError("one seed per member")
+        n_max = max(n_out)
+        members = [init_network(arch, n_in, n, s, dtype) for n, s in zip(n_out, seeds)]
+        self.weights = torch.nn.ParameterList()
+        self.biases = torch.nn.ParameterList()
+        for layer in range(arch.depth + 1):
+            W = [m[layer][0] for m in members]
+            b = [m[layer][1] for m in members]
+            if layer == arch.depth:  # zero-pad the output layer to n_max
+                W = [torch.nn.functional.pad(w, (0, n_max - w.shape[1])) for w in W]
+                b = [torch.nn.functional.pad(v, (0, n_max - v.shape[0])) for v in b]
+            self.weights.append(torch.nn.Parameter(torch.stack(W)))
+            self.biases.append(torch.nn.Parameter(torch.stack(b)[:, None, :]))
+        mask = torch.zeros(len(n_out), 1, n_max, dtype=dtype)
+        for k, n in enumerate(n_out):
+            mask[k, :, :n] = 1.0
+        self.register_buffer("mask", mask)
+        self.register_buffer("n_out", torch.tensor(n_out, dtype=dtype))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """x (B, n, n_in) or (n, n_in) -> (B, n, n_max)."""
+        h = x if x.dim() == 3 else x.expand(self.weights[0].shape[0], *x.shape)
+        last = len(self.weights) - 1
+        for i, (W, b) in enumerate(zip(self.weights, self.biases)):
+            h = torch.baddbmm(b, h, W)
+            if i < last:
+                h = torch.sigmoid(h)
+        return h
+
+    def loss(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """Sum over members of each member's MSE (mean over its samples and outputs)."""
+        r = (self.forward(x) - y) * self.mask
+        per_member = r.pow(2).sum(dim=(1, 2)) / (x.shape[-2] * self.n_out)
+        return per_member.sum()
+
+
+@dataclass
+class TrainedModel:
+    """Trained batched networks with their scalers; ``predict`` returns unscaled outputs."""
+
+    net: BatchedMLP
+    x_scaler: Scaler
+    y_scalers: list[Scaler]
+    n_out: list[int]
+    dtype: torch.dtype
+    loss_history: np.ndarray  # (epochs,) total training loss (scaled units)
+
+    def predict(self, x: np.ndarray, member: int = 0) -> np.ndarray:
+        """Outputs of one member network: only its own weights are used (as if alone)."""
+        n = self.n_out[member]
+        h = torch.as_tensor(self.x_scaler.transform(x), dtype=self.dtype)
+        last = len(self.net.weights) - 1
+        with torch.no_grad():
+            for i, (W, b) in enumerate(zip(self.net.weights, self.net.biases)):
+                Wk, bk = (W[member], b[member]) if i < last else (W[member, :, :n], b[member, :, :n])
+                h = torch.addmm(bk, h, Wk)
+                if i < last:
+                    h = torch.sigmoid(h)
+        return self.y_scalers[member].inverse(h.double().numpy())
+
+    def predict_all(self, x: np.ndarray) -> list[np.ndarray]:
+        """Outputs of every member at once (one batched forward pass)."""
+        with torch.no_grad():
+            z = self.net(torch.as_tensor(self.x_scaler.transform(x), dtype=self.dtype))
+        return [s.inverse(z[k, :, :n].double().numpy())
+                for k, (n, s) in enumerate(zip(self.n_out, self.y_scalers))]
+
+
+def train(
+    x: np.ndarray,
+    targets: list[np.ndarray],
+    arch: Architecture,
+    settings: TrainSettings,
+    seeds: list[int] | None = None,
+    scaled: bool = True,
+) -> TrainedModel:
+    """Train one network per target array (n, n_out_k) on the same inputs x (n, n_in).
+
+    ``scaled=False`` feeds the raw inputs and outputs (the stability study's comparison);
+    the study always scales."""
+    if not np.all(np.isfinite(x)) or not all(np.all(np.isfinite(t)) for t in targets):
+        raise ValueError("training data contain NaN or inf")
+    dtype = settings.torch_dtype
+    seeds = [settings.seed] * len(targets) if seeds is None else seeds
+    if scaled:
+        x_scaler = Scaler.fit_inputs(x)
+        y_scalers = [Scaler.fit_outputs(t) for t in targets]
+    else:
+        x_scaler = Scaler(np.zeros(x.shape[1]), np.ones(x.shape[1]))
+        y_scalers = [Scaler(np.zeros(t.shape[1]), np.ones(1)) for t in targets]
+    n_out = [t.shape[1] for t in targets]
+    n_max = max(n_out)
+    Y = np.zeros((len(targets), x.shape[0], n_max))
+    for k, (t, s) in enumerate(zip(targets, y_scalers)):
+        Y[k, :, : t.shape[1]] = s.transform(t)
+    xt = torch.as_tensor(x_scaler.transform(x), dtype=dtype)
+    yt = torch.as_tensor(Y, dtype=dtype)
+    net = BatchedMLP(arch, x.shape[1], n_out, seeds, dtype)
+    opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
+    xb = xt.expand(len(targets), *xt.shape)
+    history = np.empty(settings.epochs)
+    with progress(total=settings.epochs, desc=f"training {arch}",
+                  unit="epoch") as bar:
+        for epoch in range(settings.epochs):
+            opt.zero_grad(set_to_none=True)
+            loss = net.loss(xb, yt)
+            loss.backward()
+            opt.step()
+            history[epoch] = loss.item()
+            bar.update()
+    if not np.all(np.isfinite(history)):
+        raise FloatingPointError("training loss became non-finite")
+    return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)
+
+
+def kfold_indices(n: int, k: int, seed: int) -> list[np.ndarray]:
+    """Shuffled, seeded partition of range(n) into k folds (sizes differ by at most one)."""
+    if not 2 <= k <= n:
+        raise ValueError(f"need 2 <= folds <= n_snapshots, got folds={k}, n={n}")
+    perm = np.random.default_rng(seed).permutation(n)
+    return [np.sort(f) for f in np.array_split(perm, k)]

@@ -1,0 +1,145 @@
+"""Pipeline stages of the fluid-solid scenes ([NIROM]): FOM runs to snapshots, figures.
+
+Snapshot layout (DESIGN.md): fields on the fluid grid's cell centres (row-major, ``x``
+fastest), ``velocity`` node-major ``(u0, v0, u1, v1, ...)``; ``/time``; the solid's
+exploded node positions and broken joints per snapshot under ``/extra``.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+
+from rombench import io
+from rombench.config import config_hash
+from rombench.fom.coupling import fluid_solid as fs
+from rombench.fom.scenes import blasting as bl
+from rombench.fom.scenes import immersed_wall as iw
+
+log = logging.getLogger(__name__)
+
+UNITS_NONDIMENSIONAL = {"time": "1", "velocity": "1", "pressure": "1", "density": "1",
+                        "solid_fraction": "1", "length": "1"}
+
+
+#: Keys of a fluid scene's config that no FOM run depends on.
+NOT_FOM_KEYS = ("methods", "figure_times", "figure_run", "training_runs", "test_runs", "nirom")
+
+UNITS_SI = {"time": "s", "velocity": "m/s", "pressure": "Pa", "density": "kg/m^3",
+            "solid_fraction": "1", "length": "m", "explosive_pressure": "MPa"}
+
+
+def fluid_fom_config(scene_cfg: dict) -> dict:
+    """The part of a fluid scene's config that the FOM depends on (what its hash covers)."""
+    return {k: v for k, v in scene_cfg.items() if k not in NOT_FOM_KEYS}
+
+
+def blasting_run_config(scene_cfg: dict, run: str) -> dict:
+    """The FOM config of one blasting run: ``runs`` narrowed to it, so that adding or
+    changing another run does not rerun this one."""
+    if run not in scene_cfg["runs"]:
+        raise ValueError(f"blasting: unknown run {run!r}; runs are {sorted(scene_cfg['runs'])}")
+    return {**fluid_fom_config(scene_cfg), "runs": {run: scene_cfg["runs"][run]}}
+
+
+def snapshot_fields(result: fs.FluidSolidResult) -> tuple[dict, dict]:
+    """``/fields`` and their component counts from a coupled run."""
+    n = result.times.size
+    W = result.W
+    velocity = np.stack([W[:, 1], W[:, 2]], axis=-1).reshape(n, -1)  # node-major (u, v)
+    fields = {"velocity": velocity, "pressure": W[:, 3].reshape(n, -1),
+              "density": W[:, 0].reshape(n, -1),
+              "solid_fraction": result.solid_fraction.reshape(n, -1)}
+    return fields, {"velocity": 2, "pressure": 1, "density": 1, "solid_fraction": 1}
+
+
+def _write_run(out: str | Path, problem: fs.FluidSolidProblem, result: fs.FluidSolidResult,
+               param: float, param_name: str, scene: str, config: dict, units: dict) -> Path:
+    """One coupled run's snapshots: gas fields on the cell centres, solid state in /extra."""
+    fields, components = snapshot_fields(result)
+    X, Y = problem.grid.centres()
+    points = np.stack([X.ravel(), Y.ravel()], axis=1)
+    n = result.times.size
+    return io.write_snapshots(out, io.Snapshots(
+        fields=fields, components=components, params=np.full((n, 1), param), param_names=[param_name],
+        run=np.zeros(n, int), mesh_points=points, mesh_cells=np.arange(points.shape[0])[:, None],
+        cell_type="vertex", scene=scene, config=config, units=units, time=result.times,
+        extra={"solid_x": result.solid_x.reshape(n, -1),
+               "solid_triangles": problem.solid.triangles,
+               "joints_broken": result.broken.astype(np.int64),
+               "step_dt": np.asarray(result.step_log.dt),
+               "step_fallback": np.asarray(result.step_log.fallback),
+               "solid_substeps": np.array([result.solid_substeps]),
+               "cpu_s": np.array([result.cpu_s]), "wall_s": np.array([result.wall_s]),
+               "grid_shape": np.array([problem.grid.ny, problem.grid.nx])}))
+
+
+def fom_immersed_wall_run(scene_cfg: dict, out: str | Path) -> Path:
+    """Run [NIROM] case 1 and write its snapshots."""
+    problem = iw.build_from_config(scene_cfg)
+    return _write_run(out, problem, fs.simulate(problem), scene_cfg["initial"]["high"]["pressure"],
+                      "high_pressure", "immersed_wall", fluid_fom_config(scene_cfg),
+                      UNITS_NONDIMENSIONAL)
+
+
+def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path,
+                     checkpoint_every_s: float = 600.0) -> Path:
+    """Run one explosive pressure of [NIROM] case 2 and write its snapshots.
+
+    The run saves its state to ``<out>.ckpt`` every ``checkpoint_every_s`` of wall time
+    and a rerun (after a kill, a cluster's time limit) continues from there; the file
+    goes once the snapshots are written."""
+    config = blasting_run_config(scene_cfg, run)
+    checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), fs.checkpoint_key(config), checkpoint_every_s)
+    problem = bl.build_from_config(scene_cfg, run)
+    written = _write_run(out, problem, fs.simulate(problem, checkpoint), scene_cfg["runs"][run],
+                         "explosive_pressure", "blasting", config, UNITS_SI)
+    checkpoint.remove()
+    return written
+
+
+#: Per-run records of /extra that the gather stacks (one entry per run).
+_PER_RUN = ("solid_substeps", "cpu_s", "wall_s")
+
+
+def run_names(scene_cfg: dict) -> list[str]:
+    """The blasting runs in the order of their ``/run`` numbers: sorted by name."""
+    return sorted(scene_cfg["runs"])
+
+
+def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str | Path) -> Path:
+    """All blasting runs in one snapshots.h5: ``/run`` numbers them as :func:`run_names`,
+    ``/params`` holds their explosive pressure (MPa). Each run file must come from this
+    config's run (its stored hash)."""
+    names = run_names(scene_cfg)
+    if sorted(run_files) != sorted(names):
+        raise ValueError(f"blasting gather: run files for {sorted(run_files)}, config has "
+                         f"{sorted(names)}")
+    parts = [io.read_snapshots(run_files[r], expect_config_hash=config_hash(
+        blasting_run_config(scene_cfg, r))) for r in names]
+    first = parts[0]
+    for r, p in zip(names, parts):
+        if not np.array_equal(p.mesh_points, first.mesh_points):
+            raise io.SnapshotError(f"{run_files[r]}: grid differs from {run_files[names[0]]}")
+    cat = lambda key: np.concatenate([p.extra[key] for p in parts])
+    extra = {"solid_x": cat("solid_x"), "joints_broken": cat("joints_broken"),
+             "solid_triangles": first.extra["solid_triangles"],
+             "grid_shape": first.extra["grid_shape"],
+             "step_dt": cat("step_dt"), "step_fallback": cat("step_fallback"),
+             "step_run": np.concatenate([np.full(p.extra["step_dt"].size, i)
+                                         for i, p in enumerate(parts)])}
+    extra.update({key: cat(key) for key in _PER_RUN})
+    return io.write_snapshots(out, io.Snapshots(
+        fields={k: np.concatenate([p.fields[k] for p in parts]) for k in first.fields},
+        components=first.components, params=np.concatenate([p.params for p in parts]),
+        param_names=first.param_names,
+        run=np.concatenate([np.full(p.n_snapshots, i) for i, p in enumerate(parts)]),
+        mesh_points=first.mesh_points, mesh_cells=first.mesh_cells, cell_type=first.cell_type,
+        scene="blasting", config=fluid_fom_config(scene_cfg), units=first.units,
+        time=np.concatenate([p.time for p in parts]), extra=extra))
+
+
+def read_fluid_snapshots(path: str | Path, scene_cfg: dict) -> io.Snapshots:
+    return io.read_snapshots(path, expect_config_hash=config_hash(fluid_fom_config(scene_cfg)))
