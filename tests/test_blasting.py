@@ -11,10 +11,17 @@ from rombench.stages.fluid import fom_blasting_run, gather_blasting, run_names
 
 
 def tiny_config(**overrides):
-    scene = {"methods": ["pod"], "grid": {"nx": 24, "ny": 24}, "rock": {"n_around": 12, "n_radial": 3},
-             "runs": {"base": 1000.0, "train_400": 400.0}, "training_runs": ["train_400"],
-             "test_runs": [], "time": {"t_end": 0.0016, "output_interval": 0.0008},
-             "figure_times": [0.0008], **overrides}
+    scene = {
+        "methods": ["pod"],
+        "grid": {"nx": 24, "ny": 24},
+        "rock": {"n_around": 12, "n_radial": 3},
+        "runs": {"base": 1000.0, "train_400": 400.0},
+        "training_runs": ["train_400"],
+        "test_runs": [],
+        "time": {"t_end": 0.0016, "output_interval": 0.0008},
+        "figure_times": [0.0008],
+        **overrides,
+    }
     return validate_config({"study": "t", "scenes": {"blasting": scene}})["scenes"]["blasting"]
 
 
@@ -59,8 +66,9 @@ def test_config_names_unknown_runs_and_a_block_outside_the_box():
         tiny_config(rock={"half_width": 1.6})
 
 
-def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(tmp_path,
-                                                                                monkeypatch):
+def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(
+    tmp_path, monkeypatch
+):
     """A run stopped midway (here: an error in its seventh output) leaves its checkpoint;
     the rerun continues from it and writes bitwise the snapshots of a run never stopped,
     then removes the checkpoint. A checkpoint of another config is not resumed."""
@@ -95,8 +103,9 @@ def test_a_killed_run_continues_from_its_checkpoint_to_the_uninterrupted_result(
     with pytest.raises(KeyboardInterrupt):
         fom_blasting_run(cfg, "base", out, checkpoint_every_s=0.0)
     monkeypatch.setattr(eu, "advance", advance)
-    weaker = tiny_config(time={"t_end": 0.008, "output_interval": 0.0008},
-                         runs={"base": 900.0, "train_400": 400.0})
+    weaker = tiny_config(
+        time={"t_end": 0.008, "output_interval": 0.0008}, runs={"base": 900.0, "train_400": 400.0}
+    )
     fresh = io.read_snapshots(fom_blasting_run(weaker, "base", out))
     assert fresh.params[0, 0] == 900.0 and not ckpt.exists()
     assert not np.array_equal(fresh.fields["pressure"][1], clean.fields["pressure"][1])

@@ -16,8 +16,14 @@ def test_help_lists_the_fluid_stages(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])
     out = capsys.readouterr().out
-    for stage in ("fom-immersed-wall", "fom-blasting-run", "fom-blasting-gather", "nirom-pod",
-                  "nirom-case", "stability"):
+    for stage in (
+        "fom-immersed-wall",
+        "fom-blasting-run",
+        "fom-blasting-gather",
+        "nirom-pod",
+        "nirom-case",
+        "stability",
+    ):
         assert stage in out
 
 
@@ -49,8 +55,21 @@ def test_toy_scene_runs_fom_pod_and_grom_from_the_command_line(tmp_path, capsys)
     snaps, basis = str(tmp_path / "s.h5"), str(tmp_path / "pod.h5")
     assert main(["fom-spring-chain", toy, snaps]) == 0
     assert main(["pod", toy, snaps, basis, "--scene", "spring_chain"]) == 0
-    assert main(["grom", toy, snaps, basis, str(tmp_path / "e.csv"), str(tmp_path / "m.csv"),
-                 "--scene", "spring_chain"]) == 0
+    assert (
+        main(
+            [
+                "grom",
+                toy,
+                snaps,
+                basis,
+                str(tmp_path / "e.csv"),
+                str(tmp_path / "m.csv"),
+                "--scene",
+                "spring_chain",
+            ]
+        )
+        == 0
+    )
     assert "spring_chain" in (tmp_path / "m.csv").read_text()
     # the default scene is torn_spheroid, which the toy config does not have
     assert main(["pod", toy, snaps, basis]) == 2

@@ -187,11 +187,17 @@ def test_mesh_convergence_must_name_existing_parameter_set():
 
 def test_nodal_error_must_name_existing_snapshots_and_network():
     config = minimal()
-    scene(config)["nodal_error"] = {"pressures_kpa": [2.5, 56.0], "ml_architecture": [64, 2],
-                                    "basis_size": 101}
-    raises_at(config, f"{SCENE}.nodal_error.pressures_kpa: [56.0] not in",
-              f"{SCENE}.nodal_error.ml_architecture: [64, 2] is not one of",
-              f"{SCENE}.nodal_error.basis_size: 101 exceeds")
+    scene(config)["nodal_error"] = {
+        "pressures_kpa": [2.5, 56.0],
+        "ml_architecture": [64, 2],
+        "basis_size": 101,
+    }
+    raises_at(
+        config,
+        f"{SCENE}.nodal_error.pressures_kpa: [56.0] not in",
+        f"{SCENE}.nodal_error.ml_architecture: [64, 2] is not one of",
+        f"{SCENE}.nodal_error.basis_size: 101 exceeds",
+    )
 
 
 def test_parameter_set_needs_three_angles_in_range():
@@ -289,17 +295,27 @@ def test_schema_is_valid_yaml_with_closed_objects():
 
 
 def test_immersed_wall_semantic_checks():
-    config = {"study": "t", "scenes": {"immersed_wall": {
-        "initial": {"interface_x": 5.0},
-        "solid": {"x_centre": 3.95},
-        "time": {"t_end": 0.8, "output_interval": 0.003},
-        "figure_times": [0.3, 0.9],
-        "boundaries": {"left": "periodic"},
-    }}}
+    config = {
+        "study": "t",
+        "scenes": {
+            "immersed_wall": {
+                "initial": {"interface_x": 5.0},
+                "solid": {"x_centre": 3.95},
+                "time": {"t_end": 0.8, "output_interval": 0.003},
+                "figure_times": [0.3, 0.9],
+                "boundaries": {"left": "periodic"},
+            }
+        },
+    }
     where = "scenes.immersed_wall"
-    raises_at(config, f"{where}.initial.interface_x: 5.0 is not inside",
-              f"{where}.solid: the beam must lie inside", f"{where}.time: t_end 0.8 is not a whole",
-              f"{where}.figure_times: [0.9] after", f"{where}.boundaries: periodic must be set")
+    raises_at(
+        config,
+        f"{where}.initial.interface_x: 5.0 is not inside",
+        f"{where}.solid: the beam must lie inside",
+        f"{where}.time: t_end 0.8 is not a whole",
+        f"{where}.figure_times: [0.9] after",
+        f"{where}.boundaries: periodic must be set",
+    )
 
 
 def test_immersed_wall_unknown_key_and_bad_value():

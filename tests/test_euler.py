@@ -19,8 +19,14 @@ def riemann_1d(grid: eu.Grid, gas: eu.Gas, left: State, right: State, axis: str)
     s = X - 0.5 * (grid.x0 + grid.x1) if axis == "x" else Y - 0.5 * (grid.y0 + grid.y1)
     lo = s < 0
     u = np.where(lo, left.u, right.u)
-    W = np.stack([np.where(lo, left.rho, right.rho), u if axis == "x" else 0 * u,
-                  u if axis == "y" else 0 * u, np.where(lo, left.p, right.p)])
+    W = np.stack(
+        [
+            np.where(lo, left.rho, right.rho),
+            u if axis == "x" else 0 * u,
+            u if axis == "y" else 0 * u,
+            np.where(lo, left.p, right.p),
+        ]
+    )
     return eu.conservative(W, gas), s
 
 
@@ -54,8 +60,14 @@ def test_x_and_y_sweeps_are_the_same_operator():
     gas = eu.Gas(1.4, 1.0)
     rng = np.random.default_rng(1)
     grid = eu.Grid(12, 12, 0, 1, 0, 1)
-    W = np.stack([1 + 0.3 * rng.random((12, 12)), rng.normal(size=(12, 12)),
-                  rng.normal(size=(12, 12)), 1 + 0.3 * rng.random((12, 12))])
+    W = np.stack(
+        [
+            1 + 0.3 * rng.random((12, 12)),
+            rng.normal(size=(12, 12)),
+            rng.normal(size=(12, 12)),
+            1 + 0.3 * rng.random((12, 12)),
+        ]
+    )
     bc = {"left": "wall", "right": "open", "bottom": "wall", "top": "open"}
     for g in (gas, eu.Gas(1.4, 1.0, viscosity=0.05)):
         L = eu.rhs(eu.conservative(W, g), g, grid, bc, "mc")
@@ -71,8 +83,9 @@ def test_planar_blast_reaches_exact_star_state():
     grid = eu.Grid(1600, 2, 0, 1, 0, 2 / 1600)
     U0, s = riemann_1d(grid, gas, hot, cold, "x")
     t = 1e-4
-    out, _ = eu.run(U0, [t], gas, grid, dict(WALLS, left="open", right="open"),
-                    eu.Scheme("mc", 2, 0.5))
+    out, _ = eu.run(
+        U0, [t], gas, grid, dict(WALLS, left="open", right="open"), eu.Scheme("mc", 2, 0.5)
+    )
     W = eu.primitive(out[-1], gas)[:, 0]
     p_star, u_star = star_state(hot, cold)
     exact = sample(hot, cold, s[0] / t)
@@ -105,21 +118,31 @@ def test_periodic_box_conserves_momentum_to_round_off():
     gas = eu.Gas(1.4, 1.0, viscosity=0.01)
     rng = np.random.default_rng(0)
     grid = eu.Grid(16, 16, 0, 1, 0, 1)
-    W = np.stack([1 + 0.2 * rng.random((16, 16)), 0.5 + 0.1 * rng.normal(size=(16, 16)),
-                  0.1 * rng.normal(size=(16, 16)), 1 + 0.2 * rng.random((16, 16))])
+    W = np.stack(
+        [
+            1 + 0.2 * rng.random((16, 16)),
+            0.5 + 0.1 * rng.normal(size=(16, 16)),
+            0.1 * rng.normal(size=(16, 16)),
+            1 + 0.2 * rng.random((16, 16)),
+        ]
+    )
     U0 = eu.conservative(W, gas)
     out, _ = eu.run(U0, [0.1], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.5))
     scale = np.abs(U0).sum(axis=(1, 2))
-    np.testing.assert_allclose(out[-1].sum(axis=(1, 2)), U0.sum(axis=(1, 2)), rtol=0,
-                               atol=1e-13 * scale.max())
+    np.testing.assert_allclose(
+        out[-1].sum(axis=(1, 2)), U0.sum(axis=(1, 2)), rtol=0, atol=1e-13 * scale.max()
+    )
 
 
-@pytest.mark.parametrize("bc", [PERIODIC, {"left": "open", "right": "open", "bottom": "wall", "top": "open"}])
+@pytest.mark.parametrize(
+    "bc", [PERIODIC, {"left": "open", "right": "open", "bottom": "wall", "top": "open"}]
+)
 def test_uniform_flow_stays_uniform(bc):
     gas = eu.Gas(1.4, 1.0, viscosity=0.01)
     grid = eu.Grid(10, 8, 0, 1, 0, 1)
-    W = np.stack([np.full((8, 10), 1.3), np.full((8, 10), 0.7), np.zeros((8, 10)),
-                  np.full((8, 10), 2.0)])
+    W = np.stack(
+        [np.full((8, 10), 1.3), np.full((8, 10), 0.7), np.zeros((8, 10)), np.full((8, 10), 2.0)]
+    )
     U0 = eu.conservative(W, gas)
     out, _ = eu.run(U0, [0.2], gas, grid, bc, eu.Scheme("mc", 2, 0.5))
     np.testing.assert_allclose(out[-1], U0, rtol=1e-13, atol=1e-13)
@@ -187,14 +210,25 @@ def test_bad_settings_are_refused():
 
 @pytest.mark.parametrize("viscosity", [0.0, 0.05])
 @pytest.mark.parametrize("limiter", ["none", "minmod", "vanleer", "mc"])
-@pytest.mark.parametrize("bc", [{"left": "wall", "right": "open", "bottom": "wall", "top": "open"},
-                                {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"}])
+@pytest.mark.parametrize(
+    "bc",
+    [
+        {"left": "wall", "right": "open", "bottom": "wall", "top": "open"},
+        {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"},
+    ],
+)
 def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc):
     gas = eu.Gas(1.4, 1.0, viscosity=viscosity)
     rng = np.random.default_rng(3)
     grid = eu.Grid(13, 9, 0, 1.3, 0, 0.9)
-    W = np.stack([1 + 0.5 * rng.random((9, 13)), rng.normal(size=(9, 13)),
-                  rng.normal(size=(9, 13)), 1 + 0.5 * rng.random((9, 13))])
+    W = np.stack(
+        [
+            1 + 0.5 * rng.random((9, 13)),
+            rng.normal(size=(9, 13)),
+            rng.normal(size=(9, 13)),
+            1 + 0.5 * rng.random((9, 13)),
+        ]
+    )
     W[0, 3, 4], W[3, 5, 5] = 1e-3, 1e-4  # faces next to these fall back to first order
     U = eu.conservative(W, gas)
     ref = eu.rhs(U, gas, grid, bc, limiter, "numpy")
@@ -207,8 +241,14 @@ def test_sealed_faces_carry_nothing(backend):
     gas = eu.Gas(1.4, 1.0, viscosity=0.01)
     rng = np.random.default_rng(4)
     grid = eu.Grid(12, 10, 0, 1.2, 0, 1.0)
-    W = np.stack([1 + 0.5 * rng.random((10, 12)), rng.normal(size=(10, 12)),
-                  rng.normal(size=(10, 12)), 1 + 0.5 * rng.random((10, 12))])
+    W = np.stack(
+        [
+            1 + 0.5 * rng.random((10, 12)),
+            rng.normal(size=(10, 12)),
+            rng.normal(size=(10, 12)),
+            1 + 0.5 * rng.random((10, 12)),
+        ]
+    )
     U = eu.conservative(W, gas)
     closed = np.zeros((10, 12), bool)
     closed[3:7, 4:9] = True

@@ -11,8 +11,13 @@ from rombench.fom import fdem
 from rombench.fom.fdem import kernels as fdem_kernels
 
 MAT = fdem.SolidMaterial(density=2340.0, youngs_modulus=2.65e10, poisson_ratio=0.25)
-LAW = fdem.JointLaw(penalty=2e10, tensile_strength=4e6, cohesion=1.4e7, friction_angle_deg=30.0,
-                    fracture_energy=20.0)
+LAW = fdem.JointLaw(
+    penalty=2e10,
+    tensile_strength=4e6,
+    cohesion=1.4e7,
+    friction_angle_deg=30.0,
+    fracture_energy=20.0,
+)
 
 
 def per_point(mesh: fdem.TriMesh, f_nodes: np.ndarray) -> np.ndarray:
@@ -43,8 +48,12 @@ def test_patch_test_uniform_deformation():
     x = solid.X @ F.T
     f = per_point(mesh, fdem.element_forces(solid, x) + fdem.joint_forces(solid, x))
     p = mesh.points
-    on_boundary = (np.isclose(p[:, 0], 0) | np.isclose(p[:, 0], 2) | np.isclose(p[:, 1], 0)
-                   | np.isclose(p[:, 1], 1))
+    on_boundary = (
+        np.isclose(p[:, 0], 0)
+        | np.isclose(p[:, 0], 2)
+        | np.isclose(p[:, 1], 0)
+        | np.isclose(p[:, 1], 1)
+    )
     assert np.abs(f[~on_boundary]).max() < 1e-9 * np.abs(f).max()
     lam, mu = MAT.lame
     FiT = np.linalg.inv(F).T
@@ -77,8 +86,11 @@ def test_undamped_vibration_conserves_energy():
         fdem.step(solid, dt)
         if k % 100 == 99:  # velocities live at half steps: use their mean at step k
             v_k = 0.5 * (v_before + solid.v)
-            energies.append(fdem.strain_energy(solid, x_k) + fdem.joint_energy_linear(solid, x_k)
-                            + 0.5 * float(np.sum(solid.mass[:, None] * v_k**2)))
+            energies.append(
+                fdem.strain_energy(solid, x_k)
+                + fdem.joint_energy_linear(solid, x_k)
+                + 0.5 * float(np.sum(solid.mass[:, None] * v_k**2))
+            )
     e = np.array(energies)
     assert e.min() > 0 and (e.max() - e.min()) / e.mean() < 2e-3
 
@@ -106,8 +118,9 @@ def test_energy_of_softening_branch_is_fracture_energy_times_length(softening, r
     # G_f large enough that neither softening length is floored at 2 o_p
     law = fdem.JointLaw(2e10, 4e6, 1.4e7, 30.0, 100.0, softening=softening)
     L = 0.05
-    mesh = fdem.TriMesh(np.array([[0, 0], [L, 0], [L, 0.04], [0, 0.04]], float),
-                        np.array([[0, 1, 2], [0, 2, 3]]))
+    mesh = fdem.TriMesh(
+        np.array([[0, 0], [L, 0], [L, 0.04], [0, 0.04]], float), np.array([[0, 1, 2], [0, 2, 3]])
+    )
     solid = fdem.build_solid(mesh, MAT, law)
     _, _, n, _, _ = fdem.joint_kinematics(solid, solid.X)
     side2 = np.arange(3, 6)  # nodes of the second triangle: rigidly translated along n
@@ -170,9 +183,14 @@ def test_mesh_with_hole_is_valid_and_joints_pair_copies():
 def test_compiled_forces_equal_numpy_reference(breakable, contact):
     hole = fdem.square_with_hole_mesh(1.0, 0.2, 24, 6)
     # with contact: a second, overlapping copy of the block, not joined to the first
-    mesh = hole if not contact else fdem.TriMesh(
-        np.vstack([hole.points, hole.points + [0.013, 0.007]]),
-        np.vstack([hole.triangles, hole.triangles + hole.points.shape[0]]))
+    mesh = (
+        hole
+        if not contact
+        else fdem.TriMesh(
+            np.vstack([hole.points, hole.points + [0.013, 0.007]]),
+            np.vstack([hole.triangles, hole.triangles + hole.points.shape[0]]),
+        )
+    )
     a = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, contact=contact)
     b = fdem.build_solid(mesh, MAT, LAW, breakable=breakable, backend="numba", contact=contact)
     rng = np.random.default_rng(4)
@@ -194,11 +212,13 @@ def two_blocks(gap, speed, backend="numba"):
     """Two separate 2 x 2 blocks on a line, closing at ``2 speed``."""
     left = fdem.rectangle_mesh(0.0, 0.1, 0.0, 0.1, 2, 2)
     right = fdem.rectangle_mesh(0.1 + gap, 0.2 + gap, 0.01, 0.11, 2, 2)
-    mesh = fdem.TriMesh(np.vstack([left.points, right.points]),
-                        np.vstack([left.triangles, right.triangles + left.points.shape[0]]))
+    mesh = fdem.TriMesh(
+        np.vstack([left.points, right.points]),
+        np.vstack([left.triangles, right.triangles + left.points.shape[0]]),
+    )
     solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend=backend)
     solid.v[: 3 * left.triangles.shape[0], 0] = speed
-    solid.v[3 * left.triangles.shape[0]:, 0] = -speed
+    solid.v[3 * left.triangles.shape[0] :, 0] = -speed
     return solid
 
 
@@ -220,7 +240,9 @@ def test_fragments_bounce_off_each_other_conserving_momentum():
     single = 5.0 * np.exp(-np.pi * xi / np.sqrt(1 - xi**2))  # one damped spring's rebound
     vx_left = np.average(solid.v[:n_left, 0], weights=solid.mass[:n_left])
     assert -5.0 < vx_left < -single
-    energy = kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x)
+    energy = (
+        kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x)
+    )
     assert energy < e0
     # the three facing nodes store the kinetic energy as penalty energy 3 p d^2 / 2
     assert 0 < deepest < 2 * np.sqrt(2 * e0 / (3 * LAW.penalty))
@@ -250,10 +272,12 @@ def test_contact_verlet_list_follows_the_reference_through_a_collision(monkeypat
 
 def test_contact_force_is_penalty_depth_minus_dashpot_along_the_nearest_edge():
     square = fdem.rectangle_mesh(0.0, 1.0, 0.0, 1.0, 1, 1)
-    probe = fdem.TriMesh(np.array([[0.3, -0.05], [0.4, -0.05], [0.35, -0.5]]) + [0, 0.07],
-                         np.array([[0, 2, 1]]))
-    mesh = fdem.TriMesh(np.vstack([square.points, probe.points]),
-                        np.vstack([square.triangles, probe.triangles + 4]))
+    probe = fdem.TriMesh(
+        np.array([[0.3, -0.05], [0.4, -0.05], [0.35, -0.5]]) + [0, 0.07], np.array([[0, 2, 1]])
+    )
+    mesh = fdem.TriMesh(
+        np.vstack([square.points, probe.points]), np.vstack([square.triangles, probe.triangles + 4])
+    )
     solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True)
     v = np.zeros_like(solid.x)
     v[6:9] = [0.0, 2.0]  # the probe moves up, deeper into the square: the dashpot adds
@@ -264,8 +288,9 @@ def test_contact_force_is_penalty_depth_minus_dashpot_along_the_nearest_edge():
     np.testing.assert_allclose(f[inside], [[0.0, -(LAW.penalty * 0.02 + c * 2.0)]] * 2, rtol=1e-12)
     np.testing.assert_allclose(f.sum(axis=0), 0.0, atol=1e-6)
     b = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend="numba")
-    np.testing.assert_allclose(fdem.internal_forces(b, solid.x, v),
-                               fdem.internal_forces(solid, solid.x, v), atol=1e-6)
+    np.testing.assert_allclose(
+        fdem.internal_forces(b, solid.x, v), fdem.internal_forces(solid, solid.x, v), atol=1e-6
+    )
 
 
 def test_broken_joint_contacts_only_while_its_sides_face_each_other():

@@ -47,7 +47,9 @@ def test_error_measures_against_hand_computed_values():
     assert np.isclose(metrics.total_error(e), np.sqrt(1.04))
     assert np.isclose(metrics.median_relative_l2(e), (0.2 + 1.0) / 2)
     assert np.isclose(metrics.rmse(approx, ref), np.sqrt(2 / 4))
-    assert np.isclose(metrics.pearson([1, 2, 3], [2, 4, 6.5]), np.corrcoef([1, 2, 3], [2, 4, 6.5])[0, 1])
+    assert np.isclose(
+        metrics.pearson([1, 2, 3], [2, 4, 6.5]), np.corrcoef([1, 2, 3], [2, 4, 6.5])[0, 1]
+    )
     with pytest.raises(ValueError, match="non-finite"):
         metrics.relative_squared_errors(np.array([[np.nan, 1.0]]), ref[:1])
     with pytest.raises(ValueError, match="zero"):

@@ -95,8 +95,14 @@ def test_brinkman_relaxation_is_exact_and_heats():
 
 def test_two_way_relaxation_conserves_the_pairs_momentum_and_heats():
     gas = eu.Gas()
-    W = np.stack([np.array([[1.0, 3.0]]), np.array([[1.0, -0.5]]), np.array([[0.0, 0.3]]),
-                  np.array([[1.0, 0.1]])])
+    W = np.stack(
+        [
+            np.array([[1.0, 3.0]]),
+            np.array([[1.0, -0.5]]),
+            np.array([[0.0, 0.3]]),
+            np.array([[1.0, 0.1]]),
+        ]
+    )
     U = eu.conservative(W, gas)
     us = np.array([[[0.2, 0.0]], [[0.1, 0.0]]])
     b, rho_s = np.array([[1.0, 0.25]]), 2.0
@@ -108,8 +114,9 @@ def test_two_way_relaxation_conserves_the_pairs_momentum_and_heats():
     u1 = eu.primitive(U1, gas)[1:3]
     np.testing.assert_allclose(u1 - us1, a * (W[1:3] - us))
     kinetic = lambda rho, v: 0.5 * rho * np.sum(v**2, axis=0)
-    loss = (kinetic(W[0], W[1:3]) + kinetic(rho_s * b, us)
-            - kinetic(W[0], u1) - kinetic(rho_s * b, us1))
+    loss = (
+        kinetic(W[0], W[1:3]) + kinetic(rho_s * b, us) - kinetic(W[0], u1) - kinetic(rho_s * b, us1)
+    )
     internal = lambda V: V[3] - 0.5 * np.sum(V[1:3] ** 2, axis=0) / V[0]
     assert np.all(loss > 0)
     np.testing.assert_allclose(internal(U1) - internal(U), loss, rtol=1e-12)
@@ -134,8 +141,7 @@ def run_box(solid, W, t_end, eta=1e-3, **coupling_options):
     grid = eu.Grid(24, 24, 0, 1, 0, 1)
     coupling = im.Coupling(solid, grid, relaxation_time=eta, **coupling_options)
     U0 = eu.conservative(W(grid), gas)
-    out, _ = eu.run(U0, [t_end], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.4),
-                    source=coupling)
+    out, _ = eu.run(U0, [t_end], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.4), source=coupling)
     return grid, U0, out[-1]
 
 
@@ -158,8 +164,11 @@ def test_gas_plus_solid_momentum_conserved_to_round_off(options):
     assert np.linalg.norm(p_solid) > 1e-3 * scale  # the blast and the wind did push the block
     assert U[0].sum() == pytest.approx(U0[0].sum(), rel=1e-14)
     e0 = U0[3].sum() * grid.cell_area
-    e = U[3].sum() * grid.cell_area + 0.5 * np.sum(solid.mass[:, None] * solid.v**2) + (
-        fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x))
+    e = (
+        U[3].sum() * grid.cell_area
+        + 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
+        + (fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x))
+    )
     assert e == pytest.approx(e0, rel=2e-4)
 
 
@@ -172,8 +181,9 @@ def test_sealed_body_keeps_its_gas_out_of_the_flow():
 
     grid = eu.Grid(24, 24, 0, 1, 0, 1)
     inner = im.coverage(solid.x, grid).fraction >= 1.0
-    inner[1:-1, 1:-1] = inner[1:-1, 1:-1] & inner[:-2, 1:-1] & inner[2:, 1:-1] \
-        & inner[1:-1, :-2] & inner[1:-1, 2:]  # closed cells whose four faces are closed
+    inner[1:-1, 1:-1] = (
+        inner[1:-1, 1:-1] & inner[:-2, 1:-1] & inner[2:, 1:-1] & inner[1:-1, :-2] & inner[1:-1, 2:]
+    )  # closed cells whose four faces are closed
     _, U0, sealed = run_box(solid, W, 0.2, seal=True)
     np.testing.assert_array_equal(sealed[0][inner], U0[0][inner])  # no mass in or out
     _, _, leaky = run_box(block(0.25, 0.75, 0.25, 0.75, 5, 5), W, 0.2)
@@ -191,8 +201,9 @@ def test_body_moving_with_uniform_flow_changes_nothing():
     _, U0, U = run_box(solid, W, 0.1)
     np.testing.assert_allclose(U, U0, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(solid.v, np.broadcast_to([0.4, 0.1], solid.v.shape), atol=1e-12)
-    np.testing.assert_allclose(solid.x - solid.X, np.broadcast_to([0.04, 0.01], solid.x.shape),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        solid.x - solid.X, np.broadcast_to([0.04, 0.01], solid.x.shape), atol=1e-12
+    )
 
 
 def test_compiled_coverage_velocity_and_distribution_equal_numpy():
@@ -207,8 +218,14 @@ def test_compiled_coverage_velocity_and_distribution_equal_numpy():
     np.testing.assert_array_equal(a.fraction, b.fraction)
     np.testing.assert_array_equal(a.triangle, b.triangle)
     np.testing.assert_allclose(b.weights, a.weights, atol=1e-14)
-    np.testing.assert_allclose(im.solid_velocity(b, solid.v, grid, "numba"),
-                               im.solid_velocity(a, solid.v, grid, "numpy"), atol=1e-13)
+    np.testing.assert_allclose(
+        im.solid_velocity(b, solid.v, grid, "numba"),
+        im.solid_velocity(a, solid.v, grid, "numpy"),
+        atol=1e-13,
+    )
     J = rng.normal(size=(2, 30, 30))
-    np.testing.assert_allclose(im.distribute(b, J, solid.x.shape[0], "numba"),
-                               im.distribute(a, J, solid.x.shape[0], "numpy"), atol=1e-13)
+    np.testing.assert_allclose(
+        im.distribute(b, J, solid.x.shape[0], "numba"),
+        im.distribute(a, J, solid.x.shape[0], "numpy"),
+        atol=1e-13,
+    )

@@ -13,9 +13,16 @@ from rombench.stages.fluid import fom_immersed_wall_run, read_fluid_snapshots
 
 @pytest.fixture(scope="module")
 def tiny():
-    cfg = {"methods": ["pod"], "grid": {"nx": 40, "ny": 10}, "solid": {"nx": 2, "ny": 6},
-           "time": {"t_end": 0.06, "output_interval": 0.02}, "figure_times": [0.06]}
-    return validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"]["immersed_wall"]
+    cfg = {
+        "methods": ["pod"],
+        "grid": {"nx": 40, "ny": 10},
+        "solid": {"nx": 2, "ny": 6},
+        "time": {"t_end": 0.06, "output_interval": 0.02},
+        "figure_times": [0.06],
+    }
+    return validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"][
+        "immersed_wall"
+    ]
 
 
 def test_snapshots_hold_the_fields_on_cell_centres(tiny, tmp_path):
@@ -44,8 +51,9 @@ def test_snapshots_of_another_config_are_refused(tiny, tmp_path):
 
 
 def test_output_times_land_on_the_interval():
-    np.testing.assert_allclose(fs.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]],
-                               [0.0, 0.3, 0.8])
+    np.testing.assert_allclose(
+        fs.output_times({"t_end": 0.8, "output_interval": 0.001})[[0, 300, -1]], [0.0, 0.3, 0.8]
+    )
 
 
 def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):

@@ -336,8 +336,9 @@ def test_arrays_nan_refused_on_read(tmp_path):
 
 def test_arrays_nan_only_where_declared(tmp_path):
     corr = np.array([0.9, np.nan, 0.5])
-    path = write_arrays_h5(tmp_path / "x.h5", {"m/corr": corr, "t": np.ones(3)},
-                           may_be_nan=("corr",))
+    path = write_arrays_h5(
+        tmp_path / "x.h5", {"m/corr": corr, "t": np.ones(3)}, may_be_nan=("corr",)
+    )
     arrays, _ = read_arrays_h5(path, may_be_nan=("corr",))
     np.testing.assert_array_equal(arrays["m/corr"], corr)
     with pytest.raises(ResultFileError, match="'/m/corr'"):
@@ -366,8 +367,10 @@ def test_atomic_write_text(tmp_path, monkeypatch):
 def test_vtu_round_trip_and_refusals(tmp_path):
     import meshio
 
-    points = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
-                       [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+    points = np.array(
+        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]],
+        dtype=float,
+    )
     cells = np.arange(8)[None]
     u = np.arange(24, dtype=float).reshape(8, 3)
     path = rio.write_vtu(tmp_path / "a.vtu", points, cells, "hexahedron", {"u": u, "e": u[:, 0]})
@@ -398,16 +401,18 @@ def test_paraview_series_keeps_each_cell_field_on_its_own_cell(tmp_path):
     corners, quads = grid_quads(centres)
     assert np.allclose(corners[quads].mean(axis=1), centres, atol=1e-15)
     pressure = [centres[:, 0] + 10 * centres[:, 1], -centres[:, 0]]
-    pvd = write_paraview_series(tmp_path / "p.pvd", centres, [0.1, 0.2],
-                                [{"pressure": p} for p in pressure])
+    pvd = write_paraview_series(
+        tmp_path / "p.pvd", centres, [0.1, 0.2], [{"pressure": p} for p in pressure]
+    )
     entries = ET.parse(pvd).getroot().findall("./Collection/DataSet")
     assert [float(e.get("timestep")) for e in entries] == [0.1, 0.2]
     for e, p in zip(entries, pressure):
         mesh = meshio.read(tmp_path / e.get("file"))
         assert np.array_equal(mesh.cell_data["pressure"][0], p)
     with pytest.raises(ResultFileError, match="'pressure'"):
-        write_paraview_series(tmp_path / "q.pvd", centres, [0.1],
-                              [{"pressure": np.full(30, np.nan)}])
+        write_paraview_series(
+            tmp_path / "q.pvd", centres, [0.1], [{"pressure": np.full(30, np.nan)}]
+        )
 
 
 def test_shorter_series_leaves_no_files_of_the_longer_one(tmp_path):

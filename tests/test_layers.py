@@ -64,7 +64,9 @@ def test_imports_point_down(module, path):
 def test_the_checker_sees_a_lazy_upward_import(tmp_path):
     """The test above could not fail if :func:`imported` missed imports inside functions."""
     f = tmp_path / "m.py"
-    f.write_text("def f():\n    from rombench.stages import grom\n    import rombench.report.draw\n")
+    f.write_text(
+        "def f():\n    from rombench.stages import grom\n    import rombench.report.draw\n"
+    )
     assert imported(f) >= {"rombench.stages.grom", "rombench.report.draw"}
 
 
@@ -98,8 +100,10 @@ def test_every_imported_library_is_a_declared_dependency():
     import tomllib
 
     project = tomllib.loads((SRC.parents[1] / "pyproject.toml").read_text())["project"]
-    declared = {re.split(r"[<>=!~ \[;]", d, maxsplit=1)[0].lower().replace("_", "-")
-                for d in project["dependencies"]}
+    declared = {
+        re.split(r"[<>=!~ \[;]", d, maxsplit=1)[0].lower().replace("_", "-")
+        for d in project["dependencies"]
+    }
     distributions = md.packages_distributions()
     tops = set()
     for _, path in modules():

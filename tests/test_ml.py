@@ -34,8 +34,12 @@ def test_tiny_network_overfits_tiny_data():
     rng = np.random.default_rng(1)
     x = rng.random((8, 4))
     y = np.column_stack([np.sin(3 * x[:, 0]), x[:, 1] * x[:, 2]])
-    model = ml.train(x, [y], ml.Architecture(32, 2),
-                     ml.TrainSettings(epochs=3000, learning_rate=1e-2, dtype="float64"))
+    model = ml.train(
+        x,
+        [y],
+        ml.Architecture(32, 2),
+        ml.TrainSettings(epochs=3000, learning_rate=1e-2, dtype="float64"),
+    )
     assert np.abs(model.predict(x) - y).max() < 1e-2
     assert model.loss_history[-1] < 1e-3 * model.loss_history[0]
 
@@ -54,10 +58,14 @@ def test_batched_members_train_exactly_like_single_networks(dtype):
         assert np.allclose(batched.predict(x, k), batched.predict_all(x)[k], rtol=tol, atol=tol)
         # the zero padding of the output layer stayed zero
         W = batched.net.weights[-1][k].detach().numpy()
-        assert np.all(W[:, t.shape[1]:] == 0)
+        assert np.all(W[:, t.shape[1] :] == 0)
 
 
 def test_non_finite_training_data_refused():
     with pytest.raises(ValueError, match="NaN"):
-        ml.train(np.array([[np.nan, 0, 0, 0]]), [np.zeros((1, 2))], ml.Architecture(4, 1),
-                 ml.TrainSettings(epochs=1))
+        ml.train(
+            np.array([[np.nan, 0, 0, 0]]),
+            [np.zeros((1, 2))],
+            ml.Architecture(4, 1),
+            ml.TrainSettings(epochs=1),
+        )

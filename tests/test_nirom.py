@@ -60,7 +60,7 @@ def test_rbf_interpolant_reproduces_training_outputs_and_weights_solve_the_syste
     hs = nr.fit_hypersurfaces(X, Y, sigma)
     assert np.linalg.norm(hs(X) - Y) / np.linalg.norm(Y) < 1e-8
     # kernel matrix built independently, entry by entry
-    A = np.array([[math.exp(-(math.dist(a, b) / sigma) ** 2) for b in X] for a in X])
+    A = np.array([[math.exp(-((math.dist(a, b) / sigma) ** 2)) for b in X] for a in X])
     assert np.linalg.norm(A @ hs.weights - Y) / np.linalg.norm(Y) < 1e-10
     assert hs.condition_number == pytest.approx(np.linalg.cond(A), rel=1e-6)
     # one point in, one row out; LU gives the same weights
@@ -74,8 +74,13 @@ def test_shape_parameter_rules_on_hand_computed_distances():
     assert nr.shape_parameter(X, {"rule": "fixed", "value": 0.7}) == 0.7
     assert nr.shape_parameter(X, {"rule": "mean_distance", "factor": 0.5}) == pytest.approx(1.0)
     assert nr.shape_parameter(X, {"rule": "max_min_distance", "factor": 3.0}) == pytest.approx(6.0)
-    for bad in ({"rule": "median"}, {"value": 1.0}, {"rule": "fixed"},
-                {"rule": "fixed", "value": -1.0}, {"rule": "mean_distance", "value": 1.0}):
+    for bad in (
+        {"rule": "median"},
+        {"value": 1.0},
+        {"rule": "fixed"},
+        {"rule": "fixed", "value": -1.0},
+        {"rule": "mean_distance", "value": 1.0},
+    ):
         with pytest.raises(ValueError, match="sigma"):
             nr.shape_parameter(X, bad)
     with pytest.raises(ValueError, match="at least 2"):
@@ -122,8 +127,9 @@ def test_training_pairs_never_cross_trajectory_boundaries():
 def test_rollout_reproduces_training_trajectory_of_known_linear_dynamics(centering, scaling):
     Q = lifts()
     fields = fields_of(latent_trajectory([1.0, 0.5, -0.7, 0.2], 40), Q)
-    model = nr.fit_nirom(fields, centering, 4, {"rule": "mean_distance", "factor": 0.5},
-                         scaling=scaling)
+    model = nr.fit_nirom(
+        fields, centering, 4, {"rule": "mean_distance", "factor": 0.5}, scaling=scaling
+    )
     assert model.hypersurfaces.centres.shape == (39, 12)
     assert 1 < model.condition_number < nr.CONDITION_LIMIT
     pred = model.predict(initial(fields), 39)
@@ -138,10 +144,13 @@ def test_rollout_reproduces_training_trajectory_of_known_linear_dynamics(centeri
 
 def test_several_runs_pod_uses_all_snapshots_and_each_run_is_reproduced():
     Q = lifts()
-    runs = [fields_of(latent_trajectory(z0, 25), Q, offset=0.1)
-            for z0 in ([1.0, 0.0, 0.5, 0.0], [0.0, 1.2, 0.0, -0.4])]
-    model = nr.fit_nirom(runs, "mean", None, {"rule": "max_min_distance", "factor": 2.0},
-                         scaling="std")
+    runs = [
+        fields_of(latent_trajectory(z0, 25), Q, offset=0.1)
+        for z0 in ([1.0, 0.0, 0.5, 0.0], [0.0, 1.2, 0.0, -0.4])
+    ]
+    model = nr.fit_nirom(
+        runs, "mean", None, {"rule": "max_min_distance", "factor": 2.0}, scaling="std"
+    )
     assert model.hypersurfaces.centres.shape[0] == 2 * 24
     for v in MAGNITUDES:
         ref = pod(np.vstack([r[v] for r in runs]), "mean")
@@ -156,14 +165,21 @@ def test_several_runs_pod_uses_all_snapshots_and_each_run_is_reproduced():
 @pytest.mark.parametrize("centering", ["nomean", "mean", "meanlast"])
 def test_centering_and_scaling_are_inverted_exactly_with_all_modes(centering, scaling):
     rng = np.random.default_rng(3)
-    fields = {"velocity": rng.standard_normal((12, 30)) + 2.0,
-              "pressure": 1e6 * (rng.standard_normal((12, 20)) + 5.0)}
+    fields = {
+        "velocity": rng.standard_normal((12, 30)) + 2.0,
+        "pressure": 1e6 * (rng.standard_normal((12, 20)) + 5.0),
+    }
     bases = nr.per_variable_pod(fields, centering, None)
     for v, b in bases.items():
-        assert np.allclose(b.reconstruct(b.project(fields[v])), fields[v], rtol=1e-12,
-                           atol=1e-10 * np.abs(fields[v]).max())
-    model = nr.fit_nirom(fields, centering, None, {"rule": "fixed", "value": 1e7},
-                         scaling=scaling, ridge=1e-3)  # ridge: a big sigma is fine here
+        assert np.allclose(
+            b.reconstruct(b.project(fields[v])),
+            fields[v],
+            rtol=1e-12,
+            atol=1e-10 * np.abs(fields[v]).max(),
+        )
+    model = nr.fit_nirom(
+        fields, centering, None, {"rule": "fixed", "value": 1e7}, scaling=scaling, ridge=1e-3
+    )  # ridge: a big sigma is fine here
     back = model.reconstruct(model.project(fields))
     for v, u in fields.items():
         assert np.allclose(back[v], u, rtol=1e-12, atol=1e-10 * np.abs(u).max())
@@ -191,8 +207,7 @@ def test_scalings_follow_their_definitions():
 def counting_model():
     """One variable, one value: x^n = x^{n-1} + 1 from 1 to 10 (training inputs 1..9)."""
     fields = {"pressure": np.arange(1.0, 11.0)[:, None]}
-    return fields, nr.fit_nirom(fields, "nomean", 1, {"rule": "fixed", "value": 1.0},
-                                range_tol=0.0)
+    return fields, nr.fit_nirom(fields, "nomean", 1, {"rule": "fixed", "value": 1.0}, range_tol=0.0)
 
 
 def test_rollout_leaving_the_training_range_raises_at_that_level():
@@ -204,15 +219,17 @@ def test_rollout_leaving_the_training_range_raises_at_that_level():
     assert info.value.level == 9 and info.value.variable == "pressure"
     with pytest.raises(nr.RolloutError, match="level 0"):
         model.predict({"pressure": np.array([20.0])}, 3)
-    relaxed = dataclasses.replace(model, range_tol=None,
-                                  lower=np.array([-np.inf]), upper=np.array([np.inf]))
+    relaxed = dataclasses.replace(
+        model, range_tol=None, lower=np.array([-np.inf]), upper=np.array([np.inf])
+    )
     assert relaxed.rollout(initial(fields), 12).shape == (13, 1)
 
 
 def test_non_finite_rollout_raises_with_the_level():
     fields, model = counting_model()
-    hs = dataclasses.replace(model.hypersurfaces,
-                             weights=np.full_like(model.hypersurfaces.weights, np.nan))
+    hs = dataclasses.replace(
+        model.hypersurfaces, weights=np.full_like(model.hypersurfaces.weights, np.nan)
+    )
     with pytest.raises(nr.RolloutError, match="non-finite at level 1") as info:
         dataclasses.replace(model, hypersurfaces=hs).predict(initial(fields), 5)
     assert info.value.level == 1 and info.value.variable == "pressure"
@@ -234,8 +251,9 @@ def test_non_finite_rollout_raises_with_the_level():
 
 
 def test_eq17_rmse_and_correlation_on_hand_computed_values():
-    assert nr.relative_initial_error(np.array([3.0, 4.5]), np.array([3.0, 4.0])) == \
-        pytest.approx(10.0)  # 100 sqrt(0.25 / 25)
+    assert nr.relative_initial_error(np.array([3.0, 4.5]), np.array([3.0, 4.0])) == pytest.approx(
+        10.0
+    )  # 100 sqrt(0.25 / 25)
     rom = np.array([[1.0, 2.0], [3.0, 4.0]])
     fom = np.array([[1.0, 1.0], [3.0, 6.0]])
     assert np.allclose(nr.rmse_over_time(rom, fom), [math.sqrt(0.5), math.sqrt(2.0)])
@@ -249,16 +267,20 @@ def test_eq17_rmse_and_correlation_on_hand_computed_values():
 
 def test_initial_errors_match_an_independent_projection_residual():
     rng = np.random.default_rng(5)
-    fields = {"velocity": rng.standard_normal((8, 40)) + 1.0,
-              "density": rng.standard_normal((8, 25)) + 3.0}
-    model = nr.fit_nirom(fields, "nomean", 2, {"rule": "mean_distance", "factor": 0.5},
-                         scaling="std")
+    fields = {
+        "velocity": rng.standard_normal((8, 40)) + 1.0,
+        "density": rng.standard_normal((8, 25)) + 3.0,
+    }
+    model = nr.fit_nirom(
+        fields, "nomean", 2, {"rule": "mean_distance", "factor": 0.5}, scaling="std"
+    )
     re = nr.initial_errors(model, initial(fields))
     for v, U in fields.items():
         Psi = np.linalg.svd(U.T, full_matrices=False)[0][:, :2]
         residual = U[0] - Psi @ (Psi.T @ U[0])
-        assert re[v] == pytest.approx(100 * np.linalg.norm(residual) / np.linalg.norm(U[0]),
-                                      rel=1e-8)
+        assert re[v] == pytest.approx(
+            100 * np.linalg.norm(residual) / np.linalg.norm(U[0]), rel=1e-8
+        )
     full = nr.fit_nirom(fields, "nomean", None, {"rule": "fixed", "value": 10.0})
     assert max(nr.initial_errors(full, initial(fields)).values()) < 1e-10
 

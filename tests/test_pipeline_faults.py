@@ -41,10 +41,28 @@ def snakemake(workdir: Path, *extra: str) -> subprocess.Popen:
     (workdir / "tiny.yaml").write_text(TINY)
     env = {**os.environ, "CI": "1"}
     return subprocess.Popen(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-         str(workdir), "--configfile", str(workdir / "tiny.yaml"), "--cores", "1", "-q",
-         *extra], cwd=workdir, env=env, start_new_session=True,
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "-s",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(workdir / "tiny.yaml"),
+            "--cores",
+            "1",
+            "-q",
+            *extra,
+        ],
+        cwd=workdir,
+        env=env,
+        start_new_session=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
 
 
 def test_killed_fom_job_reruns_to_the_uninterrupted_result(tmp_path):

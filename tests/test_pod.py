@@ -12,7 +12,7 @@ def snapshot_set(n=30, m=200, decay=0.5, seed=0):
     Q2, _ = np.linalg.qr(rng.standard_normal((n, n)))
     s = decay ** np.arange(n)
     return (Q1 * s) @ Q2.T  # (m, n) with known singular values s
-    
+
 
 @pytest.mark.parametrize("method", ["svd", "snapshots"])
 @pytest.mark.parametrize("centering", ["nomean", "mean", "meanlast"])

@@ -55,10 +55,12 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     with pytest.raises(io.SnapshotError, match="scene 'spring_chain'"):
         read_fom(snaps_path, torn)
     pod_stage(scene, snaps_path, tmp_path / "pod.h5")
-    grom = grom_stage(scene, snaps_path, tmp_path / "pod.h5", tmp_path / "grom_e.csv",
-                      tmp_path / "grom.csv")
-    E = grom[(grom.variant == "consistent") & (grom.error_kind == "E_total")
-             ].set_index("basis_size")["error"]
+    grom = grom_stage(
+        scene, snaps_path, tmp_path / "pod.h5", tmp_path / "grom_e.csv", tmp_path / "grom.csv"
+    )
+    E = grom[(grom.variant == "consistent") & (grom.error_kind == "E_total")].set_index(
+        "basis_size"
+    )["error"]
     # u is linear in the load, so each set's snapshots span one direction: six sets, rank 6,
     # and with the six modes the Galerkin solution is the exact one
     assert np.all(np.diff(E.to_numpy()) <= 1e-12) and E.loc[6] < 1e-10 < E.loc[1]
@@ -77,16 +79,34 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     workflow's method rules and report run on it unchanged."""
     (tmp_path / "toy.yaml").write_text(TOY)
     done = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-         str(tmp_path), "--configfile", str(tmp_path / "toy.yaml"), "--cores", "2", "-q"],
-        cwd=tmp_path, env={**os.environ, "CI": "1"}, capture_output=True, text=True,
-        timeout=600, check=False)
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "-s",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(tmp_path),
+            "--configfile",
+            str(tmp_path / "toy.yaml"),
+            "--cores",
+            "2",
+            "-q",
+        ],
+        cwd=tmp_path,
+        env={**os.environ, "CI": "1"},
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     out = tmp_path / "results/toy"
     m = pd.read_csv(out / "spring_chain/metrics.csv")
     assert set(m.method) == {"grom", "ml", "podml"} and set(m.scene) == {"spring_chain"}
-    E = m[(m.method == "grom") & (m.variant == "consistent") & (m.error_kind == "E_total")
-          ].set_index("basis_size")["error"]
+    E = m[
+        (m.method == "grom") & (m.variant == "consistent") & (m.error_kind == "E_total")
+    ].set_index("basis_size")["error"]
     assert E.loc[6] < 1e-10 < E.loc[1]  # the rank of the snapshots: exact
     t2 = pd.read_csv(out / "spring_chain/tables/table2_cost_and_error.csv")
     assert not any(c.startswith("paper_") for c in t2)  # the paper's numbers: torn_spheroid only

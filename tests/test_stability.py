@@ -25,8 +25,10 @@ def rotating(n_levels=40, n_values=50):
     t = np.arange(n_levels)[:, None] * 0.15
     basis = np.linalg.qr(np.random.default_rng(1).normal(size=(n_values, 4)))[0].T
     a = np.hstack([np.cos(t), np.sin(t), np.exp(-0.05 * t) * np.cos(2 * t), 0.5 + 0 * t])
-    return {v: (1 + k) * a @ basis for k, v in enumerate(("velocity", "pressure", "density",
-                                                          "solid_fraction"))}
+    return {
+        v: (1 + k) * a @ basis
+        for k, v in enumerate(("velocity", "pressure", "density", "solid_fraction"))
+    }
 
 
 def test_shape_parameter_sweep_separates_stable_from_singular():
@@ -51,8 +53,12 @@ def test_ml_variants_report_every_precision_scaling_and_seed():
     U = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1])], 1) + 2.0
     rows = st.ml_variants(x, U, np.arange(3), [[8, 1]], epochs=50, n_seeds=3)
     cases = [r["case"] for r in rows]
-    assert cases == ["8x1 float32 scaled", "8x1 float32 unscaled", "8x1 float64 scaled",
-                     "8x1 float32 scaled, 3 seeds"]
+    assert cases == [
+        "8x1 float32 scaled",
+        "8x1 float32 unscaled",
+        "8x1 float64 scaled",
+        "8x1 float32 scaled, 3 seeds",
+    ]
     assert all(r["verdict"] in ("stable", "degraded") for r in rows)
     assert rows[0]["E_total"] == pytest.approx(rows[2]["E_total"], rel=1e-3)  # same seed
     seeds = rows[-1]
@@ -64,20 +70,43 @@ def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
     from rombench.report.stability import stability_report
     from rombench.stages.stability import families, stability_stage
 
-    cfg = validate_config({"study": "s", "scenes": {"blasting": {
-        "methods": ["pod"], "grid": {"nx": 16, "ny": 16}, "rock": {"n_around": 8, "n_radial": 2},
-        "runs": {"base": 1000.0}, "training_runs": [], "test_runs": [],
-        "time": {"t_end": 0.002, "output_interval": 0.001}, "figure_times": [0.002]}},
-        "stability": {"pod": {"n_values": 200, "n_snapshots": 20},
-                      "fluid": {"ratios": [1e2, 1e4], "grid": 16, "n_around": 8,
-                                "n_radial": 2, "t_end": 2e-4}}})
+    cfg = validate_config(
+        {
+            "study": "s",
+            "scenes": {
+                "blasting": {
+                    "methods": ["pod"],
+                    "grid": {"nx": 16, "ny": 16},
+                    "rock": {"n_around": 8, "n_radial": 2},
+                    "runs": {"base": 1000.0},
+                    "training_runs": [],
+                    "test_runs": [],
+                    "time": {"t_end": 0.002, "output_interval": 0.001},
+                    "figure_times": [0.002],
+                }
+            },
+            "stability": {
+                "pod": {"n_values": 200, "n_snapshots": 20},
+                "fluid": {
+                    "ratios": [1e2, 1e4],
+                    "grid": 16,
+                    "n_around": 8,
+                    "n_radial": 2,
+                    "t_end": 2e-4,
+                },
+            },
+        }
+    )
     assert families(cfg) == ["pod", "fluid"]  # no torn_spheroid or immersed_wall scene
     measured = []
     for family in families(cfg):
         measured.append(str(tmp_path / f"{family}.csv"))
         stability_stage(family, cfg, {}, measured[-1])
-    out = {"table": tmp_path / "table.csv", "table_full": tmp_path / "full.csv",
-           "fig_positivity": tmp_path / "positivity.png"}
+    out = {
+        "table": tmp_path / "table.csv",
+        "table_full": tmp_path / "full.csv",
+        "fig_positivity": tmp_path / "positivity.png",
+    }
     stability_report(measured, out)
     table = pd.read_csv(out["table"])
     assert list(table.family) == ["pod", "pod", "fluid", "fluid"]
@@ -90,7 +119,6 @@ def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
 
 
 def test_variant_names_of_the_schema_are_those_of_the_code():
-
 
     from rombench.config import load_schema
     from rombench.stages.stability import VARIANTS
@@ -121,8 +149,12 @@ def test_podml_variants_cannot_beat_their_basis():
 
     rng = np.random.default_rng(0)
     x = rng.uniform(0, 1, size=(40, 2))
-    U = np.stack([np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1]), x[:, 0] * x[:, 1],
-                  x[:, 0] ** 2], 1) + 2.0
+    U = (
+        np.stack(
+            [np.sin(3 * x[:, 0]) + x[:, 1], np.cos(2 * x[:, 1]), x[:, 0] * x[:, 1], x[:, 0] ** 2], 1
+        )
+        + 2.0
+    )
     heldout = np.arange(4)
     rows = st.ml_variants(x, U, heldout, [[16, 2]], epochs=300, n_seeds=2, basis_size=1)
     assert [r["family"] for r in rows] == ["podml"] * 4

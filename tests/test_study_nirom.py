@@ -12,20 +12,35 @@ from rombench.report.nirom import report
 from rombench.stages.fluid import fom_immersed_wall_run
 from rombench.stages.nirom import case_stage, pod_stage, trajectory
 
-CASES = {"a": {"centering": "mean", "modes": [4, 25]},
-         "b": {"centering": "nomean", "modes": [25]},
-         # a shape parameter far above the data's spacing: a numerically singular kernel
-         "wide": {"centering": "nomean", "modes": [25]}}
+CASES = {
+    "a": {"centering": "mean", "modes": [4, 25]},
+    "b": {"centering": "nomean", "modes": [25]},
+    # a shape parameter far above the data's spacing: a numerically singular kernel
+    "wide": {"centering": "nomean", "modes": [25]},
+}
 
 
 def config(cases, **nirom):
-    scene = {"grid": {"nx": 40, "ny": 10}, "solid": {"nx": 2, "ny": 6},
-             "time": {"t_end": 0.1, "output_interval": 0.004}, "figure_times": [0.05, 0.1],
-             "nirom": {"cases": cases, "timing_repeats": 1,
-                       "pod_cost": {"modes": [4], "snapshots": [10, 26], "base_modes": 4,
-                                    "base_snapshots": 26}, **nirom}}
+    scene = {
+        "grid": {"nx": 40, "ny": 10},
+        "solid": {"nx": 2, "ny": 6},
+        "time": {"t_end": 0.1, "output_interval": 0.004},
+        "figure_times": [0.05, 0.1],
+        "nirom": {
+            "cases": cases,
+            "timing_repeats": 1,
+            "pod_cost": {
+                "modes": [4],
+                "snapshots": [10, 26],
+                "base_modes": 4,
+                "base_snapshots": 26,
+            },
+            **nirom,
+        },
+    }
     return validate_config({"study": "t", "scenes": {"immersed_wall": scene}})["scenes"][
-        "immersed_wall"]
+        "immersed_wall"
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +49,9 @@ def study(tmp_path_factory):
     cfg = config({k: v for k, v in CASES.items() if k != "wide"})
     snapshots = fom_immersed_wall_run(cfg, d / "fom" / "snapshots.h5")
     pod = pod_stage(cfg, snapshots, d / "pod" / "singular_values.h5")
-    cases = {c: case_stage(cfg, snapshots, c, d / "nirom" / f"{c}.h5") for c in cfg["nirom"]["cases"]}
+    cases = {
+        c: case_stage(cfg, snapshots, c, d / "nirom" / f"{c}.h5") for c in cfg["nirom"]["cases"]
+    }
     wide = config({"wide": CASES["wide"]}, sigma={"rule": "fixed", "value": 1e6})
     case_stage(wide, snapshots, "wide", d / "nirom" / "wide.h5")
     return cfg, d, snapshots, pod, cases
@@ -80,11 +97,26 @@ def test_a_singular_kernel_is_recorded_with_its_remedy(study):
 def test_report_writes_tables_figures_and_summary(study, tmp_path):
     cfg, _, snapshots, pod, cases = study
     inputs = {"snapshots": snapshots, "pod": pod, **{f"case_{c}": p for c, p in cases.items()}}
-    names = ["metrics", "fig_singular_values", "fig_rmse_correlation", "table1", "table2",
-             "table3", "table4", "status", "summary_part", "fig_fields_a", "fig_fields_b", "fig_speed_a", "fig_speed_b"]
+    names = [
+        "metrics",
+        "fig_singular_values",
+        "fig_rmse_correlation",
+        "table1",
+        "table2",
+        "table3",
+        "table4",
+        "status",
+        "summary_part",
+        "fig_fields_a",
+        "fig_fields_b",
+        "fig_speed_a",
+        "fig_speed_b",
+    ]
     ext = {"metrics": ".csv", "summary_part": ".md"}
-    outputs = {n: tmp_path / f"{n}{ext.get(n, '.csv' if n.startswith(('table', 'status')) else '.png')}"
-               for n in names}
+    outputs = {
+        n: tmp_path / f"{n}{ext.get(n, '.csv' if n.startswith(('table', 'status')) else '.png')}"
+        for n in names
+    }
     report(cfg, "immersed_wall", inputs, outputs)
     assert all(p.exists() for p in outputs.values())
     t4 = pd.read_csv(outputs["table4"])

@@ -138,8 +138,13 @@ def test_27_node_elements_agree_with_20_node_elements():
     triquadratic space locks less in this nearly incompressible matrix (K/mu ~ 3300)."""
     u = {}
     for cell_type in ("hexahedron20", "hexahedron27"):
-        problem = ts.build(ts.geometry_from_config(CFG), ts.material_from_config(CFG),
-                           (35, 35, 55), h=H, cell_type=cell_type)
+        problem = ts.build(
+            ts.geometry_from_config(CFG),
+            ts.material_from_config(CFG),
+            (35, 35, 55),
+            h=H,
+            cell_type=cell_type,
+        )
         sol = ts.solve(problem, [20.0], NewtonSettings())
         u[cell_type] = np.abs(sol.displacement[-1].reshape(-1, 3)).max()
     assert u["hexahedron20"] < u["hexahedron27"] < 1.1 * u["hexahedron20"]

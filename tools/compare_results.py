@@ -42,6 +42,7 @@ def equal(a, b) -> bool:
 def compare_h5(a: Path, b: Path) -> list[str]:
     out = []
     with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+
         def items(f):
             names = {}
             f.visititems(lambda n, o: names.__setitem__(n, o))
@@ -49,15 +50,18 @@ def compare_h5(a: Path, b: Path) -> list[str]:
 
         na, nb = items(fa), items(fb)
         if set(na) != set(nb):
-            out.append(f"datasets differ: only old {sorted(set(na) - set(nb))}, "
-                       f"only new {sorted(set(nb) - set(na))}")
+            out.append(
+                f"datasets differ: only old {sorted(set(na) - set(nb))}, "
+                f"only new {sorted(set(nb) - set(na))}"
+            )
         for name in sorted(set(na) & set(nb)):
             oa, ob = na[name], nb[name]
             timed = TIMING.search(name)
             if isinstance(oa, h5py.Dataset) and not timed and not equal(oa[()], ob[()]):
                 out.append(f"/{name}: values differ")
-        for oa, ob, where in [(fa, fb, "/")] + [(na[n], nb[n], f"/{n}")
-                                                 for n in sorted(set(na) & set(nb))]:
+        for oa, ob, where in [(fa, fb, "/")] + [
+            (na[n], nb[n], f"/{n}") for n in sorted(set(na) & set(nb))
+        ]:
             for key in set(oa.attrs) | set(ob.attrs):
                 if key in PROVENANCE or TIMING.search(key):
                     continue
@@ -81,7 +85,7 @@ def compare_csv(a: Path, b: Path) -> list[str]:
             continue
         if not equal(ta[c].to_numpy(), tb[c].to_numpy()):
             x, y = ta[c].to_numpy(), tb[c].to_numpy()
-            rows = [i for i in range(len(x)) if not equal(x[i:i + 1], y[i:i + 1])]
+            rows = [i for i in range(len(x)) if not equal(x[i : i + 1], y[i : i + 1])]
             out.append(f"column {c!r} differs in {len(rows)} row(s), first {rows[:3]}")
     return out
 
@@ -102,8 +106,12 @@ def main(old: str, new: str) -> int:
         compared += 1
     for fb in sorted(new_root.rglob("*")):
         rel = fb.relative_to(new_root)
-        if (fb.is_file() and fb.suffix in (".h5", ".csv") and not SKIP_DIRS & set(rel.parts)
-                and not (old_root / rel).exists()):
+        if (
+            fb.is_file()
+            and fb.suffix in (".h5", ".csv")
+            and not SKIP_DIRS & set(rel.parts)
+            and not (old_root / rel).exists()
+        ):
             problems.append(f"{rel}: new file (not in {old_root})")
     for p in problems:
         print(p)

@@ -64,8 +64,7 @@ def _fom_run(a) -> None:
 def _fom_gather(a) -> None:
     from rombench.stages import torn_spheroid
 
-    torn_spheroid.fom_torn_spheroid_gather(_config_scene(a.config), _pairs(a.runs, "runs"),
-                                           a.out)
+    torn_spheroid.fom_torn_spheroid_gather(_config_scene(a.config), _pairs(a.runs, "runs"), a.out)
 
 
 def _mesh_convergence_run(a) -> None:
@@ -95,15 +94,17 @@ def _pod(a) -> None:
 def _grom(a) -> None:
     from rombench.stages import grom
 
-    grom.grom_stage(_config_scene(a.config, a.scene), a.snapshots, a.basis, a.errors_csv,
-                    a.metrics_csv)
+    grom.grom_stage(
+        _config_scene(a.config, a.scene), a.snapshots, a.basis, a.errors_csv, a.metrics_csv
+    )
 
 
 def _ml_fold(a) -> None:
     from rombench.stages import grom
 
-    grom.ml_fold_stage(_config_scene(a.config, a.scene), a.snapshots, a.width, a.depth, a.fold,
-                       a.out)
+    grom.ml_fold_stage(
+        _config_scene(a.config, a.scene), a.snapshots, a.width, a.depth, a.fold, a.out
+    )
 
 
 def _podml_fold(a) -> None:
@@ -116,8 +117,9 @@ def _nodal_error(a) -> None:
     from rombench.report.grom import fig9
     from rombench.stages import grom
 
-    grom.nodal_error_stage(_config_scene(a.config), a.snapshots, a.basis, a.ml, a.podml,
-                           a.fields_h5, a.vtu)
+    grom.nodal_error_stage(
+        _config_scene(a.config), a.snapshots, a.basis, a.ml, a.podml, a.fields_h5, a.vtu
+    )
     fig9(a.fields_h5, a.figure)
 
 
@@ -145,8 +147,9 @@ def _nirom_case(a) -> None:
     from rombench.stages.nirom import case_stage
 
     scene = _config_scene(a.config, a.scene)
-    case = _named(a.case, scene["nirom"]["cases"], f"{a.config}: scenes.{a.scene}.nirom.cases",
-                  "case")
+    case = _named(
+        a.case, scene["nirom"]["cases"], f"{a.config}: scenes.{a.scene}.nirom.cases", "case"
+    )
     case_stage(scene, a.snapshots, case, a.out)
 
 
@@ -161,13 +164,17 @@ def _stability(a) -> None:
 
     cfg = load_and_validate(a.config)
     if a.family not in families(cfg):
-        raise ConfigError(f"{a.config}: stability family {a.family!r} cannot run with this "
-                          f"config (it can run {families(cfg)})")
+        raise ConfigError(
+            f"{a.config}: stability family {a.family!r} cannot run with this "
+            f"config (it can run {families(cfg)})"
+        )
     inputs = _pairs(a.snapshots, "--snapshots")
     need = FAMILY_SCENE[a.family] if a.family in READS_SNAPSHOTS else None
     if need is not None and need not in inputs:
-        raise ConfigError(f"stability family {a.family!r} reads the {need} snapshots: give "
-                          f"--snapshots {need}=FILE")
+        raise ConfigError(
+            f"stability family {a.family!r} reads the {need} snapshots: give "
+            f"--snapshots {need}=FILE"
+        )
     stability_stage(a.family, cfg, inputs, a.out)
 
 
@@ -186,57 +193,145 @@ class Stage:
 
 
 FLUID_SCENE = ("scene", {"choices": ["immersed_wall", "blasting"]})
-STATIC_SCENE = ("--scene", {"choices": sorted(STATIC_SCENES), "default": "torn_spheroid",
-                            "help": "the static scene (default torn_spheroid)"})
+STATIC_SCENE = (
+    "--scene",
+    {
+        "choices": sorted(STATIC_SCENES),
+        "default": "torn_spheroid",
+        "help": "the static scene (default torn_spheroid)",
+    },
+)
 STAGES = [
     Stage("validate", "validate a config file and print it with defaults", (), _validate),
-    Stage("fom-run", "torn_spheroid FOM: solve one parameter set", ("parameter_set", "out"),
-          _fom_run),
-    Stage("fom-gather", "torn_spheroid FOM: gather runs into snapshots.h5",
-          ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every parameter set"})),
-          _fom_gather),
-    Stage("mesh-convergence-run", "torn_spheroid: mesh energy at one h",
-          (("h", {"type": float}), "out"), _mesh_convergence_run),
-    Stage("mesh-convergence-gather", "torn_spheroid: Fig. 2 table and figure",
-          ("csv", "figure", ("runs", {"nargs": "+"})), _mesh_convergence_gather),
-    Stage("fom-spring-chain", "spring_chain (the toy scene): FOM snapshots", ("out",),
-          _fom_spring_chain),
-    Stage("pod", "static scene: POD basis of the FOM snapshots",
-          ("snapshots", "out", STATIC_SCENE), _pod),
-    Stage("grom", "static scene: linearized G-ROM for l = 1..max_basis",
-          ("snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE), _grom),
-    Stage("ml-fold", "static scene: train one ML network on one fold",
-          ("snapshots", ("width", {"type": int}), ("depth", {"type": int}),
-           ("fold", {"type": int}), "out", STATIC_SCENE), _ml_fold),
-    Stage("podml-fold", "static scene: POD-ML, all basis sizes, one fold",
-          ("snapshots", ("fold", {"type": int}), "out", STATIC_SCENE), _podml_fold),
-    Stage("nodal-error", "torn_spheroid: Fig. 9 fields, VTU files and figure",
-          ("snapshots", "basis", "fields_h5", "figure",
-           ("--ml", {"nargs": "+", "required": True, "help": "ML fold files of the shown network"}),
-           ("--podml", {"nargs": "+", "required": True, "help": "POD-ML fold files"}),
-           ("--vtu", {"nargs": "+", "required": True, "help": "one VTU path per pressure"})),
-          _nodal_error),
-    Stage("fom-immersed-wall", "immersed_wall ([NIROM] case 1): FOM snapshots", ("out",),
-          _fom_immersed_wall),
-    Stage("fom-blasting-run", "blasting ([NIROM] case 2): one run's snapshots",
-          (("run", {"help": "a name of scenes.blasting.runs"}), "out"), _fom_blasting_run),
-    Stage("fom-blasting-gather", "blasting: gather the runs into snapshots.h5",
-          ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})),
-          _fom_blasting_gather),
-    Stage("nirom-case", "[NIROM]: one case (all its basis sizes) on a fluid scene",
-          (FLUID_SCENE, ("case", {"help": "a name of scenes.SCENE.nirom.cases"}), "snapshots",
-           ("out", {"help": "the case's HDF5; its .csv and _status.csv go beside it"})),
-          _nirom_case),
-    Stage("nirom-pod", "[NIROM]: POD energies and costs on a fluid scene",
-          (FLUID_SCENE, "snapshots", ("out", {"help": "singular_values.h5; its .csv beside it"})),
-          _nirom_pod),
-    Stage("stability", "stability: measure one family of stiff cases",
-          (("family", {"help": "pod, ml, podml, torn_spheroid, nirom or fluid"}),
-           ("out", {"help": "the family's CSV of measurements"}),
-           ("--snapshots", {"nargs": "*", "default": [], "metavar": "SCENE=FILE",
-                            "help": "the snapshots a family reads: torn_spheroid=... (ml, "
-                                    "podml), immersed_wall=... (nirom)"})),
-          _stability),
+    Stage(
+        "fom-run", "torn_spheroid FOM: solve one parameter set", ("parameter_set", "out"), _fom_run
+    ),
+    Stage(
+        "fom-gather",
+        "torn_spheroid FOM: gather runs into snapshots.h5",
+        ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every parameter set"})),
+        _fom_gather,
+    ),
+    Stage(
+        "mesh-convergence-run",
+        "torn_spheroid: mesh energy at one h",
+        (("h", {"type": float}), "out"),
+        _mesh_convergence_run,
+    ),
+    Stage(
+        "mesh-convergence-gather",
+        "torn_spheroid: Fig. 2 table and figure",
+        ("csv", "figure", ("runs", {"nargs": "+"})),
+        _mesh_convergence_gather,
+    ),
+    Stage(
+        "fom-spring-chain",
+        "spring_chain (the toy scene): FOM snapshots",
+        ("out",),
+        _fom_spring_chain,
+    ),
+    Stage(
+        "pod",
+        "static scene: POD basis of the FOM snapshots",
+        ("snapshots", "out", STATIC_SCENE),
+        _pod,
+    ),
+    Stage(
+        "grom",
+        "static scene: linearized G-ROM for l = 1..max_basis",
+        ("snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE),
+        _grom,
+    ),
+    Stage(
+        "ml-fold",
+        "static scene: train one ML network on one fold",
+        (
+            "snapshots",
+            ("width", {"type": int}),
+            ("depth", {"type": int}),
+            ("fold", {"type": int}),
+            "out",
+            STATIC_SCENE,
+        ),
+        _ml_fold,
+    ),
+    Stage(
+        "podml-fold",
+        "static scene: POD-ML, all basis sizes, one fold",
+        ("snapshots", ("fold", {"type": int}), "out", STATIC_SCENE),
+        _podml_fold,
+    ),
+    Stage(
+        "nodal-error",
+        "torn_spheroid: Fig. 9 fields, VTU files and figure",
+        (
+            "snapshots",
+            "basis",
+            "fields_h5",
+            "figure",
+            (
+                "--ml",
+                {"nargs": "+", "required": True, "help": "ML fold files of the shown network"},
+            ),
+            ("--podml", {"nargs": "+", "required": True, "help": "POD-ML fold files"}),
+            ("--vtu", {"nargs": "+", "required": True, "help": "one VTU path per pressure"}),
+        ),
+        _nodal_error,
+    ),
+    Stage(
+        "fom-immersed-wall",
+        "immersed_wall ([NIROM] case 1): FOM snapshots",
+        ("out",),
+        _fom_immersed_wall,
+    ),
+    Stage(
+        "fom-blasting-run",
+        "blasting ([NIROM] case 2): one run's snapshots",
+        (("run", {"help": "a name of scenes.blasting.runs"}), "out"),
+        _fom_blasting_run,
+    ),
+    Stage(
+        "fom-blasting-gather",
+        "blasting: gather the runs into snapshots.h5",
+        ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})),
+        _fom_blasting_gather,
+    ),
+    Stage(
+        "nirom-case",
+        "[NIROM]: one case (all its basis sizes) on a fluid scene",
+        (
+            FLUID_SCENE,
+            ("case", {"help": "a name of scenes.SCENE.nirom.cases"}),
+            "snapshots",
+            ("out", {"help": "the case's HDF5; its .csv and _status.csv go beside it"}),
+        ),
+        _nirom_case,
+    ),
+    Stage(
+        "nirom-pod",
+        "[NIROM]: POD energies and costs on a fluid scene",
+        (FLUID_SCENE, "snapshots", ("out", {"help": "singular_values.h5; its .csv beside it"})),
+        _nirom_pod,
+    ),
+    Stage(
+        "stability",
+        "stability: measure one family of stiff cases",
+        (
+            ("family", {"help": "pod, ml, podml, torn_spheroid, nirom or fluid"}),
+            ("out", {"help": "the family's CSV of measurements"}),
+            (
+                "--snapshots",
+                {
+                    "nargs": "*",
+                    "default": [],
+                    "metavar": "SCENE=FILE",
+                    "help": "the snapshots a family reads: torn_spheroid=... (ml, "
+                    "podml), immersed_wall=... (nirom)",
+                },
+            ),
+        ),
+        _stability,
+    ),
 ]
 
 

@@ -191,12 +191,16 @@ def _semantic_errors_torn_spheroid(scene: dict, where: str) -> list[str]:
     if absent:
         errors.append(f"{where}.nodal_error.pressures_kpa: {absent} not in {where}.pressures_kpa")
     if list(nodal["ml_architecture"]) not in [list(a) for a in scene["ml"]["architectures"]]:
-        errors.append(f"{where}.nodal_error.ml_architecture: {nodal['ml_architecture']} is not "
-                      f"one of {where}.ml.architectures")
+        errors.append(
+            f"{where}.nodal_error.ml_architecture: {nodal['ml_architecture']} is not "
+            f"one of {where}.ml.architectures"
+        )
     limit = min(scene["grom"]["max_basis"], scene["ml"]["podml_max_basis"])
     if nodal["basis_size"] > limit:
-        errors.append(f"{where}.nodal_error.basis_size: {nodal['basis_size']} exceeds "
-                      f"min(grom.max_basis, ml.podml_max_basis) = {limit}")
+        errors.append(
+            f"{where}.nodal_error.basis_size: {nodal['basis_size']} exceeds "
+            f"min(grom.max_basis, ml.podml_max_basis) = {limit}"
+        )
     return errors
 
 
@@ -207,15 +211,20 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
     loads = scene[loads_key]
     for i in range(1, len(loads)):
         if not loads[i] > loads[i - 1]:
-            errors.append(f"{where}.{loads_key}[{i}]: {loads_key} must be strictly increasing, "
-                          f"got {loads[i]} after {loads[i - 1]}")
+            errors.append(
+                f"{where}.{loads_key}[{i}]: {loads_key} must be strictly increasing, "
+                f"got {loads[i]} after {loads[i - 1]}"
+            )
             break
-    for section, key, limit_key in (("grom", "table_basis_sizes", "max_basis"),
-                                    ("ml", "podml_table_basis_sizes", "podml_max_basis")):
+    for section, key, limit_key in (
+        ("grom", "table_basis_sizes", "max_basis"),
+        ("ml", "podml_table_basis_sizes", "podml_max_basis"),
+    ):
         sizes, limit = scene[section][key], scene[section][limit_key]
         if sizes is not None and max(sizes) > limit:
-            errors.append(f"{where}.{section}.{key}: {max(sizes)} exceeds "
-                          f"{section}.{limit_key} = {limit}")
+            errors.append(
+                f"{where}.{section}.{key}: {max(sizes)} exceeds {section}.{limit_key} = {limit}"
+            )
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
         errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")
@@ -233,8 +242,10 @@ def _fluid_scene_errors(scene: dict, where: str) -> list[str]:
     t = scene["time"]
     n = t["t_end"] / t["output_interval"]
     if abs(n - round(n)) > 1e-9 * n:
-        errors.append(f"{where}.time: t_end {t['t_end']} is not a whole number of output "
-                      f"intervals {t['output_interval']}")
+        errors.append(
+            f"{where}.time: t_end {t['t_end']} is not a whole number of output "
+            f"intervals {t['output_interval']}"
+        )
     late = [x for x in scene["figure_times"] if x > t["t_end"]]
     if late:
         errors.append(f"{where}.figure_times: {late} after time.t_end = {t['t_end']}")
@@ -261,8 +272,10 @@ def _nirom_errors(scene: dict, where: str) -> list[str]:
             errors.append(f"{at}.figure_times: {late} after time.t_end = {t['t_end']}")
         too_many = [m for m in case["modes"] if m > n_levels * len(case["train"])]
         if too_many:
-            errors.append(f"{at}.modes: {too_many} exceed the {n_levels} time levels per run "
-                          f"(time.t_end / output_interval / nirom.stride + 1)")
+            errors.append(
+                f"{at}.modes: {too_many} exceed the {n_levels} time levels per run "
+                f"(time.t_end / output_interval / nirom.stride + 1)"
+            )
     if n_levels < 3:
         errors.append(f"{where}.nirom.stride: leaves {n_levels} time levels; at least 3 needed")
     return errors
@@ -274,15 +287,18 @@ def _semantic_errors_blasting(scene: dict, where: str) -> list[str]:
     W, H = scene["domain"]["width"], scene["domain"]["height"]
     half, radius = scene["rock"]["half_width"], scene["borehole"]["radius"]
     if not (radius < half and 2 * half < min(W, H)):
-        errors.append(f"{where}.rock.half_width: the block (half width {half}) must hold the "
-                      f"borehole (radius {radius}) and fit in the {W} x {H} box")
+        errors.append(
+            f"{where}.rock.half_width: the block (half width {half}) must hold the "
+            f"borehole (radius {radius}) and fit in the {W} x {H} box"
+        )
     for key in ("training_runs", "test_runs"):
         unknown = [r for r in scene[key] if r not in scene["runs"]]
         if unknown:
             errors.append(f"{where}.{key}: {unknown} are not in runs ({sorted(scene['runs'])})")
     if scene["figure_run"] not in scene["runs"]:
-        errors.append(f"{where}.figure_run: {scene['figure_run']!r} is not in runs "
-                      f"({sorted(scene['runs'])})")
+        errors.append(
+            f"{where}.figure_run: {scene['figure_run']!r} is not in runs ({sorted(scene['runs'])})"
+        )
     return errors
 
 
@@ -291,19 +307,27 @@ def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
     errors = _fluid_scene_errors(scene, where)
     W, H = scene["domain"]["width"], scene["domain"]["height"]
     if not scene["initial"]["interface_x"] < W:
-        errors.append(f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "
-                      f"inside the domain (width {W})")
+        errors.append(
+            f"{where}.initial.interface_x: {scene['initial']['interface_x']} is not "
+            f"inside the domain (width {W})"
+        )
     s = scene["solid"]
-    if s["x_centre"] - s["width"] / 2 <= 0 or s["x_centre"] + s["width"] / 2 >= W or s["height"] >= H:
+    if (
+        s["x_centre"] - s["width"] / 2 <= 0
+        or s["x_centre"] + s["width"] / 2 >= W
+        or s["height"] >= H
+    ):
         errors.append(f"{where}.solid: the beam must lie inside the {W} x {H} domain")
     return errors
 
 
 #: Scene name -> semantic checks of its block (adding a scene adds one entry here).
-SEMANTIC_CHECKS = {"torn_spheroid": _semantic_errors_torn_spheroid,
-                   "immersed_wall": _semantic_errors_immersed_wall,
-                   "blasting": _semantic_errors_blasting,
-                   "spring_chain": _semantic_errors_spring_chain}
+SEMANTIC_CHECKS = {
+    "torn_spheroid": _semantic_errors_torn_spheroid,
+    "immersed_wall": _semantic_errors_immersed_wall,
+    "blasting": _semantic_errors_blasting,
+    "spring_chain": _semantic_errors_spring_chain,
+}
 
 
 def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:

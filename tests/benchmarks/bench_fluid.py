@@ -42,18 +42,39 @@ def main() -> None:
     rows = []
 
     def add(what, scene, size, t, per):
-        rows.append({"benchmark": what, "scene": scene, "size": size, "cpu_s": t.cpu_s,
-                     "wall_s": t.wall_s, "per_second": per / t.cpu_s, "threads": t.threads,
-                     "repeats": t.repeats, "machine": machine})
+        rows.append(
+            {
+                "benchmark": what,
+                "scene": scene,
+                "size": size,
+                "cpu_s": t.cpu_s,
+                "wall_s": t.wall_s,
+                "per_second": per / t.cpu_s,
+                "threads": t.threads,
+                "repeats": t.repeats,
+                "machine": machine,
+            }
+        )
         print(rows[-1])
 
-    problems = {"immersed_wall": iw.build_from_config(cfg["immersed_wall"]),
-                "blasting": bl.build_from_config(blast_cfg, "base")}
+    problems = {
+        "immersed_wall": iw.build_from_config(cfg["immersed_wall"]),
+        "blasting": bl.build_from_config(blast_cfg, "base"),
+    }
     for scene, p in problems.items():
         cells = p.grid.nx * p.grid.ny
         for backend in ("numpy", "numba"):
-            _, t = time_call(eu.rhs, p.U0, p.gas, p.grid, p.boundaries, p.scheme.limiter,
-                             backend, repeats=7, threads=1)
+            _, t = time_call(
+                eu.rhs,
+                p.U0,
+                p.gas,
+                p.grid,
+                p.boundaries,
+                p.scheme.limiter,
+                backend,
+                repeats=7,
+                threads=1,
+            )
             add(f"gas_rhs_{backend}", scene, cells, t, cells)
     solid = problems["blasting"].solid
     grid = problems["blasting"].grid
@@ -66,8 +87,14 @@ def main() -> None:
         add(f"solid_forces_{backend}", "blasting", n_tri, t, n_tri)  # numba: list reused
         _, t = time_call(im.coverage, x, grid, 3, backend, repeats=5, threads=1)
         add(f"coverage_{backend}", "blasting", n_tri, t, n_tri)
-    _, t = time_call(fdem_kernels.contact_candidates, x, solid.touching,
-                     fdem_kernels.CONTACT_SKIN, repeats=7, threads=1)
+    _, t = time_call(
+        fdem_kernels.contact_candidates,
+        x,
+        solid.touching,
+        fdem_kernels.CONTACT_SKIN,
+        repeats=7,
+        threads=1,
+    )
     add("contact_list_build_numba", "blasting", n_tri, t, n_tri)
     io.atomic_write_text(OUT / "fluid_solid.csv", pd.DataFrame(rows).to_csv(index=False))
 

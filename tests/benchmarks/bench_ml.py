@@ -65,11 +65,20 @@ def main() -> None:
             peak = sgemm_gflops()
             for width, depth in ((128, 2), (512, 2), (2048, 2)):
                 gflops, epoch_s = training_gflops(width, depth, 10908, 216, args.epochs)
-                rows.append({"threads": threads, "network": f"{width}x{depth}", "m": 10908,
-                                 "epoch_s": epoch_s, "gflops": gflops, "sgemm_peak_gflops": peak,
-                                 "fraction_of_peak": gflops / peak})
+                rows.append(
+                    {
+                        "threads": threads,
+                        "network": f"{width}x{depth}",
+                        "m": 10908,
+                        "epoch_s": epoch_s,
+                        "gflops": gflops,
+                        "sgemm_peak_gflops": peak,
+                        "fraction_of_peak": gflops / peak,
+                    }
+                )
                 print(rows[-1])
     io.atomic_write_text(OUT / "ml_training.csv", pd.DataFrame(rows).to_csv(index=False))
+
 
 if __name__ == "__main__":
     main()

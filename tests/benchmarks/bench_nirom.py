@@ -49,10 +49,20 @@ def main() -> None:
     rows = []
 
     def add(what, scene, n_values, modes, snapshots, t):
-        rows.append({"benchmark": what, "scene": scene, "values_per_variable": n_values,
-                     "modes": modes, "snapshots": snapshots, "cpu_s": t.cpu_s,
-                     "wall_s": t.wall_s, "threads": t.threads, "repeats": t.repeats,
-                     "machine": machine})
+        rows.append(
+            {
+                "benchmark": what,
+                "scene": scene,
+                "values_per_variable": n_values,
+                "modes": modes,
+                "snapshots": snapshots,
+                "cpu_s": t.cpu_s,
+                "wall_s": t.wall_s,
+                "threads": t.threads,
+                "repeats": t.repeats,
+                "machine": machine,
+            }
+        )
         print(rows[-1])
 
     for scene, (n_values, mode_list) in SIZES.items():
@@ -68,13 +78,23 @@ def main() -> None:
         for m in mode_list:
             # the ridge only keeps the kernel of these smooth synthetic states solvable; a
             # time level costs the same with or without it
-            model = nr.fit_nirom(traj, "nomean", m, {"rule": "mean_distance", "factor": 0.1},
-                                 "std", ridge=1e-3, pod_method="snapshots", range_tol=None)
+            model = nr.fit_nirom(
+                traj,
+                "nomean",
+                m,
+                {"rule": "mean_distance", "factor": 0.1},
+                "std",
+                ridge=1e-3,
+                pod_method="snapshots",
+                range_tol=None,
+            )
             initial = {v: traj[v][0] for v in VARIABLES}
             x0 = model.project(initial)
-            for what, fn, arg in (("online_projection", model.project, initial),
-                                  ("online_interpolation", model.interpolate_step, x0),
-                                  ("online_reconstruction", model.reconstruct, x0)):
+            for what, fn, arg in (
+                ("online_projection", model.project, initial),
+                ("online_interpolation", model.interpolate_step, x0),
+                ("online_reconstruction", model.reconstruct, x0),
+            ):
                 _, t = time_call(fn, arg, repeats=21, threads=1)
                 add(what, scene, n_values, m, 201, t)
     io.atomic_write_text(OUT / "nirom.csv", pd.DataFrame(rows).to_csv(index=False))

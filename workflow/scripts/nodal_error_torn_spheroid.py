@@ -3,5 +3,12 @@ from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)
-nodal_error_stage(sm.params.scene, sm.input.snapshots, sm.input.basis, list(sm.input.ml),
-                  list(sm.input.podml), sm.output.fields, list(sm.output.vtu))
+nodal_error_stage(
+    sm.params.scene,
+    sm.input.snapshots,
+    sm.input.basis,
+    list(sm.input.ml),
+    list(sm.input.podml),
+    sm.output.fields,
+    list(sm.output.vtu),
+)

@@ -3,5 +3,6 @@ from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)
-podml_fold_stage(sm.params.scene, sm.input[0], int(sm.wildcards.fold), sm.output[0],
-                 threads=sm.threads)
+podml_fold_stage(
+    sm.params.scene, sm.input[0], int(sm.wildcards.fold), sm.output[0], threads=sm.threads
+)

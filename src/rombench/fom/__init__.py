@@ -16,8 +16,10 @@ from typing import Any, Protocol, runtime_checkable
 
 from rombench.errors import ConfigError
 
-STATIC_SCENES = {"torn_spheroid": "rombench.fom.scenes.torn_spheroid",
-                 "spring_chain": "rombench.fom.scenes.spring_chain"}
+STATIC_SCENES = {
+    "torn_spheroid": "rombench.fom.scenes.torn_spheroid",
+    "spring_chain": "rombench.fom.scenes.spring_chain",
+}
 
 
 @runtime_checkable
@@ -41,8 +43,7 @@ class StaticScene(Protocol):
     def fom_config(self, cfg: dict) -> dict:
         """The part of the scene config its snapshots depend on (hashed into them)."""
 
-    def build_from_config(self, cfg: dict, parameter_set: str, mesh: Any = None
-                          ) -> StaticProblem:
+    def build_from_config(self, cfg: dict, parameter_set: str, mesh: Any = None) -> StaticProblem:
         """The problem of one parameter set of ``cfg["parameter_sets"]``."""
 
     def view_point(self, problem: StaticProblem) -> Any:

@@ -9,6 +9,16 @@ from rombench.io.files import atomic_write_text, git_commit, read_arrays_h5, wri
 from rombench.io.snapshots import Snapshots, read_snapshots, write_snapshots
 from rombench.io.vtk import write_pvd, write_vtu
 
-__all__ = ["ResultFileError", "SnapshotError", "Snapshots", "atomic_write_text", "git_commit",
-           "read_arrays_h5", "read_snapshots", "write_arrays_h5", "write_pvd", "write_snapshots",
-           "write_vtu"]
+__all__ = [
+    "ResultFileError",
+    "SnapshotError",
+    "Snapshots",
+    "atomic_write_text",
+    "git_commit",
+    "read_arrays_h5",
+    "read_snapshots",
+    "write_arrays_h5",
+    "write_pvd",
+    "write_snapshots",
+    "write_vtu",
+]

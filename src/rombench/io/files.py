@@ -125,7 +125,9 @@ def _check_name(name: str) -> None:
         raise ResultFileError(f"dataset name {name!r}: must be a non-empty string")
     parts = name.split("/")
     if any(p in ("", ".", "..") for p in parts):
-        raise ResultFileError(f"dataset name {name!r}: empty, '.' or '..' segment (use 'group/name')")
+        raise ResultFileError(
+            f"dataset name {name!r}: empty, '.' or '..' segment (use 'group/name')"
+        )
 
 
 def _check_no_prefix_clash(names: list[str], where: str) -> None:
@@ -141,8 +143,9 @@ def _nan_ok(name: str, may_be_nan: Iterable[str]) -> bool:
     return name.rsplit("/", 1)[-1] in may_be_nan
 
 
-def _check_arrays(arrays: Mapping[str, Any], prefix: str = "/",
-                  may_be_nan: Iterable[str] = ()) -> dict[str, np.ndarray]:
+def _check_arrays(
+    arrays: Mapping[str, Any], prefix: str = "/", may_be_nan: Iterable[str] = ()
+) -> dict[str, np.ndarray]:
     """Check generic named arrays (numeric or bool, finite, or NaN where ``may_be_nan``
     names them); return contiguous copies."""
     out: dict[str, np.ndarray] = {}
@@ -242,7 +245,9 @@ def _check_attr(key: str, value: Any) -> Any:
 
 
 def write_arrays_h5(
-    path: str | Path, arrays: Mapping[str, np.ndarray], attrs: Mapping[str, Any] | None = None,
+    path: str | Path,
+    arrays: Mapping[str, np.ndarray],
+    attrs: Mapping[str, Any] | None = None,
     may_be_nan: Iterable[str] = (),
 ) -> Path:
     """Atomically write named arrays (``'group/name'`` nests) and root attributes.
@@ -264,8 +269,9 @@ def write_arrays_h5(
     return path
 
 
-def read_arrays_h5(path: str | Path, may_be_nan: Iterable[str] = ()
-                   ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+def read_arrays_h5(
+    path: str | Path, may_be_nan: Iterable[str] = ()
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Read a file of :func:`write_arrays_h5`: ``(arrays by 'group/name', root attrs)``.
 
     Refuses a missing or non-HDF5 file and non-finite values (ResultFileError), NaN excepted

@@ -241,8 +241,18 @@ def write_snapshots(path: str | Path, snapshots: Snapshots) -> Path:
     config = s.config
     try:
         data = _check_snapshot_content(
-            s.fields, s.components, s.params, s.param_names, s.run, s.mesh_points,
-            s.mesh_cells, s.cell_type, s.scene, s.units, s.time, s.extra,
+            s.fields,
+            s.components,
+            s.params,
+            s.param_names,
+            s.run,
+            s.mesh_points,
+            s.mesh_cells,
+            s.cell_type,
+            s.scene,
+            s.units,
+            s.time,
+            s.extra,
         )
         config_json = canonical_json(config)
     except ResultFileError as exc:

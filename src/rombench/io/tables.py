@@ -56,12 +56,15 @@ VERDICT_COLUMNS = ["family", "case", "verdict", "note"]
 MAY_BE_NAN = ("corr_pressure_min", "re_initial_")
 
 
-def metric_rows(model: Mapping, errors: Mapping[str, float], split: str, n_eval: int
-                ) -> list[MetricRow]:
+def metric_rows(
+    model: Mapping, errors: Mapping[str, float], split: str, n_eval: int
+) -> list[MetricRow]:
     """The rows of one model on one split: ``model`` holds every column but the error ones
     (``split``, ``error``, ``error_kind``, ``n_eval``), ``errors`` maps kind -> value."""
-    return [MetricRow(**model, split=split, error=float(value), error_kind=kind,
-                      n_eval=int(n_eval)) for kind, value in errors.items()]
+    return [
+        MetricRow(**model, split=split, error=float(value), error_kind=kind, n_eval=int(n_eval))
+        for kind, value in errors.items()
+    ]
 
 
 def metrics_frame(rows: Iterable[MetricRow]) -> pd.DataFrame:
@@ -82,9 +85,11 @@ def check_metrics(table: pd.DataFrame, where: str | Path) -> pd.DataFrame:
             bad &= ~(values.isna() & table["error_kind"].astype(str).str.startswith(MAY_BE_NAN))
         if bad.any():
             row = table[bad].iloc[0]
-            raise ResultFileError(f"{where}: non-finite {column} {row[column]!r} in the row "
-                                  f"{row['method']} {row['variant']} l={row['basis_size']} "
-                                  f"{row['error_kind']}")
+            raise ResultFileError(
+                f"{where}: non-finite {column} {row[column]!r} in the row "
+                f"{row['method']} {row['variant']} l={row['basis_size']} "
+                f"{row['error_kind']}"
+            )
     return table
 
 

@@ -40,16 +40,20 @@ def write_vtu(
         for name, values in (fields or {}).items():
             values = np.asarray(values, dtype=float)
             if values.shape[0] != rows:
-                raise ResultFileError(f"{path}: {what} field {name!r} has {values.shape[0]} "
-                                    f"rows, the mesh {rows} {what}s")
+                raise ResultFileError(
+                    f"{path}: {what} field {name!r} has {values.shape[0]} "
+                    f"rows, the mesh {rows} {what}s"
+                )
             _check_finite(name, values)
             out[name] = values
         return out
 
-    mesh = meshio.Mesh(points, [(cell_type, cells)],
-                       point_data=checked(point_data, points.shape[0], "point"),
-                       cell_data={k: [v] for k, v in
-                                  checked(cell_data, cells.shape[0], "cell").items()})
+    mesh = meshio.Mesh(
+        points,
+        [(cell_type, cells)],
+        point_data=checked(point_data, points.shape[0], "point"),
+        cell_data={k: [v] for k, v in checked(cell_data, cells.shape[0], "cell").items()},
+    )
     with _atomic_target(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu")
     return path
@@ -64,11 +68,16 @@ def write_pvd(path: str | Path, times, files) -> Path:
     times = np.asarray(times, dtype=float)
     if times.shape != (len(files),) or not np.all(np.isfinite(times)):
         raise ResultFileError(f"{path}: {len(files)} files need as many finite times, got {times}")
-    rows = "\n".join(f'    <DataSet timestep="{t!r}" part="0" file="{Path(f).name}"/>'
-                     for t, f in zip(times.tolist(), files))
-    out = atomic_write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" '
-                            f'version="0.1">\n  <Collection>\n{rows}\n  </Collection>\n'
-                            '</VTKFile>\n')
+    rows = "\n".join(
+        f'    <DataSet timestep="{t!r}" part="0" file="{Path(f).name}"/>'
+        for t, f in zip(times.tolist(), files)
+    )
+    out = atomic_write_text(
+        path,
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" '
+        f'version="0.1">\n  <Collection>\n{rows}\n  </Collection>\n'
+        "</VTKFile>\n",
+    )
     named = {Path(f).name for f in files}
     member = re.compile(rf"{re.escape(path.stem)}_[0-9]+\.vtu")
     for stale in path.parent.glob(f"{path.stem}_*.vtu"):

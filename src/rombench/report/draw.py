@@ -17,8 +17,14 @@ def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
     """FOM fields of a fluid scene at the paper's times ([NIROM] Figs. 3, 9, 10)."""
     from rombench.report.fluid import fields_figure
 
-    fields_figure(inputs["snapshots"], list(params["times"]), outputs["png"], params["title"],
-                  params.get("run", 0), outputs.get("paraview"))
+    fields_figure(
+        inputs["snapshots"],
+        list(params["times"]),
+        outputs["png"],
+        params["title"],
+        params.get("run", 0),
+        outputs.get("paraview"),
+    )
 
 
 def nirom_report(inputs: dict, outputs: dict, params: dict) -> None:
@@ -59,7 +65,8 @@ def stability(inputs: dict, outputs: dict, params: dict) -> None:
 def summary(inputs: dict, outputs: dict, params: dict) -> None:
     """summary.md: the scenes' parts, in the config's order."""
     text = f"# rombench study `{params['study']}`: summary\n\n" + "\n".join(
-        Path(p).read_text(encoding="utf-8") for p in inputs["parts"])
+        Path(p).read_text(encoding="utf-8") for p in inputs["parts"]
+    )
     atomic_write_text(outputs["summary"], text)
 
 
@@ -74,31 +81,56 @@ def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     rows = []
     for f in sorted(root.rglob("*.tsv")):
         b = pd.read_csv(f, sep="\t").iloc[-1]  # the last of repeated measurements
-        rows.append({"job": f.relative_to(root).with_suffix("").as_posix(),
-                     "wall_s": float(b["s"]), "cpu_s": float(b["cpu_time"]),
-                     "max_rss_mb": float(b["max_rss"]) if b["max_rss"] != "-" else float("nan")})
+        rows.append(
+            {
+                "job": f.relative_to(root).with_suffix("").as_posix(),
+                "wall_s": float(b["s"]),
+                "cpu_s": float(b["cpu_time"]),
+                "max_rss_mb": float(b["max_rss"]) if b["max_rss"] != "-" else float("nan"),
+            }
+        )
     if not rows:
         raise FileNotFoundError(f"no benchmark files under {root}")
     table = pd.DataFrame(rows)
-    total = {"job": "total (time: sum over jobs; memory: the largest)", "wall_s": table.wall_s.sum(),
-             "cpu_s": table.cpu_s.sum(), "max_rss_mb": table.max_rss_mb.max()}
-    write_table(pd.concat([table, pd.DataFrame([total])], ignore_index=True).round(2),
-                outputs["table"])
+    total = {
+        "job": "total (time: sum over jobs; memory: the largest)",
+        "wall_s": table.wall_s.sum(),
+        "cpu_s": table.cpu_s.sum(),
+        "max_rss_mb": table.max_rss_mb.max(),
+    }
+    write_table(
+        pd.concat([table, pd.DataFrame([total])], ignore_index=True).round(2), outputs["table"]
+    )
 
 
 def draw(job: dict) -> None:
     """Run one drawing job ``{"draw": name, "input": ..., "output": ..., "params": ...}``
     (``name`` a function of this module), after checking its stored inputs exist."""
-    missing = [str(p) for v in job["input"].values() for p in ([v] if isinstance(v, str) else v)
-               if not Path(p).exists()]
+    missing = [
+        str(p)
+        for v in job["input"].values()
+        for p in ([v] if isinstance(v, str) else v)
+        if not Path(p).exists()
+    ]
     if missing:
         raise FileNotFoundError(
             f"figure job {job['draw']!r}: stored result(s) missing, run the study first: "
-            + ", ".join(missing))
+            + ", ".join(missing)
+        )
     DRAW[job["draw"]](dict(job["input"]), dict(job["output"]), dict(job["params"]))
 
 
 #: The drawing jobs by name.
-DRAW = {f.__name__: f for f in (fluid_fields, nirom_report, grom_report, mesh_convergence,
-                                nodal_error, stability, summary,
-                                stage_times)}
+DRAW = {
+    f.__name__: f
+    for f in (
+        fluid_fields,
+        nirom_report,
+        grom_report,
+        mesh_convergence,
+        nodal_error,
+        stability,
+        summary,
+        stage_times,
+    )
+}

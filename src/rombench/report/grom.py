@@ -20,25 +20,35 @@ from rombench.report.tables import write_table
 from rombench.rom import pod
 
 #: What the paper reports, by scene: Table 2 and the basis size at which RIC 0.9999 is reached.
-PAPER = {"torn_spheroid": {"table2": paper.GROM_TABLE2,
-                           "ric_basis_size": paper.GROM_RIC_BASIS_SIZE}}
+PAPER = {
+    "torn_spheroid": {"table2": paper.GROM_TABLE2, "ric_basis_size": paper.GROM_RIC_BASIS_SIZE}
+}
 #: Axis labels of the load parameter (the last snapshot parameter), by its name.
 LOAD_LABEL = {"pressure_kpa": "luminal pressure (kPa)"}
 
 
 def table1(scene_cfg: dict, param_names: list[str]) -> pd.DataFrame:
     """The parameter sets, one column per parameter (the snapshots' names, less the load)."""
-    return pd.DataFrame([{"parameter_set": k, **dict(zip(param_names, v, strict=True))}
-                         for k, v in scene_cfg["parameter_sets"].items()])
+    return pd.DataFrame(
+        [
+            {"parameter_set": k, **dict(zip(param_names, v, strict=True))}
+            for k, v in scene_cfg["parameter_sets"].items()
+        ]
+    )
 
 
 def _fold_summary(m: pd.DataFrame) -> pd.DataFrame:
     """Mean and spread over folds of every (method, variant, l, width, depth, split)."""
     keys = ["method", "variant", "basis_size", "width", "depth", "split", "error_kind"]
     g = m.groupby(keys, dropna=False)
-    return g.agg(error=("error", "mean"), error_min=("error", "min"), error_max=("error", "max"),
-                 offline_s=("offline_s", "mean"), online_s=("online_s", "mean"),
-                 n_folds=("fold", "nunique")).reset_index()
+    return g.agg(
+        error=("error", "mean"),
+        error_min=("error", "min"),
+        error_max=("error", "max"),
+        offline_s=("offline_s", "mean"),
+        online_s=("online_s", "mean"),
+        n_folds=("fold", "nunique"),
+    ).reset_index()
 
 
 #: The basis sizes of [GROM] Table 2: G-ROM and POD-ML.
@@ -58,14 +68,21 @@ def table2_configurations(scene_cfg: dict) -> tuple[list[int], list[tuple[int, i
         return sorted(set(fit) | {limit}) if with_limit or not fit else fit
 
     g, ml = scene_cfg["grom"], scene_cfg["ml"]
-    return (sizes(g["table_basis_sizes"], PAPER_GROM_SIZES, g["max_basis"], True),
-            [(int(w), int(d)) for w, d in ml["architectures"]],
-            sizes(ml["podml_table_basis_sizes"], PAPER_PODML_SIZES, ml["podml_max_basis"], False))
+    return (
+        sizes(g["table_basis_sizes"], PAPER_GROM_SIZES, g["max_basis"], True),
+        [(int(w), int(d)) for w, d in ml["architectures"]],
+        sizes(ml["podml_table_basis_sizes"], PAPER_PODML_SIZES, ml["podml_max_basis"], False),
+    )
 
 
-def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str,
-           configurations: tuple[list[int], list[tuple[int, int]], list[int]],
-           paper_table2: dict | None = None) -> pd.DataFrame:
+def table2(
+    m: pd.DataFrame,
+    fom_cpu_s: float,
+    n_snapshots: int,
+    grom_load: str,
+    configurations: tuple[list[int], list[tuple[int, int]], list[int]],
+    paper_table2: dict | None = None,
+) -> pd.DataFrame:
     """[GROM] Table 2: offline / online time and error per method, one row per configured
     G-ROM basis size, network and POD-ML basis size (:func:`table2_configurations`) that the
     metrics hold. With ``paper_table2``, the paper's numbers beside the rows whose
@@ -73,21 +90,39 @@ def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str,
     s = _fold_summary(m[m["error_kind"] == "E_total"])
     published = paper_table2 or {}
     grom_sizes, architectures, podml_sizes = configurations
-    rows = [{"method": "FEM", "configuration": "", "offline_s": fom_cpu_s,
-             "online_s": fom_cpu_s / n_snapshots, "error_all": 0.0, "error_heldout": np.nan}]
+    rows = [
+        {
+            "method": "FEM",
+            "configuration": "",
+            "offline_s": fom_cpu_s,
+            "online_s": fom_cpu_s / n_snapshots,
+            "error_all": 0.0,
+            "error_heldout": np.nan,
+        }
+    ]
 
     def add(method, config, sel):
         every, held = sel[sel.split == "all"], sel[sel.split == "heldout"]
         if not len(every):
             return  # not computed: fewer modes than the configured size
         r = every.iloc[0]
-        rows.append({"method": method, "configuration": config, "offline_s": r["offline_s"],
-                     "online_s": r["online_s"], "error_all": r["error"],
-                     "error_heldout": held["error"].iloc[0] if len(held) else np.nan})
+        rows.append(
+            {
+                "method": method,
+                "configuration": config,
+                "offline_s": r["offline_s"],
+                "online_s": r["online_s"],
+                "error_all": r["error"],
+                "error_heldout": held["error"].iloc[0] if len(held) else np.nan,
+            }
+        )
 
     for l in grom_sizes:
-        add("G-ROM", f"l={l}", s[(s.method == "grom") & (s.variant == grom_load)
-                                 & (s.basis_size == l)])
+        add(
+            "G-ROM",
+            f"l={l}",
+            s[(s.method == "grom") & (s.variant == grom_load) & (s.basis_size == l)],
+        )
     for w, d in architectures:
         add("ML", f"{w}x{d}", s[(s.method == "ml") & (s.width == w) & (s.depth == d)])
     for l in podml_sizes:
@@ -100,8 +135,9 @@ def table2(m: pd.DataFrame, fom_cpu_s: float, n_snapshots: int, grom_load: str,
     return t
 
 
-def fig6(energies: np.ndarray, ric_level: float, path, unit: str = "mm",
-         paper_l: int | None = None) -> None:
+def fig6(
+    energies: np.ndarray, ric_level: float, path, unit: str = "mm", paper_l: int | None = None
+) -> None:
     lam = energies[energies > 0]
     ric = pod.ric(lam)
     l = np.arange(1, lam.size + 1)
@@ -124,8 +160,9 @@ def fig6(energies: np.ndarray, ric_level: float, path, unit: str = "mm",
     save_figure(fig, path)
 
 
-def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b,
-         paper_table2: dict | None = None) -> None:
+def fig7(
+    m: pd.DataFrame, grom_loads: list[str], path_a, path_b, paper_table2: dict | None = None
+) -> None:
     s = _fold_summary(m[(m["error_kind"] == "E_total") & (m["split"] == "all")])
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for load, mk in zip(grom_loads, ("o", "s")):
@@ -136,9 +173,15 @@ def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b,
         ax.loglog(g["online_s"], g["error"], "^-", ms=3, label="POD-ML, l = 1..")
     g = s[s.method == "ml"]
     for _, r in g.iterrows():
-        ax.errorbar(r["online_s"], r["error"],
-                    yerr=[[r["error"] - r["error_min"]], [r["error_max"] - r["error"]]],
-                    fmt="D", ms=5, capsize=2, label=f"ML {int(r['width'])}x{int(r['depth'])}")
+        ax.errorbar(
+            r["online_s"],
+            r["error"],
+            yerr=[[r["error"] - r["error_min"]], [r["error_max"] - r["error"]]],
+            fmt="D",
+            ms=5,
+            capsize=2,
+            label=f"ML {int(r['width'])}x{int(r['depth'])}",
+        )
     if paper_table2:
         for (method, conf), (_, on, err) in paper_table2.items():
             if method != "FEM":
@@ -162,27 +205,39 @@ def fig7(m: pd.DataFrame, grom_loads: list[str], path_a, path_b,
     save_figure(fig, path_b)
 
 
-def fig8(grom_e: pd.DataFrame, ml_e: pd.DataFrame, podml_e: pd.DataFrame, names: list[str],
-         grom_load: str, path, load_label: str = LOAD_LABEL["pressure_kpa"]) -> None:
+def fig8(
+    grom_e: pd.DataFrame,
+    ml_e: pd.DataFrame,
+    podml_e: pd.DataFrame,
+    names: list[str],
+    grom_load: str,
+    path,
+    load_label: str = LOAD_LABEL["pressure_kpa"],
+) -> None:
     """Per-snapshot relative L2 error by load, one line per parameter set; ML: 128x2 (the
     paper's) if the study ran it, else its first network."""
     l = min(11, int(grom_e["basis_size"].max()))
     archs = list(dict.fromkeys(zip(ml_e.width, ml_e.depth)))
     w, d = (128, 2) if (128, 2) in archs or not archs else archs[0]  # the paper's, if run
     panels = [
-        (f"G-ROM l = {l} ({grom_load})",
-         grom_e[(grom_e.basis_size == l) & (grom_e.variant == grom_load)]),
+        (
+            f"G-ROM l = {l} ({grom_load})",
+            grom_e[(grom_e.basis_size == l) & (grom_e.variant == grom_load)],
+        ),
         (f"ML {w}x{d} (mean over folds)", ml_e[(ml_e.width == w) & (ml_e.depth == d)]),
-        (f"POD-ML l = {min(11, int(podml_e['basis_size'].max()))} (mean over folds)",
-         podml_e[podml_e.basis_size == min(11, int(podml_e["basis_size"].max()))]),
+        (
+            f"POD-ML l = {min(11, int(podml_e['basis_size'].max()))} (mean over folds)",
+            podml_e[podml_e.basis_size == min(11, int(podml_e["basis_size"].max()))],
+        ),
     ]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True, layout="constrained")
     for ax, (title, d) in zip(axes, panels):
         if len(d):
             d = d.assign(rel=np.sqrt(d["e"])).groupby(["run", "pressure_kpa"])["rel"].mean()
             for run, g in d.groupby(level=0):
-                ax.semilogy(g.index.get_level_values(1), g.to_numpy(), "o-", ms=2,
-                            label=names[int(run)])
+                ax.semilogy(
+                    g.index.get_level_values(1), g.to_numpy(), "o-", ms=2, label=names[int(run)]
+                )
         else:
             ax.text(0.5, 0.5, "not in this study's config", ha="center", transform=ax.transAxes)
         ax.set_title(title)
@@ -207,19 +262,35 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     published = PAPER.get(snaps.scene, {})
     load_name = snaps.param_names[-1]
     md1 = write_table(table1(scene_cfg, snaps.param_names[:-1]), outputs["table1"])
-    t2 = table2(m, fom_cpu, snaps.n_snapshots, grom_load, table2_configurations(scene_cfg),
-                published.get("table2"))
+    t2 = table2(
+        m,
+        fom_cpu,
+        snaps.n_snapshots,
+        grom_load,
+        table2_configurations(scene_cfg),
+        published.get("table2"),
+    )
     md2 = write_table(t2, outputs["table2"])
-    fig6(basis["energies"], scene_cfg["pod"]["ric_level"], outputs["fig6"],
-         snaps.units.get("displacement", ""), published.get("ric_basis_size"))
+    fig6(
+        basis["energies"],
+        scene_cfg["pod"]["ric_level"],
+        outputs["fig6"],
+        snaps.units.get("displacement", ""),
+        published.get("ric_basis_size"),
+    )
     fig7(m, loads, outputs["fig7a"], outputs["fig7b"], published.get("table2"))
     names = list(scene_cfg["parameter_sets"])
-    fig8(pd.read_csv(inputs["grom_errors"]), pd.read_csv(inputs["ml_errors"]),
-         pd.read_csv(inputs["podml_errors"]), names, grom_load, outputs["fig8"],
-         LOAD_LABEL.get(load_name, f"{load_name} ({snaps.units.get(load_name, '')})"))
+    fig8(
+        pd.read_csv(inputs["grom_errors"]),
+        pd.read_csv(inputs["ml_errors"]),
+        pd.read_csv(inputs["podml_errors"]),
+        names,
+        grom_load,
+        outputs["fig8"],
+        LOAD_LABEL.get(load_name, f"{load_name} ({snaps.units.get(load_name, '')})"),
+    )
     l_ric = pod.size_for_ric(basis["energies"], scene_cfg["pod"]["ric_level"])
-    paper_l = (f" (paper: {published['ric_basis_size']})" if "ric_basis_size" in published
-               else "")
+    paper_l = f" (paper: {published['ric_basis_size']})" if "ric_basis_size" in published else ""
     summary = (
         f"## {snaps.scene} ([GROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
@@ -289,15 +360,17 @@ def mesh_convergence_figure(df, path: str | Path) -> None:
 # ----------------------------------------------------------------------------- Fig. 9
 
 
-HEX_CORNER_FACES = np.array([[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4],
-                             [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]])
+HEX_CORNER_FACES = np.array(
+    [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+)
 
 
 def boundary_quads(cells: np.ndarray) -> np.ndarray:
     """Corner quads of the hexahedron faces that belong to one cell only (the surface)."""
     quads = cells[:, HEX_CORNER_FACES].reshape(-1, 4)
-    _, inverse, counts = np.unique(np.sort(quads, axis=1), axis=0, return_inverse=True,
-                                   return_counts=True)
+    _, inverse, counts = np.unique(
+        np.sort(quads, axis=1), axis=0, return_inverse=True, return_counts=True
+    )
     return quads[counts[inverse.ravel()] == 1]
 
 
@@ -307,9 +380,11 @@ def fig9(fields_h5, path) -> None:
 
     a, attrs = io.read_arrays_h5(fields_h5)
     quads = boundary_quads(a["cells"])
-    methods = [("grom", f"G-ROM l = {attrs['basis_size']}"),
-               ("ml", f"ML {attrs['ml_architecture']}"),
-               ("podml", f"POD-ML l = {attrs['basis_size']}")]
+    methods = [
+        ("grom", f"G-ROM l = {attrs['basis_size']}"),
+        ("ml", f"ML {attrs['ml_architecture']}"),
+        ("podml", f"POD-ML l = {attrs['basis_size']}"),
+    ]
     azim = np.degrees(np.arctan2(a["view_point"][1], a["view_point"][0]))
     n_p = a["pressures_kpa"].size
     fig = plt.figure(figsize=(12, 4.2 * n_p), layout="constrained")
@@ -320,8 +395,9 @@ def fig9(fields_h5, path) -> None:
         for c, (m, label) in enumerate(methods):
             ax = fig.add_subplot(n_p, 3, 3 * j + c + 1, projection="3d")
             face_err = a[f"nodal_error_{m}"][j][quads].mean(axis=1)
-            poly = Poly3DCollection(x[quads], facecolors=plt.cm.viridis(norm(face_err)),
-                                    edgecolors="k", linewidths=0.1)
+            poly = Poly3DCollection(
+                x[quads], facecolors=plt.cm.viridis(norm(face_err)), edgecolors="k", linewidths=0.1
+            )
             ax.add_collection3d(poly)
             lo, hi = x.min(axis=0), x.max(axis=0)
             ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
@@ -329,10 +405,15 @@ def fig9(fields_h5, path) -> None:
             ax.view_init(elev=15, azim=azim)
             ax.set_axis_off()
             fold = f", fold {int(a[f'{m}_fold'][j])} model" if m != "grom" else ""
-            ax.set_title(f"({chr(ord('a') + 3 * j + c)}) {label}, {p:g} kPa{fold}",
-                         fontsize=9)
-        fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=fig.axes[-3:],
-                     shrink=0.7, label=r"$|u_n - u_{FOM,n}| \,/\, \|u_{FOM}\|$")
-    fig.suptitle(f"Nodal error on the deformed surface, {attrs['parameter_set']} ([GROM] Fig. 9); "
-                 "ML and POD-ML: the fold model that did not see the snapshot")
+            ax.set_title(f"({chr(ord('a') + 3 * j + c)}) {label}, {p:g} kPa{fold}", fontsize=9)
+        fig.colorbar(
+            plt.cm.ScalarMappable(norm=norm, cmap="viridis"),
+            ax=fig.axes[-3:],
+            shrink=0.7,
+            label=r"$|u_n - u_{FOM,n}| \,/\, \|u_{FOM}\|$",
+        )
+    fig.suptitle(
+        f"Nodal error on the deformed surface, {attrs['parameter_set']} ([GROM] Fig. 9); "
+        "ML and POD-ML: the fold model that did not see the snapshot"
+    )
     save_figure(fig, path)

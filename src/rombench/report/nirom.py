@@ -49,8 +49,9 @@ def singular_values_figure(energies: dict, scene: str, path) -> None:
     save_figure(fig, path)
 
 
-def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str = "pressure"
-                  ) -> None:
+def fields_figure(
+    case: str, data: dict, attrs: dict, path, extent, field: str = "pressure"
+) -> None:
     """FOM, NIROM and their difference (``pressure`` or ``speed``) at the case's figure
     times, one row per basis size ([NIROM] Figs. 4-5, 9-11, 19-23)."""
     ny, nx = (int(n) for n in attrs["grid_shape"])
@@ -59,8 +60,13 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str =
     times = data["time"][levels]
     aspect = ny / nx
     w = 3.4
-    fig, axes = plt.subplots(len(sizes), 3 * len(levels), squeeze=False, layout="constrained",
-                             figsize=(w * 3 * len(levels), 0.9 + len(sizes) * (w * aspect + 0.7)))
+    fig, axes = plt.subplots(
+        len(sizes),
+        3 * len(levels),
+        squeeze=False,
+        layout="constrained",
+        figsize=(w * 3 * len(levels), 0.9 + len(sizes) * (w * aspect + 0.7)),
+    )
     for r, m in enumerate(sizes):
         for k, t in enumerate(times):
             fom = data[f"fom/{field}/{k}"].reshape(ny, nx)
@@ -69,16 +75,25 @@ def fields_figure(case: str, data: dict, attrs: dict, path, extent, field: str =
             lo, hi = fom.min(), fom.max()
             diff = rom - fom
             a = np.nanmax(np.abs(diff)) if np.isfinite(diff).any() else 1.0
-            for c, (img, title, kw) in enumerate((
+            for c, (img, title, kw) in enumerate(
+                (
                     (fom, f"FOM, t = {t:.3g}", {"vmin": lo, "vmax": hi}),
                     (rom, f"NIROM {m} modes", {"vmin": lo, "vmax": hi}),
-                    (diff, "NIROM - FOM", {"cmap": "RdBu_r", "vmin": -a, "vmax": a}))):
+                    (diff, "NIROM - FOM", {"cmap": "RdBu_r", "vmin": -a, "vmax": a}),
+                )
+            ):
                 ax = axes[r, 3 * k + c]
-                im = ax.imshow(img, origin="lower", extent=extent, interpolation="nearest",
-                               **({"cmap": "viridis"} | kw))
+                im = ax.imshow(
+                    img,
+                    origin="lower",
+                    extent=extent,
+                    interpolation="nearest",
+                    **({"cmap": "viridis"} | kw),
+                )
                 fig.colorbar(im, ax=ax, fraction=0.05, pad=0.02)
-                ax.set_title(title if key in data or c == 0 else f"{title}: not reached",
-                             fontsize=8)
+                ax.set_title(
+                    title if key in data or c == 0 else f"{title}: not reached", fontsize=8
+                )
                 ax.set_xticks([])
                 ax.set_yticks([])
     label = "|velocity|" if field == "speed" else field
@@ -126,8 +141,9 @@ def rmse_correlation_figure(cases: dict, scene: str, path) -> None:
     for ax in (a, b):
         ax.grid(alpha=0.3)
     b.legend(fontsize=7)
-    fig.suptitle(f"{scene}: pressure RMSE and Pearson correlation over time "
-                 f"([NIROM] Figs. 6, 7, 12, 24)")
+    fig.suptitle(
+        f"{scene}: pressure RMSE and Pearson correlation over time ([NIROM] Figs. 6, 7, 12, 24)"
+    )
     save_figure(fig, path)
 
 
@@ -145,8 +161,10 @@ def probe_figure(cases: dict, scene: str, probe, path) -> None:
         drawn = True
     ax.set_xlabel("t (s)")
     ax.set_ylabel("|velocity| (m/s)")
-    ax.set_title(f"{scene}: speed at ({probe[0]}, {probe[1]}) ([NIROM] Fig. 13)"
-                 + ("" if drawn else ": no probe"))
+    ax.set_title(
+        f"{scene}: speed at ({probe[0]}, {probe[1]}) ([NIROM] Fig. 13)"
+        + ("" if drawn else ": no probe")
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     save_figure(fig, path)
@@ -163,8 +181,11 @@ def table1(m: pd.DataFrame, scene: str) -> pd.DataFrame:
     for v in VARIABLES:
         row = {"variable": v}
         for centering in ("mean", "nomean"):
-            sel = m[(m.error_kind == f"re_initial_{v}")
-                    & m.variant.str.endswith(f"-{centering}") & (m.split == "all")]
+            sel = m[
+                (m.error_kind == f"re_initial_{v}")
+                & m.variant.str.endswith(f"-{centering}")
+                & (m.split == "all")
+            ]
             if len(sel):
                 best = sel.loc[sel.basis_size.idxmax()]
                 row[f"{centering}_modes"] = int(best.basis_size)
@@ -181,13 +202,22 @@ def table2(cases: dict, scene: str) -> pd.DataFrame:
     for case, (data, attrs) in cases.items():
         for m in _basis_sizes(data):
             offline, proj, step, rec = data[f"modes_{m}/timing"]
-            rows.append({"case": case, "modes": m, "projection_s": proj, "interpolation_s": step,
-                         "reconstruction_s": rec, "nirom_per_level_s": step + rec,
-                         "fom_per_level_s": float(attrs["fom_cpu_s_per_level"]),
-                         "speed_up": float(attrs["fom_cpu_s_per_level"]) / (step + rec),
-                         "offline_s": offline,
-                         "condition_number": float(data[f"modes_{m}/condition_number"][0]),
-                         "paper_nirom_s": paper["nirom"], "paper_fom_s": paper["fom"]})
+            rows.append(
+                {
+                    "case": case,
+                    "modes": m,
+                    "projection_s": proj,
+                    "interpolation_s": step,
+                    "reconstruction_s": rec,
+                    "nirom_per_level_s": step + rec,
+                    "fom_per_level_s": float(attrs["fom_cpu_s_per_level"]),
+                    "speed_up": float(attrs["fom_cpu_s_per_level"]) / (step + rec),
+                    "offline_s": offline,
+                    "condition_number": float(data[f"modes_{m}/condition_number"][0]),
+                    "paper_nirom_s": paper["nirom"],
+                    "paper_fom_s": paper["fom"],
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -202,8 +232,7 @@ def pod_cost_tables(cost: pd.DataFrame, scene: str) -> tuple[pd.DataFrame, pd.Da
 
 
 def status_table(status_csvs: dict) -> pd.DataFrame:
-    frames = [pd.read_csv(p, keep_default_na=False).assign(case=c)
-              for c, p in status_csvs.items()]
+    frames = [pd.read_csv(p, keep_default_na=False).assign(case=c) for c, p in status_csvs.items()]
     t = pd.concat(frames, ignore_index=True)
     return t[["case", "modes", "status", "level", "message"]]
 
@@ -232,8 +261,10 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     t3, t4 = pod_cost_tables(pd.read_csv(Path(inputs["pod"]).with_suffix(".csv")), scene)
     md3 = write_table(t3, outputs["table3"])
     md4 = write_table(t4, outputs["table4"])
-    mds = write_table(status_table({c: Path(inputs[f"case_{c}"]).with_name(f"{c}_status.csv")
-                                    for c in cases}), outputs["status"])
+    mds = write_table(
+        status_table({c: Path(inputs[f"case_{c}"]).with_name(f"{c}_status.csv") for c in cases}),
+        outputs["status"],
+    )
     n_levels = {c: d["time"].size for c, (d, _) in cases.items()}
     part = (
         f"## {scene} ([NIROM])\n\n"

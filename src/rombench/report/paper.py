@@ -28,17 +28,31 @@ GROM_RIC_BASIS_SIZE = 42
 GROM_MESH_CONVERGENCE_PCT = {1.2: 3.28, 1.4: 17.56, 1.6: 52.68}
 
 #: [NIROM] Table 1 (case 1, 30 modes): relative initial error in %, (mean subtracted, not).
-NIROM_TABLE1 = {"velocity": (0.159, 0.0088), "pressure": (1.76, 0.0149),
-                "density": (1.41, 0.0141), "solid_fraction": (0.11, 0.0025)}
+NIROM_TABLE1 = {
+    "velocity": (0.159, 0.0088),
+    "pressure": (1.76, 0.0149),
+    "density": (1.41, 0.0141),
+    "solid_fraction": (0.11, 0.0025),
+}
 #: [NIROM] Table 2: online CPU s per time level, FOM and NIROM.
-NIROM_TABLE2 = {"immersed_wall": {"fom": 4.95120, "nirom": 0.00040, "projection": 0.0003,
-                                  "interpolation": 0.0001},
-                "blasting": {"fom": 224.47059, "nirom": 0.00040}}
+NIROM_TABLE2 = {
+    "immersed_wall": {
+        "fom": 4.95120,
+        "nirom": 0.00040,
+        "projection": 0.0003,
+        "interpolation": 0.0001,
+    },
+    "blasting": {"fom": 224.47059, "nirom": 0.00040},
+}
 #: [NIROM] Table 3: offline POD s against the number of modes.
-NIROM_TABLE3 = {"immersed_wall": {12: 17.93, 18: 18.11, 30: 18.53},
-                "blasting": {6: 146.85, 12: 150.65, 50: 166.66}}
+NIROM_TABLE3 = {
+    "immersed_wall": {12: 17.93, 18: 18.11, 30: 18.53},
+    "blasting": {6: 146.85, 12: 150.65, 50: 166.66},
+}
 #: [NIROM] Table 4: offline POD s against the number of snapshots.
-NIROM_TABLE4 = {"immersed_wall": {50: 1.25, 100: 4.41, 200: 17.93},
-                "blasting": {50: 9.39, 100: 38.40, 200: 150.65}}
+NIROM_TABLE4 = {
+    "immersed_wall": {50: 1.25, 100: 4.41, 200: 17.93},
+    "blasting": {50: 9.39, 100: 38.40, 200: 150.65},
+}
 #: The [NIROM] figures each fluid scene regenerates.
 NIROM_FIGURES = {"immersed_wall": "Figs. 3-7", "blasting": "Figs. 8-24"}

@@ -28,8 +28,10 @@ def rbf_figure(rows: pd.DataFrame, path) -> None:
         ax.set_xlabel("shape parameter / mean distance of the training states")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("NIROM: RBF shape parameter against conditioning and roll-out error "
-                 "(immersed_wall; missing points: fit refused)")
+    fig.suptitle(
+        "NIROM: RBF shape parameter against conditioning and roll-out error "
+        "(immersed_wall; missing points: fit refused)"
+    )
     save_figure(fig, path)
 
 
@@ -51,15 +53,23 @@ def newton_figure(rows: list[dict], path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     for r in rows:
         if "newton_iterations" in r:
-            ax.plot(np.arange(1, len(r["newton_iterations"]) + 1), r["newton_iterations"], "o-",
-                    ms=3, label=r["case"])
+            ax.plot(
+                np.arange(1, len(r["newton_iterations"]) + 1),
+                r["newton_iterations"],
+                "o-",
+                ms=3,
+                label=r["case"],
+            )
     ax.set_xlabel("load step")
     ax.set_yscale("log")
     ax.set_ylabel("Newton iterations (all sub-increments)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    ax.set_title("torn_spheroid: Newton iterations per load step, stiff variants "
-                 "(a variant that fails has no line)", fontsize=10)
+    ax.set_title(
+        "torn_spheroid: Newton iterations per load step, stiff variants "
+        "(a variant that fails has no line)",
+        fontsize=10,
+    )
     save_figure(fig, path)
 
 
@@ -75,6 +85,11 @@ def stability_report(measured: list[str], outputs: dict) -> None:
     positivity_figure(table[table.family == "fluid"], outputs["fig_positivity"])
     if "fig_newton" in outputs:
         stiff = table[table.family == "torn_spheroid"]
-        newton_figure([{"case": r.case, "newton_iterations": json.loads(r.newton_iterations)}
-                       for r in stiff.itertuples() if isinstance(r.newton_iterations, str)],
-                      outputs["fig_newton"])
+        newton_figure(
+            [
+                {"case": r.case, "newton_iterations": json.loads(r.newton_iterations)}
+                for r in stiff.itertuples()
+                if isinstance(r.newton_iterations, str)
+            ],
+            outputs["fig_newton"],
+        )

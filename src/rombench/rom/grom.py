@@ -84,8 +84,15 @@ def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
     return reduced_system(modes, K, f).solve()
 
 
-def snapshot_errors(modes: np.ndarray, free: np.ndarray, snapshots: np.ndarray, system,
-                    loads, basis_sizes, keep: int = 0) -> tuple[list[tuple], list[tuple]]:
+def snapshot_errors(
+    modes: np.ndarray,
+    free: np.ndarray,
+    snapshots: np.ndarray,
+    system,
+    loads,
+    basis_sizes,
+    keep: int = 0,
+) -> tuple[list[tuple], list[tuple]]:
     """Eq. (8) on every snapshot ``u_i`` (rows of ``snapshots``, all dofs; ``system(i)``
     gives its tangent and external load on the ``free`` dofs): for each load variant and
     basis size ``l`` (at most ``modes.shape[1]``), the squared relative error ``e_i`` of

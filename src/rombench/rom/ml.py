@@ -82,9 +82,11 @@ class Scaler:
 
 def _glorot(generator: torch.Generator, n_in: int, n_out: int, dtype) -> torch.Tensor:
     limit = np.sqrt(6.0 / (n_in + n_out))
-    return (torch.rand(n_in, n_out, generator=generator, dtype=torch.float64) * 2 - 1).mul(
-        limit
-    ).to(dtype)
+    return (
+        (torch.rand(n_in, n_out, generator=generator, dtype=torch.float64) * 2 - 1)
+        .mul(limit)
+        .to(dtype)
+    )
 
 
 def init_network(arch: Architecture, n_in: int, n_out: int, seed: int, dtype) -> list:
@@ -156,7 +158,9 @@ class TrainedModel:
         last = len(self.net.weights) - 1
         with torch.no_grad():
             for i, (W, b) in enumerate(zip(self.net.weights, self.net.biases)):
-                Wk, bk = (W[member], b[member]) if i < last else (W[member, :, :n], b[member, :, :n])
+                Wk, bk = (
+                    (W[member], b[member]) if i < last else (W[member, :, :n], b[member, :, :n])
+                )
                 h = torch.addmm(bk, h, Wk)
                 if i < last:
                     h = torch.sigmoid(h)
@@ -166,8 +170,10 @@ class TrainedModel:
         """Outputs of every member at once (one batched forward pass)."""
         with torch.no_grad():
             z = self.net(torch.as_tensor(self.x_scaler.transform(x), dtype=self.dtype))
-        return [s.inverse(z[k, :, :n].double().numpy())
-                for k, (n, s) in enumerate(zip(self.n_out, self.y_scalers))]
+        return [
+            s.inverse(z[k, :, :n].double().numpy())
+            for k, (n, s) in enumerate(zip(self.n_out, self.y_scalers))
+        ]
 
 
 def train(
@@ -203,8 +209,7 @@ def train(
     opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
     xb = xt.expand(len(targets), *xt.shape)
     history = np.empty(settings.epochs)
-    with progress(total=settings.epochs, desc=f"training {arch}",
-                  unit="epoch") as bar:
+    with progress(total=settings.epochs, desc=f"training {arch}", unit="epoch") as bar:
         for epoch in range(settings.epochs):
             opt.zero_grad(set_to_none=True)
             loss = net.loss(xb, yt)

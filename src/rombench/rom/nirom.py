@@ -81,13 +81,16 @@ SOLVERS = ("cholesky", "lu")
 #: Largest accepted 2-norm condition number of ``A + lambda I``: 1 / (1e3 eps) ~ 4.5e12.
 CONDITION_LIMIT = 1.0 / (1e3 * np.finfo(float).eps)
 DEFAULT_RANGE_TOL = 0.5
-REMEDY = ("increase the ridge term, decrease the shape parameter sigma or its factor, "
-          "or use fewer training levels")
+REMEDY = (
+    "increase the ridge term, decrease the shape parameter sigma or its factor, "
+    "or use fewer training levels"
+)
 
 Trajectory = Mapping[str, np.ndarray]
 
 
 # ----------------------------------------------------------------------------- input checks
+
 
 def _as_trajectories(trajectories: Trajectory | Sequence[Trajectory]) -> list[dict]:
     """Validated list of trajectories: same variables, 2-D finite arrays, equal level counts
@@ -103,21 +106,26 @@ def _as_trajectories(trajectories: Trajectory | Sequence[Trajectory]) -> list[di
     out = []
     for k, traj in enumerate(trajectories):
         if not isinstance(traj, Mapping):
-            raise TypeError(f"trajectory {k}: expected a mapping variable -> array, "
-                             f"got {type(traj).__name__}")
+            raise TypeError(
+                f"trajectory {k}: expected a mapping variable -> array, got {type(traj).__name__}"
+            )
         if set(traj) != set(names):
-            raise ValueError(f"trajectory {k} has variables {sorted(traj)}, "
-                             f"trajectory 0 has {sorted(names)}")
-        arrays = {v: _check_snapshots(traj[v], f"trajectory {k}, variable {v!r}")
-                  for v in names}
+            raise ValueError(
+                f"trajectory {k} has variables {sorted(traj)}, trajectory 0 has {sorted(names)}"
+            )
+        arrays = {v: _check_snapshots(traj[v], f"trajectory {k}, variable {v!r}") for v in names}
         levels = {a.shape[0] for a in arrays.values()}
         if len(levels) != 1:
-            raise ValueError(f"trajectory {k}: variables have different level counts "
-                             f"{ {v: a.shape[0] for v, a in arrays.items()} }")
+            raise ValueError(
+                f"trajectory {k}: variables have different level counts "
+                f"{ {v: a.shape[0] for v, a in arrays.items()} }"
+            )
         for v in names:
             if out and arrays[v].shape[1] != out[0][v].shape[1]:
-                raise ValueError(f"trajectory {k}, variable {v!r}: {arrays[v].shape[1]} values "
-                                 f"per snapshot, trajectory 0 has {out[0][v].shape[1]}")
+                raise ValueError(
+                    f"trajectory {k}, variable {v!r}: {arrays[v].shape[1]} values "
+                    f"per snapshot, trajectory 0 has {out[0][v].shape[1]}"
+                )
         out.append(arrays)
     return out
 
@@ -125,8 +133,7 @@ def _as_trajectories(trajectories: Trajectory | Sequence[Trajectory]) -> list[di
 def _check_snapshots(a: Any, what: str) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     if a.ndim != 2 or a.shape[0] < 1 or a.shape[1] < 1:
-        raise ValueError(f"{what}: expected a 2-D array (n_levels, n_values), got shape "
-                         f"{a.shape}")
+        raise ValueError(f"{what}: expected a 2-D array (n_levels, n_values), got shape {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{what}: snapshots contain NaN or inf")
     return a
@@ -142,6 +149,7 @@ def _check_2d_points(X: Any, what: str) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------------- POD
+
 
 def per_variable_pod(
     trajectories: Trajectory | Sequence[Trajectory],
@@ -168,11 +176,18 @@ def per_variable_pod(
         l = counts[v]
         if l is not None:
             if l > basis.size and not cap:
-                raise ValueError(f"variable {v!r}: {l} modes asked, the snapshots have only "
-                                 f"{basis.size} non-zero modes")
+                raise ValueError(
+                    f"variable {v!r}: {l} modes asked, the snapshots have only "
+                    f"{basis.size} non-zero modes"
+                )
             l = min(l, basis.size)
-            basis = PODBasis(basis.modes[:, :l], basis.singular_values[:l], basis.shift,
-                             basis.centering, basis.energies)
+            basis = PODBasis(
+                basis.modes[:, :l],
+                basis.singular_values[:l],
+                basis.shift,
+                basis.centering,
+                basis.energies,
+            )
         bases[v] = basis
     return bases
 
@@ -186,16 +201,17 @@ def _mode_counts(modes: int | Mapping[str, int] | None, names: list[str]) -> dic
             raise ValueError(f"modes: no count for variables {missing}")
         counts = {v: modes[v] for v in names}
     else:
-        raise ValueError(f"modes: expected an int, a mapping variable -> int, or None, "
-                         f"got {modes!r}")
+        raise ValueError(
+            f"modes: expected an int, a mapping variable -> int, or None, got {modes!r}"
+        )
     for v, l in counts.items():
-        if l is not None and (isinstance(l, bool) or not isinstance(l, (int, np.integer))
-                              or l < 1):
+        if l is not None and (isinstance(l, bool) or not isinstance(l, (int, np.integer)) or l < 1):
             raise ValueError(f"modes for {v!r}: expected an integer >= 1, got {l!r}")
     return counts
 
 
 # ------------------------------------------------------------------------------ scaling
+
 
 @dataclass(frozen=True)
 class CoefficientScaling:
@@ -236,11 +252,13 @@ def fit_scaling(coefficients: Mapping[str, np.ndarray], kind: str) -> Coefficien
             half = (hi - lo) / 2
             offsets.append((hi + lo) / 2)
             scales.append(np.where(half > 1e-12 * np.abs(c).max(axis=0), half, 1.0))
-    return CoefficientScaling(kind, np.concatenate([np.zeros(0), *offsets]),
-                              np.concatenate([np.zeros(0), *scales]))
+    return CoefficientScaling(
+        kind, np.concatenate([np.zeros(0), *offsets]), np.concatenate([np.zeros(0), *scales])
+    )
 
 
 # -------------------------------------------------------------------------- RBF surfaces
+
 
 def gaussian_kernel(X: np.ndarray, centres: np.ndarray, sigma: float) -> np.ndarray:
     """``phi(||x_i - c_j||)`` with ``phi(r) = exp(-(r / sigma)^2)`` (eq. 16): (n, N)."""
@@ -253,8 +271,9 @@ def shape_parameter(X: np.ndarray, rule: Mapping[str, Any]) -> float:
     the mean pairwise distance) or ``{"rule": "max_min_distance", "factor": c}`` (c times
     the largest nearest-neighbour distance)."""
     if not isinstance(rule, Mapping) or "rule" not in rule:
-        raise ValueError(f"sigma: expected a mapping with a 'rule' key (one of {SIGMA_RULES}), "
-                         f"got {rule!r}")
+        raise ValueError(
+            f"sigma: expected a mapping with a 'rule' key (one of {SIGMA_RULES}), got {rule!r}"
+        )
     name = rule["rule"]
     if name not in SIGMA_RULES:
         raise ValueError(f"sigma rule must be one of {SIGMA_RULES}, got {name!r}")
@@ -269,8 +288,7 @@ def shape_parameter(X: np.ndarray, rule: Mapping[str, Any]) -> float:
         return c
     X = _check_2d_points(X, "training inputs")
     if X.shape[0] < 2:
-        raise ValueError(f"sigma rule {name!r} needs at least 2 training inputs, "
-                         f"got {X.shape[0]}")
+        raise ValueError(f"sigma rule {name!r} needs at least 2 training inputs, got {X.shape[0]}")
     d = pdist(X)
     if name == "mean_distance":
         base = float(d.mean())
@@ -304,8 +322,10 @@ class Hypersurfaces:
         """``f(x)`` for one point (d,) -> (d_out,) or several (n, d) -> (n, d_out)."""
         x = np.asarray(x, dtype=float)
         if x.shape[-1:] != self.centres.shape[1:] or x.ndim > 2:
-            raise ValueError(f"hypersurface input: expected shape ({self.centres.shape[1]},) "
-                             f"or (n, {self.centres.shape[1]}), got {x.shape}")
+            raise ValueError(
+                f"hypersurface input: expected shape ({self.centres.shape[1]},) "
+                f"or (n, {self.centres.shape[1]}), got {x.shape}"
+            )
         y = gaussian_kernel(np.atleast_2d(x), self.centres, self.sigma) @ self.weights
         return y.reshape(*x.shape[:-1], self.weights.shape[1])
 
@@ -335,19 +355,27 @@ def fit_hypersurfaces(
         raise ValueError(f"condition_limit must be > 1, got {condition_limit}")
     A = gaussian_kernel(X, X, sigma) + ridge * np.eye(X.shape[0])
     cond = condition_number(A)
-    where = (f"cond(A + lambda I) = {cond:.3e}, sigma = {sigma:.6g}, ridge lambda = {ridge:g}, "
-             f"N = {X.shape[0]} training levels")
+    where = (
+        f"cond(A + lambda I) = {cond:.3e}, sigma = {sigma:.6g}, ridge lambda = {ridge:g}, "
+        f"N = {X.shape[0]} training levels"
+    )
     if cond > condition_limit:
         raise RBFConditioningError(
             f"RBF kernel matrix too ill-conditioned ({where}; limit {condition_limit:.3e}): "
-            f"{REMEDY}", cond, sigma)
+            f"{REMEDY}",
+            cond,
+            sigma,
+        )
     if solver == "cholesky":
         try:
             W = sla.cho_solve(sla.cho_factor(A, lower=True), Y)
         except np.linalg.LinAlgError as err:
             raise RBFConditioningError(
                 f"Cholesky factorisation of the RBF kernel matrix failed ({err}; {where}): "
-                f"{REMEDY}", cond, sigma) from err
+                f"{REMEDY}",
+                cond,
+                sigma,
+            ) from err
     else:
         W = sla.lu_solve(sla.lu_factor(A), Y)
     return Hypersurfaces(X, W, float(sigma), float(ridge), solver, cond)
@@ -361,15 +389,20 @@ def training_pairs(states: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray
         raise ValueError("no trajectories to take training pairs from")
     for k, s in enumerate(states):
         if s.shape[0] < 2:
-            raise ValueError(f"trajectory {k} has {s.shape[0]} level(s): at least 2 are needed "
-                             f"to train the hypersurfaces")
+            raise ValueError(
+                f"trajectory {k} has {s.shape[0]} level(s): at least 2 are needed "
+                f"to train the hypersurfaces"
+            )
         if s.shape[1] != states[0].shape[1]:
-            raise ValueError(f"trajectory {k} has states of size {s.shape[1]}, "
-                             f"trajectory 0 of {states[0].shape[1]}")
+            raise ValueError(
+                f"trajectory {k} has states of size {s.shape[1]}, "
+                f"trajectory 0 of {states[0].shape[1]}"
+            )
     return np.vstack([s[:-1] for s in states]), np.vstack([s[1:] for s in states])
 
 
 # ------------------------------------------------------------------------------- NIROM
+
 
 @dataclass(frozen=True)
 class NIROM:
@@ -404,14 +437,17 @@ class NIROM:
         """Scaled state ``x`` of fields ``{variable: (n_values,) or (k, n_values)}``:
         ``alpha_v = Psi_v^T (u_v - shift_v)`` for each variable, concatenated (eq. 14)."""
         if set(fields) != set(self.bases):
-            raise ValueError(f"fields have variables {sorted(fields)}, the model "
-                             f"{sorted(self.bases)}")
+            raise ValueError(
+                f"fields have variables {sorted(fields)}, the model {sorted(self.bases)}"
+            )
         parts = []
         for v, b in self.bases.items():
             u = np.asarray(fields[v], dtype=float)
             if u.ndim not in (1, 2) or u.shape[-1] != b.modes.shape[0]:
-                raise ValueError(f"variable {v!r}: expected (n_values,) or (k, n_values) with "
-                                 f"n_values = {b.modes.shape[0]}, got {u.shape}")
+                raise ValueError(
+                    f"variable {v!r}: expected (n_values,) or (k, n_values) with "
+                    f"n_values = {b.modes.shape[0]}, got {u.shape}"
+                )
             if not np.all(np.isfinite(u)):
                 raise ValueError(f"variable {v!r}: fields contain NaN or inf")
             parts.append(b.project(u))
@@ -436,8 +472,12 @@ class NIROM:
         bad = ~np.isfinite(x)
         if bad.any():
             v = self._variable_of(int(np.flatnonzero(bad)[0]))
-            raise RolloutError(f"NIROM roll-out non-finite at level {level}: variable {v!r} "
-                               f"has NaN or inf coefficients", level, v)
+            raise RolloutError(
+                f"NIROM roll-out non-finite at level {level}: variable {v!r} "
+                f"has NaN or inf coefficients",
+                level,
+                v,
+            )
         if not fed_to_f or self.range_tol is None:
             return
         out = (x < self.lower) | (x > self.upper)
@@ -450,7 +490,9 @@ class NIROM:
                 f"NIROM roll-out leaves the training range at level {level}: variable {v!r}, "
                 f"coefficient {k} = {a[0]:.6g} outside [{a[1]:.6g}, {a[2]:.6g}] (training "
                 f"inputs' range widened by range_tol = {self.range_tol:g} of its width)",
-                level, v)
+                level,
+                v,
+            )
 
     def _variable_of(self, j: int) -> str:
         return next(v for v, s in self.slices.items() if s.start <= j < s.stop)
@@ -458,13 +500,18 @@ class NIROM:
     def rollout(self, initial_fields: Mapping[str, np.ndarray], n_levels: int) -> np.ndarray:
         """Scaled states ``x^0 .. x^N`` (N + 1, d): project the initial condition, march
         ([NIROM] Algorithm 4). Raises :class:`RolloutError` at the first bad level."""
-        if isinstance(n_levels, bool) or not isinstance(n_levels, (int, np.integer)) \
-                or n_levels < 0:
+        if (
+            isinstance(n_levels, bool)
+            or not isinstance(n_levels, (int, np.integer))
+            or n_levels < 0
+        ):
             raise ValueError(f"n_levels: expected an integer >= 0, got {n_levels!r}")
         x = self.project(initial_fields)
         if x.ndim != 1:
-            raise ValueError("initial_fields: expected one field per variable (n_values,), "
-                             f"got a state of shape {x.shape}")
+            raise ValueError(
+                "initial_fields: expected one field per variable (n_values,), "
+                f"got a state of shape {x.shape}"
+            )
         states = np.empty((n_levels + 1, x.size))
         n = 0
         try:
@@ -478,12 +525,13 @@ class NIROM:
             finite = bool(np.isfinite(x).all())
             if finite:
                 states[n] = x  # the level that left the range, kept for the record
-            exc.states = states[:n + 1] if finite else states[:n]
+            exc.states = states[: n + 1] if finite else states[:n]
             raise
         return states
 
-    def predict(self, initial_fields: Mapping[str, np.ndarray],
-                n_levels: int) -> dict[str, np.ndarray]:
+    def predict(
+        self, initial_fields: Mapping[str, np.ndarray], n_levels: int
+    ) -> dict[str, np.ndarray]:
         """Fields ``{variable: (N + 1, n_values)}`` of the roll-out (level 0 included: the
         projected and reconstructed initial condition)."""
         return self.reconstruct(self.rollout(initial_fields, n_levels))
@@ -521,8 +569,9 @@ def fit_nirom(
     for k, t in enumerate(trajs):
         n = next(iter(t.values())).shape[0]
         if n < 2:
-            raise ValueError(f"trajectory {k} has {n} level(s): at least 2 are needed to train "
-                             f"the hypersurfaces")
+            raise ValueError(
+                f"trajectory {k} has {n} level(s): at least 2 are needed to train the hypersurfaces"
+            )
     bases = per_variable_pod(trajs, centering, modes, pod_method, cap_modes)
     coeffs = [{v: b.project(t[v]) for v, b in bases.items()} for t in trajs]
     scaler = fit_scaling({v: np.vstack([c[v] for c in coeffs]) for v in bases}, scaling)
@@ -536,12 +585,15 @@ def fit_nirom(
 
 # ------------------------------------------------------------------------------- errors
 
+
 def relative_initial_error(approx: np.ndarray, reference: np.ndarray) -> float:
     """Eq. (17): ``100 sqrt(sum (phi_0 - phi_0^P)^2 / sum phi_0^2)``, in percent."""
     approx, reference = np.asarray(approx, dtype=float), np.asarray(reference, dtype=float)
     if approx.ndim != 1 or approx.shape != reference.shape:
-        raise ValueError(f"eq. (17) compares two fields of one level (n_values,): got "
-                         f"{approx.shape} and {reference.shape}")
+        raise ValueError(
+            f"eq. (17) compares two fields of one level (n_values,): got "
+            f"{approx.shape} and {reference.shape}"
+        )
     return float(100.0 * np.sqrt(relative_squared_errors(approx, reference)[0]))
 
 
@@ -560,8 +612,10 @@ def initial_errors(model: NIROM, initial_fields: Mapping[str, np.ndarray]) -> di
 def _check_pair(rom: np.ndarray, fom: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     rom, fom = np.asarray(rom, dtype=float), np.asarray(fom, dtype=float)
     if rom.ndim != 2 or rom.shape != fom.shape:
-        raise ValueError(f"expected two arrays (n_levels, n_values) of one shape, got "
-                         f"{rom.shape} and {fom.shape}")
+        raise ValueError(
+            f"expected two arrays (n_levels, n_values) of one shape, got "
+            f"{rom.shape} and {fom.shape}"
+        )
     if not (np.all(np.isfinite(rom)) and np.all(np.isfinite(fom))):
         raise ValueError("fields contain NaN or inf")
     return rom, fom

@@ -55,8 +55,9 @@ class PODBasis:
         """Smallest l whose RIC reaches ``level`` (e.g. 0.9999)."""
         l = size_for_ric(self.energies[: self.size], level, self.energies.sum())
         if l is None:
-            raise ValueError(f"RIC {level} not reached by the {self.size} modes "
-                             f"(max {self.ric()[-1]:.6g})")
+            raise ValueError(
+                f"RIC {level} not reached by the {self.size} modes (max {self.ric()[-1]:.6g})"
+            )
         return l
 
     def project(self, snapshots: np.ndarray) -> np.ndarray:

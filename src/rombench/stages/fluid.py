@@ -20,15 +20,28 @@ from rombench.fom.scenes import immersed_wall as iw
 
 log = logging.getLogger(__name__)
 
-UNITS_NONDIMENSIONAL = {"time": "1", "velocity": "1", "pressure": "1", "density": "1",
-                        "solid_fraction": "1", "length": "1"}
+UNITS_NONDIMENSIONAL = {
+    "time": "1",
+    "velocity": "1",
+    "pressure": "1",
+    "density": "1",
+    "solid_fraction": "1",
+    "length": "1",
+}
 
 
 #: Keys of a fluid scene's config that no FOM run depends on.
 NOT_FOM_KEYS = ("methods", "figure_times", "figure_run", "training_runs", "test_runs", "nirom")
 
-UNITS_SI = {"time": "s", "velocity": "m/s", "pressure": "Pa", "density": "kg/m^3",
-            "solid_fraction": "1", "length": "m", "explosive_pressure": "MPa"}
+UNITS_SI = {
+    "time": "s",
+    "velocity": "m/s",
+    "pressure": "Pa",
+    "density": "kg/m^3",
+    "solid_fraction": "1",
+    "length": "m",
+    "explosive_pressure": "MPa",
+}
 
 
 def fluid_fom_config(scene_cfg: dict) -> dict:
@@ -49,43 +62,78 @@ def snapshot_fields(result: fs.FluidSolidResult) -> tuple[dict, dict]:
     n = result.times.size
     W = result.W
     velocity = np.stack([W[:, 1], W[:, 2]], axis=-1).reshape(n, -1)  # node-major (u, v)
-    fields = {"velocity": velocity, "pressure": W[:, 3].reshape(n, -1),
-              "density": W[:, 0].reshape(n, -1),
-              "solid_fraction": result.solid_fraction.reshape(n, -1)}
+    fields = {
+        "velocity": velocity,
+        "pressure": W[:, 3].reshape(n, -1),
+        "density": W[:, 0].reshape(n, -1),
+        "solid_fraction": result.solid_fraction.reshape(n, -1),
+    }
     return fields, {"velocity": 2, "pressure": 1, "density": 1, "solid_fraction": 1}
 
 
-def _write_run(out: str | Path, problem: fs.FluidSolidProblem, result: fs.FluidSolidResult,
-               param: float, param_name: str, scene: str, config: dict, units: dict) -> Path:
+def _write_run(
+    out: str | Path,
+    problem: fs.FluidSolidProblem,
+    result: fs.FluidSolidResult,
+    param: float,
+    param_name: str,
+    scene: str,
+    config: dict,
+    units: dict,
+) -> Path:
     """One coupled run's snapshots: gas fields on the cell centres, solid state in /extra."""
     fields, components = snapshot_fields(result)
     X, Y = problem.grid.centres()
     points = np.stack([X.ravel(), Y.ravel()], axis=1)
     n = result.times.size
-    return io.write_snapshots(out, io.Snapshots(
-        fields=fields, components=components, params=np.full((n, 1), param), param_names=[param_name],
-        run=np.zeros(n, int), mesh_points=points, mesh_cells=np.arange(points.shape[0])[:, None],
-        cell_type="vertex", scene=scene, config=config, units=units, time=result.times,
-        extra={"solid_x": result.solid_x.reshape(n, -1),
-               "solid_triangles": problem.solid.triangles,
-               "joints_broken": result.broken.astype(np.int64),
-               "step_dt": np.asarray(result.step_log.dt),
-               "step_fallback": np.asarray(result.step_log.fallback),
-               "solid_substeps": np.array([result.solid_substeps]),
-               "cpu_s": np.array([result.cpu_s]), "wall_s": np.array([result.wall_s]),
-               "grid_shape": np.array([problem.grid.ny, problem.grid.nx])}))
+    return io.write_snapshots(
+        out,
+        io.Snapshots(
+            fields=fields,
+            components=components,
+            params=np.full((n, 1), param),
+            param_names=[param_name],
+            run=np.zeros(n, int),
+            mesh_points=points,
+            mesh_cells=np.arange(points.shape[0])[:, None],
+            cell_type="vertex",
+            scene=scene,
+            config=config,
+            units=units,
+            time=result.times,
+            extra={
+                "solid_x": result.solid_x.reshape(n, -1),
+                "solid_triangles": problem.solid.triangles,
+                "joints_broken": result.broken.astype(np.int64),
+                "step_dt": np.asarray(result.step_log.dt),
+                "step_fallback": np.asarray(result.step_log.fallback),
+                "solid_substeps": np.array([result.solid_substeps]),
+                "cpu_s": np.array([result.cpu_s]),
+                "wall_s": np.array([result.wall_s]),
+                "grid_shape": np.array([problem.grid.ny, problem.grid.nx]),
+            },
+        ),
+    )
 
 
 def fom_immersed_wall_run(scene_cfg: dict, out: str | Path) -> Path:
     """Run [NIROM] case 1 and write its snapshots."""
     problem = iw.build_from_config(scene_cfg)
-    return _write_run(out, problem, fs.simulate(problem), scene_cfg["initial"]["high"]["pressure"],
-                      "high_pressure", "immersed_wall", fluid_fom_config(scene_cfg),
-                      UNITS_NONDIMENSIONAL)
+    return _write_run(
+        out,
+        problem,
+        fs.simulate(problem),
+        scene_cfg["initial"]["high"]["pressure"],
+        "high_pressure",
+        "immersed_wall",
+        fluid_fom_config(scene_cfg),
+        UNITS_NONDIMENSIONAL,
+    )
 
 
-def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path,
-                     checkpoint_every_s: float = 600.0) -> Path:
+def fom_blasting_run(
+    scene_cfg: dict, run: str, out: str | Path, checkpoint_every_s: float = 600.0
+) -> Path:
     """Run one explosive pressure of [NIROM] case 2 and write its snapshots.
 
     The run saves its state to ``<out>.ckpt`` every ``checkpoint_every_s`` of wall time
@@ -94,8 +142,16 @@ def fom_blasting_run(scene_cfg: dict, run: str, out: str | Path,
     config = blasting_run_config(scene_cfg, run)
     checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), fs.checkpoint_key(config), checkpoint_every_s)
     problem = bl.build_from_config(scene_cfg, run)
-    written = _write_run(out, problem, fs.simulate(problem, checkpoint), scene_cfg["runs"][run],
-                         "explosive_pressure", "blasting", config, UNITS_SI)
+    written = _write_run(
+        out,
+        problem,
+        fs.simulate(problem, checkpoint),
+        scene_cfg["runs"][run],
+        "explosive_pressure",
+        "blasting",
+        config,
+        UNITS_SI,
+    )
     checkpoint.remove()
     return written
 
@@ -115,30 +171,50 @@ def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str 
     config's run (its stored hash)."""
     names = run_names(scene_cfg)
     if sorted(run_files) != sorted(names):
-        raise ValueError(f"blasting gather: run files for {sorted(run_files)}, config has "
-                         f"{sorted(names)}")
-    parts = [io.read_snapshots(run_files[r], expect_config_hash=config_hash(
-        blasting_run_config(scene_cfg, r))) for r in names]
+        raise ValueError(
+            f"blasting gather: run files for {sorted(run_files)}, config has {sorted(names)}"
+        )
+    parts = [
+        io.read_snapshots(
+            run_files[r], expect_config_hash=config_hash(blasting_run_config(scene_cfg, r))
+        )
+        for r in names
+    ]
     first = parts[0]
     for r, p in zip(names, parts):
         if not np.array_equal(p.mesh_points, first.mesh_points):
             raise io.SnapshotError(f"{run_files[r]}: grid differs from {run_files[names[0]]}")
     cat = lambda key: np.concatenate([p.extra[key] for p in parts])
-    extra = {"solid_x": cat("solid_x"), "joints_broken": cat("joints_broken"),
-             "solid_triangles": first.extra["solid_triangles"],
-             "grid_shape": first.extra["grid_shape"],
-             "step_dt": cat("step_dt"), "step_fallback": cat("step_fallback"),
-             "step_run": np.concatenate([np.full(p.extra["step_dt"].size, i)
-                                         for i, p in enumerate(parts)])}
+    extra = {
+        "solid_x": cat("solid_x"),
+        "joints_broken": cat("joints_broken"),
+        "solid_triangles": first.extra["solid_triangles"],
+        "grid_shape": first.extra["grid_shape"],
+        "step_dt": cat("step_dt"),
+        "step_fallback": cat("step_fallback"),
+        "step_run": np.concatenate(
+            [np.full(p.extra["step_dt"].size, i) for i, p in enumerate(parts)]
+        ),
+    }
     extra.update({key: cat(key) for key in _PER_RUN})
-    return io.write_snapshots(out, io.Snapshots(
-        fields={k: np.concatenate([p.fields[k] for p in parts]) for k in first.fields},
-        components=first.components, params=np.concatenate([p.params for p in parts]),
-        param_names=first.param_names,
-        run=np.concatenate([np.full(p.n_snapshots, i) for i, p in enumerate(parts)]),
-        mesh_points=first.mesh_points, mesh_cells=first.mesh_cells, cell_type=first.cell_type,
-        scene="blasting", config=fluid_fom_config(scene_cfg), units=first.units,
-        time=np.concatenate([p.time for p in parts]), extra=extra))
+    return io.write_snapshots(
+        out,
+        io.Snapshots(
+            fields={k: np.concatenate([p.fields[k] for p in parts]) for k in first.fields},
+            components=first.components,
+            params=np.concatenate([p.params for p in parts]),
+            param_names=first.param_names,
+            run=np.concatenate([np.full(p.n_snapshots, i) for i, p in enumerate(parts)]),
+            mesh_points=first.mesh_points,
+            mesh_cells=first.mesh_cells,
+            cell_type=first.cell_type,
+            scene="blasting",
+            config=fluid_fom_config(scene_cfg),
+            units=first.units,
+            time=np.concatenate([p.time for p in parts]),
+            extra=extra,
+        ),
+    )
 
 
 def read_fluid_snapshots(path: str | Path, scene_cfg: dict) -> io.Snapshots:

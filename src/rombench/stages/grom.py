@@ -36,11 +36,15 @@ def read_fom(path: str | Path, scene_cfg: dict) -> io.Snapshots:
     try:
         expected = config_hash(fom_module(snaps.scene).fom_config(scene_cfg))
     except KeyError as exc:
-        raise io.SnapshotError(f"{path}: snapshots of scene {snaps.scene!r}, but the config "
-                               f"has no {exc} (a config of another scene?)") from None
+        raise io.SnapshotError(
+            f"{path}: snapshots of scene {snaps.scene!r}, but the config "
+            f"has no {exc} (a config of another scene?)"
+        ) from None
     if snaps.config_hash != expected:
-        raise io.SnapshotError(f"{path}: written for another config (stored config_hash "
-                               f"{snaps.config_hash}, this config {expected}); rerun the FOM")
+        raise io.SnapshotError(
+            f"{path}: written for another config (stored config_hash "
+            f"{snaps.config_hash}, this config {expected}); rerun the FOM"
+        )
     return snaps
 
 
@@ -56,15 +60,29 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
         basis = pod(U, "nomean", pc["method"], max_modes=pc["max_modes"])
     ric = basis.ric()
     reached = np.flatnonzero(ric >= pc["ric_level"])
-    log.info("POD: %d modes kept; RIC %.4g reached at l = %s", basis.size, pc["ric_level"],
-             reached[0] + 1 if reached.size else "(not reached)")
+    log.info(
+        "POD: %d modes kept; RIC %.4g reached at l = %s",
+        basis.size,
+        pc["ric_level"],
+        reached[0] + 1 if reached.size else "(not reached)",
+    )
     return io.write_arrays_h5(
         out,
-        {"modes": basis.modes, "singular_values": basis.singular_values, "shift": basis.shift,
-         "energies": basis.energies, "ric": ric, "cpu_s": np.array(sw.cpu_s),
-         "wall_s": np.array(sw.wall_s)},
-        {"centering": "nomean", "method": pc["method"], "config_hash": config_hash(scene_cfg),
-         "threads": 1},
+        {
+            "modes": basis.modes,
+            "singular_values": basis.singular_values,
+            "shift": basis.shift,
+            "energies": basis.energies,
+            "ric": ric,
+            "cpu_s": np.array(sw.cpu_s),
+            "wall_s": np.array(sw.wall_s),
+        },
+        {
+            "centering": "nomean",
+            "method": pc["method"],
+            "config_hash": config_hash(scene_cfg),
+            "threads": 1,
+        },
     )
 
 
@@ -96,25 +114,45 @@ def grom_stage(
     Psi = arrays["modes"][:, :L]
     pressures = snaps.params[:, -1]  # the load is the last parameter
     rows, timing_inputs = grom.snapshot_errors(
-        Psi, free, U, lambda i: problems[int(snaps.run[i])].tangent_and_load(U[i], pressures[i]),
-        gc["loads"], range(1, L + 1), keep=gc["timing_snapshots"] * len(gc["loads"]))
-    errors = pd.DataFrame(rows, columns=["variant", "basis_size", "snapshot", "e",
-                                         "condition_number"])
+        Psi,
+        free,
+        U,
+        lambda i: problems[int(snaps.run[i])].tangent_and_load(U[i], pressures[i]),
+        gc["loads"],
+        range(1, L + 1),
+        keep=gc["timing_snapshots"] * len(gc["loads"]),
+    )
+    errors = pd.DataFrame(
+        rows, columns=["variant", "basis_size", "snapshot", "e", "condition_number"]
+    )
     errors.insert(3, "run", snaps.run[errors["snapshot"]].astype(int))
     errors.insert(4, "pressure_kpa", pressures[errors["snapshot"]])
     # online time of every l: form Psi_l^T K Psi_l, Psi_l^T f and solve (eq. 8)
     online = {}
     for l in range(1, L + 1):
         P = np.ascontiguousarray(Psi[free, :l])
-        times = [time_call(grom.grom_online, P, K, f, repeats=gc["timing_repeats"], threads=1)[1]
-                 for _, K, f in timing_inputs]
+        times = [
+            time_call(grom.grom_online, P, K, f, repeats=gc["timing_repeats"], threads=1)[1]
+            for _, K, f in timing_inputs
+        ]
         online[l] = float(np.median([t.cpu_s for t in times]))
     offline = float(np.asarray(arrays["cpu_s"]).item())
     mrows = []
     for (load, l), g in errors.groupby(["variant", "basis_size"]):
-        model = {"scene": snaps.scene, "method": "grom", "variant": load, "basis_size": l,
-                 "width": 0, "depth": 0, "fold": -1, "offline_s": offline, "online_s": online[l],
-                 "online_kind": "per_snapshot", "threads": 1, "device": "cpu"}
+        model = {
+            "scene": snaps.scene,
+            "method": "grom",
+            "variant": load,
+            "basis_size": l,
+            "width": 0,
+            "depth": 0,
+            "fold": -1,
+            "offline_s": offline,
+            "online_s": online[l],
+            "online_kind": "per_snapshot",
+            "threads": 1,
+            "device": "cpu",
+        }
         mrows += metric_rows(model, _error_measures(g["e"].to_numpy()), "all", len(g))
     io.atomic_write_text(errors_csv, errors.to_csv(index=False))
     write_metrics(metrics_csv, mrows)
@@ -130,8 +168,9 @@ def _inputs(snaps: io.Snapshots) -> np.ndarray:
 
 def _settings(scene_cfg: dict) -> mlmod.TrainSettings:
     mc = scene_cfg["ml"]
-    return mlmod.TrainSettings(epochs=mc["epochs"], learning_rate=mc["learning_rate"],
-                               seed=mc["seed"], dtype=mc["dtype"])
+    return mlmod.TrainSettings(
+        epochs=mc["epochs"], learning_rate=mc["learning_rate"], seed=mc["seed"], dtype=mc["dtype"]
+    )
 
 
 def _folds(scene_cfg: dict, n: int) -> list[np.ndarray]:
@@ -146,12 +185,22 @@ def _error_measures(e: np.ndarray) -> dict[str, float]:
 
 def _split_rows(e: np.ndarray, heldout: np.ndarray, model: dict) -> list[MetricRow]:
     """A fold model's rows on all snapshots and on its held-out fold."""
-    return [row for split, sel in (("all", np.arange(e.size)), ("heldout", heldout))
-            for row in metric_rows(model, _error_measures(e[sel]), split, sel.size)]
+    return [
+        row
+        for split, sel in (("all", np.arange(e.size)), ("heldout", heldout))
+        for row in metric_rows(model, _error_measures(e[sel]), split, sel.size)
+    ]
 
 
-def ml_fold_stage(scene_cfg: dict, snapshots_path, width: int, depth: int, fold: int,
-                  out: str | Path, threads: int = 1) -> Path:
+def ml_fold_stage(
+    scene_cfg: dict,
+    snapshots_path,
+    width: int,
+    depth: int,
+    fold: int,
+    out: str | Path,
+    threads: int = 1,
+) -> Path:
     """Train the ML network (inputs -> full displacement) on all folds but ``fold``."""
     snaps = read_fom(snapshots_path, scene_cfg)
     x, U = _inputs(snaps), snaps.fields["displacement"]
@@ -162,21 +211,35 @@ def ml_fold_stage(scene_cfg: dict, snapshots_path, width: int, depth: int, fold:
         model = mlmod.train(x[train_idx], [U[train_idx]], arch, _settings(scene_cfg))
     with fixed_threads(threads):
         pred = model.predict(x)
-        _, t = time_call(model.predict, x[:1], repeats=scene_cfg["ml"]["timing_repeats"],
-                            threads=threads)
+        _, t = time_call(
+            model.predict, x[:1], repeats=scene_cfg["ml"]["timing_repeats"], threads=threads
+        )
     e = metrics.relative_squared_errors(pred, U)
     return io.write_arrays_h5(
         out,
-        {"e": e, "heldout": heldout, "loss": model.loss_history, "offline_cpu_s": np.array(sw.cpu_s),
-         "offline_wall_s": np.array(sw.wall_s), "online_cpu_s": np.array(t.cpu_s),
-         "online_wall_s": np.array(t.wall_s), "prediction_run0": pred[snaps.run == 0]},
-        {"width": width, "depth": depth, "fold": fold, "threads": threads,
-         "config_hash": config_hash(scene_cfg)},
+        {
+            "e": e,
+            "heldout": heldout,
+            "loss": model.loss_history,
+            "offline_cpu_s": np.array(sw.cpu_s),
+            "offline_wall_s": np.array(sw.wall_s),
+            "online_cpu_s": np.array(t.cpu_s),
+            "online_wall_s": np.array(t.wall_s),
+            "prediction_run0": pred[snaps.run == 0],
+        },
+        {
+            "width": width,
+            "depth": depth,
+            "fold": fold,
+            "threads": threads,
+            "config_hash": config_hash(scene_cfg),
+        },
     )
 
 
-def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path,
-                     threads: int = 1) -> Path:
+def podml_fold_stage(
+    scene_cfg: dict, snapshots_path, fold: int, out: str | Path, threads: int = 1
+) -> Path:
     """POD-ML for every basis size 1..L of one fold, trained as one batched model.
 
     The POD basis is computed from the training folds only (so the held-out snapshots never
@@ -188,12 +251,14 @@ def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path
     mc = scene_cfg["ml"]
     arch = mlmod.Architecture(*mc["podml_architecture"])
     with Stopwatch(threads=threads) as sw:
-        basis = pod(U[train_idx], "nomean", scene_cfg["pod"]["method"],
-                    max_modes=mc["podml_max_basis"])
+        basis = pod(
+            U[train_idx], "nomean", scene_cfg["pod"]["method"], max_modes=mc["podml_max_basis"]
+        )
         L = basis.size
         zeta = basis.project(U[train_idx])
-        model = mlmod.train(x[train_idx], [zeta[:, :l] for l in range(1, L + 1)], arch,
-                            _settings(scene_cfg))
+        model = mlmod.train(
+            x[train_idx], [zeta[:, :l] for l in range(1, L + 1)], arch, _settings(scene_cfg)
+        )
     e = np.empty((L, snaps.n_snapshots))
     online_cpu = np.empty(L)
     run0 = snaps.run == 0
@@ -208,48 +273,105 @@ def podml_fold_stage(scene_cfg: dict, snapshots_path, fold: int, out: str | Path
 
         for l in range(1, L + 1):
             modes = np.ascontiguousarray(basis.modes[:, :l])
-            online_cpu[l - 1] = time_call(online, x[:1], l - 1, modes, repeats=mc["timing_repeats"],
-                                          threads=threads)[1].cpu_s
+            online_cpu[l - 1] = time_call(
+                online, x[:1], l - 1, modes, repeats=mc["timing_repeats"], threads=threads
+            )[1].cpu_s
     return io.write_arrays_h5(
         out,
-        {"e": e, "heldout": heldout, "loss": model.loss_history,
-         "offline_cpu_s": np.array(sw.cpu_s), "offline_wall_s": np.array(sw.wall_s),
-         "online_cpu_s": online_cpu, "modes": basis.modes, "coefficients_run0": coefficients_run0},
-        {"width": arch.width, "depth": arch.depth, "fold": fold, "threads": threads,
-         "config_hash": config_hash(scene_cfg)},
+        {
+            "e": e,
+            "heldout": heldout,
+            "loss": model.loss_history,
+            "offline_cpu_s": np.array(sw.cpu_s),
+            "offline_wall_s": np.array(sw.wall_s),
+            "online_cpu_s": online_cpu,
+            "modes": basis.modes,
+            "coefficients_run0": coefficients_run0,
+        },
+        {
+            "width": arch.width,
+            "depth": arch.depth,
+            "fold": fold,
+            "threads": threads,
+            "config_hash": config_hash(scene_cfg),
+        },
     )
 
 
-def ml_gather(scene_cfg: dict, snapshots_path, ml_files: list, podml_files: list,
-              errors_ml_csv, errors_podml_csv, metrics_csv) -> pd.DataFrame:
+def ml_gather(
+    scene_cfg: dict,
+    snapshots_path,
+    ml_files: list,
+    podml_files: list,
+    errors_ml_csv,
+    errors_podml_csv,
+    metrics_csv,
+) -> pd.DataFrame:
     """metrics.csv rows and per-snapshot errors of every ML and POD-ML fold model."""
     snaps = read_fom(snapshots_path, scene_cfg)
     mrows, err_ml, err_podml = [], [], []
     for f in ml_files:
         a, attrs = io.read_arrays_h5(f)
-        base = {"scene": snaps.scene, "method": "ml", "variant": "", "basis_size": 0, "width": attrs["width"],
-                    "depth": attrs["depth"], "fold": attrs["fold"],
-                    "offline_s": float(a["offline_cpu_s"].item()), "online_s": float(a["online_cpu_s"].item()),
-                    "online_kind": "per_snapshot", "threads": attrs["threads"], "device": "cpu"}
+        base = {
+            "scene": snaps.scene,
+            "method": "ml",
+            "variant": "",
+            "basis_size": 0,
+            "width": attrs["width"],
+            "depth": attrs["depth"],
+            "fold": attrs["fold"],
+            "offline_s": float(a["offline_cpu_s"].item()),
+            "online_s": float(a["online_cpu_s"].item()),
+            "online_kind": "per_snapshot",
+            "threads": attrs["threads"],
+            "device": "cpu",
+        }
         mrows += _split_rows(a["e"], a["heldout"], base)
-        err_ml.append(pd.DataFrame({"width": attrs["width"], "depth": attrs["depth"],
-                                        "fold": attrs["fold"], "snapshot": np.arange(a["e"].size),
-                                        "run": snaps.run, "pressure_kpa": snaps.params[:, -1],
-                                        "heldout": np.isin(np.arange(a["e"].size), a["heldout"]),
-                                        "e": a["e"]}))
+        err_ml.append(
+            pd.DataFrame(
+                {
+                    "width": attrs["width"],
+                    "depth": attrs["depth"],
+                    "fold": attrs["fold"],
+                    "snapshot": np.arange(a["e"].size),
+                    "run": snaps.run,
+                    "pressure_kpa": snaps.params[:, -1],
+                    "heldout": np.isin(np.arange(a["e"].size), a["heldout"]),
+                    "e": a["e"],
+                }
+            )
+        )
     for f in podml_files:
         a, attrs = io.read_arrays_h5(f)
         for l in range(1, a["e"].shape[0] + 1):
-            base = {"scene": snaps.scene, "method": "podml", "variant": "", "basis_size": l,
-                        "width": attrs["width"], "depth": attrs["depth"], "fold": attrs["fold"],
-                        "offline_s": float(a["offline_cpu_s"].item()),
-                        "online_s": float(a["online_cpu_s"][l - 1]), "online_kind": "per_snapshot",
-                        "threads": attrs["threads"], "device": "cpu"}
+            base = {
+                "scene": snaps.scene,
+                "method": "podml",
+                "variant": "",
+                "basis_size": l,
+                "width": attrs["width"],
+                "depth": attrs["depth"],
+                "fold": attrs["fold"],
+                "offline_s": float(a["offline_cpu_s"].item()),
+                "online_s": float(a["online_cpu_s"][l - 1]),
+                "online_kind": "per_snapshot",
+                "threads": attrs["threads"],
+                "device": "cpu",
+            }
             mrows += _split_rows(a["e"][l - 1], a["heldout"], base)
-            err_podml.append(pd.DataFrame({"basis_size": l, "fold": attrs["fold"],
-                                               "snapshot": np.arange(a["e"].shape[1]), "run": snaps.run,
-                                               "pressure_kpa": snaps.params[:, -1], "e": a["e"][l - 1],
-                                               "heldout": np.isin(np.arange(a["e"].shape[1]), a["heldout"])}))
+            err_podml.append(
+                pd.DataFrame(
+                    {
+                        "basis_size": l,
+                        "fold": attrs["fold"],
+                        "snapshot": np.arange(a["e"].shape[1]),
+                        "run": snaps.run,
+                        "pressure_kpa": snaps.params[:, -1],
+                        "e": a["e"][l - 1],
+                        "heldout": np.isin(np.arange(a["e"].shape[1]), a["heldout"]),
+                    }
+                )
+            )
     io.atomic_write_text(errors_ml_csv, pd.concat(err_ml).to_csv(index=False))
     io.atomic_write_text(errors_podml_csv, pd.concat(err_podml).to_csv(index=False))
     write_metrics(metrics_csv, mrows)
@@ -268,8 +390,15 @@ def _fold_holding_out(files: list, snapshot: int) -> tuple[dict, int]:
     raise ValueError(f"snapshot {snapshot} is in no held-out fold of {[str(f) for f in files]}")
 
 
-def nodal_error_stage(scene_cfg: dict, snapshots_path, basis_path, ml_files: list,
-                      podml_files: list, out_h5, vtu_paths: list) -> Path:
+def nodal_error_stage(
+    scene_cfg: dict,
+    snapshots_path,
+    basis_path,
+    ml_files: list,
+    podml_files: list,
+    out_h5,
+    vtu_paths: list,
+) -> Path:
     """[GROM] Fig. 9 fields: G-ROM, ML and POD-ML displacements and nodal errors of the
     first parameter set (the paper's mu1) at ``nodal_error.pressures_kpa``.
 
@@ -314,13 +443,23 @@ def nodal_error_stage(scene_cfg: dict, snapshots_path, basis_path, ml_files: lis
             data[f"displacement_{m}"] = u[m][j]
             data[f"nodal_error_{m}"] = err[m][j]
         io.write_vtu(path, snaps.mesh_points, snaps.mesh_cells, snaps.cell_type, data)
-    arrays = {"pressures_kpa": np.asarray(ne["pressures_kpa"], float),
-              "snapshot": np.array([c[0] for c in chosen]),
-              "ml_fold": np.array([c[1] for c in chosen]),
-              "podml_fold": np.array([c[2] for c in chosen]),
-              "points": snaps.mesh_points, "cells": snaps.mesh_cells,
-              "view_point": fom_module(snaps.scene).view_point(problem)}
+    arrays = {
+        "pressures_kpa": np.asarray(ne["pressures_kpa"], float),
+        "snapshot": np.array([c[0] for c in chosen]),
+        "ml_fold": np.array([c[1] for c in chosen]),
+        "podml_fold": np.array([c[2] for c in chosen]),
+        "points": snaps.mesh_points,
+        "cells": snaps.mesh_cells,
+        "view_point": fom_module(snaps.scene).view_point(problem),
+    }
     arrays |= {f"displacement_{m}": v for m, v in u.items()}
     arrays |= {f"nodal_error_{m}": v for m, v in err.items()}
-    return io.write_arrays_h5(out_h5, arrays, {"basis_size": l, "parameter_set": first,
-                                               "ml_architecture": "x".join(map(str, ne["ml_architecture"]))})
+    return io.write_arrays_h5(
+        out_h5,
+        arrays,
+        {
+            "basis_size": l,
+            "parameter_set": first,
+            "ml_architecture": "x".join(map(str, ne["ml_architecture"])),
+        },
+    )

@@ -34,7 +34,6 @@ from rombench.util.timing import Stopwatch, time_call
 log = logging.getLogger(__name__)
 
 
-
 def scene_runs(scene_cfg: dict) -> list[str]:
     """Run names in the order of the snapshot file's ``/run`` numbers."""
     return run_names(scene_cfg) if "runs" in scene_cfg else ["base"]
@@ -93,16 +92,31 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
     base_k = min(cost["base_snapshots"], n)
     for m in cost["modes"]:
         _, t = time_call(pod_all_variables, traj, method, m, base_k, repeats=reps, threads=1)
-        rows.append({"table": "modes", "modes": m, "snapshots": base_k, "cpu_s": t.cpu_s,
-                     "wall_s": t.wall_s})
+        rows.append(
+            {
+                "table": "modes",
+                "modes": m,
+                "snapshots": base_k,
+                "cpu_s": t.cpu_s,
+                "wall_s": t.wall_s,
+            }
+        )
     for k in cost["snapshots"]:
         if k > n:
             log.warning("pod_cost: %d snapshots asked, the run has %d levels; skipped", k, n)
             continue
-        _, t = time_call(pod_all_variables, traj, method, cost["base_modes"], k, repeats=reps,
-                         threads=1)
-        rows.append({"table": "snapshots", "modes": cost["base_modes"], "snapshots": k,
-                     "cpu_s": t.cpu_s, "wall_s": t.wall_s})
+        _, t = time_call(
+            pod_all_variables, traj, method, cost["base_modes"], k, repeats=reps, threads=1
+        )
+        rows.append(
+            {
+                "table": "snapshots",
+                "modes": cost["base_modes"],
+                "snapshots": k,
+                "cpu_s": t.cpu_s,
+                "wall_s": t.wall_s,
+            }
+        )
     table = pd.DataFrame(rows)
     table["values_per_variable"] = snaps.fields["pressure"].shape[1]
     table["threads"] = 1
@@ -120,19 +134,35 @@ def probe_cell(snaps: io.Snapshots, point) -> int:
     return int(np.argmin(np.sum((snaps.mesh_points - np.asarray(point)) ** 2, axis=1)))
 
 
-def fit_case(scene_cfg: dict, trajectories: list[dict], centering: str, modes: int
-             ) -> tuple[nr.NIROM, float]:
+def fit_case(
+    scene_cfg: dict, trajectories: list[dict], centering: str, modes: int
+) -> tuple[nr.NIROM, float]:
     """The NIROM of one case and basis size, and its offline CPU time (POD + RBF fit)."""
     s = scene_cfg["nirom"]
     with Stopwatch(threads=1) as sw:
-        model = nr.fit_nirom(trajectories, centering, modes, s["sigma"], s["scaling"],
-                             s["ridge"], s["solver"], s["range_tol"],
-                             pod_method=s["pod_method"], cap_modes=True)
+        model = nr.fit_nirom(
+            trajectories,
+            centering,
+            modes,
+            s["sigma"],
+            s["scaling"],
+            s["ridge"],
+            s["solver"],
+            s["range_tol"],
+            pod_method=s["pod_method"],
+            cap_modes=True,
+        )
     return model, sw.cpu_s
 
 
-def _evaluate(model: nr.NIROM, initial: dict, truth: dict, fig_levels: list[int],
-              cell: int | None, repeats: int) -> tuple[dict, dict, list, dict]:
+def _evaluate(
+    model: nr.NIROM,
+    initial: dict,
+    truth: dict,
+    fig_levels: list[int],
+    cell: int | None,
+    repeats: int,
+) -> tuple[dict, dict, list, dict]:
     """Roll out one model from ``initial`` against ``truth``: its datasets, its errors
     (metrics.csv kinds), its online timing (projection, one step, reconstruction) and
     how the roll-out ended."""
@@ -149,10 +179,13 @@ def _evaluate(model: nr.NIROM, initial: dict, truth: dict, fig_levels: list[int]
     p_rom, p_fom = rom["pressure"], truth["pressure"][:reached]
     rmse = nr.rmse_over_time(p_rom, p_fom)
     corr = nr.correlation_over_time(p_rom, p_fom)  # NaN where a field is constant
-    entries = {"rmse_pressure": rmse, "corr_pressure": corr,
-               "condition_number": np.array([model.condition_number]),
-               "modes_per_variable": np.array([model.bases[v].size for v in VARIABLES]),
-               "sigma": np.array([model.hypersurfaces.sigma])}
+    entries = {
+        "rmse_pressure": rmse,
+        "corr_pressure": corr,
+        "condition_number": np.array([model.condition_number]),
+        "modes_per_variable": np.array([model.bases[v].size for v in VARIABLES]),
+        "sigma": np.array([model.hypersurfaces.sigma]),
+    }
     for k, lev in enumerate(fig_levels):
         if lev < reached:
             entries[f"pressure/{k}"] = p_rom[lev]
@@ -160,19 +193,25 @@ def _evaluate(model: nr.NIROM, initial: dict, truth: dict, fig_levels: list[int]
     if cell is not None:
         entries["probe_speed"] = speed(rom["velocity"])[:, cell]
     re0 = nr.initial_errors(model, initial)
-    errors = {"E_total_pressure": float(np.sqrt(relative_squared_errors(p_rom, p_fom).sum())),
-              "rmse_pressure_mean": float(rmse.mean()),
-              "corr_pressure_min": float(np.nanmin(corr)) if np.isfinite(corr).any() else np.nan,
-              **{f"re_initial_{v}": re0[v] for v in VARIABLES}}
+    errors = {
+        "E_total_pressure": float(np.sqrt(relative_squared_errors(p_rom, p_fom).sum())),
+        "rmse_pressure_mean": float(rmse.mean()),
+        "corr_pressure_min": float(np.nanmin(corr)) if np.isfinite(corr).any() else np.nan,
+        **{f"re_initial_{v}": re0[v] for v in VARIABLES},
+    }
     x0 = model.project(initial)
-    timing = [time_call(fn, arg, repeats=repeats, threads=1)[1].cpu_s
-              for fn, arg in ((model.project, initial), (model.interpolate_step, x0),
-                              (model.reconstruct, x0))]
+    timing = [
+        time_call(fn, arg, repeats=repeats, threads=1)[1].cpu_s
+        for fn, arg in (
+            (model.project, initial),
+            (model.interpolate_step, x0),
+            (model.reconstruct, x0),
+        )
+    ]
     return entries, errors, timing, outcome
 
 
-def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str | Path
-               ) -> Path:
+def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str | Path) -> Path:
     """Run case ``case`` of ``scene_cfg['nirom']['cases']`` for all its basis sizes.
 
     Writes ``out`` (HDF5: per basis size the pressure RMSE and correlation per level, the
@@ -208,26 +247,52 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
             log.warning("case %s, %d modes: %s", case, m, exc)
             status.append({"modes": m, "status": "fails", "level": -1, "message": str(exc)})
             continue
-        entries, errors, timing, outcome = _evaluate(model, initial, truth, fig_levels, cell,
-                                                     s["timing_repeats"])
+        entries, errors, timing, outcome = _evaluate(
+            model, initial, truth, fig_levels, cell, s["timing_repeats"]
+        )
         data.update({f"modes_{m}/{k}": v for k, v in entries.items()})
         data[f"modes_{m}/timing"] = np.array([offline_s, *timing])
         status.append({"modes": m, **outcome})
-        model_row = {"scene": snaps.scene, "method": "nirom",
-                     "variant": f"{case}-{spec['centering']}", "basis_size": m, "width": 0,
-                     "depth": 0, "fold": -1, "offline_s": offline_s,
-                     "online_s": timing[1] + timing[2], "online_kind": "per_step", "threads": 1,
-                     "device": "cpu"}
+        model_row = {
+            "scene": snaps.scene,
+            "method": "nirom",
+            "variant": f"{case}-{spec['centering']}",
+            "basis_size": m,
+            "width": 0,
+            "depth": 0,
+            "fold": -1,
+            "offline_s": offline_s,
+            "online_s": timing[1] + timing[2],
+            "online_kind": "per_step",
+            "threads": 1,
+            "device": "cpu",
+        }
         rows += metric_rows(model_row, errors, split, entries["rmse_pressure"].size)
-        log.info("case %s, %d modes: cond %.3g, RMSE %.4g, %s; online %.3g s per level "
-                 "(FOM %.3g s)", case, m, model.condition_number, errors["rmse_pressure_mean"],
-                 outcome["status"], model_row["online_s"], fom_level_s)
+        log.info(
+            "case %s, %d modes: cond %.3g, RMSE %.4g, %s; online %.3g s per level (FOM %.3g s)",
+            case,
+            m,
+            model.condition_number,
+            errors["rmse_pressure_mean"],
+            outcome["status"],
+            model_row["online_s"],
+            fom_level_s,
+        )
     bar.close()
     out = Path(out)
-    io.write_arrays_h5(out, data, {"fom_cpu_s_per_level": fom_level_s, "case": case,
-                                   "grid_shape": snaps.extra["grid_shape"],
-                                   "centering": spec["centering"]}, may_be_nan=MAY_BE_NAN)
+    io.write_arrays_h5(
+        out,
+        data,
+        {
+            "fom_cpu_s_per_level": fom_level_s,
+            "case": case,
+            "grid_shape": snaps.extra["grid_shape"],
+            "centering": spec["centering"],
+        },
+        may_be_nan=MAY_BE_NAN,
+    )
     write_metrics(out.with_suffix(".csv"), rows)
-    io.atomic_write_text(out.with_name(f"{out.stem}_status.csv"),
-                         pd.DataFrame(status).to_csv(index=False))
+    io.atomic_write_text(
+        out.with_name(f"{out.stem}_status.csv"), pd.DataFrame(status).to_csv(index=False)
+    )
     return out

@@ -24,10 +24,20 @@ def snapshots_stage(cfg: dict, out: str | Path) -> Path:
         ab = np.asarray(cfg["parameter_sets"][name], dtype=float)
         params.append(np.column_stack([np.tile(ab, (loads.size, 1)), loads]))
         run.append(np.full(loads.size, r))
-    return io.write_snapshots(out, io.Snapshots(
-        fields={"displacement": np.concatenate(U)}, components={"displacement": 1},
-        params=np.concatenate(params), param_names=sc.PARAM_NAMES, run=np.concatenate(run),
-        mesh_points=problem.mesh.points, mesh_cells=problem.mesh.cells,
-        cell_type=problem.mesh.cell_type, scene="spring_chain", config=sc.fom_config(cfg),
-        units={"displacement": "m", "load": "N"},
-        extra={"fom_cpu_s_per_run": np.asarray(cpu_s)}))
+    return io.write_snapshots(
+        out,
+        io.Snapshots(
+            fields={"displacement": np.concatenate(U)},
+            components={"displacement": 1},
+            params=np.concatenate(params),
+            param_names=sc.PARAM_NAMES,
+            run=np.concatenate(run),
+            mesh_points=problem.mesh.points,
+            mesh_cells=problem.mesh.cells,
+            cell_type=problem.mesh.cell_type,
+            scene="spring_chain",
+            config=sc.fom_config(cfg),
+            units={"displacement": "m", "load": "N"},
+            extra={"fom_cpu_s_per_run": np.asarray(cpu_s)},
+        ),
+    )

@@ -22,26 +22,44 @@ from rombench.util.progress import progress
 
 def blasting_closed_box(fluid_cfg: dict):
     """``ratio -> problem``: the blasting geometry, walls all round, on a small grid."""
+
     def build(ratio: float):
-        scene = {"methods": ["pod"], "grid": {"nx": fluid_cfg["grid"], "ny": fluid_cfg["grid"]},
-                 "rock": {"n_around": fluid_cfg["n_around"], "n_radial": fluid_cfg["n_radial"]},
-                 "boundaries": {k: "wall" for k in ("left", "right", "bottom", "top")},
-                 "runs": {"base": ratio * 101325.0 / 1e6}, "training_runs": [], "test_runs": [],
-                 "figure_times": [fluid_cfg["t_end"]],
-                 "time": {"t_end": fluid_cfg["t_end"], "output_interval": fluid_cfg["t_end"]}}
+        scene = {
+            "methods": ["pod"],
+            "grid": {"nx": fluid_cfg["grid"], "ny": fluid_cfg["grid"]},
+            "rock": {"n_around": fluid_cfg["n_around"], "n_radial": fluid_cfg["n_radial"]},
+            "boundaries": {k: "wall" for k in ("left", "right", "bottom", "top")},
+            "runs": {"base": ratio * 101325.0 / 1e6},
+            "training_runs": [],
+            "test_runs": [],
+            "figure_times": [fluid_cfg["t_end"]],
+            "time": {"t_end": fluid_cfg["t_end"], "output_interval": fluid_cfg["t_end"]},
+        }
         cfg = validate_config({"study": "s", "scenes": {"blasting": scene}})["scenes"]["blasting"]
         return bl.build_from_config(cfg, "base")
+
     return build
 
 
 #: The stiff variants of the torn_spheroid FOM, by config name (stability.torn_spheroid.variants).
-VARIANTS = ("baseline", "k1x10", "k2x2", "kappa0", "D0005", "D0005_relaxed",
-            "reduced_quadrature", "D0005_reduced_quadrature", "pressures_doubled", "fine_mesh")
+VARIANTS = (
+    "baseline",
+    "k1x10",
+    "k2x2",
+    "kappa0",
+    "D0005",
+    "D0005_relaxed",
+    "reduced_quadrature",
+    "D0005_reduced_quadrature",
+    "pressures_doubled",
+    "fine_mesh",
+)
 
 
 def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, float]]:
     """Case label -> (scene config, pressures, h) of the variants named in ``s["variants"]``
     (all of :data:`VARIANTS` if null)."""
+
     def changed(cfg: dict, section: str, **values) -> dict:
         return {**cfg, section: {**cfg[section], **values}}
 
@@ -55,14 +73,30 @@ def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, flo
         "k2x2": ("k2 x 2", changed(ts, "material", k2=2 * m["k2"]), p, h),
         "kappa0": ("aligned fibres (kappa = 0)", changed(ts, "material", kappa=0.0), p, h),
         "D0005": ("near-incompressible (D = 0.0005)", incompressible, p, h),
-        "D0005_relaxed": (f"near-incompressible, rtol {s['relaxed_rtol']:g}",
-                          changed(incompressible, "newton", rtol=s["relaxed_rtol"]), p, h),
-        "reduced_quadrature": ("reduced quadrature (2 x 2 x 2)",
-                               changed(ts, "mesh", intorder=reduced), p, h),
-        "D0005_reduced_quadrature": ("near-incompressible, reduced quadrature",
-                                     changed(incompressible, "mesh", intorder=reduced), p, h),
-        "pressures_doubled": (f"pressures to {2 * p[-1]:g} kPa", ts,
-                              p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)], h),
+        "D0005_relaxed": (
+            f"near-incompressible, rtol {s['relaxed_rtol']:g}",
+            changed(incompressible, "newton", rtol=s["relaxed_rtol"]),
+            p,
+            h,
+        ),
+        "reduced_quadrature": (
+            "reduced quadrature (2 x 2 x 2)",
+            changed(ts, "mesh", intorder=reduced),
+            p,
+            h,
+        ),
+        "D0005_reduced_quadrature": (
+            "near-incompressible, reduced quadrature",
+            changed(incompressible, "mesh", intorder=reduced),
+            p,
+            h,
+        ),
+        "pressures_doubled": (
+            f"pressures to {2 * p[-1]:g} kPa",
+            ts,
+            p + [p[-1] * (1 + j / 3) for j in (1, 2, 3)],
+            h,
+        ),
         "fine_mesh": (f"fine mesh (h = {s['h_fine_mm']:g} mm)", ts, p, s["h_fine_mm"]),
     }
     return {every[k][0]: every[k][1:] for k in (s["variants"] or VARIANTS)}
@@ -71,8 +105,12 @@ def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, flo
 #: The families of the stage, each its own job.
 FAMILIES = ("pod", "ml", "podml", "torn_spheroid", "nirom", "fluid")
 #: The scene each family needs (its snapshots or its FOM); the others need none.
-FAMILY_SCENE = {"ml": "torn_spheroid", "podml": "torn_spheroid",
-                "torn_spheroid": "torn_spheroid", "nirom": "immersed_wall"}
+FAMILY_SCENE = {
+    "ml": "torn_spheroid",
+    "podml": "torn_spheroid",
+    "torn_spheroid": "torn_spheroid",
+    "nirom": "immersed_wall",
+}
 #: The families that read a scene's snapshots (torn_spheroid's family solves its own FOM).
 READS_SNAPSHOTS = ("ml", "podml", "nirom")
 
@@ -120,14 +158,20 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
         ts = cfg["scenes"]["torn_spheroid"]
         snaps = read_fom(inputs["torn_spheroid"], ts)
         heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
-        return st.ml_variants(snaps.params, snaps.fields["displacement"], heldout,
-                              s["ml"]["architectures"], s["ml"]["epochs"], s["ml"]["seeds"],
-                              s["ml"]["podml_basis_size"] if family == "podml" else None)
+        return st.ml_variants(
+            snaps.params,
+            snaps.fields["displacement"],
+            heldout,
+            s["ml"]["architectures"],
+            s["ml"]["epochs"],
+            s["ml"]["seeds"],
+            s["ml"]["podml_basis_size"] if family == "podml" else None,
+        )
     if family == "torn_spheroid":
         ts, t = cfg["scenes"]["torn_spheroid"], s["torn_spheroid"]
         names = list(ts["parameter_sets"])
         names = [t["parameter_set"]] + [n for n in names if n != t["parameter_set"]]
-        sets = names[:t["snapshot_sets"]] if t["snapshot_sets"] else names
+        sets = names[: t["snapshot_sets"]] if t["snapshot_sets"] else names
         variants = torn_spheroid_variants(ts, t)
         rows = []
         with progress(total=len(variants), desc="stiff variants", unit="case") as bar:
@@ -139,14 +183,27 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
         scene = cfg["scenes"]["immersed_wall"]
         case = scene["nirom"]["cases"][s["nirom"]["case"]]
         truth = trajectory(read_fluid_snapshots(inputs["immersed_wall"], scene), scene, "base")
-        rows = st.rbf_shape_sweep(truth, case["centering"], s["nirom"]["modes"],
-                                  s["nirom"]["factors"], s["nirom"]["ridges"],
-                                  scene["nirom"]["scaling"])
-        return rows + [st.long_rollout(truth, case["centering"], s["nirom"]["modes"],
-                                       scene["nirom"]["sigma"], scene["nirom"]["scaling"])]
+        rows = st.rbf_shape_sweep(
+            truth,
+            case["centering"],
+            s["nirom"]["modes"],
+            s["nirom"]["factors"],
+            s["nirom"]["ridges"],
+            scene["nirom"]["scaling"],
+        )
+        return rows + [
+            st.long_rollout(
+                truth,
+                case["centering"],
+                s["nirom"]["modes"],
+                scene["nirom"]["sigma"],
+                scene["nirom"]["scaling"],
+            )
+        ]
     if family == "fluid":
-        return st.pressure_ratios(blasting_closed_box(s["fluid"]), s["fluid"]["ratios"],
-                                  s["fluid"]["t_end"])
+        return st.pressure_ratios(
+            blasting_closed_box(s["fluid"]), s["fluid"]["ratios"], s["fluid"]["t_end"]
+        )
     raise ValueError(f"stability: unknown family {family!r} (one of {', '.join(FAMILIES)})")
 
 

@@ -46,16 +46,25 @@ def pod_spectrum(n_values: int, n_snapshots: int, decades: float, seed: int = 0)
         ortho = float(np.abs(b.modes.T @ b.modes - np.eye(b.size)).max())
         recon = float(np.linalg.norm(X - b.modes @ (b.modes.T @ X)) / np.linalg.norm(X))
         smallest = float(b.singular_values[-1])
-        rel = np.abs(b.singular_values - s[:b.size]) / s[:b.size]
+        rel = np.abs(b.singular_values - s[: b.size]) / s[: b.size]
         accurate = int(np.count_nonzero(rel < 1e-2))
         ok = ortho < 1e-10 and recon < 1e-12
-        rows.append({"family": "pod", "case": f"{method}, spectrum to 1e-{decades:g}",
-                     "modes_kept": b.size, "modes_accurate_1pct": accurate,
-                     "smallest_sigma": smallest, "orthonormality_error": ortho,
-                     "reconstruction_error": recon,
-                     "verdict": "stable" if ok else "degraded",
-                     "note": (f"keeps {b.size} of {n_snapshots} modes, {accurate} with sigma "
-                              f"within 1 %; relative reconstruction error {recon:.1e}")})
+        rows.append(
+            {
+                "family": "pod",
+                "case": f"{method}, spectrum to 1e-{decades:g}",
+                "modes_kept": b.size,
+                "modes_accurate_1pct": accurate,
+                "smallest_sigma": smallest,
+                "orthonormality_error": ortho,
+                "reconstruction_error": recon,
+                "verdict": "stable" if ok else "degraded",
+                "note": (
+                    f"keeps {b.size} of {n_snapshots} modes, {accurate} with sigma "
+                    f"within 1 %; relative reconstruction error {recon:.1e}"
+                ),
+            }
+        )
     return rows
 
 
@@ -74,29 +83,56 @@ def _rollout_error(model: nr.NIROM, truth: dict) -> tuple[int, float, str]:
     return p.shape[0] - 1, float(nr.rmse_over_time(p, ref).mean()) / scale, message
 
 
-def rbf_shape_sweep(train: dict, centering: str, modes: int, factors: list[float],
-                    ridges: list[float], scaling: str) -> list[dict]:
+def rbf_shape_sweep(
+    train: dict, centering: str, modes: int, factors: list[float], ridges: list[float], scaling: str
+) -> list[dict]:
     """Shape parameter ``factor x`` the mean distance of the training states."""
     n = train["pressure"].shape[0] - 1
     rows = []
     for ridge in ridges:
         for f in factors:
-            row = {"family": "nirom_sigma", "case": f"sigma {f:g} x mean distance, ridge {ridge:g}",
-                   "sigma_factor": f, "ridge": ridge}
+            row = {
+                "family": "nirom_sigma",
+                "case": f"sigma {f:g} x mean distance, ridge {ridge:g}",
+                "sigma_factor": f,
+                "ridge": ridge,
+            }
             try:
-                model = nr.fit_nirom(train, centering, modes, {"rule": "mean_distance", "factor": f},
-                                     scaling, ridge, pod_method="snapshots", cap_modes=True)
+                model = nr.fit_nirom(
+                    train,
+                    centering,
+                    modes,
+                    {"rule": "mean_distance", "factor": f},
+                    scaling,
+                    ridge,
+                    pod_method="snapshots",
+                    cap_modes=True,
+                )
             except nr.RBFConditioningError as exc:
-                rows.append({**row, "condition_number": exc.condition_number,
-                             "levels_reached": 0, "relative_rmse": np.nan, "verdict": "fails",
-                             "note": str(exc)})
+                rows.append(
+                    {
+                        **row,
+                        "condition_number": exc.condition_number,
+                        "levels_reached": 0,
+                        "relative_rmse": np.nan,
+                        "verdict": "fails",
+                        "note": str(exc),
+                    }
+                )
                 continue
             reached, err, message = _rollout_error(model, train)
             verdict = "stable" if reached == n and err < 0.05 else "degraded"
-            rows.append({**row, "condition_number": model.condition_number,
-                         "levels_reached": reached, "relative_rmse": err, "verdict": verdict,
-                         "note": message or f"mean pressure RMSE {err:.2%} of the range "
-                                            f"(figure rbf_shape_parameter)"})
+            rows.append(
+                {
+                    **row,
+                    "condition_number": model.condition_number,
+                    "levels_reached": reached,
+                    "relative_rmse": err,
+                    "verdict": verdict,
+                    "note": message
+                    or f"mean pressure RMSE {err:.2%} of the range (figure rbf_shape_parameter)",
+                }
+            )
     return rows
 
 
@@ -104,13 +140,18 @@ def long_rollout(truth: dict, centering: str, modes: int, sigma: dict, scaling: 
     """Train on the first half of the levels, roll out all of them."""
     n = truth["pressure"].shape[0]
     half = {v: a[: n // 2 + 1] for v, a in truth.items()}
-    model = nr.fit_nirom(half, centering, modes, sigma, scaling, pod_method="snapshots",
-                         cap_modes=True)
+    model = nr.fit_nirom(
+        half, centering, modes, sigma, scaling, pod_method="snapshots", cap_modes=True
+    )
     reached, err, message = _rollout_error(model, truth)
-    return {"family": "nirom_long", "case": f"trained on levels 0..{n // 2}, rolled out to {n - 1}",
-            "levels_reached": reached, "relative_rmse": err,
-            "verdict": "stable" if reached == n - 1 else "degraded",
-            "note": message or f"all {n - 1} levels, mean pressure RMSE {err:.2%} of the range"}
+    return {
+        "family": "nirom_long",
+        "case": f"trained on levels 0..{n // 2}, rolled out to {n - 1}",
+        "levels_reached": reached,
+        "relative_rmse": err,
+        "verdict": "stable" if reached == n - 1 else "degraded",
+        "note": message or f"all {n - 1} levels, mean pressure RMSE {err:.2%} of the range",
+    }
 
 
 def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
@@ -131,22 +172,37 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
         W = result.W.min(axis=(0, 2, 3))  # smallest density, ..., pressure over the outputs
         dt = np.asarray(result.step_log.dt)
         p0 = float(eu.primitive(problem.U0, gas)[3].min())
-        row.update({"gas_steps": dt.size, "fallback_steps": int(np.count_nonzero(result.step_log.fallback)),
-                    "dt_first": float(dt[0]), "dt_min": float(dt.min()),
-                    "min_pressure_ratio": float(W[3]) / p0,
-                    "min_density": float(W[0]),
-                    "mass_drift": float(abs(result.U[-1][0].sum() - mass0) / mass0),
-                    "cpu_s": result.cpu_s})
+        row.update(
+            {
+                "gas_steps": dt.size,
+                "fallback_steps": int(np.count_nonzero(result.step_log.fallback)),
+                "dt_first": float(dt[0]),
+                "dt_min": float(dt.min()),
+                "min_pressure_ratio": float(W[3]) / p0,
+                "min_density": float(W[0]),
+                "mass_drift": float(abs(result.U[-1][0].sum() - mass0) / mass0),
+                "cpu_s": result.cpu_s,
+            }
+        )
         ok = row["mass_drift"] < 1e-12 and row["fallback_steps"] == 0
         row["verdict"] = "stable" if ok else "degraded"
-        row["note"] = (f"min p / p_ambient {row['min_pressure_ratio']:.2e}, "
-                       f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}")
+        row["note"] = (
+            f"min p / p_ambient {row['min_pressure_ratio']:.2e}, "
+            f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}"
+        )
         rows.append(row)
     return rows
 
 
-def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, epochs: int,
-                n_seeds: int, basis_size: int | None = None) -> list[dict]:
+def ml_variants(
+    x: np.ndarray,
+    U: np.ndarray,
+    heldout: np.ndarray,
+    archs: list,
+    epochs: int,
+    n_seeds: int,
+    basis_size: int | None = None,
+) -> list[dict]:
     """Train inputs -> displacement on all but ``heldout``; E over all snapshots (eq. 14).
 
     With ``basis_size`` this is POD-ML ([GROM] eq. 18): the networks learn the
@@ -162,32 +218,54 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
         modes = pod(U[train_idx], "nomean", max_modes=basis_size).modes
         family, label = "podml", f"POD-ML l = {modes.shape[1]}, "
         targets, lift = U @ modes, (lambda y: y @ modes.T)
-    E_mean = metrics.total_error(metrics.relative_squared_errors(
-        np.broadcast_to(U[train_idx].mean(axis=0), U.shape), U))
+    E_mean = metrics.total_error(
+        metrics.relative_squared_errors(np.broadcast_to(U[train_idx].mean(axis=0), U.shape), U)
+    )
 
     def plateau(E: float) -> str | None:
-        return (f"; no better than the training mean (E_mean = {E_mean:.3g}): still on the "
-                f"loss plateau after {epochs} epochs") if E >= 0.95 * E_mean else None
+        return (
+            (
+                f"; no better than the training mean (E_mean = {E_mean:.3g}): still on the "
+                f"loss plateau after {epochs} epochs"
+            )
+            if E >= 0.95 * E_mean
+            else None
+        )
 
     rows = []
     for width, depth in archs:
         arch = mlmod.Architecture(width, depth)
         variants = []
         for dtype, scaled in (("float32", True), ("float32", False), ("float64", True)):
-            row = {"family": family, "case": f"{label}{width}x{depth} {dtype} "
-                   f"{'scaled' if scaled else 'unscaled'}", "width": width, "depth": depth,
-                   "dtype": dtype, "scaled": scaled, "epochs": epochs}
+            row = {
+                "family": family,
+                "case": f"{label}{width}x{depth} {dtype} {'scaled' if scaled else 'unscaled'}",
+                "width": width,
+                "depth": depth,
+                "dtype": dtype,
+                "scaled": scaled,
+                "epochs": epochs,
+            }
             try:
-                model = mlmod.train(x[train_idx], [targets[train_idx]], arch,
-                                    mlmod.TrainSettings(epochs=epochs, dtype=dtype),
-                                    scaled=scaled)
+                model = mlmod.train(
+                    x[train_idx],
+                    [targets[train_idx]],
+                    arch,
+                    mlmod.TrainSettings(epochs=epochs, dtype=dtype),
+                    scaled=scaled,
+                )
                 e = metrics.relative_squared_errors(lift(model.predict(x)), U)
             except (FloatingPointError, ValueError) as exc:
                 variants.append({**row, "verdict": "fails", "note": str(exc)})
                 continue
-            variants.append({**row, "E_total": metrics.total_error(e),
-                             "E_heldout": metrics.total_error(e[heldout]),
-                             "final_loss": float(model.loss_history[-1])})
+            variants.append(
+                {
+                    **row,
+                    "E_total": metrics.total_error(e),
+                    "E_heldout": metrics.total_error(e[heldout]),
+                    "final_loss": float(model.loss_history[-1]),
+                }
+            )
         base = variants[0].get("E_total")  # scaled float32, what the study trains
         for row in variants:
             if "verdict" not in row:
@@ -195,25 +273,43 @@ def ml_variants(x: np.ndarray, U: np.ndarray, heldout: np.ndarray, archs: list, 
                 stuck = plateau(row["E_total"])
                 row["E_mean"] = E_mean
                 row["verdict"] = "stable" if ratio < 2.0 and stuck is None else "degraded"
-                row["note"] = (f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 "
-                               f"one){stuck or ''}")
+                row["note"] = (
+                    f"E = {row['E_total']:.3g} ({ratio:.2f} x the scaled float32 one){stuck or ''}"
+                )
         rows += variants
         seeds = list(range(n_seeds))
-        model = mlmod.train(x[train_idx], [targets[train_idx]] * n_seeds, arch,
-                            mlmod.TrainSettings(epochs=epochs), seeds=seeds)
-        e_seeds = np.array([metrics.total_error(metrics.relative_squared_errors(lift(p), U))
-                            for p in model.predict_all(x)])
+        model = mlmod.train(
+            x[train_idx],
+            [targets[train_idx]] * n_seeds,
+            arch,
+            mlmod.TrainSettings(epochs=epochs),
+            seeds=seeds,
+        )
+        e_seeds = np.array(
+            [
+                metrics.total_error(metrics.relative_squared_errors(lift(p), U))
+                for p in model.predict_all(x)
+            ]
+        )
         spread = float(np.ptp(e_seeds) / np.mean(e_seeds))
         stuck = plateau(e_seeds.mean())
-        rows.append({"family": family,
-                     "case": f"{label}{width}x{depth} float32 scaled, {n_seeds} seeds",
-                     "width": width, "depth": depth, "epochs": epochs,
-                     "E_total": float(np.mean(e_seeds)), "E_seed_min": float(e_seeds.min()),
-                     "E_seed_max": float(e_seeds.max()), "seed_spread": spread,
-                     "E_mean": E_mean,
-                     "verdict": "stable" if spread < 1.0 and stuck is None else "degraded",
-                     "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
-                             f"(spread {spread:.0%} of the mean){stuck or ''}"})
+        rows.append(
+            {
+                "family": family,
+                "case": f"{label}{width}x{depth} float32 scaled, {n_seeds} seeds",
+                "width": width,
+                "depth": depth,
+                "epochs": epochs,
+                "E_total": float(np.mean(e_seeds)),
+                "E_seed_min": float(e_seeds.min()),
+                "E_seed_max": float(e_seeds.max()),
+                "seed_spread": spread,
+                "E_mean": E_mean,
+                "verdict": "stable" if spread < 1.0 and stuck is None else "degraded",
+                "note": f"E from {e_seeds.min():.3g} to {e_seeds.max():.3g} over seeds "
+                f"(spread {spread:.0%} of the mean){stuck or ''}",
+            }
+        )
     return rows
 
 
@@ -222,13 +318,20 @@ def _condition_1norm(K) -> float:
     import scipy.sparse.linalg as spla
 
     lu = spla.splu(K.tocsc())
-    inv = spla.LinearOperator(K.shape, matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"),
-                              dtype=float)
+    inv = spla.LinearOperator(
+        K.shape, matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"), dtype=float
+    )
     return float(spla.norm(K, 1) * spla.onenormest(inv))
 
 
-def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressures: list[float],
-                       h: float, basis_sizes: list[int]) -> dict:
+def torn_spheroid_case(
+    cfg: dict,
+    name: str,
+    parameter_sets: list[str],
+    pressures: list[float],
+    h: float,
+    basis_sizes: list[int],
+) -> dict:
     """One stiff variant of the [GROM] FOM: Newton per load step on ``parameter_sets[0]``
     (iterations, sub-increments, the tangent's condition at the last level, the largest
     displacement), then the G-ROM (consistent load, [GROM] eq. 9) at each basis size on the
@@ -237,34 +340,52 @@ def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressure
     from rombench.fom.solid.newton import ConvergenceError
     from rombench.rom import grom
 
-    row = {"family": "torn_spheroid", "case": name, "h_mm": h,
-           "max_pressure_kpa": max(pressures), "intorder": cfg["mesh"]["intorder"],
-           "rtol": cfg["newton"]["rtol"], "D_per_mpa": cfg["material"]["D_per_mpa"]}
+    row = {
+        "family": "torn_spheroid",
+        "case": name,
+        "h_mm": h,
+        "max_pressure_kpa": max(pressures),
+        "intorder": cfg["mesh"]["intorder"],
+        "rtol": cfg["newton"]["rtol"],
+        "D_per_mpa": cfg["material"]["D_per_mpa"],
+    }
     problems, results = [], []
     for k, pset in enumerate(parameter_sets):
         problem = ts.build_from_config(cfg, pset, h=h)
         try:
             result = ts.solve(problem, pressures, ts.newton_from_config(cfg))
         except ConvergenceError as exc:
-            return {**row, "verdict": "fails",
-                    "note": str(exc) if k == 0 else f"parameter set {pset}: {exc}"}
+            return {
+                **row,
+                "verdict": "fails",
+                "note": str(exc) if k == 0 else f"parameter set {pset}: {exc}",
+            }
         problems.append(problem)
         results.append(result)
     first = results[0]
     its = np.array([r.iterations for r in first.records])
     subs = np.array([r.substeps for r in first.records])
-    row.update({"newton_iterations": its.tolist(), "substeps": subs.tolist(),
-                "tangent_condition": _condition_1norm(first.tangents[-1]),
-                "max_displacement_mm": float(np.abs(first.displacement[-1]).max()),
-                "n_snapshots": len(parameter_sets) * len(pressures)})
+    row.update(
+        {
+            "newton_iterations": its.tolist(),
+            "substeps": subs.tolist(),
+            "tangent_condition": _condition_1norm(first.tangents[-1]),
+            "max_displacement_mm": float(np.abs(first.displacement[-1]).max()),
+            "n_snapshots": len(parameter_sets) * len(pressures),
+        }
+    )
     U = np.concatenate([r.displacement for r in results])
     modes = pod(U, "nomean").modes
     used = {l: min(l, modes.shape[1]) for l in basis_sizes}
     n = len(pressures)
     rows, _ = grom.snapshot_errors(
-        modes[:, :max(used.values())], problems[0].free, U,
+        modes[:, : max(used.values())],
+        problems[0].free,
+        U,
         lambda i: problems[i // n].tangent_and_load(U[i], pressures[i % n]),
-        ["consistent"], sorted(set(used.values())))
+        ["consistent"],
+        sorted(set(used.values())),
+    )
     by_l = pd.DataFrame(rows, columns=["variant", "l", "i", "e", "cond"]).groupby("l")
     for l, l_eff in used.items():
         g = by_l.get_group(l_eff)
@@ -273,11 +394,16 @@ def torn_spheroid_case(cfg: dict, name: str, parameter_sets: list[str], pressure
         row[f"grom_l{l}_used"] = l_eff
     worst = int(subs.max())
     row["verdict"] = "stable" if worst == 1 else "degraded"
-    grom_note = ", ".join(f"l = {row[f'grom_l{l}_used']}: E {row[f'grom_E_l{l}']:.2e}, "
-                          f"cond {row[f'grom_cond_l{l}']:.1e}" for l in basis_sizes)
-    row["note"] = (f"Newton {its.min()} to {its.max()} iterations per load step, at most "
-                   f"{worst} sub-increment(s) per step; cond_1(K) {row['tangent_condition']:.2e} at "
-                   f"{max(pressures):g} kPa; max |u| {row['max_displacement_mm']:.3f} mm; "
-                   f"G-ROM on {row['n_snapshots']} snapshots: {grom_note} "
-                   f"(figure newton_iterations)")
+    grom_note = ", ".join(
+        f"l = {row[f'grom_l{l}_used']}: E {row[f'grom_E_l{l}']:.2e}, "
+        f"cond {row[f'grom_cond_l{l}']:.1e}"
+        for l in basis_sizes
+    )
+    row["note"] = (
+        f"Newton {its.min()} to {its.max()} iterations per load step, at most "
+        f"{worst} sub-increment(s) per step; cond_1(K) {row['tangent_condition']:.2e} at "
+        f"{max(pressures):g} kPa; max |u| {row['max_displacement_mm']:.3f} mm; "
+        f"G-ROM on {row['n_snapshots']} snapshots: {grom_note} "
+        f"(figure newton_iterations)"
+    )
     return row

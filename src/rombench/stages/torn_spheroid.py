@@ -62,8 +62,11 @@ def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) 
             "cpu_s": np.array(sw.cpu_s),
             "wall_s": np.array(sw.wall_s),
         },
-        {"parameter_set": parameter_set, "config_hash": config_hash(ts.fom_config(scene_cfg)),
-         "threads": 1},
+        {
+            "parameter_set": parameter_set,
+            "config_hash": config_hash(ts.fom_config(scene_cfg)),
+            "threads": 1,
+        },
     )
 
 
@@ -102,28 +105,31 @@ def fom_torn_spheroid_gather(
         offsets.extend(offsets[-1] + arrays["newton/offsets"][1:])
     mesh_problem = ts.build_from_config(scene_cfg, names[0])
     mesh = mesh_problem.mesh
-    return io.write_snapshots(out, io.Snapshots(
-        fields={"displacement": np.concatenate(disp)},
-        components={"displacement": 3},
-        params=np.concatenate(params),
-        param_names=ts.PARAM_NAMES,
-        run=np.concatenate(run),
-        mesh_points=mesh.points,
-        mesh_cells=mesh.cells,
-        cell_type=mesh.cell_type,
-        scene=SCENE,
-        config=ts.fom_config(scene_cfg),
-        units={"displacement": "mm", "pressure_kpa": "kPa", "beta": "deg", "length": "mm"},
-        extra={
-            "newton_iterations": np.concatenate(extra["iterations"]),
-            "newton_substeps": np.concatenate(extra["substeps"]),
-            "newton_residuals": np.concatenate(hists),
-            "newton_offsets": np.asarray(offsets),
-            "fom_cpu_s_per_run": np.concatenate(extra["cpu_s"]),
-            "region": mesh.region,
-            "free_dofs": mesh_problem.free,
-        },
-    ))
+    return io.write_snapshots(
+        out,
+        io.Snapshots(
+            fields={"displacement": np.concatenate(disp)},
+            components={"displacement": 3},
+            params=np.concatenate(params),
+            param_names=ts.PARAM_NAMES,
+            run=np.concatenate(run),
+            mesh_points=mesh.points,
+            mesh_cells=mesh.cells,
+            cell_type=mesh.cell_type,
+            scene=SCENE,
+            config=ts.fom_config(scene_cfg),
+            units={"displacement": "mm", "pressure_kpa": "kPa", "beta": "deg", "length": "mm"},
+            extra={
+                "newton_iterations": np.concatenate(extra["iterations"]),
+                "newton_substeps": np.concatenate(extra["substeps"]),
+                "newton_residuals": np.concatenate(hists),
+                "newton_offsets": np.asarray(offsets),
+                "fom_cpu_s_per_run": np.concatenate(extra["cpu_s"]),
+                "region": mesh.region,
+                "free_dofs": mesh_problem.free,
+            },
+        ),
+    )
 
 
 def _path_to(pressures: list[float], target: float) -> list[float]:

@@ -58,8 +58,14 @@ def scheme_from_config(cfg: dict) -> eu.Scheme:
 
 
 def joint_law_from_config(j: dict) -> fdem.JointLaw:
-    return fdem.JointLaw(j["penalty"], j["tensile_strength"], j["cohesion"],
-                         j["friction_angle_deg"], j["fracture_energy"], j["softening"])
+    return fdem.JointLaw(
+        j["penalty"],
+        j["tensile_strength"],
+        j["cohesion"],
+        j["friction_angle_deg"],
+        j["fracture_energy"],
+        j["softening"],
+    )
 
 
 def grid_from_config(cfg: dict) -> eu.Grid:
@@ -67,26 +73,44 @@ def grid_from_config(cfg: dict) -> eu.Grid:
     return eu.Grid(g["nx"], g["ny"], 0.0, d["width"], 0.0, d["height"])
 
 
-def solid_from_config(cfg: dict, solid_cfg: dict, mesh: fdem.TriMesh,
-                      fixed: np.ndarray | None) -> fdem.FDEMSolid:
+def solid_from_config(
+    cfg: dict, solid_cfg: dict, mesh: fdem.TriMesh, fixed: np.ndarray | None
+) -> fdem.FDEMSolid:
     """The FEMDEM solid of ``solid_cfg`` (material, joints, fracture) on ``mesh``."""
     s = solid_cfg
     return fdem.build_solid(
-        mesh, fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
-        joint_law_from_config(s["joints"]), breakable=s["fracture"], fixed=fixed,
-        backend=cfg["scheme"]["backend"], contact=s["contact"])
+        mesh,
+        fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
+        joint_law_from_config(s["joints"]),
+        breakable=s["fracture"],
+        fixed=fixed,
+        backend=cfg["scheme"]["backend"],
+        contact=s["contact"],
+    )
 
 
-def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid
-             ) -> FluidSolidProblem:
+def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid) -> FluidSolidProblem:
     """The problem of a scene from its grid, initial primitive state and solid."""
     gas = gas_from_config(cfg)
     c = cfg["coupling"]
-    return FluidSolidProblem(gas, grid, eu.check_boundaries(cfg["boundaries"]),
-                             scheme_from_config(cfg), eu.conservative(W0, gas), solid,
-                             im.Coupling(solid, grid, c["relaxation_time"], c["samples"],
-                                         c["seal"], c["margin"], c["solid_safety"]),
-                             output_times(cfg["time"]))
+    return FluidSolidProblem(
+        gas,
+        grid,
+        eu.check_boundaries(cfg["boundaries"]),
+        scheme_from_config(cfg),
+        eu.conservative(W0, gas),
+        solid,
+        im.Coupling(
+            solid,
+            grid,
+            c["relaxation_time"],
+            c["samples"],
+            c["seal"],
+            c["margin"],
+            c["solid_safety"],
+        ),
+        output_times(cfg["time"]),
+    )
 
 
 @dataclass
@@ -169,21 +193,35 @@ def _resume(checkpoint: Checkpoint) -> _RunState | None:
     try:
         with open(checkpoint.path, "rb") as f:
             saved = pickle.load(f)  # our own checkpoint (see the docstring)
-    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError,
-            TypeError, ValueError) as exc:  # truncated, or classes that changed
-        log.warning("%s: unreadable checkpoint (%s: %s); starting afresh", checkpoint.path,
-                    type(exc).__name__, exc)
+    except (
+        OSError,
+        EOFError,
+        pickle.UnpicklingError,
+        AttributeError,
+        ImportError,
+        TypeError,
+        ValueError,
+    ) as exc:  # truncated, or classes that changed
+        log.warning(
+            "%s: unreadable checkpoint (%s: %s); starting afresh",
+            checkpoint.path,
+            type(exc).__name__,
+            exc,
+        )
         return None
     key = saved.get("key") if isinstance(saved, dict) else None
     if key != checkpoint.key:
-        log.warning("%s: checkpoint of another config or code (key %s, this run %s); "
-                    "starting afresh", checkpoint.path, key, checkpoint.key)
+        log.warning(
+            "%s: checkpoint of another config or code (key %s, this run %s); starting afresh",
+            checkpoint.path,
+            key,
+            checkpoint.key,
+        )
         return None
     return saved["state"]
 
 
-def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
-             ) -> FluidSolidResult:
+def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -> FluidSolidResult:
     """March the coupled problem through its output times, recording every output.
 
     With ``checkpoint`` the run is saved while it runs and a run that finds its checkpoint
@@ -191,14 +229,20 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
     and wall times are those of the work kept (each earlier piece up to its last save,
     then this one), without the time the saves take. The caller removes the file once the
     result is written."""
-    times = eu.check_run(problem.U0, problem.output_times, problem.gas, problem.grid,
-                         problem.boundaries)
+    times = eu.check_run(
+        problem.U0, problem.output_times, problem.gas, problem.grid, problem.boundaries
+    )
     state = _resume(checkpoint) if checkpoint is not None else None
     if state is None:
         state = _RunState(problem, 0, problem.U0.copy(), 0.0, eu.StepLog.empty(), [], [], [], [])
     else:
-        log.info("resuming from %s at t = %g (%d of %d outputs done)", checkpoint.path,
-                 state.t, state.done, times.size)
+        log.info(
+            "resuming from %s at t = %g (%d of %d outputs done)",
+            checkpoint.path,
+            state.t,
+            state.done,
+            times.size,
+        )
     p = state.problem
     spent_cpu, spent_wall = state.cpu_s, state.wall_s  # by the processes before this one
     bar = progress(total=times.size, desc="gas + solid", unit="output", initial=state.done)
@@ -206,8 +250,17 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
     saving = np.zeros(2)  # CPU and wall seconds spent on saves, not on the run
     with Stopwatch(threads=1) as sw:
         for k in range(state.done, times.size):
-            state.U = eu.advance(state.U, state.t, float(times[k]), p.gas, p.grid, p.boundaries,
-                                 p.scheme, p.coupling, state.log)
+            state.U = eu.advance(
+                state.U,
+                state.t,
+                float(times[k]),
+                p.gas,
+                p.grid,
+                p.boundaries,
+                p.scheme,
+                p.coupling,
+                state.log,
+            )
             state.t = float(times[k])
             state.states.append(state.U.copy())
             state.fraction.append(p.coupling.fraction.copy())
@@ -215,8 +268,11 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
             state.broken.append(p.solid.broken)
             state.done = k + 1
             bar.update(1)
-            if (checkpoint is not None and state.done < times.size
-                    and time.monotonic() - last_save >= checkpoint.every_s):
+            if (
+                checkpoint is not None
+                and state.done < times.size
+                and time.monotonic() - last_save >= checkpoint.every_s
+            ):
                 start = np.array([time.process_time(), time.perf_counter()])
                 state.cpu_s = spent_cpu + sw.cpu_s - saving[0]
                 state.wall_s = spent_wall + sw.wall_s - saving[1]
@@ -227,11 +283,28 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None
     cpu_s, wall_s = spent_cpu + sw.cpu_s - saving[0], spent_wall + sw.wall_s - saving[1]
     U = np.stack(state.states)
     W = np.stack([eu.primitive(u, p.gas) for u in U])
-    builds = (f", {p.solid.contact_builds} contact list builds"
-              if p.solid.contact_list is not None else "")
-    log.info("%d gas steps (%d fallbacks), %d solid substeps%s, %.1f s CPU",
-             len(state.log.t), int(np.count_nonzero(state.log.fallback)),
-             p.coupling.substeps, builds, cpu_s)
-    return FluidSolidResult(times, U, W, np.stack(state.fraction), np.stack(state.solid_x),
-                            np.stack(state.broken), state.log, p.coupling.substeps, cpu_s,
-                            wall_s)
+    builds = (
+        f", {p.solid.contact_builds} contact list builds"
+        if p.solid.contact_list is not None
+        else ""
+    )
+    log.info(
+        "%d gas steps (%d fallbacks), %d solid substeps%s, %.1f s CPU",
+        len(state.log.t),
+        int(np.count_nonzero(state.log.fallback)),
+        p.coupling.substeps,
+        builds,
+        cpu_s,
+    )
+    return FluidSolidResult(
+        times,
+        U,
+        W,
+        np.stack(state.fraction),
+        np.stack(state.solid_x),
+        np.stack(state.broken),
+        state.log,
+        p.coupling.substeps,
+        cpu_s,
+        wall_s,
+    )

@@ -55,8 +55,9 @@ class Coverage:
     count: np.ndarray  # (ny * nx,) covered samples per cell
 
 
-def coverage(x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy",
-             margin: float = 0.0) -> Coverage:
+def coverage(
+    x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy", margin: float = 0.0
+) -> Coverage:
     """Rasterize triangles ``x[3 t : 3 t + 3]`` (exploded node positions) on the grid.
 
     Sample ``(p, q)`` of the fine lattice sits at ``x0 + (p + 1/2) dx / S``; a sample inside
@@ -70,8 +71,9 @@ def coverage(x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy"
     if backend == "numba":
         from rombench.fom.fdem import kernels as fdem_kernels
 
-        sample, tri, w = fdem_kernels.coverage_samples(x, grid.x0, grid.y0, ds_x, ds_y, nsx, nsy,
-                                                       margin)
+        sample, tri, w = fdem_kernels.coverage_samples(
+            x, grid.x0, grid.y0, ds_x, ds_y, nsx, nsy, margin
+        )
         return _coverage_from_samples(sample, tri, w, grid, S)
     P = x.reshape(-1, 3, 2)
     lo, hi = P.min(axis=1) - margin, P.max(axis=1) + margin
@@ -83,8 +85,11 @@ def coverage(x: np.ndarray, grid: Grid, samples: int = 4, backend: str = "numpy"
     e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
     det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
     # barycentric l_i >= -tol_i puts a point up to ``margin`` beyond the edge opposite node i
-    tol = margin * np.stack([np.hypot(*(e2 - e1).T), np.hypot(*e2.T), np.hypot(*e1.T)], 1) \
+    tol = (
+        margin
+        * np.stack([np.hypot(*(e2 - e1).T), np.hypot(*e2.T), np.hypot(*e1.T)], 1)
         / np.abs(det)[:, None]
+    )
     tri_all = np.arange(P.shape[0])
     found_sample, found_tri, found_w = [], [], []
     for a in range(wx):
@@ -121,8 +126,13 @@ def _coverage_from_samples(sample, tri, w, grid: Grid, S: int) -> Coverage:
     sq, sp = np.divmod(sample, grid.nx * S)
     cell = (sq // S) * grid.nx + sp // S
     count = np.bincount(cell, minlength=grid.nx * grid.ny)
-    return Coverage(fraction=(count / S**2).reshape(grid.ny, grid.nx), cell=cell, triangle=tri,
-                    weights=w, count=count)
+    return Coverage(
+        fraction=(count / S**2).reshape(grid.ny, grid.nx),
+        cell=cell,
+        triangle=tri,
+        weights=w,
+        count=count,
+    )
 
 
 def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid, backend: str = "numpy") -> np.ndarray:
@@ -130,8 +140,9 @@ def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid, backend: str = "num
     if backend == "numba":
         from rombench.fom.fdem import kernels as fdem_kernels
 
-        out = fdem_kernels.sample_velocity_sum(cov.cell, cov.triangle, cov.weights, v,
-                                               grid.nx * grid.ny).T
+        out = fdem_kernels.sample_velocity_sum(
+            cov.cell, cov.triangle, cov.weights, v, grid.nx * grid.ny
+        ).T
     else:
         nodes = 3 * cov.triangle[:, None] + np.arange(3)
         vs = np.einsum("ka,kad->kd", cov.weights, v[nodes])
@@ -143,16 +154,18 @@ def solid_velocity(cov: Coverage, v: np.ndarray, grid: Grid, backend: str = "num
     return out.reshape(2, grid.ny, grid.nx)
 
 
-def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int, backend: str = "numpy"
-               ) -> np.ndarray:
+def distribute(
+    cov: Coverage, impulse: np.ndarray, n_nodes: int, backend: str = "numpy"
+) -> np.ndarray:
     """Nodal impulses (n_nodes, 2) from per-cell impulses (2, ny, nx): each cell's share
     is split equally over its covered samples, then by barycentric weights."""
     flat = impulse.reshape(2, -1)
     if backend == "numba":
         from rombench.fom.fdem import kernels as fdem_kernels
 
-        return fdem_kernels.distribute_samples(cov.cell, cov.triangle, cov.weights, cov.count,
-                                               np.ascontiguousarray(flat), n_nodes)
+        return fdem_kernels.distribute_samples(
+            cov.cell, cov.triangle, cov.weights, cov.count, np.ascontiguousarray(flat), n_nodes
+        )
     with np.errstate(invalid="ignore", divide="ignore"):
         per_sample = (flat[:, cov.cell] / cov.count[cov.cell]).T  # (k, 2)
     out = np.zeros((n_nodes, 2))
@@ -161,8 +174,14 @@ def distribute(cov: Coverage, impulse: np.ndarray, n_nodes: int, backend: str = 
     return out
 
 
-def brinkman(U: np.ndarray, fraction: np.ndarray, us: np.ndarray, dt: float, eta: float,
-             solid_density: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def brinkman(
+    U: np.ndarray,
+    fraction: np.ndarray,
+    us: np.ndarray,
+    dt: float,
+    eta: float,
+    solid_density: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Exact relaxation of the gas velocity toward the solid's where ``fraction > 0``.
 
     Per cell, the gas (density ``rho``, velocity ``u``) and the solid in it (density
@@ -210,9 +229,17 @@ class Coupling:
     finer update could not change which samples are covered by more than that).
     """
 
-    def __init__(self, solid: fdem.FDEMSolid, grid: Grid, relaxation_time: float,
-                 samples: int = 4, seal: bool = False, margin: float = 0.0,
-                 solid_safety: float = 0.3, refresh_tolerance: float = 0.25) -> None:
+    def __init__(
+        self,
+        solid: fdem.FDEMSolid,
+        grid: Grid,
+        relaxation_time: float,
+        samples: int = 4,
+        seal: bool = False,
+        margin: float = 0.0,
+        solid_safety: float = 0.3,
+        refresh_tolerance: float = 0.25,
+    ) -> None:
         if not relaxation_time > 0:
             raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
         self.solid, self.grid, self.eta, self.samples = solid, grid, relaxation_time, samples
@@ -227,8 +254,7 @@ class Coupling:
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
     def _update_coverage(self) -> None:
-        self.cov = coverage(self.solid.x, self.grid, self.samples, self.solid.backend,
-                            self.margin)
+        self.cov = coverage(self.solid.x, self.grid, self.samples, self.solid.backend, self.margin)
         self.sealed_faces = eu.sealed_faces(self.cov.fraction >= 1.0) if self.seal else None
         self._x_cov = self.solid.x.copy()
         self._n_broken = int(np.count_nonzero(self.solid.broken))
@@ -245,10 +271,12 @@ class Coupling:
         return self.cov.fraction
 
     def __call__(self, U: np.ndarray, t: float, dt: float) -> np.ndarray:
-        U_new, dM = brinkman(U, self.cov.fraction, self.us, dt, self.eta,
-                             self.solid.material.density)
-        reaction = -distribute(self.cov, dM * self.grid.cell_area, self.solid.x.shape[0],
-                               self.solid.backend)
+        U_new, dM = brinkman(
+            U, self.cov.fraction, self.us, dt, self.eta, self.solid.material.density
+        )
+        reaction = -distribute(
+            self.cov, dM * self.grid.cell_area, self.solid.x.shape[0], self.solid.backend
+        )
         n_sub = max(1, math.ceil(dt / self.dt_solid))
         force = reaction / dt
         for _ in range(n_sub):
@@ -264,8 +292,12 @@ class Coupling:
         explicit solid step (their kinetic energy leaves the model; :attr:`escaped`)."""
         g = self.grid
         c = self.solid.x.reshape(-1, 3, 2).mean(axis=1)
-        out = ((c[:, 0] < g.x0 - g.dx) | (c[:, 0] > g.x1 + g.dx)
-               | (c[:, 1] < g.y0 - g.dy) | (c[:, 1] > g.y1 + g.dy))
+        out = (
+            (c[:, 0] < g.x0 - g.dx)
+            | (c[:, 0] > g.x1 + g.dx)
+            | (c[:, 1] < g.y0 - g.dy)
+            | (c[:, 1] > g.y1 + g.dy)
+        )
         new = out & ~self.escaped
         if new.any():
             nodes = (3 * np.flatnonzero(new)[:, None] + np.arange(3)).ravel()

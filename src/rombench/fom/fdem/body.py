@@ -109,8 +109,13 @@ def rectangle_mesh(x0: float, x1: float, y0: float, y1: float, nx: int, ny: int)
     return TriMesh(P, np.array(tris))
 
 
-def square_with_hole_mesh(half_width: float, radius: float, n_around: int, n_radial: int,
-                          centre: tuple[float, float] = (0.0, 0.0)) -> TriMesh:
+def square_with_hole_mesh(
+    half_width: float,
+    radius: float,
+    n_around: int,
+    n_radial: int,
+    centre: tuple[float, float] = (0.0, 0.0),
+) -> TriMesh:
     """O-grid triangulation of a square ``[-w, w]^2`` with a central circular hole.
 
     Rings blend linearly from the circle to the square at the same polar angle; the radial
@@ -210,13 +215,19 @@ def touching_triangles(tri: np.ndarray) -> np.ndarray:
     out = np.full((nt, max(k, 1)), -1, np.int64)
     for t, q in enumerate(sets):
         q.discard(t)
-        out[t, :len(q)] = sorted(q)
+        out[t, : len(q)] = sorted(q)
     return out
 
 
-def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable: bool = True,
-                fixed: np.ndarray | None = None, backend: str = "numpy",
-                contact: bool = False) -> FDEMSolid:
+def build_solid(
+    mesh: TriMesh,
+    material: SolidMaterial,
+    law: JointLaw,
+    breakable: bool = True,
+    fixed: np.ndarray | None = None,
+    backend: str = "numpy",
+    contact: bool = False,
+) -> FDEMSolid:
     """Explode ``mesh`` into independent triangles and join every interior edge.
 
     ``fixed``: mask over the *original* points (every copy is held at zero velocity).
@@ -239,12 +250,24 @@ def build_solid(mesh: TriMesh, material: SolidMaterial, law: JointLaw, breakable
     sign = np.sign(np.sum((centroid[t2] - centroid[t1]) * n, axis=1))
     fixed_nodes = np.zeros(3 * nt, bool) if fixed is None else np.asarray(fixed)[tri.reshape(-1)]
     return FDEMSolid(
-        X=X, x=X.copy(), v=np.zeros_like(X),
-        mass=np.repeat(material.density * area0 / 3.0, 3), fixed=fixed_nodes,
-        Dm_inv=np.linalg.inv(Dm), area0=area0, joints=np.stack([a1, b1, a2, b2], 1),
+        X=X,
+        x=X.copy(),
+        v=np.zeros_like(X),
+        mass=np.repeat(material.density * area0 / 3.0, 3),
+        fixed=fixed_nodes,
+        Dm_inv=np.linalg.inv(Dm),
+        area0=area0,
+        joints=np.stack([a1, b1, a2, b2], 1),
         joint_h=np.sqrt(area0[t1] + area0[t2]),  # sqrt(2 * mean area)
-        joint_sign=sign, damage=np.zeros((edges.shape[0], 2)), material=material, law=law,
-        breakable=breakable, backend=backend, contact=contact, touching=touching_triangles(tri))
+        joint_sign=sign,
+        damage=np.zeros((edges.shape[0], 2)),
+        material=material,
+        law=law,
+        breakable=breakable,
+        backend=backend,
+        contact=contact,
+        touching=touching_triangles(tri),
+    )
 
 
 # ----------------------------------------------------------------------------- forces
@@ -270,8 +293,12 @@ def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
         bad = int(np.flatnonzero(~(J > 0.0))[0])
         raise SolidStateError(f"triangle {bad} inverted or non-finite (det F = {J[bad]:.3g})")
     lam, mu = solid.material.lame
-    F_inv_T = np.stack([np.stack([F[:, 1, 1], -F[:, 1, 0]], -1),
-                        np.stack([-F[:, 0, 1], F[:, 0, 0]], -1)], -2) / J[:, None, None]
+    F_inv_T = (
+        np.stack(
+            [np.stack([F[:, 1, 1], -F[:, 1, 0]], -1), np.stack([-F[:, 0, 1], F[:, 0, 0]], -1)], -2
+        )
+        / J[:, None, None]
+    )
     P = mu * (F - F_inv_T) + (lam * np.log(J))[:, None, None] * F_inv_T
     H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
     f = np.empty_like(x)
@@ -309,8 +336,14 @@ def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) ->
     L, t, n, o, s = joint_kinematics(solid, x)
     h = solid.joint_h[:, None]
     if solid.breakable:
-        sigma, tau, D = joint_stresses(o, s, np.broadcast_to(h, o.shape), solid.law,
-                                       solid.damage, np.broadcast_to(L[:, None], o.shape))
+        sigma, tau, D = joint_stresses(
+            o,
+            s,
+            np.broadcast_to(h, o.shape),
+            solid.law,
+            solid.damage,
+            np.broadcast_to(L[:, None], o.shape),
+        )
         if update_damage:
             solid.damage = D
     else:
@@ -361,8 +394,12 @@ def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None)
     for start in range(0, 3 * nt, 1024):  # candidate pairs by bounding box, in chunks
         nodes = np.arange(start, min(start + 1024, 3 * nt))
         xn = x[nodes]
-        box = ((xn[:, None, 0] > lo[None, :, 0]) & (xn[:, None, 0] < hi[None, :, 0])
-               & (xn[:, None, 1] > lo[None, :, 1]) & (xn[:, None, 1] < hi[None, :, 1]))
+        box = (
+            (xn[:, None, 0] > lo[None, :, 0])
+            & (xn[:, None, 0] < hi[None, :, 0])
+            & (xn[:, None, 1] > lo[None, :, 1])
+            & (xn[:, None, 1] < hi[None, :, 1])
+        )
         ni, t = np.nonzero(box)
         node = nodes[ni]
         keep = (t != own[node]) & ~np.any(solid.touching[own[node]] == t[:, None], axis=1)
@@ -384,8 +421,11 @@ def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None)
         k = np.arange(node.size)
         tangent = edges[k, i] / length[k, i, None]
         n = np.stack([tangent[:, 1], -tangent[:, 0]], 1)  # outward (counter-clockwise)
-        w = np.zeros_like(n) if v is None else v[node] - np.einsum(
-            "ka,kad->kd", lam, v[3 * t[:, None] + np.arange(3)])
+        w = (
+            np.zeros_like(n)
+            if v is None
+            else v[node] - np.einsum("ka,kad->kd", lam, v[3 * t[:, None] + np.arange(3)])
+        )
         c = 2.0 * CONTACT_DAMPING * np.sqrt(solid.law.penalty * solid.mass[node])
         force = (solid.law.penalty * depth[k, i] - c * np.sum(w * n, axis=1))[:, None] * n
         np.add.at(f, node, force)

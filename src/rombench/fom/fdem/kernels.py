@@ -85,8 +85,7 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
 
 
 @njit(cache=True)
-def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, factor,
-                 breakable, f):
+def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, factor, breakable, f):
     """Joint tractions times half the edge length at both ends, into ``f``; updates
     ``damage`` in place (breakable joints)."""
     nj = joints.shape[0]
@@ -150,14 +149,34 @@ def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarra
     bad = element_forces(x, solid.Dm_inv, solid.area0, lam, mu, f)
     law = solid.law
     factor = 3.0 if law.softening == "published" else 1.0 / z_integral()
-    joint_forces(x, solid.joints, solid.joint_h, solid.joint_sign, solid.damage, law.penalty,
-                 law.tensile_strength, law.cohesion, math.tan(math.radians(law.friction_angle_deg)),
-                 law.fracture_energy, factor, solid.breakable, f)
+    joint_forces(
+        x,
+        solid.joints,
+        solid.joint_h,
+        solid.joint_sign,
+        solid.damage,
+        law.penalty,
+        law.tensile_strength,
+        law.cohesion,
+        math.tan(math.radians(law.friction_angle_deg)),
+        law.fracture_energy,
+        factor,
+        solid.breakable,
+        f,
+    )
     if solid.contact:
         damping = 0.0 if v is None else CONTACT_DAMPING
         start, tri = contact_list(solid, x)
-        contact_from_candidates(x, np.zeros_like(x) if v is None else v, solid.mass, start, tri,
-                                solid.law.penalty, damping, f)
+        contact_from_candidates(
+            x,
+            np.zeros_like(x) if v is None else v,
+            solid.mass,
+            start,
+            tri,
+            solid.law.penalty,
+            damping,
+            f,
+        )
     return f, bad
 
 
@@ -232,8 +251,11 @@ def contact_candidates(x, touching, skin_factor):
     cx = np.median(0.5 * (lo[:, 0] + hi[:, 0]))
     cy = np.median(0.5 * (lo[:, 1] + hi[:, 1]))
     # the bulk: twice the distance from the median centre that holds 98 % of the triangles
-    ext = np.sort(np.maximum(np.abs(0.5 * (lo[:, 0] + hi[:, 0]) - cx),
-                             np.abs(0.5 * (lo[:, 1] + hi[:, 1]) - cy)))
+    ext = np.sort(
+        np.maximum(
+            np.abs(0.5 * (lo[:, 0] + hi[:, 0]) - cx), np.abs(0.5 * (lo[:, 1] + hi[:, 1]) - cy)
+        )
+    )
     span = 2.0 * ext[min(nt - 1, int(0.98 * nt))] + 2.0 * size
     # bins of the median grown box's size (a larger triangle sits in every bin its box
     # touches), at most about 4 per triangle
@@ -397,8 +419,11 @@ def sample_velocity_sum(cell, triangle, weights, v, n_cells):
     for k in range(cell.shape[0]):
         t = triangle[k]
         for d in range(2):
-            out[cell[k], d] += (weights[k, 0] * v[3 * t, d] + weights[k, 1] * v[3 * t + 1, d]
-                                + weights[k, 2] * v[3 * t + 2, d])
+            out[cell[k], d] += (
+                weights[k, 0] * v[3 * t, d]
+                + weights[k, 1] * v[3 * t + 1, d]
+                + weights[k, 2] * v[3 * t + 2, d]
+            )
     return out
 
 

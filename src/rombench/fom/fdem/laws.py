@@ -45,8 +45,9 @@ def softening_factor(D: np.ndarray) -> np.ndarray:
     """Munjiza's ``z(D)``: 1 at D = 0, 0 at D = 1."""
     a, b, c = MUNJIZA_ABC
     D = np.clip(D, 0.0, 1.0)
-    return ((1.0 - (a + b - 1.0) / (a + b) * np.exp(D * (a + c * b) / ((a + b) * (1.0 - a - b))))
-            * (a * (1.0 - D) + b * (1.0 - D) ** c))
+    return (1.0 - (a + b - 1.0) / (a + b) * np.exp(D * (a + c * b) / ((a + b) * (1.0 - a - b)))) * (
+        a * (1.0 - D) + b * (1.0 - D) ** c
+    )
 
 
 _Z_INTEGRAL: list[float] = []
@@ -55,14 +56,20 @@ _Z_INTEGRAL: list[float] = []
 def z_integral() -> float:
     """``int_0^1 z(D) dD`` (0.3863), computed once."""
     if not _Z_INTEGRAL:
-        _Z_INTEGRAL.append(quad(lambda d: float(softening_factor(np.array(d))), 0.0, 1.0,
-                                epsabs=1e-13)[0])
+        _Z_INTEGRAL.append(
+            quad(lambda d: float(softening_factor(np.array(d))), 0.0, 1.0, epsabs=1e-13)[0]
+        )
     return _Z_INTEGRAL[0]
 
 
-def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
-                   damage: np.ndarray, length: np.ndarray | None = None
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def joint_stresses(
+    o: np.ndarray,
+    s: np.ndarray,
+    h: np.ndarray,
+    law: JointLaw,
+    damage: np.ndarray,
+    length: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Normal and shear stress of joint points with opening ``o`` and sliding ``s``.
 
     ``damage`` is the damage reached so far (irreversible); returns ``(sigma, tau, D)``
@@ -77,8 +84,9 @@ def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
     r = o / op
 
     def normal_stress(z):
-        return np.where(r < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft,
-                                                        z * ft))
+        return np.where(
+            r < 0.0, 2.0 * r * ft, np.where(r <= 1.0, (2.0 * r - r * r) * z * ft, z * ft)
+        )
 
     # normal stress with the damage so far; its sign decides the shear strength
     sigma = normal_stress(softening_factor(damage))
@@ -86,8 +94,9 @@ def joint_stresses(o: np.ndarray, s: np.ndarray, h: np.ndarray, law: JointLaw,
     fs = np.where(sigma < 0.0, law.cohesion - sigma * tan_phi, law.cohesion)
     sp = 2.0 * h * fs / pen
     st = law.softening_length(sp, fs)
-    D_now = np.sqrt(np.maximum((o - op) / ot, 0.0) ** 2
-                    + np.maximum((np.abs(s) - sp) / st, 0.0) ** 2)
+    D_now = np.sqrt(
+        np.maximum((o - op) / ot, 0.0) ** 2 + np.maximum((np.abs(s) - sp) / st, 0.0) ** 2
+    )
     D = np.minimum(np.maximum(damage, D_now), 1.0)
     z = softening_factor(D)
     q = np.abs(s) / sp

@@ -136,7 +136,9 @@ def check_boundaries(bc: dict[str, str]) -> dict[str, str]:
         raise ValueError(f"boundaries must name exactly the sides {SIDES}, got {sorted(bc)}")
     for side, kind in bc.items():
         if kind not in BOUNDARY_KINDS:
-            raise ValueError(f"boundary {side!r}: kind must be one of {BOUNDARY_KINDS}, got {kind!r}")
+            raise ValueError(
+                f"boundary {side!r}: kind must be one of {BOUNDARY_KINDS}, got {kind!r}"
+            )
     for a, b in (("left", "right"), ("bottom", "top")):
         if (bc[a] == "periodic") != (bc[b] == "periodic"):
             raise ValueError(f"boundaries {a!r} and {b!r}: periodic must be set on both")
@@ -222,8 +224,9 @@ def limited_slope(dl: np.ndarray, dr: np.ndarray, limiter: str) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             s = 2.0 * dl * dr / (dl + dr)
     else:  # monotonized central
-        s = np.sign(dl) * np.minimum(np.minimum(2 * np.abs(dl), 2 * np.abs(dr)),
-                                     0.5 * np.abs(dl + dr))
+        s = np.sign(dl) * np.minimum(
+            np.minimum(2 * np.abs(dl), 2 * np.abs(dr)), 0.5 * np.abs(dl + dr)
+        )
     return np.where(same, s, 0.0)
 
 
@@ -287,8 +290,9 @@ def hllc_flux(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> np.ndarray:
     def star_flux(rho, un, ut, p, E, S, d):
         F = euler_flux(np.stack([rho, un, ut, p]), gas)
         coef = d / (S - S_star)  # rho (S - u) / (S - S*)
-        Us = np.stack([coef, coef * S_star, coef * ut,
-                       coef * (E / rho + (S_star - un) * (S_star + p / d))])
+        Us = np.stack(
+            [coef, coef * S_star, coef * ut, coef * (E / rho + (S_star - un) * (S_star + p / d))]
+        )
         U = np.stack([rho, rho * un, rho * ut, E])
         return F + S * (Us - U), F
 
@@ -312,14 +316,14 @@ def viscous_flux(Wp: np.ndarray, gas: Gas, dn: float, dt_: float) -> np.ndarray:
     faces = slice(N_GHOST - 1, -N_GHOST)  # left cells of the n + 1 faces
 
     def normal_diff(q):
-        return (q[inner, N_GHOST:-N_GHOST + 1 or None] - q[inner, faces]) / dn
+        return (q[inner, N_GHOST : -N_GHOST + 1 or None] - q[inner, faces]) / dn
 
     def tangential_diff(q):
-        d = (q[N_GHOST + 1:-N_GHOST + 1 or None] - q[N_GHOST - 1:-N_GHOST - 1]) / (2 * dt_)
-        return 0.5 * (d[:, faces] + d[:, N_GHOST:-N_GHOST + 1 or None])
+        d = (q[N_GHOST + 1 : -N_GHOST + 1 or None] - q[N_GHOST - 1 : -N_GHOST - 1]) / (2 * dt_)
+        return 0.5 * (d[:, faces] + d[:, N_GHOST : -N_GHOST + 1 or None])
 
     def face_mean(q):
-        return 0.5 * (q[inner, faces] + q[inner, N_GHOST:-N_GHOST + 1 or None])
+        return 0.5 * (q[inner, faces] + q[inner, N_GHOST : -N_GHOST + 1 or None])
 
     dun_n, dut_n, dT_n = normal_diff(un), normal_diff(ut), normal_diff(T)
     dun_t, dut_t = tangential_diff(un), tangential_diff(ut)
@@ -336,8 +340,9 @@ def viscous_flux(Wp: np.ndarray, gas: Gas, dn: float, dt_: float) -> np.ndarray:
 _SWAP = [0, 2, 1, 3]
 
 
-def _direction_fluxes(Wp: np.ndarray, gas: Gas, limiter: str, dn: float, dt_: float,
-                      lo: str, hi: str) -> np.ndarray:
+def _direction_fluxes(
+    Wp: np.ndarray, gas: Gas, limiter: str, dn: float, dt_: float, lo: str, hi: str
+) -> np.ndarray:
     """Numerical (inviscid minus viscous) fluxes on the faces along the last axis."""
     WL, WR = face_states(Wp[:, N_GHOST:-N_GHOST, :], limiter)
     F = hllc_flux(WL, WR, gas)
@@ -365,8 +370,14 @@ def sealed_faces(closed: np.ndarray) -> SealedFaces:
     return sx, sy
 
 
-def fluxes(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str,
-           sealed: SealedFaces | None = None):
+def fluxes(
+    U: np.ndarray,
+    gas: Gas,
+    grid: Grid,
+    bc: dict[str, str],
+    limiter: str,
+    sealed: SealedFaces | None = None,
+):
     """Face fluxes ``(Fx (4, ny, nx + 1), Fy (4, ny + 1, nx))`` of state ``U``."""
     Wp = pad(primitive(U, gas), bc)
     Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"])
@@ -379,8 +390,15 @@ def fluxes(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str
     return Fx, Fy
 
 
-def rhs(U: np.ndarray, gas: Gas, grid: Grid, bc: dict[str, str], limiter: str,
-        backend: str = "numpy", sealed: SealedFaces | None = None) -> np.ndarray:
+def rhs(
+    U: np.ndarray,
+    gas: Gas,
+    grid: Grid,
+    bc: dict[str, str],
+    limiter: str,
+    backend: str = "numpy",
+    sealed: SealedFaces | None = None,
+) -> np.ndarray:
     """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``.
 
     ``sealed`` faces carry no flux at all (mass, momentum, energy): the immersed solid
@@ -406,8 +424,9 @@ def stable_dt(U: np.ndarray, gas: Gas, grid: Grid, cfl: float) -> float:
     return float(dt)
 
 
-def ssp_rk_step(U: np.ndarray, dt: float, L: Callable[[np.ndarray], np.ndarray],
-                order: int) -> np.ndarray:
+def ssp_rk_step(
+    U: np.ndarray, dt: float, L: Callable[[np.ndarray], np.ndarray], order: int
+) -> np.ndarray:
     """One strong-stability-preserving Runge-Kutta step (Shu and Osher 1988)."""
     U1 = U + dt * L(U)
     if order == 1:
@@ -438,11 +457,13 @@ def _describe_invalid(U: np.ndarray, gas: Gas, grid: Grid, t: float) -> str:
     bad = invalid_cells(U, gas)
     j, i = np.argwhere(bad)[0]
     with np.errstate(all="ignore"):
-        W = primitive(U[:, j:j + 1, i:i + 1], gas)[:, 0, 0]
+        W = primitive(U[:, j : j + 1, i : i + 1], gas)[:, 0, 0]
     X, Y = grid.centres()
-    return (f"invalid flow state at t = {t:.6g} in cell (i={i}, j={j}) at "
-            f"(x={X[j, i]:.4g}, y={Y[j, i]:.4g}): rho = {W[0]:.4g}, u = {W[1]:.4g}, "
-            f"v = {W[2]:.4g}, p = {W[3]:.4g} ({int(bad.sum())} invalid cells)")
+    return (
+        f"invalid flow state at t = {t:.6g} in cell (i={i}, j={j}) at "
+        f"(x={X[j, i]:.4g}, y={Y[j, i]:.4g}): rho = {W[0]:.4g}, u = {W[1]:.4g}, "
+        f"v = {W[2]:.4g}, p = {W[3]:.4g} ({int(bad.sum())} invalid cells)"
+    )
 
 
 def advance(
@@ -483,8 +504,13 @@ def advance(
         for level, (limiter, order, h) in enumerate(attempts):
             with np.errstate(all="ignore"):
                 new = ssp_rk_step(
-                    U, h, lambda V, lim=limiter, sf=sealed: rhs(V, gas, grid, bc, lim, scheme.backend, sf),
-                    order)
+                    U,
+                    h,
+                    lambda V, lim=limiter, sf=sealed: rhs(
+                        V, gas, grid, bc, lim, scheme.backend, sf
+                    ),
+                    order,
+                )
             if not invalid_cells(new, gas).any():
                 break
         else:
@@ -492,7 +518,9 @@ def advance(
         if source is not None:  # physics, not the scheme: applied once, never retried
             new = source(new, t, h)
             if invalid_cells(new, gas).any():
-                raise FlowStateError("after the source term: " + _describe_invalid(new, gas, grid, t + h))
+                raise FlowStateError(
+                    "after the source term: " + _describe_invalid(new, gas, grid, t + h)
+                )
         U, t = new, (t_end if h == remaining else t + h)
         if log is not None:
             log.t.append(t)
@@ -501,15 +529,18 @@ def advance(
     return U
 
 
-def check_run(U0: np.ndarray, output_times: Sequence[float], gas: Gas, grid: Grid,
-              bc: dict[str, str]) -> np.ndarray:
+def check_run(
+    U0: np.ndarray, output_times: Sequence[float], gas: Gas, grid: Grid, bc: dict[str, str]
+) -> np.ndarray:
     """What a run needs before its first step: output times strictly increasing from >= 0,
     an initial state of the grid's shape, valid in every cell, and known boundaries."""
     times = np.asarray(output_times, dtype=float)
     if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0) or times[0] < 0:
         raise ValueError("output_times must be a non-empty, strictly increasing list >= 0")
     if U0.shape != (4, grid.ny, grid.nx):
-        raise ValueError(f"initial state has shape {U0.shape}, grid needs (4, {grid.ny}, {grid.nx})")
+        raise ValueError(
+            f"initial state has shape {U0.shape}, grid needs (4, {grid.ny}, {grid.nx})"
+        )
     if invalid_cells(U0, gas).any():
         raise FlowStateError(_describe_invalid(U0, gas, grid, 0.0))
     check_boundaries(bc)

@@ -114,10 +114,22 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, tran
                 dun_n = (un1 - un0) / dn
                 dut_n = (ut1 - ut0) / dn
                 dT_n = (T1 - T0) / dn
-                dun_t = 0.5 * ((Wp[1, jj + 1, i] - Wp[1, jj - 1, i])
-                               + (Wp[1, jj + 1, i + 1] - Wp[1, jj - 1, i + 1])) / (2.0 * dt_)
-                dut_t = 0.5 * ((Wp[2, jj + 1, i] - Wp[2, jj - 1, i])
-                               + (Wp[2, jj + 1, i + 1] - Wp[2, jj - 1, i + 1])) / (2.0 * dt_)
+                dun_t = (
+                    0.5
+                    * (
+                        (Wp[1, jj + 1, i] - Wp[1, jj - 1, i])
+                        + (Wp[1, jj + 1, i + 1] - Wp[1, jj - 1, i + 1])
+                    )
+                    / (2.0 * dt_)
+                )
+                dut_t = (
+                    0.5
+                    * (
+                        (Wp[2, jj + 1, i] - Wp[2, jj - 1, i])
+                        + (Wp[2, jj + 1, i + 1] - Wp[2, jj - 1, i + 1])
+                    )
+                    / (2.0 * dt_)
+                )
                 tau_nn = mu * (2.0 * dun_n - 2.0 / 3.0 * (dun_n + dut_t))
                 tau_nt = mu * (dut_n + dun_t)
                 F[1] -= tau_nn
@@ -154,9 +166,35 @@ def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None
         sx, sy = sealed[0], np.ascontiguousarray(sealed[1].T)
     out = np.zeros((4, grid.ny, grid.nx))
     mu, kc = gas.viscosity, gas.conductivity
-    _sweep(Wp, gas.gamma, gas.gas_constant, mu, kc, grid.dx, grid.dy, lim,
-           bc["left"] == "wall", bc["right"] == "wall", sx, False, out)
+    _sweep(
+        Wp,
+        gas.gamma,
+        gas.gas_constant,
+        mu,
+        kc,
+        grid.dx,
+        grid.dy,
+        lim,
+        bc["left"] == "wall",
+        bc["right"] == "wall",
+        sx,
+        False,
+        out,
+    )
     Wt = np.ascontiguousarray(Wp[[0, 2, 1, 3]].transpose(0, 2, 1))
-    _sweep(Wt, gas.gamma, gas.gas_constant, mu, kc, grid.dy, grid.dx, lim,
-           bc["bottom"] == "wall", bc["top"] == "wall", sy, True, out)
+    _sweep(
+        Wt,
+        gas.gamma,
+        gas.gas_constant,
+        mu,
+        kc,
+        grid.dy,
+        grid.dx,
+        lim,
+        bc["bottom"] == "wall",
+        bc["top"] == "wall",
+        sy,
+        True,
+        out,
+    )
     return out

@@ -31,20 +31,24 @@ def _f(p: float, s: State, g: float) -> tuple[float, float]:
         q = np.sqrt(A / (p + B))
         return (p - s.p) * q, q * (1.0 - 0.5 * (p - s.p) / (p + B))
     r = p / s.p  # rarefaction
-    return (2.0 * a / (g - 1.0) * (r ** ((g - 1.0) / (2.0 * g)) - 1.0),
-            r ** (-(g + 1.0) / (2.0 * g)) / (s.rho * a))
+    return (
+        2.0 * a / (g - 1.0) * (r ** ((g - 1.0) / (2.0 * g)) - 1.0),
+        r ** (-(g + 1.0) / (2.0 * g)) / (s.rho * a),
+    )
 
 
-def star_state(left: State, right: State, gamma: float = 1.4, tol: float = 1e-12
-               ) -> tuple[float, float]:
+def star_state(
+    left: State, right: State, gamma: float = 1.4, tol: float = 1e-12
+) -> tuple[float, float]:
     """``(p*, u*)`` of the Riemann problem (Toro sec. 4.3)."""
     g = gamma
     aL, aR = np.sqrt(g * left.p / left.rho), np.sqrt(g * right.p / right.rho)
     if 2.0 * (aL + aR) / (g - 1.0) <= right.u - left.u:
         raise ValueError("the data generate a vacuum")
     z = (g - 1.0) / (2.0 * g)  # two-rarefaction guess (Toro eq. 4.46)
-    p = ((aL + aR - 0.5 * (g - 1.0) * (right.u - left.u))
-         / (aL / left.p**z + aR / right.p**z)) ** (1.0 / z)
+    p = ((aL + aR - 0.5 * (g - 1.0) * (right.u - left.u)) / (aL / left.p**z + aR / right.p**z)) ** (
+        1.0 / z
+    )
     for _ in range(100):
         fl, dfl = _f(p, left, g)
         fr, dfr = _f(p, right, g)

@@ -22,8 +22,9 @@ from rombench.fom.coupling.fluid_solid import (
 def rock_mesh(cfg: dict) -> fdem.TriMesh:
     d, r = cfg["domain"], cfg["rock"]
     centre = (0.5 * d["width"], 0.5 * d["height"])
-    return fdem.square_with_hole_mesh(r["half_width"], cfg["borehole"]["radius"], r["n_around"],
-                                      r["n_radial"], centre=centre)
+    return fdem.square_with_hole_mesh(
+        r["half_width"], cfg["borehole"]["radius"], r["n_around"], r["n_radial"], centre=centre
+    )
 
 
 def build_from_config(cfg: dict, run: str) -> FluidSolidProblem:

@@ -24,11 +24,22 @@ def build_from_config(cfg: dict) -> FluidSolidProblem:
     X, _ = grid.centres()
     ini = cfg["initial"]
     high = X < ini["interface_x"]
-    W = np.stack([np.where(high, ini["high"]["density"], ini["low"]["density"]),
-                  np.zeros_like(X), np.zeros_like(X),
-                  np.where(high, ini["high"]["pressure"], ini["low"]["pressure"])])
+    W = np.stack(
+        [
+            np.where(high, ini["high"]["density"], ini["low"]["density"]),
+            np.zeros_like(X),
+            np.zeros_like(X),
+            np.where(high, ini["high"]["pressure"], ini["low"]["pressure"]),
+        ]
+    )
     s = cfg["solid"]
-    mesh = fdem.rectangle_mesh(s["x_centre"] - s["width"] / 2, s["x_centre"] + s["width"] / 2,
-                               0.0, s["height"], s["nx"], s["ny"])
+    mesh = fdem.rectangle_mesh(
+        s["x_centre"] - s["width"] / 2,
+        s["x_centre"] + s["width"] / 2,
+        0.0,
+        s["height"],
+        s["nx"],
+        s["ny"],
+    )
     solid = solid_from_config(cfg, s, mesh, fixed=mesh.points[:, 1] <= 1e-12 * s["height"])
     return assemble(cfg, grid, W, solid)

@@ -46,8 +46,9 @@ class SpringChain:
         k = self.stiffness
         rows = np.concatenate([i, j, i, j])
         cols = np.concatenate([i, j, j, i])
-        return sp.csr_matrix((np.concatenate([k, k, -k, -k]), (rows, cols)),
-                             shape=(self.n_dofs, self.n_dofs))
+        return sp.csr_matrix(
+            (np.concatenate([k, k, -k, -k]), (rows, cols)), shape=(self.n_dofs, self.n_dofs)
+        )
 
     def tangent_and_load(self, u: np.ndarray, load: float):
         """``K`` and ``f`` on the free dofs (linear: the tangent is ``K`` at every ``u``)."""
@@ -64,17 +65,23 @@ def fom_config(cfg: dict) -> dict:
 def build_from_config(cfg: dict, parameter_set: str, mesh: ChainMesh | None = None) -> SpringChain:
     n = int(cfg["n_springs"])
     if n < 1 or cfg["stiffness"] <= 0:
-        raise ValueError(f"spring_chain: n_springs {n} and stiffness {cfg['stiffness']} must be > 0")
+        raise ValueError(
+            f"spring_chain: n_springs {n} and stiffness {cfg['stiffness']} must be > 0"
+        )
     a, b = (float(v) for v in cfg["parameter_sets"][parameter_set])
     s = (np.arange(1, n + 1) - 0.5) / n
     k = cfg["stiffness"] * (1 + a * s + b * s**2)
     if np.any(k <= 0):
-        raise ValueError(f"spring_chain: parameter set {parameter_set!r} gives a spring "
-                         f"stiffness <= 0 ({k.min():g})")
+        raise ValueError(
+            f"spring_chain: parameter set {parameter_set!r} gives a spring "
+            f"stiffness <= 0 ({k.min():g})"
+        )
     if mesh is None:
         x = np.linspace(0.0, 1.0, n + 1)
-        mesh = ChainMesh(np.column_stack([x, np.zeros_like(x)]),
-                         np.column_stack([np.arange(n), np.arange(1, n + 1)]))
+        mesh = ChainMesh(
+            np.column_stack([x, np.zeros_like(x)]),
+            np.column_stack([np.arange(n), np.arange(1, n + 1)]),
+        )
     return SpringChain(mesh, k, np.arange(1, n + 1))
 
 
