@@ -1,8 +1,10 @@
 # The full study at the papers' sizes (the default config of the workflow).
-# Validated against src/rombench/config.schema.yaml; every value the schema would
-# default is written out here, each with where it comes from:
-#   paper    = [GROM] papers/grom-vs-ml-vaginal-deformation.txt
-#   STUDY.md = /work/shared/STUDY.md, our documented reading or choice for the scene
+# Validated against src/rombench/config.schema.yaml. Every parameter of the torn_spheroid
+# study is written out here (a test checks they equal the schema's defaults); the fluid
+# scenes list what defines them, the rest (NIROM, stability settings) are the schema's
+# defaults. Each value says where it comes from:
+#   paper    = [GROM] (the reference is in docs/study.md)
+#   study    = docs/study.md, our documented reading or choice for the scene
 #   ours     = an implementation choice of rombench, not in either paper
 # Units: mm, N, MPa (material), kPa (pressure), degrees (fibre angles).
 
@@ -13,24 +15,24 @@ scenes:
     methods: [pod, grom, ml, podml]       # paper: POD, G-ROM, ML and POD-ML (sec. 2.2-2.4)
 
     geometry:
-      axial_semi_axis_mm: 10.0            # STUDY.md (paper gives it only in Fig. 1)
-      equatorial_semi_axis_mm: 4.5        # STUDY.md (paper gives it only in Fig. 1)
-      wall_thickness_mm: 0.6              # STUDY.md (paper gives it only in Fig. 1)
-      truncation: 0.8                     # STUDY.md: ends cut at 80 % of the axial semi-axis
+      axial_semi_axis_mm: 10.0            # docs/study.md (paper gives it only in Fig. 1)
+      equatorial_semi_axis_mm: 4.5        # docs/study.md (paper gives it only in Fig. 1)
+      wall_thickness_mm: 0.6              # docs/study.md (paper gives it only in Fig. 1)
+      truncation: 0.8                     # docs/study.md: ends cut at 80 % of the axial semi-axis
       tear_length_mm: 5.0                 # paper sec. 2.1: elliptical tear 5 mm long (axial)
       tear_width_mm: 1.08                 # paper sec. 2.1: 1.08 mm wide at mid-span (hoop)
 
     mesh:
       h_mm: 1.0                           # paper sec. 2.1: converged mesh size h = 1 mm
       cell_type: hexahedron20             # paper: C3D20 quadratic hexahedra
-      layers: 1                           # STUDY.md: one element through the wall thickness
-      intorder: 4                         # STUDY.md: 27 Gauss points per element, like C3D20
+      layers: 1                           # docs/study.md: one element through the wall thickness
+      intorder: 4                         # docs/study.md: 27 Gauss points per element, like C3D20
 
-    material:                             # compressible HGO, Abaqus form (STUDY.md)
+    material:                             # compressible HGO, Abaqus form (docs/study.md)
       C10_mpa: 0.006                      # paper: c = 6 kPa
       k1_mpa: 15.0                        # paper: k1 = 15 MPa
       k2: 15.0                            # paper: k2 = 15
-      D_per_mpa: 0.05                     # paper: D = 0.05 (unit MPa^-1 is STUDY.md's reading)
+      D_per_mpa: 0.05                     # paper: D = 0.05 (unit MPa^-1 is docs/study.md's reading)
       kappa: 0.25                         # paper: kappa = 0.25
 
     parameter_sets:                       # paper Table 1: (beta_d, beta_m, beta_p) in degrees
@@ -49,7 +51,7 @@ scenes:
                     52.5, 55.0, 57.5, 60.0, 62.5, 65.0, 67.5, 70.0, 72.5, 75.0]
 
     newton:                               # paper: Newton-Raphson (Abaqus); settings are ours
-      rtol: 1.0e-10                       # ours: residual norm relative to the first iterate
+      rtol: 1.0e-10                       # ours: residual norm relative to the external load norm
       max_iterations: 30                  # ours
       max_bisections: 8                   # ours: load-step halvings when Newton fails
       line_search: true                   # ours
@@ -66,7 +68,7 @@ scenes:
 
     grom:                                 # paper sec. 2.2, eq. 8
       max_basis: 100                      # paper: l = 1..100
-      loads: [consistent, external]       # STUDY.md: f = K u (paper's eq. 1) and the external load
+      loads: [consistent, external]       # docs/study.md: f = K u (paper's eq. 1) and the external load
       timing_snapshots: 3                 # ours: online time of every l measured on 3 snapshots
       timing_repeats: 3                   # ours: median of 3 repeats after a warm-up
 
@@ -79,26 +81,31 @@ scenes:
       folds: 10                           # paper: 10-fold cross validation
       seed: 0                             # ours
       dtype: float32                      # ours: TensorFlow's default precision
+      timing_repeats: 5                   # ours: median of 5 timed predictions after a warm-up
+
+    table2:                               # paper Table 2: its rows (and every network above)
+      grom_basis_sizes: null              # paper: G-ROM with l = 1, 11, 100 (null: those)
+      podml_basis_sizes: null             # paper: POD-ML with l = 11 (null: that)
 
     nodal_error:                          # paper Fig. 9: mu1 (the first parameter set)
       pressures_kpa: [2.5, 55.0]          # paper: p1 = 2.5 and p22 = 55 kPa
       basis_size: 11                      # paper: G-ROM and POD-ML with l = 11
       ml_architecture: [128, 2]           # paper: ML with LS = 128, ND = 2
 
-  immersed_wall:                          # [NIROM] case 1 (non-dimensional; STUDY.md)
+  immersed_wall:                          # [NIROM] case 1 (non-dimensional; docs/study.md)
     methods: [pod, nirom]                 # paper: POD per variable, POD-RBF NIROM
-    domain: {width: 4.0, height: 1.0}     # STUDY.md: our reading of the scan (4 x 1)
+    domain: {width: 4.0, height: 1.0}     # docs/study.md: our reading of the scan (4 x 1)
     grid: {nx: 172, ny: 43}               # ours: 7396 cells, dx = dy = 1/43 (paper: 7500 nodes)
     gas: {gamma: 1.4, gas_constant: 1.0, viscosity: 0.0, prandtl: 0.72}  # paper: gamma 1.4, inviscid
     initial:
       interface_x: 1.5                    # paper: high-pressure gas for 0 < x < 1.5
       high: {density: 8.0, pressure: 116.5}   # paper
       low: {density: 1.5, pressure: 1.0}      # paper
-    boundaries: {left: wall, right: open, bottom: wall, top: wall}  # STUDY.md
+    boundaries: {left: wall, right: open, bottom: wall, top: wall}  # docs/study.md
     solid:
-      x_centre: 2.0                       # STUDY.md: beam at the bottom centre
-      width: 0.2                          # STUDY.md (unreadable in the scan)
-      height: 0.6                         # STUDY.md (unreadable in the scan)
+      x_centre: 2.0                       # docs/study.md: beam at the bottom centre
+      width: 0.2                          # docs/study.md (unreadable in the scan)
+      height: 0.6                         # docs/study.md (unreadable in the scan)
       nx: 8                               # ours: 8 x 24 squares, 384 triangles
       ny: 24
       density: 100.0                      # paper: solid density 100
@@ -119,7 +126,7 @@ scenes:
 
   blasting:                               # [NIROM] case 2: rock blasting (SI units)
     methods: [pod, nirom]
-    domain: {width: 3.0, height: 3.0}     # STUDY.md: our reading (a 2 m block in a 3 m box)
+    domain: {width: 3.0, height: 3.0}     # docs/study.md: our reading (a 2 m block in a 3 m box)
     grid: {nx: 66, ny: 66}                # ours, reduced: 4356 cells (paper: 48600 nodes; 220 x 220
                                           # is the paper-size grid, hours per run: see the README)
     gas: {gamma: 1.4, gas_constant: 287.05, viscosity: 0.1, prandtl: 0.72}  # paper: viscosity 0.1 Pa s

@@ -1,4 +1,4 @@
-# The toy study of README "How to add a scene": the spring chain (rombench.fom.scenes.spring_chain,
+# The toy study of docs/extending.md: the spring chain (rombench.fom.scenes.spring_chain,
 # closed-form FOM) alone, through every [GROM] method rule of the workflow (about a minute):
 #   snakemake --configfile config/toy.yaml --cores 2
 # The networks are small and trained fast (the problem is linear). tests/test_spring_chain.py

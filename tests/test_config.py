@@ -323,3 +323,20 @@ def test_immersed_wall_unknown_key_and_bad_value():
     raises_at(config, "scenes.immersed_wall.grid.nx")
     config = {"study": "t", "scenes": {"immersed_wall": {"solid": {"fractured": True}}}}
     raises_at(config, "scenes.immersed_wall.solid", "fractured")
+
+
+@pytest.mark.parametrize("method", ["podrbf", "nirom"])
+def test_a_method_without_rules_is_refused_by_name(method):
+    """torn_spheroid lists only the methods the workflow has rules for there."""
+    config = minimal()
+    scene(config)["methods"] = ["pod", "grom", method]
+    raises_at(config, f"{SCENE}.methods[2]:", repr(method))
+
+
+def test_table2_sizes_must_lie_within_the_computed_basis():
+    config = minimal()
+    scene(config)["grom"] = {"max_basis": 12}
+    scene(config)["table2"] = {"grom_basis_sizes": [1, 20]}
+    raises_at(config, f"{SCENE}.table2.grom_basis_sizes: 20 exceeds grom.max_basis = 12")
+    scene(config)["table2"] = {"podml_basis_sizes": [200]}
+    raises_at(config, f"{SCENE}.table2.podml_basis_sizes: 200 exceeds ml.podml_max_basis")

@@ -31,7 +31,7 @@ def riemann_1d(grid: eu.Grid, gas: eu.Gas, left: State, right: State, axis: str)
 
 
 def test_exact_riemann_solver_matches_published_star_states():
-    # Sod (Toro Table 4.2: p* = 0.30313, u* = 0.92745) and the blast of STUDY.md
+    # Sod (Toro Table 4.2: p* = 0.30313, u* = 0.92745) and the blast of docs/study.md
     p, u = star_state(State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1))
     assert p == pytest.approx(0.30313, abs=1e-5) and u == pytest.approx(0.92745, abs=1e-5)
     hot = State(1e9 / (R_AIR * 1000.0), 0.0, 1e9)

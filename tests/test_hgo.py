@@ -12,7 +12,7 @@ from rombench.fom.solid.hgo import (
     stress_and_tangent,
 )
 
-MAT = HGOParameters()  # STUDY.md constants: C10 0.006, k1 15, k2 15, D 0.05, kappa 0.25
+MAT = HGOParameters()  # docs/study.md constants: C10 0.006, k1 15, k2 15, D 0.05, kappa 0.25
 
 
 def fibres(beta_deg: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""The toy scene of README "How to add a scene": a linear spring chain with a closed-form
+"""The toy scene of docs/extending.md: a linear spring chain with a closed-form
 solution, run through the study's own POD, G-ROM, ML and POD-ML stages."""
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from rombench.stages.grom import grom_stage, ml_fold_stage, pod_stage, podml_fol
 from rombench.stages.spring_chain import snapshots_stage
 
 ROOT = Path(__file__).resolve().parents[1]
-TOY = (ROOT / "config/toy.yaml").read_text()  # the toy study (README "How to add a scene")
+TOY = (ROOT / "config/toy.yaml").read_text()  # the toy study (docs/extending.md)
 
 
 @pytest.fixture(scope="module")

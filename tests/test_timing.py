@@ -1,6 +1,6 @@
 """Tests of rombench.util.timing: the harness measures, returns and restores what it says.
 
-No assertions about speed (DESIGN.md: performance is measured by benchmarks).
+No assertions about speed (docs/design.md: performance is measured by benchmarks).
 """
 
 from __future__ import annotations

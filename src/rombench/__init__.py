@@ -1,7 +1,7 @@
 """rombench: a reproducible benchmark of reduced-order models against ML surrogates.
 
 The library lives here (no Snakemake imports); the workflow in ``workflow/`` calls it.
-See ``DESIGN.md`` for the layout and the file contracts between stages.
+See ``docs/design.md`` for the layout and the file contracts between stages.
 """
 
 __version__ = "0.1.0"

@@ -178,6 +178,20 @@ def _stability(a) -> None:
     stability_stage(a.family, cfg, inputs, a.out)
 
 
+def _headline(a) -> None:
+    from rombench import paths
+    from rombench.report.headline import write_headline
+
+    cfg = load_and_validate(a.config)
+    results = paths.study(cfg["study"], a.results_root)
+    md = write_headline(
+        paths.metrics_files(results, cfg),
+        paths.headline_table(results),
+        paths.headline_figure(results),
+    )
+    print(md, end="")
+
+
 # ----------------------------------------------------------------------------- the stages
 
 
@@ -312,6 +326,12 @@ STAGES = [
         "[NIROM]: POD energies and costs on a fluid scene",
         (FLUID_SCENE, "snapshots", ("out", {"help": "singular_values.h5; its .csv beside it"})),
         _nirom_pod,
+    ),
+    Stage(
+        "headline",
+        "the headline table and Pareto plot from the scenes' stored metrics.csv",
+        (("--results-root", {"default": "results", "help": "folder of the studies"}),),
+        _headline,
     ),
     Stage(
         "stability",

@@ -216,14 +216,14 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
                 f"got {loads[i]} after {loads[i - 1]}"
             )
             break
-    for section, key, limit_key in (
-        ("grom", "table_basis_sizes", "max_basis"),
-        ("ml", "podml_table_basis_sizes", "podml_max_basis"),
+    for key, section, limit_key in (
+        ("grom_basis_sizes", "grom", "max_basis"),
+        ("podml_basis_sizes", "ml", "podml_max_basis"),
     ):
-        sizes, limit = scene[section][key], scene[section][limit_key]
+        sizes, limit = scene["table2"][key], scene[section][limit_key]
         if sizes is not None and max(sizes) > limit:
             errors.append(
-                f"{where}.{section}.{key}: {max(sizes)} exceeds {section}.{limit_key} = {limit}"
+                f"{where}.table2.{key}: {max(sizes)} exceeds {section}.{limit_key} = {limit}"
             )
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:

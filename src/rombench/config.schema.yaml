@@ -341,7 +341,7 @@ $defs:
         default: 7
 
   joint_law:
-    description: FEMDEM joints (STUDY.md appendix, [NIROM] eq. 12); SI or non-dimensional.
+    description: FEMDEM joints (docs/study.md appendix, [NIROM] eq. 12); SI or non-dimensional.
     type: object
     additionalProperties: false
     default: {}
@@ -370,7 +370,7 @@ $defs:
   immersed_wall:
     description: >-
       [NIROM] case 1: a shock tube with a solid beam standing on its floor (non-dimensional;
-      STUDY.md scene immersed_wall).
+      docs/study.md scene immersed_wall).
     type: object
     additionalProperties: false
     properties:
@@ -614,10 +614,28 @@ $defs:
         type: integer
         minimum: 1
         default: 3
-      table_basis_sizes:
+
+  static_table2:
+    description: >-
+      The rows of [GROM] Table 2 (a report setting: changing it redraws the table and
+      reruns no model). Every trained network of ml.architectures has its row.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      grom_basis_sizes:
         description: >-
-          The G-ROM basis sizes of Table 2, each at most max_basis; null: the paper's
-          (1, 11, 100) that are at most max_basis, and max_basis.
+          The G-ROM basis sizes, each at most grom.max_basis; null: the paper's (1, 11,
+          100) that are at most grom.max_basis, and grom.max_basis.
+        type: [array, "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: null
+      podml_basis_sizes:
+        description: >-
+          The POD-ML basis sizes, each at most ml.podml_max_basis; null: the paper's 11 if
+          it is at most ml.podml_max_basis, else ml.podml_max_basis.
         type: [array, "null"]
         minItems: 1
         uniqueItems: true
@@ -654,15 +672,6 @@ $defs:
         type: integer
         minimum: 1
         default: 100
-      podml_table_basis_sizes:
-        description: >-
-          The POD-ML basis sizes of Table 2, each at most podml_max_basis; null: the paper's
-          11 if it is at most podml_max_basis, else podml_max_basis.
-        type: [array, "null"]
-        minItems: 1
-        uniqueItems: true
-        items: {type: integer, minimum: 1}
-        default: null
       timing_repeats:
         description: Repeats of the timed online prediction (the median is kept).
         type: integer
@@ -689,7 +698,7 @@ $defs:
 
   spring_chain:
     description: >-
-      The toy static scene of README "How to add a scene" (rombench.fom.scenes.spring_chain):
+      The toy static scene of docs/extending.md (rombench.fom.scenes.spring_chain):
       n springs in series, node 0 held, a force at the last node; spring j has stiffness
       k0 (1 + a s_j + b s_j^2) at its midpoint s_j, (a, b) a parameter set. Closed form:
       u_i = P sum_{j <= i} 1 / k_j.
@@ -744,10 +753,13 @@ $defs:
       ml:
         $ref: "#/$defs/static_ml"
         default: {}
+      table2:
+        $ref: "#/$defs/static_table2"
+        default: {}
 
   torn_spheroid:
     description: >-
-      Inflation of a torn hollow prolate spheroid, HGO material ([GROM], STUDY.md scene
+      Inflation of a torn hollow prolate spheroid, HGO material ([GROM], docs/study.md scene
       torn_spheroid).
     type: object
     additionalProperties: false
@@ -814,7 +826,7 @@ $defs:
             default: 4
 
       material:
-        description: Compressible HGO, Abaqus form (STUDY.md); MPa, MPa^-1.
+        description: Compressible HGO, Abaqus form (docs/study.md); MPa, MPa^-1.
         type: object
         additionalProperties: false
         default: {}
@@ -881,7 +893,7 @@ $defs:
         default: {}
         properties:
           rtol:
-            description: Residual norm relative to the first iterate's.
+            description: "Residual norm relative to the external load norm, ||R_free|| / ||f_ext,free||."
             $ref: "#/$defs/positive_number"
             default: 1.0e-10
           max_iterations:
@@ -925,6 +937,9 @@ $defs:
       ml:
         $ref: "#/$defs/static_ml"
         default: {}
+      table2:
+        $ref: "#/$defs/static_table2"
+        default: {}
       nodal_error:
         description: >-
           Paper Fig. 9 - nodal error of G-ROM, ML and POD-ML on the deformed surface, for the
@@ -958,7 +973,7 @@ $defs:
   blasting:
     description: >-
       [NIROM] case 2: a borehole of explosive gas in a rock block that fractures (SI units;
-      STUDY.md scene blasting). One FOM run per explosive pressure in `runs`.
+      docs/study.md scene blasting). One FOM run per explosive pressure in `runs`.
     type: object
     additionalProperties: false
     properties:

@@ -34,6 +34,20 @@ def metrics(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/metrics.csv"
 
 
+#: The methods that write metrics.csv rows.
+METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom")
+
+
+def metrics_files(results: str, config: dict) -> list[str]:
+    """The metrics.csv of every scene of ``config`` that runs a method, in the config's
+    order: the headline's inputs."""
+    return [
+        metrics(results, name)
+        for name, scene_cfg in config["scenes"].items()
+        if set(scene_cfg["methods"]) & set(METHODS_WITH_METRICS)
+    ]
+
+
 def summary_part(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/summary_part.md"
 
@@ -41,6 +55,16 @@ def summary_part(results: str, scene_name: str) -> str:
 def summary(results: str) -> str:
     """The study's summary.md: the scenes' parts in the config's order."""
     return f"{results}/summary.md"
+
+
+def headline_table(results: str) -> str:
+    """The study's headline table (CSV; its Markdown twin beside it), in the README."""
+    return f"{results}/tables/headline.csv"
+
+
+def headline_figure(results: str) -> str:
+    """The study's Pareto plot of every method (PNG; its PDF twin beside it)."""
+    return f"{results}/figures/headline_pareto.png"
 
 
 def stage_times(results: str) -> str:

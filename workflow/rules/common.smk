@@ -57,7 +57,13 @@ def all_outputs():
             out += [paths.summary_part(RESULTS, scene), paths.summary(RESULTS)]
     if config["stability"]["enabled"]:
         out.append(f"{RESULTS}/stability/table.csv")
+    if headline_metrics():
+        out += [paths.headline_table(RESULTS), paths.headline_figure(RESULTS)]
     return out
+
+
+def headline_metrics():
+    return paths.metrics_files(RESULTS, config)
 
 
 def summary_parts():

@@ -1,5 +1,5 @@
 # The [GROM] methods on every static scene of the config ({scene}: torn_spheroid, or a
-# scene added as README "How to add a scene" says): POD -> G-ROM; ML and POD-ML with k-fold
+# scene added as docs/extending.md says): POD -> G-ROM; ML and POD-ML with k-fold
 # cross validation (one job per architecture and fold); gather; figures and tables.
 
 

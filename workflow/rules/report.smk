@@ -4,6 +4,10 @@
 figure_job("summary", "summary", input={"parts": summary_parts()},
            output={"summary": paths.summary(RESULTS)}, params={"study": STUDY},
            report_files={"summary": ("summary.rst", "Summary", "study")})
+figure_job("headline", "headline", input={"metrics": headline_metrics()},
+           output={"table": paths.headline_table(RESULTS), "png": paths.headline_figure(RESULTS)},
+           report_files={"png": ("headline.rst", "Summary", "study")},
+           when=bool(headline_metrics()))
 figure_job("stage_times", "stage_times", input={},  # reads the benchmark files only
            output={"table": paths.stage_times(RESULTS)},
            params={"benchmarks": f"{RESULTS}/benchmarks"},

@@ -1,4 +1,4 @@
-# The toy static scene of README "How to add a scene": its FOM rule. The [GROM] methods
+# The toy static scene of docs/extending.md: its FOM rule. The [GROM] methods
 # (grom.smk) run on it unchanged.
 
 

@@ -4,7 +4,7 @@ The writer is atomic and checks every array and shape before it touches the disk
 reader applies the same checks and, given one, the expected config hash. Any problem is a
 :class:`rombench.errors.SnapshotError` naming the file, the dataset and the reason.
 
-``snapshots.h5`` layout (DESIGN.md, section "snapshots.h5")::
+``snapshots.h5`` layout (docs/design.md, section "snapshots.h5")::
 
     /fields/{name}   float64 (n_snapshots, n_values), attrs["components"]; node-major vectors
     /params          float64 (n_snapshots, n_params), attrs["names"]

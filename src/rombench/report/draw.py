@@ -70,6 +70,13 @@ def summary(inputs: dict, outputs: dict, params: dict) -> None:
     atomic_write_text(outputs["summary"], text)
 
 
+def headline(inputs: dict, outputs: dict, params: dict) -> None:
+    """The headline table and Pareto plot of every method from the scenes' metrics.csv."""
+    from rombench.report.headline import write_headline
+
+    write_headline(list(inputs["metrics"]), outputs["table"], outputs["png"])
+
+
 def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     """How long every job took: one row per benchmark file (Snakemake's ``benchmark:``
     directive) under ``params["benchmarks"]``, wall and CPU seconds and peak memory."""
@@ -131,6 +138,7 @@ DRAW = {
         nodal_error,
         stability,
         summary,
+        headline,
         stage_times,
     )
 }

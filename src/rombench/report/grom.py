@@ -1,7 +1,7 @@
 """Figures and tables of the [GROM] methods on a static scene, with the paper's numbers
 beside them on torn_spheroid (the paper's scene; :data:`PAPER`).
 
-Reads only tidy metrics, per-snapshot errors and the POD basis (DESIGN.md: plots read
+Reads only tidy metrics, per-snapshot errors and the POD basis (docs/design.md: plots read
 only tidy metrics and stored fields). Figure and table numbers are the paper's.
 """
 
@@ -14,6 +14,8 @@ import pandas as pd
 from matplotlib.colors import Normalize
 
 from rombench import io
+from rombench.config import config_hash
+from rombench.errors import ResultFileError
 from rombench.report import paper
 from rombench.report.plots import plt, save_figure
 from rombench.report.tables import write_table
@@ -57,9 +59,9 @@ PAPER_GROM_SIZES, PAPER_PODML_SIZES = (1, 11, 100), (11,)
 
 def table2_configurations(scene_cfg: dict) -> tuple[list[int], list[tuple[int, int]], list[int]]:
     """The rows of Table 2 the config asks for: G-ROM basis sizes
-    (``grom.table_basis_sizes``), every network of ``ml.architectures``, and POD-ML basis
-    sizes (``ml.podml_table_basis_sizes``); a null list takes the paper's sizes that fit
-    below the configured maximum, and that maximum."""
+    (``table2.grom_basis_sizes``), every network of ``ml.architectures``, and POD-ML basis
+    sizes (``table2.podml_basis_sizes``); a null list takes the paper's sizes that fit
+    below the configured maximum (and, for the G-ROM, that maximum)."""
 
     def sizes(configured, paper, limit, with_limit):
         if configured is not None:
@@ -67,11 +69,11 @@ def table2_configurations(scene_cfg: dict) -> tuple[list[int], list[tuple[int, i
         fit = [l for l in paper if l <= limit]
         return sorted(set(fit) | {limit}) if with_limit or not fit else fit
 
-    g, ml = scene_cfg["grom"], scene_cfg["ml"]
+    g, ml, t2 = scene_cfg["grom"], scene_cfg["ml"], scene_cfg["table2"]
     return (
-        sizes(g["table_basis_sizes"], PAPER_GROM_SIZES, g["max_basis"], True),
+        sizes(t2["grom_basis_sizes"], PAPER_GROM_SIZES, g["max_basis"], True),
         [(int(w), int(d)) for w, d in ml["architectures"]],
-        sizes(ml["podml_table_basis_sizes"], PAPER_PODML_SIZES, ml["podml_max_basis"], False),
+        sizes(t2["podml_basis_sizes"], PAPER_PODML_SIZES, ml["podml_max_basis"], False),
     )
 
 
@@ -314,9 +316,17 @@ def mesh_convergence(
     scene_cfg: dict, run_files: list[str | Path], out_csv: str | Path, figure: str | Path | None
 ):
     """Table (and figure) of [GROM] Fig. 2: |E_h - E_finest| / E_finest per mesh size."""
+    from rombench.fom.scenes.torn_spheroid import mesh_convergence_config
+
+    expected = config_hash(mesh_convergence_config(scene_cfg))
     rows = []
     for f in run_files:
-        arrays, _ = io.read_arrays_h5(f)
+        arrays, attrs = io.read_arrays_h5(f)
+        if attrs.get("config_hash") != expected:
+            raise ResultFileError(
+                f"{f}: written for another config (config_hash "
+                f"{attrs.get('config_hash')}, this config {expected}); rerun it"
+            )
         rows.append({k: np.asarray(v).item() for k, v in arrays.items()})
     df = pd.DataFrame(rows).sort_values("h_mm", ascending=False)
     finest = df.loc[df["h_mm"].idxmin(), "energy"]
@@ -326,6 +336,7 @@ def mesh_convergence(
     ]
     mc = scene_cfg["mesh_convergence"]
     df["parameter_set"], df["pressure_kpa"] = mc["parameter_set"], mc["pressure_kpa"]
+    df["config_hash"] = expected
     for c in ("n_cells", "n_nodes", "n_dofs", "n_free_dofs", "newton_iterations"):
         df[c] = df[c].astype(int)
     if not np.all(np.isfinite(df["energy"])):

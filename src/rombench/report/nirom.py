@@ -1,6 +1,6 @@
 """Figures, tables and the summary part of the [NIROM] study on one fluid scene.
 
-Paper references (STUDY.md, from the scan): Table 1 (case 1, 30 modes, relative initial
+Paper references (docs/study.md, from the scan): Table 1 (case 1, 30 modes, relative initial
 error in %, mean subtracted / not), Table 2 (online CPU s per time level), Tables 3 and 4
 (offline POD s against modes and against snapshots).
 """
@@ -15,6 +15,7 @@ import pandas as pd
 from rombench import io
 from rombench.report.fluid import grid_extent, write_paraview_series
 from rombench.report.paper import NIROM_FIGURES as PAPER_FIGURES
+from rombench.report.paper import NIROM_ROLLOUT_CLAIMS
 from rombench.report.paper import NIROM_TABLE1 as PAPER_TABLE1
 from rombench.report.paper import NIROM_TABLE2 as PAPER_TABLE2
 from rombench.report.paper import NIROM_TABLE3 as PAPER_TABLE3
@@ -133,11 +134,22 @@ def rmse_correlation_figure(cases: dict, scene: str, path) -> None:
     a.set_ylabel("pressure RMSE")
     b.set_xlabel("t")
     b.set_ylabel("pressure correlation")
-    if scene == "immersed_wall":
-        a.axhline(2.0, color="k", ls=":", lw=0.8, label="paper case 1b: RMSE < 2 (12 modes)")
-        b.axhline(0.9955, color="k", ls=":", lw=0.8, label="paper case 1b: > 0.9955")
-    else:
-        b.axhline(0.935, color="k", ls=":", lw=0.8, label="paper case 2b: > 0.935")
+    claims = NIROM_ROLLOUT_CLAIMS[scene]
+    if "rmse_below" in claims:
+        a.axhline(
+            claims["rmse_below"],
+            color="k",
+            ls=":",
+            lw=0.8,
+            label=f"paper case {claims['case']}: RMSE < {claims['rmse_below']:g} (12 modes)",
+        )
+    b.axhline(
+        claims["correlation_above"],
+        color="k",
+        ls=":",
+        lw=0.8,
+        label=f"paper case {claims['case']}: > {claims['correlation_above']:g}",
+    )
     for ax in (a, b):
         ax.grid(alpha=0.3)
     b.legend(fontsize=7)

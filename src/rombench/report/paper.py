@@ -54,5 +54,11 @@ NIROM_TABLE4 = {
     "immersed_wall": {50: 1.25, 100: 4.41, 200: 17.93},
     "blasting": {50: 9.39, 100: 38.40, 200: 150.65},
 }
-#: The [NIROM] figures each fluid scene regenerates.
-NIROM_FIGURES = {"immersed_wall": "Figs. 3-7", "blasting": "Figs. 8-24"}
+#: [NIROM] Figs. 12 (case 1b: pressure RMSE below 2 with 12 modes, correlation above 0.9955)
+#: and 24 (case 2b: correlation above 0.935), as the text states them.
+NIROM_ROLLOUT_CLAIMS = {
+    "immersed_wall": {"case": "1b", "rmse_below": 2.0, "correlation_above": 0.9955},
+    "blasting": {"case": "2b", "correlation_above": 0.935},
+}
+#: The [NIROM] figures of each fluid scene (cases 1a-1b: Figs. 3-12; cases 2a-2c: 13-26).
+NIROM_FIGURES = {"immersed_wall": "Figs. 3-12", "blasting": "Figs. 13-26"}

@@ -5,7 +5,7 @@ basis ``Psi_l`` of the displacement snapshots, eq. (8) of [GROM]::
 
     Psi_l^T K_i Psi_l zeta_i = Psi_l^T f_i,      u_i ~ Psi_l zeta_i      (eq. 6)
 
-Two loads (STUDY.md): ``consistent`` uses ``f_i := K_i u_i``, the load for which the
+Two loads (docs/study.md): ``consistent`` uses ``f_i := K_i u_i``, the load for which the
 paper's eq. (1) ``K_i u_i = f_i`` holds, so eq. (8) is the Galerkin projection of a
 linear system that ``u_i`` solves exactly; ``external`` uses the assembled pressure and end-cap
 load, for which eq. (1) does not hold for a nonlinear problem (``K(u) u != f_ext``).

@@ -1,6 +1,6 @@
 """Pipeline stages of the fluid-solid scenes ([NIROM]): FOM runs to snapshots, figures.
 
-Snapshot layout (DESIGN.md): fields on the fluid grid's cell centres (row-major, ``x``
+Snapshot layout (docs/design.md): fields on the fluid grid's cell centres (row-major, ``x``
 fastest), ``velocity`` node-major ``(u0, v0, u1, v1, ...)``; ``/time``; the solid's
 exploded node positions and broken joints per snapshot under ``/extra``.
 """

@@ -1,7 +1,7 @@
 """Stages of the [GROM] study on a static scene: POD, linearized G-ROM, ML and POD-ML.
 
 A static scene (``torn_spheroid``, the paper's; ``spring_chain``, the worked example of
-README "How to add a scene") is a FOM module in :data:`rombench.fom.STATIC_SCENES`; the
+docs/extending.md) is a FOM module in :data:`rombench.fom.STATIC_SCENES`; the
 stages find it from the ``scene`` stored in the snapshot file.
 
 Each function reads earlier stages' files and writes its own (atomically, finite-checked).

@@ -216,7 +216,7 @@ def case_stage(scene_cfg: dict, snapshots_path: str | Path, case: str, out: str 
 
     Writes ``out`` (HDF5: per basis size the pressure RMSE and correlation per level, the
     FOM and NIROM pressure and speed at the figure times, the probe's speed series) and the
-    metrics rows beside it (``.csv``, DESIGN.md's long format).
+    metrics rows beside it (``.csv``, docs/design.md's long format).
     """
     s = scene_cfg["nirom"]
     spec = s["cases"][case]

@@ -81,7 +81,7 @@ def _reaction_resultant(problem: ts.TornSpheroid, u: np.ndarray, p: float) -> np
 def fom_torn_spheroid_gather(
     scene_cfg: dict, run_files: dict[str, str | Path], out: str | Path
 ) -> Path:
-    """Gather the per-parameter-set runs into ``snapshots.h5`` (DESIGN.md schema)."""
+    """Gather the per-parameter-set runs into ``snapshots.h5`` (docs/design.md schema)."""
     names = list(scene_cfg["parameter_sets"])
     if sorted(run_files) != sorted(names):
         raise ValueError(f"gather: runs {sorted(run_files)} do not match parameter sets {names}")
@@ -159,5 +159,5 @@ def mesh_convergence_run(scene_cfg: dict, h: float, out: str | Path) -> Path:
             "max_displacement_mm": np.array(np.abs(u.reshape(-1, 3)).max()),
             "cpu_s": np.array(sw.cpu_s),
         },
-        {"config_hash": config_hash(scene_cfg)},
+        {"config_hash": config_hash(ts.mesh_convergence_config(scene_cfg))},
     )

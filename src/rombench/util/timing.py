@@ -1,4 +1,4 @@
-"""The one timing harness of rombench (DESIGN.md, section "Timing").
+"""The one timing harness of rombench (docs/design.md, section "Timing").
 
 Every method, and the FOM, is timed the same way: process CPU time
 (:func:`time.process_time`, summed over all threads of the process) and wall time

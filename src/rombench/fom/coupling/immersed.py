@@ -8,7 +8,7 @@ coverage whenever the solid has moved by a fraction of a sample spacing or a joi
   against the (exploded, possibly cracked) triangles; a point on an opened crack is gas;
 - solid velocity ``u_s``, the mean over a cell's covered samples of the triangles'
   linearly interpolated nodal velocities;
-- a Brinkman momentum source ([NIROM] eqs. 6, 7 and 11 are of this kind; STUDY.md
+- a Brinkman momentum source ([NIROM] eqs. 6, 7 and 11 are of this kind; docs/study.md
   appendix) ``s = b rho (u_s - u) / eta``, integrated exactly over a step for the pair of
   the cell's gas and the solid in it (:func:`brinkman`; stable for any relaxation time
   ``eta`` and any ratio of gas to solid mass). The momentum given to the gas,

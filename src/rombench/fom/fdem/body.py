@@ -14,7 +14,7 @@ surfaces (with a frictionless contact penalty against interpenetration).
   nodal forces are ``-K u`` with K the linear-elastic stiffness (checked against
   scikit-fem's in the tests). Lumped mass ``rho A / 3`` per node.
 - Joints: opening ``o`` and sliding ``s`` of the two edge copies at the edge's end points,
-  normal stress (STUDY.md appendix; Munjiza, "The combined finite-discrete element
+  normal stress (docs/study.md appendix; Munjiza, "The combined finite-discrete element
   method", 2004, ch. 7) ``sigma = 2 o f_t / o_p`` for ``o < 0`` (contact penalty),
   ``(2 o/o_p - (o/o_p)^2) z f_t`` for ``o <= o_p``, ``z f_t`` beyond, with
   ``o_p = 2 h f_t / p``; shear the same with ``s``, ``s_p = 2 h f_s / p`` and the

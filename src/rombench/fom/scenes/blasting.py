@@ -2,7 +2,7 @@
 
 A ``2 w x 2 w`` rock block (FEMDEM, joints breakable, outer edge held by default) is
 centred in a gas box with open boundaries; its central borehole of radius ``r`` holds gas at the explosive pressure
-and 1000 K, everything else is ambient air at rest (STUDY.md). SI units.
+and 1000 K, everything else is ambient air at rest (docs/study.md). SI units.
 """
 
 from __future__ import annotations

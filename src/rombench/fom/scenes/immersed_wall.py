@@ -2,7 +2,7 @@
 
 Non-dimensional box ``[0, W] x [0, H]``; gas at ``(rho, p)_high`` left of ``interface_x``
 and ``(rho, p)_low`` elsewhere, at rest; slip walls left, bottom and top, open right
-(STUDY.md). The beam ``[x_c - w/2, x_c + w/2] x [0, h]`` is a FEMDEM solid clamped at its
+(docs/study.md). The beam ``[x_c - w/2, x_c + w/2] x [0, h]`` is a FEMDEM solid clamped at its
 foot, coupled to the gas by :mod:`rombench.fom.coupling.immersed`.
 """
 

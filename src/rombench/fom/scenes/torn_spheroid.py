@@ -2,7 +2,7 @@
 
 Full-order model of [GROM] sec. 2.1 (their FOM: Abaqus, C3D20, HGO), built here on our own
 mesh (``spheroid_mesh``), compressible HGO material (``hgo``) and total-Lagrangian kernels
-(``solid``). Boundary conditions (STUDY.md):
+(``solid``). Boundary conditions (docs/study.md):
 
 - proximal end (z = -0.8 a): all displacement components fixed;
 - distal end (z = +0.8 a): hoop and radial components fixed (u_x = u_y = 0), axial free,
@@ -50,6 +50,12 @@ PARAM_NAMES = ["beta_d", "beta_m", "beta_p", "pressure_kpa"]
 def fom_config(cfg: dict) -> dict:
     """The FOM-relevant subset of a (validated) ``scenes.torn_spheroid`` config."""
     return {k: cfg[k] for k in FOM_KEYS}
+
+
+def mesh_convergence_config(cfg: dict) -> dict:
+    """What a mesh-convergence run ([GROM] Fig. 2) depends on: the FOM config and its own
+    section (hashed into every run, checked when the runs are gathered)."""
+    return {**fom_config(cfg), "mesh_convergence": cfg["mesh_convergence"]}
 
 
 def geometry_from_config(cfg: dict) -> SpheroidGeometry:

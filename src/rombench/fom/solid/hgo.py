@@ -1,6 +1,6 @@
 """Compressible Holzapfel-Gasser-Ogden (HGO) material in the Abaqus form.
 
-Strain energy (STUDY.md, scene ``torn_spheroid``; [GROM] sec. 2.1)::
+Strain energy (docs/study.md, scene ``torn_spheroid``; [GROM] sec. 2.1)::
 
     W = C10 (I1b - 3) + (1/D) ((J^2 - 1)/2 - ln J)
         + k1/(2 k2) sum_a [exp(k2 <E_a>^2) - 1],
@@ -51,7 +51,7 @@ MAX_EXPONENT = 700.0
 
 @dataclass(frozen=True)
 class HGOParameters:
-    """Material constants, units mm / N / MPa (STUDY.md values are the defaults)."""
+    """Material constants, units mm / N / MPa (docs/study.md values are the defaults)."""
 
     C10: float = 0.006
     k1: float = 15.0

@@ -1,0 +1,161 @@
+"""The study's headline: one table and one Pareto plot across every method of every scene,
+from the scenes' metrics.csv files alone (the README shows both; a test checks the README's
+table is this module's output for results/paper).
+
+Each row is the lowest error a method reached on a scene, with what it cost and, plainly,
+whether the model saw the answer: *reconstructs* (the G-ROM forms its load from the FOM's
+own solution and tangent; a NIROM case trained on the run it rolls out) or *predicts* (an
+ML or POD-ML fold model on the snapshots it did not see; NIROM case 2c on an unseen
+explosive pressure).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.io.tables import read_metrics
+from rombench.report.plots import plt, save_figure
+from rombench.report.tables import markdown
+
+#: The error measure of each method's headline row: the median over snapshots of the
+#: relative L2 error on the static scene (comparable across splits of different size, which
+#: E_total = sqrt(sum e_i) is not), E_total of the pressure over a run's levels for the NIROM.
+MEASURE = {
+    "grom": "rel_l2_median",
+    "ml": "rel_l2_median",
+    "podml": "rel_l2_median",
+    "nirom": "E_total_pressure",
+}
+LABEL = {"grom": "G-ROM", "ml": "ML", "podml": "POD-ML", "nirom": "NIROM"}
+
+
+def _task(method: str, split: str) -> str:
+    if method == "grom":
+        return "reconstructs (load from the FOM solution)"
+    if split == "heldout":
+        return "predicts (unseen snapshots)" if method != "nirom" else "predicts (unseen run)"
+    return "reconstructs (trained on the run)"
+
+
+def _configuration(r) -> str:
+    if r.method == "ml":
+        return f"{int(r.width)}x{int(r.depth)}"
+    case = f"case {r.variant}, " if r.method == "nirom" else ""
+    load = f", {r.variant} load" if r.method == "grom" else ""
+    return f"{case}l={int(r.basis_size)}{load}"
+
+
+def _models(m: pd.DataFrame) -> pd.DataFrame:
+    """One row per model (fold models averaged) of the headline measure: G-ROM with the
+    consistent load, ML and POD-ML on their held-out folds, NIROM cases as they ran."""
+    m = m[m.error_kind == m.method.map(MEASURE)]
+    m = m[~((m.method == "grom") & (m.variant != "consistent"))]
+    m = m[~(m.method.isin(["ml", "podml"]) & (m.split != "heldout"))]
+    keys = [
+        "scene",
+        "method",
+        "variant",
+        "basis_size",
+        "width",
+        "depth",
+        "split",
+        "error_kind",
+        "online_kind",
+    ]
+    return (
+        m.assign(variant=m.variant.fillna(""))
+        .groupby(keys, as_index=False, sort=False)
+        .agg(
+            error=("error", "mean"),
+            online_s=("online_s", "mean"),
+            offline_s=("offline_s", "mean"),
+            threads=("threads", "max"),
+        )
+    )
+
+
+def headline_table(metrics: list[pd.DataFrame]) -> pd.DataFrame:
+    """The lowest-error model of every method on every scene (of every NIROM case)."""
+    models = _models(pd.concat(metrics, ignore_index=True))
+    models["case"] = models.variant.where(models.method == "nirom", "")  # a row per case
+    rows = []
+    for _, g in models.groupby(["scene", "method", "case"], sort=False):
+        r = g.loc[g.error.idxmin()]
+        rows.append(
+            {
+                "scene": r.scene,
+                "method": LABEL[r.method],
+                "configuration": _configuration(r),
+                "task": _task(r.method, r.split),
+                "error_measure": r.error_kind,
+                "error": float(r.error),
+                "online_cpu_s": float(r.online_s),
+                "online_per": r.online_kind,
+                "offline_cpu_s": float(r.offline_s),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
+    """Error against online CPU time of every model: open markers reconstruct, filled ones
+    predict; the static scene left, the fluid scenes right."""
+    models = _models(pd.concat(metrics, ignore_index=True))
+    static = models[models.method != "nirom"]
+    fluid = models[models.method == "nirom"]
+    panels = [
+        (static, "static scenes: median relative L2 error per snapshot"),
+        (fluid, "fluid scenes: E_total of the pressure over the run"),
+    ]
+    panels = [(d, t) for d, t in panels if len(d)]
+    fig, axes = plt.subplots(
+        1, len(panels), figsize=(6.2 * len(panels), 4.4), layout="constrained", squeeze=False
+    )
+    for ax, (data, title) in zip(axes[0], panels, strict=True):
+        for (scene, method, variant), g in data.groupby(["scene", "method", "variant"]):
+            g = g.sort_values("online_s")
+            predicts = bool((g.split == "heldout").all()) and method != "grom"
+            case = f" {variant}" if method == "nirom" else ""
+            task = "predicts" if predicts else "reconstructs"
+            label = f"{scene}: {LABEL[method]}{case} ({task})"
+            style = "-" if method in ("grom", "podml", "nirom") else "none"
+            ax.loglog(
+                g.online_s,
+                g.error,
+                marker="o",
+                ls=style,
+                ms=5,
+                label=label,
+                mfc=None if predicts else "none",
+            )
+        ax.set_xlabel("online CPU time (s, one thread; per snapshot or per time level)")
+        ax.set_ylabel("error")
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle(
+        "rombench: error against online cost (filled: predicts unseen inputs; "
+        "open: reconstructs what the model saw)",
+        fontsize=10,
+    )
+    save_figure(fig, path)
+
+
+def write_headline(
+    metrics_files: list[str | Path], table_csv: str | Path, figure: str | Path
+) -> str:
+    """The headline table (CSV and its Markdown twin) and the Pareto figure from the scenes'
+    metrics.csv files; returns the Markdown."""
+    metrics = [read_metrics(f) for f in metrics_files]
+    table = headline_table(metrics)
+    if not np.all(np.isfinite(table[["error", "online_cpu_s", "offline_cpu_s"]].to_numpy())):
+        raise ValueError(f"{metrics_files}: a headline row has a non-finite error or time")
+    md = markdown(table)
+    io.atomic_write_text(table_csv, table.to_csv(index=False))
+    io.atomic_write_text(Path(table_csv).with_suffix(".md"), md)
+    pareto_figure(metrics, figure)
+    return md

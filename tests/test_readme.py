@@ -1,0 +1,60 @@
+"""The README is the front door: its quick-start lines and its headline table are true."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+from rombench import paths
+from rombench.config import load_and_validate
+from rombench.io.tables import read_metrics
+from rombench.report.headline import headline_table
+from rombench.report.tables import markdown
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def generated_headline() -> str:
+    """The headline table of the committed paper-size results (results/paper), as
+    `python -m rombench headline config/config.yaml` writes it."""
+    cfg = load_and_validate(ROOT / "config" / "config.yaml")
+    results = str(ROOT / paths.study(cfg["study"]))
+    return markdown(headline_table([read_metrics(f) for f in paths.metrics_files(results, cfg)]))
+
+
+def test_the_readme_headline_table_is_the_generated_one():
+    block = re.search(r"<!-- headline:start -->\n(.*?)<!-- headline:end -->", README, re.DOTALL)
+    assert block, "README.md has no <!-- headline:start --> ... <!-- headline:end --> block"
+    assert block.group(1) == generated_headline()
+    assert (ROOT / "results/paper/tables/headline.md").read_text() == generated_headline()
+
+
+def test_the_readme_starts_with_the_install_and_test_lines():
+    head = README.split("\n## ", 1)[0]
+    assert "pip install -r environment.txt && snakemake --cores 2" in head
+    assert "pip install -r environment.txt && pytest" in head
+    assert "snakemake --configfile config/smoke.yaml --cores 2" in head
+
+
+def test_no_path_outside_the_repository():
+    """Users who clone the repository have only the repository: no tracked file cites a
+    folder beside it."""
+    files = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    outside = re.compile(r"\.\./shared|/work/shared")
+    this = Path(__file__).resolve().relative_to(ROOT).as_posix()  # it names the pattern
+    offenders = [
+        f
+        for f in files
+        if f != this
+        and (ROOT / f).is_file()
+        and outside.search((ROOT / f).read_text(encoding="utf-8", errors="ignore"))
+    ]
+    assert not offenders, offenders
