@@ -15,6 +15,9 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "rombench"
 
 #: layer -> the layers it must never import
 FORBIDDEN = {
+    "errors": ("util", "config", "paths", "io", "rom", "fom", "stages", "report", "cli"),
+    "paths": ("util", "config", "errors", "io", "rom", "fom", "stages", "report", "cli"),
+    "config": ("util", "paths", "io", "rom", "fom", "stages", "report", "cli"),
     "util": ("io", "rom", "fom", "stages", "report", "cli", "paths"),
     "io": ("rom", "fom", "stages", "report", "cli"),
     "rom": ("fom", "stages", "report", "cli"),
@@ -43,7 +46,8 @@ def imported(path: Path) -> set[str]:
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+        elif isinstance(node, ast.ImportFrom):
+            assert node.level == 0, f"{path}: a relative import (the test reads absolute ones)"
             out.add(node.module)
             out |= {f"{node.module}.{a.name}" for a in node.names}
     return {m for m in out if m.startswith("rombench.")}

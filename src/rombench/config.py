@@ -56,8 +56,8 @@ def load_config(path: str | Path) -> dict:
 def _load_schema(path: Path) -> dict:
     if not path.is_file():
         raise ConfigError(
-            f"config schema not found at {path}: rombench expects to run from its source "
-            "tree (pip install -e .), with workflow/schemas/ beside src/"
+            f"config schema not found at {path}: it is package data of rombench "
+            "(src/rombench/config.schema.yaml); reinstall the package"
         )
     with path.open(encoding="utf-8") as fh:
         schema = yaml.safe_load(fh)
@@ -227,7 +227,8 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
             )
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
-        errors.append(f"{where}.methods: {', '.join(missing_pod)} need the POD basis; add 'pod'")
+        verb = "needs" if len(missing_pod) == 1 else "need"
+        errors.append(f"{where}.methods: {', '.join(missing_pod)} {verb} the POD basis; add 'pod'")
     return errors
 
 

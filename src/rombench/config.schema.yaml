@@ -181,7 +181,7 @@ $defs:
     enum: [wall, open, periodic]
 
   flow_scheme:
-    description: Finite-volume scheme (rombench.fom.gas.euler); ours, documented in the README.
+    description: Finite-volume scheme (rombench.fom.gas.euler); ours, documented in docs/study.md.
     type: object
     additionalProperties: false
     default: {}

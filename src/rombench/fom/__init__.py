@@ -27,6 +27,7 @@ class StaticProblem(Protocol):
     """One parameter set of a static scene, as the G-ROM sees it."""
 
     free: Any  # the unconstrained dofs (int array); K and f live on them
+    mesh: Any  # points, cells, cell_type (the snapshots' mesh; shared by the parameter sets)
 
     def tangent_and_load(self, u: Any, load: float) -> tuple[Any, Any]:
         """``(K_free, f_ext_free)`` at displacement ``u`` (all dofs) and ``load``: the

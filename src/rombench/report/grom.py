@@ -16,6 +16,7 @@ from matplotlib.colors import Normalize
 from rombench import io
 from rombench.config import config_hash
 from rombench.errors import ResultFileError
+from rombench.io.tables import read_metrics, write_metrics
 from rombench.report import paper
 from rombench.report.plots import plt, save_figure
 from rombench.report.tables import write_table
@@ -254,10 +255,8 @@ def fig8(
 def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
     snaps = io.read_snapshots(inputs["snapshots"])
     basis, _ = io.read_arrays_h5(inputs["basis"])
-    m = pd.concat([pd.read_csv(inputs["grom"]), pd.read_csv(inputs["ml"])], ignore_index=True)
-    if not np.all(np.isfinite(m["error"])):
-        raise ValueError("metrics contain a non-finite error")
-    io.atomic_write_text(outputs["metrics"], m.to_csv(index=False))
+    m = pd.concat([read_metrics(inputs["grom"]), read_metrics(inputs["ml"])], ignore_index=True)
+    write_metrics(outputs["metrics"], m)
     loads = scene_cfg["grom"]["loads"]
     grom_load = "consistent" if "consistent" in loads else loads[0]
     fom_cpu = float(np.sum(snaps.extra["fom_cpu_s_per_run"]))

@@ -52,6 +52,9 @@ def _configuration(r) -> str:
 def _models(m: pd.DataFrame) -> pd.DataFrame:
     """One row per model (fold models averaged) of the headline measure: G-ROM with the
     consistent load, ML and POD-ML on their held-out folds, NIROM cases as they ran."""
+    unknown = sorted(set(m.method) - set(MEASURE))
+    if unknown:
+        raise ValueError(f"headline: no error measure for the method(s) {unknown} (MEASURE)")
     m = m[m.error_kind == m.method.map(MEASURE)]
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
     m = m[~(m.method.isin(["ml", "podml"]) & (m.split != "heldout"))]

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
+from rombench.io.tables import read_metrics, write_metrics
 from rombench.report.fluid import grid_extent, write_paraview_series
 from rombench.report.paper import NIROM_FIGURES as PAPER_FIGURES
 from rombench.report.paper import NIROM_ROLLOUT_CLAIMS
@@ -183,8 +184,8 @@ def probe_figure(cases: dict, scene: str, probe, path) -> None:
 
 
 def metrics_rows(case_csvs: dict) -> pd.DataFrame:
-    frames = [pd.read_csv(p) for p in case_csvs.values() if Path(p).stat().st_size > 1]
-    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    """The cases' metrics.csv rows together (a case whose every fit failed has none)."""
+    return pd.concat([read_metrics(p) for p in case_csvs.values()], ignore_index=True)
 
 
 def table1(m: pd.DataFrame, scene: str) -> pd.DataFrame:
@@ -267,7 +268,7 @@ def report(scene_cfg: dict, scene: str, inputs: dict, outputs: dict) -> None:
     if probe is not None:
         probe_figure(cases, scene, probe, outputs["fig_probe"])
     m = metrics_rows({c: Path(inputs[f"case_{c}"]).with_suffix(".csv") for c in cases})
-    io.atomic_write_text(outputs["metrics"], m.to_csv(index=False))
+    write_metrics(outputs["metrics"], m)
     md1 = write_table(table1(m, scene), outputs["table1"])
     md2 = write_table(table2(cases, scene), outputs["table2"])
     t3, t4 = pod_cost_tables(pd.read_csv(Path(inputs["pod"]).with_suffix(".csv")), scene)

@@ -14,6 +14,7 @@ import numpy as np
 
 from rombench import io
 from rombench.config import config_hash
+from rombench.errors import ConfigError
 from rombench.fom.coupling import fluid_solid as fs
 from rombench.fom.scenes import blasting as bl
 from rombench.fom.scenes import immersed_wall as iw
@@ -53,7 +54,7 @@ def blasting_run_config(scene_cfg: dict, run: str) -> dict:
     """The FOM config of one blasting run: ``runs`` narrowed to it, so that adding or
     changing another run does not rerun this one."""
     if run not in scene_cfg["runs"]:
-        raise ValueError(f"blasting: unknown run {run!r}; runs are {sorted(scene_cfg['runs'])}")
+        raise ConfigError(f"blasting: unknown run {run!r}; runs are {sorted(scene_cfg['runs'])}")
     return {**fluid_fom_config(scene_cfg), "runs": {run: scene_cfg["runs"][run]}}
 
 
@@ -171,7 +172,7 @@ def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str 
     config's run (its stored hash)."""
     names = run_names(scene_cfg)
     if sorted(run_files) != sorted(names):
-        raise ValueError(
+        raise ConfigError(
             f"blasting gather: run files for {sorted(run_files)}, config has {sorted(names)}"
         )
     parts = [

@@ -20,6 +20,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.config import config_hash
+from rombench.errors import ConfigError, ResultFileError
 from rombench.fom import fom_module
 from rombench.io.tables import MetricRow, metric_rows, metrics_frame, write_metrics
 from rombench.rom import grom, metrics
@@ -387,7 +388,9 @@ def _fold_holding_out(files: list, snapshot: int) -> tuple[dict, int]:
         a, attrs = io.read_arrays_h5(f)
         if snapshot in a["heldout"]:
             return a, int(attrs["fold"])
-    raise ValueError(f"snapshot {snapshot} is in no held-out fold of {[str(f) for f in files]}")
+    raise ResultFileError(
+        f"snapshot {snapshot} is in no held-out fold of {[str(f) for f in files]}"
+    )
 
 
 def nodal_error_stage(
@@ -416,13 +419,13 @@ def nodal_error_stage(
     run0 = np.flatnonzero(snaps.run == 0)
     modes = io.read_arrays_h5(basis_path)[0]["modes"][:, :l]
     if len(vtu_paths) != len(ne["pressures_kpa"]):
-        raise ValueError(f"{len(vtu_paths)} VTU paths for {len(ne['pressures_kpa'])} pressures")
+        raise ConfigError(f"{len(vtu_paths)} VTU paths for {len(ne['pressures_kpa'])} pressures")
     fields = {m: [] for m in ("fom", "grom", "ml", "podml")}
     chosen = []
     for p in ne["pressures_kpa"]:
         hit = np.flatnonzero(np.isclose(snaps.params[run0, -1], p))
         if hit.size != 1:
-            raise ValueError(f"nodal_error.pressures_kpa: no snapshot of {first} at {p} kPa")
+            raise ConfigError(f"nodal_error.pressures_kpa: no snapshot of {first} at {p} kPa")
         k, i = int(hit[0]), int(run0[hit[0]])
         K, f_ext = problem.tangent_and_load(U[i], p)
         f = grom.load_vector("consistent", K, f_ext, U[i][problem.free])

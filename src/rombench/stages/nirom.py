@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
+from rombench.errors import ConfigError
 from rombench.fom.gas.euler import speed
 from rombench.io.tables import metric_rows, write_metrics
 from rombench.rom import nirom as nr
@@ -43,7 +44,7 @@ def _level_rows(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
     """Snapshot rows of ``run`` that are NIROM time levels (every ``stride``-th)."""
     names = scene_runs(scene_cfg)
     if run not in names:
-        raise ValueError(f"no run {run!r}; runs are {names}")
+        raise ConfigError(f"no run {run!r}; runs are {names}")
     return np.flatnonzero(snaps.run == names.index(run))[:: scene_cfg["nirom"]["stride"]]
 
 

@@ -11,6 +11,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.config import validate_config
+from rombench.errors import ConfigError
 from rombench.fom.scenes import blasting as bl
 from rombench.io.tables import VERDICT_COLUMNS
 from rombench.rom import ml as mlmod
@@ -204,7 +205,7 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
         return st.pressure_ratios(
             blasting_closed_box(s["fluid"]), s["fluid"]["ratios"], s["fluid"]["t_end"]
         )
-    raise ValueError(f"stability: unknown family {family!r} (one of {', '.join(FAMILIES)})")
+    raise ConfigError(f"stability: unknown family {family!r} (one of {', '.join(FAMILIES)})")
 
 
 def stability_stage(family: str, cfg: dict, inputs: dict, out_csv: str) -> None:

@@ -14,6 +14,7 @@ import numpy as np
 
 from rombench import io
 from rombench.config import config_hash
+from rombench.errors import ConfigError
 from rombench.fom.scenes import torn_spheroid as ts
 from rombench.util.timing import Stopwatch
 
@@ -84,7 +85,7 @@ def fom_torn_spheroid_gather(
     """Gather the per-parameter-set runs into ``snapshots.h5`` (docs/design.md schema)."""
     names = list(scene_cfg["parameter_sets"])
     if sorted(run_files) != sorted(names):
-        raise ValueError(f"gather: runs {sorted(run_files)} do not match parameter sets {names}")
+        raise ConfigError(f"gather: runs {sorted(run_files)} do not match parameter sets {names}")
     expected_hash = config_hash(ts.fom_config(scene_cfg))
     disp, params, run, extra = [], [], [], {k: [] for k in ("iterations", "substeps", "cpu_s")}
     hists, offsets = [], [0]

@@ -25,7 +25,7 @@ executor: slurm
 jobs: 100                     # jobs in the queue at once
 latency-wait: 60              # shared file systems lag: seconds to wait for an output file
 retries: 1                    # one resubmission of a failed job (node trouble, preemption;
-                              # a blasting run resumes from its checkpoint, see the README)
+                              # a blasting run resumes from its checkpoint, docs/design.md)
 rerun-incomplete: true
 
 # Rules not listed under set-resources (e.g. the target rule `all`, which runs no job).
@@ -83,6 +83,10 @@ set-resources:
     mem_mb: 2000
     cpus_per_task: 1
   report_torn_spheroid:       # threads (none) = 1; figures and tables
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  report_spring_chain:        # threads (none) = 1; figures and tables (config/toy.yaml)
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
@@ -151,6 +155,10 @@ set-resources:
     cpus_per_task: 1
   # --- study-wide products (workflow/rules/report.smk) ---
   summary:                    # threads (none) = 1; concatenates markdown
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
+  headline:                   # threads (none) = 1; a table and a figure from metrics.csv
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1

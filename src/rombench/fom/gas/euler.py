@@ -5,7 +5,7 @@ form): ``d_t U + d_x F(U) + d_y G(U) = d_x F_v + d_y G_v`` with ``U = (rho, rho 
 E)``, ideal gas ``p = (gamma - 1)(E - rho |u|^2 / 2)``, and the viscous fluxes of a
 Newtonian gas with Stokes' hypothesis and Fourier conduction (``k = mu c_p / Pr``).
 
-Discretisation (choices of rombench, documented in the README):
+Discretisation (choices of rombench, documented in docs/study.md):
 - primitive variables ``(rho, u, v, p)`` reconstructed piecewise linearly with a slope
   limiter (minmod, van Leer or monotonized central), two ghost layers;
 - HLLC fluxes (Toro, "Riemann Solvers and Numerical Methods for Fluid Dynamics", ch. 10.4)

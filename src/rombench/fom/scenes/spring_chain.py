@@ -19,6 +19,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from rombench.errors import ConfigError
+
 FOM_KEYS = ("n_springs", "stiffness", "parameter_sets", "loads")
 PARAM_NAMES = ["a", "b", "load"]
 
@@ -65,14 +67,14 @@ def fom_config(cfg: dict) -> dict:
 def build_from_config(cfg: dict, parameter_set: str, mesh: ChainMesh | None = None) -> SpringChain:
     n = int(cfg["n_springs"])
     if n < 1 or cfg["stiffness"] <= 0:
-        raise ValueError(
+        raise ConfigError(
             f"spring_chain: n_springs {n} and stiffness {cfg['stiffness']} must be > 0"
         )
     a, b = (float(v) for v in cfg["parameter_sets"][parameter_set])
     s = (np.arange(1, n + 1) - 0.5) / n
     k = cfg["stiffness"] * (1 + a * s + b * s**2)
     if np.any(k <= 0):
-        raise ValueError(
+        raise ConfigError(
             f"spring_chain: parameter set {parameter_set!r} gives a spring "
             f"stiffness <= 0 ({k.min():g})"
         )
