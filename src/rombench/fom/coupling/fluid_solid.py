@@ -7,6 +7,7 @@ with :class:`rombench.fom.coupling.immersed.Coupling` as its source) and records
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import logging
 import os
@@ -221,6 +222,18 @@ def _resume(checkpoint: Checkpoint) -> _RunState | None:
     return saved["state"]
 
 
+def _compile_kernels(problem: FluidSolidProblem, U: np.ndarray, t: float) -> None:
+    """One gas + solid step of a copy of ``problem`` from ``(U, t)``, outside any timed
+    region: the first call of each compiled (numba) kernel compiles it or loads it from
+    the cache, and would otherwise be charged to whichever run calls it first (measured:
+    2.99 s against 0.38 s CPU for the same smoke-size immersed_wall run)."""
+    twin = copy.deepcopy(problem)
+    dt = eu.stable_dt(U, twin.gas, twin.grid, twin.scheme.cfl)
+    eu.advance(
+        U.copy(), t, t + dt, twin.gas, twin.grid, twin.boundaries, twin.scheme, twin.coupling
+    )
+
+
 def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -> FluidSolidResult:
     """March the coupled problem through its output times, recording every output.
 
@@ -248,6 +261,8 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -
     bar = progress(total=times.size, desc="gas + solid", unit="output", initial=state.done)
     last_save = time.monotonic()
     saving = np.zeros(2)  # CPU and wall seconds spent on saves, not on the run
+    if state.done < times.size:
+        _compile_kernels(p, state.U, state.t)
     with Stopwatch(threads=1) as sw:
         for k in range(state.done, times.size):
             state.U = eu.advance(
