@@ -340,3 +340,13 @@ def test_table2_sizes_must_lie_within_the_computed_basis():
     raises_at(config, f"{SCENE}.table2.grom_basis_sizes: 20 exceeds grom.max_basis = 12")
     scene(config)["table2"] = {"podml_basis_sizes": [200]}
     raises_at(config, f"{SCENE}.table2.podml_basis_sizes: 200 exceeds ml.podml_max_basis")
+
+
+def test_the_grom_methods_run_together():
+    """The [GROM] report and its rules need G-ROM, ML and POD-ML: a part of them is refused
+    by name rather than silently run in full."""
+    config = minimal()
+    scene(config)["methods"] = ["pod", "grom"]
+    raises_at(config, f"{SCENE}.methods: ['grom'] is part of the [GROM] comparison")
+    scene(config)["methods"] = ["pod"]
+    validate_config(config)

@@ -225,6 +225,13 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
             errors.append(
                 f"{where}.table2.{key}: {max(sizes)} exceeds {section}.{limit_key} = {limit}"
             )
+    grom_methods = {"grom", "ml", "podml"}
+    partial = set(scene["methods"]) & grom_methods
+    if partial and partial != grom_methods:
+        errors.append(
+            f"{where}.methods: {sorted(partial)} is part of the [GROM] comparison; its report "
+            f"and workflow run grom, ml and podml together: list all three, or none"
+        )
     missing_pod = [m for m in scene["methods"] if m in METHODS_NEEDING_POD]
     if missing_pod and "pod" not in scene["methods"]:
         verb = "needs" if len(missing_pod) == 1 else "need"

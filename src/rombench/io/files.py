@@ -51,7 +51,7 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def _atomic_target(path: str | Path) -> Iterator[Path]:
+def atomic_target(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it to ``path`` on success.
 
     On any exception the temporary file is removed and ``path`` is left as it was.
@@ -76,7 +76,7 @@ def atomic_write_text(path: str | Path, text: str, encoding: str = "utf-8") -> P
     """Write ``text`` to ``path`` atomically (CSV, Markdown, LaTeX outputs)."""
     if not isinstance(text, str):
         raise TypeError(f"{path}: text must be str, got {type(text).__name__}")
-    with _atomic_target(path) as tmp:
+    with atomic_target(path) as tmp:
         tmp.write_text(text, encoding=encoding)
     return Path(path)
 
@@ -261,7 +261,7 @@ def write_arrays_h5(
         checked_attrs = {key: _check_attr(key, value) for key, value in (attrs or {}).items()}
     except ResultFileError as exc:
         raise ResultFileError(f"{path}: {exc}") from None
-    with _atomic_target(path) as tmp, h5py.File(tmp, "w") as h5:
+    with atomic_target(path) as tmp, h5py.File(tmp, "w") as h5:
         for name, values in data.items():
             _write_dataset(h5, name, values)
         for key, value in checked_attrs.items():

@@ -35,7 +35,6 @@ from rombench.errors import ResultFileError, SnapshotError
 from rombench.io.files import (
     _as_float_array,
     _as_int_array,
-    _atomic_target,
     _attr_value,
     _check_arrays,
     _check_name,
@@ -44,6 +43,7 @@ from rombench.io.files import (
     _require,
     _require_attr,
     _write_dataset,
+    atomic_target,
     git_commit,
 )
 
@@ -260,7 +260,7 @@ def write_snapshots(path: str | Path, snapshots: Snapshots) -> Path:
     except (TypeError, ValueError) as exc:
         raise SnapshotError(f"{path}: config cannot be stored as canonical JSON ({exc})") from None
     str_dtype = h5py.string_dtype()
-    with _atomic_target(path) as tmp, h5py.File(tmp, "w") as h5:
+    with atomic_target(path) as tmp, h5py.File(tmp, "w") as h5:
         for name, values in data["fields"].items():
             _write_dataset(h5, f"fields/{name}", values, components=data["components"][name])
         _write_dataset(

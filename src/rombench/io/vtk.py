@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from rombench.errors import ResultFileError
-from rombench.io.files import _as_float_array, _atomic_target, _check_finite, atomic_write_text
+from rombench.io.files import _as_float_array, _check_finite, atomic_target, atomic_write_text
 
 
 def write_vtu(
@@ -54,7 +54,7 @@ def write_vtu(
         point_data=checked(point_data, points.shape[0], "point"),
         cell_data={k: [v] for k, v in checked(cell_data, cells.shape[0], "cell").items()},
     )
-    with _atomic_target(path) as tmp:
+    with atomic_target(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu")
     return path
 

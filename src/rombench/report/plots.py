@@ -2,21 +2,22 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import matplotlib
+
+from rombench.io.files import atomic_target
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
 def save_figure(fig, path: str | Path) -> None:
-    """Write ``path`` (PNG) and a PDF beside it, atomically."""
+    """Write ``path`` (PNG) and a PDF beside it, each atomically (io.files.atomic_target)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    for target in (path, path.with_suffix(".pdf")):
-        tmp = target.with_name(f".{target.name}.tmp{target.suffix}")
-        fig.savefig(tmp, dpi=150, bbox_inches="tight")
-        os.replace(tmp, target)
-    plt.close(fig)
+    try:
+        for target in (path, path.with_suffix(".pdf")):
+            with atomic_target(target) as tmp:
+                fig.savefig(tmp, dpi=150, bbox_inches="tight", format=target.suffix[1:])
+    finally:
+        plt.close(fig)
