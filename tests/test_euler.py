@@ -206,6 +206,8 @@ def test_bad_settings_are_refused():
         eu.Scheme(limiter="superbee")
     with pytest.raises(ValueError, match="cfl"):
         eu.Scheme(cfl=1.5)
+    with pytest.raises(ValueError, match="flux must be one of"):
+        eu.Scheme(flux="roe")
 
 
 @pytest.mark.parametrize("viscosity", [0.0, 0.05])
@@ -217,7 +219,8 @@ def test_bad_settings_are_refused():
         {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"},
     ],
 )
-def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc):
+@pytest.mark.parametrize("flux", eu.FLUXES)
+def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc, flux):
     gas = eu.Gas(1.4, 1.0, viscosity=viscosity)
     rng = np.random.default_rng(3)
     grid = eu.Grid(13, 9, 0, 1.3, 0, 0.9)
@@ -231,8 +234,17 @@ def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc):
     )
     W[0, 3, 4], W[3, 5, 5] = 1e-3, 1e-4  # faces next to these fall back to first order
     U = eu.conservative(W, gas)
-    ref = eu.rhs(U, gas, grid, bc, limiter, "numpy")
-    fast = eu.rhs(U, gas, grid, bc, limiter, "numba")
+    if flux == "hllc_hlle":  # the low-pressure cells make their neighbours' faces HLLE
+        from rombench.fom.gas import kernels
+
+        faces = eu.hlle_faces(eu.pad(W, bc))
+        assert all(m.any() for m in faces)
+        for ref_faces, fast_faces in zip(
+            faces, kernels.hlle_faces(eu.pad(W, bc), eu.SHOCK_PRESSURE_RATIO)
+        ):
+            np.testing.assert_array_equal(fast_faces, ref_faces)
+    ref = eu.rhs(U, gas, grid, bc, limiter, "numpy", None, flux)
+    fast = eu.rhs(U, gas, grid, bc, limiter, "numba", None, flux)
     np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
 
 
@@ -279,3 +291,81 @@ def test_compiled_backend_runs_sod_like_the_reference():
     a, _ = eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5, "numpy"))
     b, _ = eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5, "numba"))
     np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12)
+
+
+# ----------------------------------------------------------------------------- carbuncle
+
+
+def row_spread(U: np.ndarray, gas: eu.Gas) -> float:
+    """Largest density difference between the rows of a planar flow, relative to the largest
+    density: round-off for a scheme that keeps a planar flow planar."""
+    rho = eu.primitive(U, gas)[0]
+    return float(np.max(np.abs(rho - rho.mean(axis=0))) / rho.max())
+
+
+def test_hllc_hlle_keeps_a_strong_planar_riemann_problem_planar():
+    """Toro's test 3 (pressure ratio 1e5) across a 400 x 8 channel: HLLC's row-to-row
+    round-off grows by eight orders by t = 0.02 (odd-even decoupling at the strong shock);
+    with HLLE on the faces beside the shock the rows stay equal to round-off."""
+    gas = eu.Gas(1.4, 1.0)
+    grid = eu.Grid(400, 8, 0, 1, 0, 8 / 400)
+    U0, _ = riemann_1d(grid, gas, State(1.0, 0.0, 1000.0), State(1.0, 0.0, 0.01), "x")
+    spread = {}
+    for flux in eu.FLUXES:
+        out, log = eu.run(U0, [0.02], gas, grid, WALLS, eu.Scheme("minmod", 2, 0.4, "numba", flux))
+        assert log.t[-1] == 0.02
+        spread[flux] = row_spread(out[-1], gas)
+    assert spread["hllc"] > 1e-7  # the instability the switch cures is there
+    assert spread["hllc_hlle"] < 1e-10
+
+
+def test_hllc_hlle_passes_quirks_odd_even_decoupling_test():
+    """Quirk (1994): a Mach 6 shock down a channel whose centreline density ahead of the
+    shock is perturbed by 1e-6. HLLC lets the perturbation grow to a carbuncle (10 % of the
+    density, |v| of 0.1 or more, by t = 0.08); the hybrid keeps it at its initial size."""
+    gas, g, M = eu.Gas(1.4, 1.0), 1.4, 6.0
+    pr = 1 + 2 * g / (g + 1) * (M**2 - 1)  # Rankine-Hugoniot, into rho 1.4, p 1 (c = 1)
+    rr = (g + 1) * M**2 / ((g - 1) * M**2 + 2)
+    grid = eu.Grid(400, 20, 0, 1, 0, 20 / 400)
+    X, _ = grid.centres()
+    behind = X < 0.1
+    W = np.stack(
+        [
+            np.where(behind, 1.4 * rr, 1.4),
+            np.where(behind, M * (1 - 1 / rr), 0.0),
+            0 * X,
+            np.where(behind, pr, 1.0),
+        ]
+    )
+    W[0, 10] *= 1 + 1e-6 * ~behind[10]
+    bc = {"left": "open", "right": "open", "bottom": "wall", "top": "wall"}
+    result = {}
+    for flux in eu.FLUXES:
+        out, _ = eu.run(
+            eu.conservative(W, gas),
+            [0.08],
+            gas,
+            grid,
+            bc,
+            eu.Scheme("minmod", 2, 0.4, "numba", flux),
+        )
+        result[flux] = (row_spread(out[-1], gas), np.abs(eu.primitive(out[-1], gas)[2]).max())
+    assert result["hllc"][0] > 1e-2 and result["hllc"][1] > 0.1
+    assert result["hllc_hlle"][0] < 2e-6 and result["hllc_hlle"][1] < 1e-5
+
+
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_hllc_hlle_is_hllc_on_a_planar_sod_problem(axis):
+    """In a planar flow the faces beside the shock that take HLLE carry the same flux as
+    HLLC (equal states on both sides), so Sod's solution, its contact included, and its
+    convergence (test_sod_converges_to_exact_solution) are HLLC's to round-off."""
+    gas = eu.Gas(1.4, 1.0)
+    n = 200
+    grid = eu.Grid(n, 4, 0, 1, 0, 4 / n) if axis == "x" else eu.Grid(4, n, 0, 4 / n, 0, 1)
+    U0, _ = riemann_1d(grid, gas, State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), axis)
+    out = {
+        flux: eu.run(U0, [0.2], gas, grid, WALLS, eu.Scheme("mc", 2, 0.5, "numpy", flux))[0][-1]
+        for flux in eu.FLUXES
+    }
+    assert any(m.any() for m in eu.hlle_faces(eu.pad(eu.primitive(U0, gas), WALLS)))
+    np.testing.assert_allclose(out["hllc_hlle"], out["hllc"], rtol=0, atol=1e-13)

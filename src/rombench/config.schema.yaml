@@ -201,6 +201,13 @@ $defs:
         description: numpy (the reference) or numba (the same fluxes compiled, faster).
         enum: [numpy, numba]
         default: numba
+      flux:
+        description: >-
+          hllc everywhere, or hllc_hlle: HLLE on the faces beside a strong grid-aligned
+          shock that runs across them (no odd-even decoupling, the carbuncle of HLLC;
+          rombench.fom.gas.euler.hlle_faces).
+        enum: [hllc, hllc_hlle]
+        default: hllc
 
   nirom_case:
     description: >-

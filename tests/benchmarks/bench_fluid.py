@@ -3,7 +3,8 @@
     python tests/benchmarks/bench_fluid.py
 
 Per kernel, on one core, median of repeats after a warm-up (``rombench.util.timing``):
-- the gas right-hand side (one Runge-Kutta stage: reconstruction, HLLC, viscous fluxes)
+- the gas right-hand side (one Runge-Kutta stage: reconstruction, HLLC, viscous fluxes;
+  and with ``flux: hllc_hlle``, the shock sensor and HLLE beside strong shocks)
   on the immersed_wall grid (172 x 43, inviscid) and the blasting grid (220 x 220,
   viscous), numpy reference vs compiled: cell updates per second = cells / time;
 - one FEMDEM solid step (forces of 16200 triangles and their joints, the paper's rock
@@ -64,18 +65,22 @@ def main() -> None:
     for scene, p in problems.items():
         cells = p.grid.nx * p.grid.ny
         for backend in ("numpy", "numba"):
-            _, t = time_call(
-                eu.rhs,
-                p.U0,
-                p.gas,
-                p.grid,
-                p.boundaries,
-                p.scheme.limiter,
-                backend,
-                repeats=7,
-                threads=1,
-            )
-            add(f"gas_rhs_{backend}", scene, cells, t, cells)
+            for flux in eu.FLUXES:  # hllc_hlle: the shock sensor and HLLE faces too
+                _, t = time_call(
+                    eu.rhs,
+                    p.U0,
+                    p.gas,
+                    p.grid,
+                    p.boundaries,
+                    p.scheme.limiter,
+                    backend,
+                    None,
+                    flux,
+                    repeats=7,
+                    threads=1,
+                )
+                suffix = "" if flux == "hllc" else f"_{flux}"
+                add(f"gas_rhs_{backend}{suffix}", scene, cells, t, cells)
     solid = problems["blasting"].solid
     grid = problems["blasting"].grid
     n_tri = solid.n_triangles

@@ -55,7 +55,7 @@ def gas_from_config(cfg: dict) -> eu.Gas:
 
 def scheme_from_config(cfg: dict) -> eu.Scheme:
     s = cfg["scheme"]
-    return eu.Scheme(s["limiter"], s["rk_order"], s["cfl"], s["backend"])
+    return eu.Scheme(s["limiter"], s["rk_order"], s["cfl"], s["backend"], s["flux"])
 
 
 def joint_law_from_config(j: dict) -> fdem.JointLaw:

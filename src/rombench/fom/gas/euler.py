@@ -106,6 +106,13 @@ class Grid:
 
 
 BACKENDS = ("numpy", "numba")
+#: ``hllc`` everywhere, or ``hllc_hlle``: HLLE on the faces beside a strong shock that runs
+#: across them (the cure of HLLC's odd-even decoupling, the carbuncle; see
+#: :func:`hlle_faces`).
+FLUXES = ("hllc", "hllc_hlle")
+#: A cell is in a strong shock along an axis when min(p) / max(p) of it and its two
+#: neighbours along that axis is below this (a pressure jump of more than 2 across 3 cells).
+SHOCK_PRESSURE_RATIO = 0.5
 
 
 @dataclass(frozen=True)
@@ -118,6 +125,7 @@ class Scheme:
     rk_order: int = 2
     cfl: float = 0.4
     backend: str = "numpy"
+    flux: str = "hllc"
 
     def __post_init__(self) -> None:
         if self.limiter not in LIMITERS:
@@ -128,6 +136,8 @@ class Scheme:
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         if self.backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        if self.flux not in FLUXES:
+            raise ValueError(f"flux must be one of {FLUXES}, got {self.flux!r}")
 
 
 def check_boundaries(bc: dict[str, str]) -> dict[str, str]:
@@ -261,6 +271,25 @@ def euler_flux(W: np.ndarray, gas: Gas) -> np.ndarray:
     return np.stack([m, m * un + p, m * ut, un * (E + p)])
 
 
+def einfeldt_speeds(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> tuple[np.ndarray, np.ndarray]:
+    """Einfeldt's wave-speed bounds ``S_L = min(u_L - c_L, u~ - c~)``, ``S_R = max(u_R + c_R,
+    u~ + c~)`` with Roe averages ``~`` (Toro 2009, eq. 10.52)."""
+    g = gas.gamma
+    rl, ul, vl, pl = WL
+    rr, ur, vr, pr = WR
+    cl = np.sqrt(g * pl / rl)
+    cr = np.sqrt(g * pr / rr)
+    El = pl / (g - 1.0) + 0.5 * rl * (ul * ul + vl * vl)
+    Er = pr / (g - 1.0) + 0.5 * rr * (ur * ur + vr * vr)
+    sl_, sr_ = np.sqrt(rl), np.sqrt(rr)
+    wsum = sl_ + sr_
+    u_roe = (sl_ * ul + sr_ * ur) / wsum
+    v_roe = (sl_ * vl + sr_ * vr) / wsum
+    H_roe = (sl_ * (El + pl) / rl + sr_ * (Er + pr) / rr) / wsum
+    c_roe = np.sqrt(np.maximum((g - 1.0) * (H_roe - 0.5 * (u_roe**2 + v_roe**2)), 0.0))
+    return np.minimum(ul - cl, u_roe - c_roe), np.maximum(ur + cr, u_roe + c_roe)
+
+
 def hllc_flux(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> np.ndarray:
     """HLLC flux (Toro 2009, eqs. 10.37-10.39) with Einfeldt wave-speed bounds.
 
@@ -270,19 +299,9 @@ def hllc_flux(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> np.ndarray:
     g = gas.gamma
     rl, ul, vl, pl = WL
     rr, ur, vr, pr = WR
-    cl = np.sqrt(g * pl / rl)
-    cr = np.sqrt(g * pr / rr)
     El = pl / (g - 1.0) + 0.5 * rl * (ul * ul + vl * vl)
     Er = pr / (g - 1.0) + 0.5 * rr * (ur * ur + vr * vr)
-    # Roe averages for the Einfeldt bounds
-    sl_, sr_ = np.sqrt(rl), np.sqrt(rr)
-    wsum = sl_ + sr_
-    u_roe = (sl_ * ul + sr_ * ur) / wsum
-    v_roe = (sl_ * vl + sr_ * vr) / wsum
-    H_roe = (sl_ * (El + pl) / rl + sr_ * (Er + pr) / rr) / wsum
-    c_roe = np.sqrt(np.maximum((g - 1.0) * (H_roe - 0.5 * (u_roe**2 + v_roe**2)), 0.0))
-    SL = np.minimum(ul - cl, u_roe - c_roe)
-    SR = np.maximum(ur + cr, u_roe + c_roe)
+    SL, SR = einfeldt_speeds(WL, WR, gas)
     dl = rl * (SL - ul)
     dr = rr * (SR - ur)
     S_star = (pr - pl + ul * dl - ur * dr) / (dl - dr)
@@ -299,6 +318,46 @@ def hllc_flux(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> np.ndarray:
     FsL, FL = star_flux(rl, ul, vl, pl, El, SL, dl)
     FsR, FR = star_flux(rr, ur, vr, pr, Er, SR, dr)
     return np.where(SL >= 0.0, FL, np.where(S_star >= 0.0, FsL, np.where(SR > 0.0, FsR, FR)))
+
+
+def hlle_flux(WL: np.ndarray, WR: np.ndarray, gas: Gas) -> np.ndarray:
+    """HLLE flux (Toro 2009, eq. 10.21) with the Einfeldt bounds of :func:`hllc_flux`:
+    ``(S_R F_L - S_L F_R + S_L S_R (U_R - U_L)) / (S_R - S_L)`` for ``S_L < 0 < S_R``.
+    It has no contact wave, hence the dissipation that damps odd-even decoupling."""
+    g = gas.gamma
+    SL, SR = einfeldt_speeds(WL, WR, gas)
+    FL, FR = euler_flux(WL, gas), euler_flux(WR, gas)
+
+    def conserved(W):
+        rho, un, ut, p = W
+        return np.stack([rho, rho * un, rho * ut, p / (g - 1.0) + 0.5 * rho * (un * un + ut * ut)])
+
+    SLm, SRp = np.minimum(SL, 0.0), np.maximum(SR, 0.0)
+    return (SRp * FL - SLm * FR + SLm * SRp * (conserved(WR) - conserved(WL))) / (SRp - SLm)
+
+
+def hlle_faces(Wp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The faces that take the HLLE flux under ``flux: hllc_hlle``: ``(x faces (ny, nx + 1),
+    y faces (ny + 1, nx))`` of the padded primitive state ``Wp``.
+
+    A face normal to y (x) is beside a strong shock running along x (y) when one of its two
+    cells has ``min(p) / max(p) < SHOCK_PRESSURE_RATIO`` over itself and its neighbours
+    along x (y): there HLLC's missing dissipation across the face lets a grid-aligned shock
+    break up (Quirk 1994; the switch of Kim, Kim, Rho and Kim 2003 in its simplest form).
+    Faces normal to the shock keep HLLC, and so its sharp contacts."""
+    p = Wp[3]
+
+    def strong(axis: int) -> np.ndarray:
+        # over the interior cells and one ghost layer across the other axis
+        lo, mid, hi = (np.roll(p, s, axis=axis) for s in (1, 0, -1))
+        ratio = np.minimum(np.minimum(lo, mid), hi) / np.maximum(np.maximum(lo, mid), hi)
+        return ratio < SHOCK_PRESSURE_RATIO
+
+    g = N_GHOST
+    along_x, along_y = strong(1), strong(0)
+    sy = along_y[g:-g, g - 1 : -g + 1]  # (ny, nx + 2): cells left and right of x faces
+    sx = along_x[g - 1 : -g + 1, g:-g]  # (ny + 2, nx): cells below and above y faces
+    return sy[:, :-1] | sy[:, 1:], sx[:-1, :] | sx[1:, :]
 
 
 def viscous_flux(Wp: np.ndarray, gas: Gas, dn: float, dt_: float) -> np.ndarray:
@@ -341,11 +400,21 @@ _SWAP = [0, 2, 1, 3]
 
 
 def _direction_fluxes(
-    Wp: np.ndarray, gas: Gas, limiter: str, dn: float, dt_: float, lo: str, hi: str
+    Wp: np.ndarray,
+    gas: Gas,
+    limiter: str,
+    dn: float,
+    dt_: float,
+    lo: str,
+    hi: str,
+    hlle: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Numerical (inviscid minus viscous) fluxes on the faces along the last axis."""
+    """Numerical (inviscid minus viscous) fluxes on the faces along the last axis; HLLE on
+    the faces ``hlle`` marks (:func:`hlle_faces`), HLLC elsewhere."""
     WL, WR = face_states(Wp[:, N_GHOST:-N_GHOST, :], limiter)
     F = hllc_flux(WL, WR, gas)
+    if hlle is not None and hlle.any():
+        F = np.where(hlle, hlle_flux(WL, WR, gas), F)
     if gas.viscosity > 0.0:
         F = F - viscous_flux(Wp, gas, dn, dt_)
     for kind, face in ((lo, 0), (hi, -1)):
@@ -377,12 +446,16 @@ def fluxes(
     bc: dict[str, str],
     limiter: str,
     sealed: SealedFaces | None = None,
+    flux: str = "hllc",
 ):
     """Face fluxes ``(Fx (4, ny, nx + 1), Fy (4, ny + 1, nx))`` of state ``U``."""
     Wp = pad(primitive(U, gas), bc)
-    Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"])
+    hx, hy = hlle_faces(Wp) if flux == "hllc_hlle" else (None, None)
+    Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"], hx)
     Wt = Wp[_SWAP].transpose(0, 2, 1)
-    Fy = _direction_fluxes(Wt, gas, limiter, grid.dy, grid.dx, bc["bottom"], bc["top"])
+    Fy = _direction_fluxes(
+        Wt, gas, limiter, grid.dy, grid.dx, bc["bottom"], bc["top"], None if hy is None else hy.T
+    )
     Fy = Fy[_SWAP].transpose(0, 2, 1)
     if sealed is not None:
         Fx[:, sealed[0]] = 0.0
@@ -398,8 +471,10 @@ def rhs(
     limiter: str,
     backend: str = "numpy",
     sealed: SealedFaces | None = None,
+    flux: str = "hllc",
 ) -> np.ndarray:
-    """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``.
+    """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``, with the
+    face fluxes of ``flux`` (:data:`FLUXES`).
 
     ``sealed`` faces carry no flux at all (mass, momentum, energy): the immersed solid
     closes the faces between cells it covers completely (:class:`rombench.fom.coupling.immersed.Coupling`).
@@ -407,8 +482,10 @@ def rhs(
     if backend == "numba":
         from rombench.fom.gas import kernels as euler_kernels
 
-        return euler_kernels.rhs(pad(primitive(U, gas), bc), gas, grid, bc, limiter, sealed)
-    Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed)
+        Wp = pad(primitive(U, gas), bc)
+        hlle = euler_kernels.hlle_faces(Wp, SHOCK_PRESSURE_RATIO) if flux == "hllc_hlle" else None
+        return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle)
+    Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed, flux)
     return -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
 
 
@@ -507,7 +584,7 @@ def advance(
                     U,
                     h,
                     lambda V, lim=limiter, sf=sealed: rhs(
-                        V, gas, grid, bc, lim, scheme.backend, sf
+                        V, gas, grid, bc, lim, scheme.backend, sf, scheme.flux
                     ),
                     order,
                 )

@@ -71,15 +71,42 @@ def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
 
 
 @njit(cache=True)
-def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, transpose, out):
+def _hlle(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
+    """HLLE with the Einfeldt bounds of :func:`_hllc`, into F[0:4] (as euler.hlle_flux)."""
+    cl = math.sqrt(g * pl / rl)
+    cr = math.sqrt(g * pr / rr)
+    El = pl / (g - 1.0) + 0.5 * rl * (ul * ul + vl * vl)
+    Er = pr / (g - 1.0) + 0.5 * rr * (ur * ur + vr * vr)
+    sl_ = math.sqrt(rl)
+    sr_ = math.sqrt(rr)
+    wsum = sl_ + sr_
+    u_roe = (sl_ * ul + sr_ * ur) / wsum
+    v_roe = (sl_ * vl + sr_ * vr) / wsum
+    H_roe = (sl_ * (El + pl) / rl + sr_ * (Er + pr) / rr) / wsum
+    c_roe = math.sqrt(max((g - 1.0) * (H_roe - 0.5 * (u_roe * u_roe + v_roe * v_roe)), 0.0))
+    SL = min(min(ul - cl, u_roe - c_roe), 0.0)
+    SR = max(max(ur + cr, u_roe + c_roe), 0.0)
+    ml, mr = rl * ul, rr * ur
+    FL = (ml, ml * ul + pl, ml * vl, ul * (El + pl))
+    FR = (mr, mr * ur + pr, mr * vr, ur * (Er + pr))
+    UL = (rl, ml, rl * vl, El)
+    UR = (rr, mr, rr * vr, Er)
+    for k in range(4):
+        F[k] = (SR * FL[k] - SL * FR[k] + SL * SR * (UR[k] - UL[k])) / (SR - SL)
+
+
+@njit(cache=True)
+def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, hlle, transpose, out):
     """Add ``-(F_{i+1/2} - F_{i-1/2}) / dn`` of one direction to ``out``.
 
     ``Wp`` is the padded primitive state (4, m + 4, n + 4) with the face-normal direction
-    last; ``sealed`` (m, n + 1) marks faces that carry no flux (empty: none);
+    last; ``sealed`` (m, n + 1) marks faces that carry no flux (empty: none), ``hlle``
+    (m, n + 1) the faces that take the HLLE flux instead of HLLC (empty: none);
     ``transpose`` says that the caller swapped axes (y sweep): ``out`` is indexed
     ``[k, j, i]`` of the untransposed grid and velocity components 1, 2 are swapped.
     """
     use_seal = sealed.shape[0] > 0
+    use_hlle = hlle.shape[0] > 0
     m = Wp.shape[1] - 4
     n = Wp.shape[2] - 4
     F = np.empty(4)
@@ -105,7 +132,10 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, tran
                 for k in range(4):
                     WL[k] = Wp[k, jj, i]
                     WR[k] = Wp[k, jj, i + 1]
-            _hllc(WL[0], WL[1], WL[2], WL[3], WR[0], WR[1], WR[2], WR[3], g, F)
+            if use_hlle and hlle[j, f]:
+                _hlle(WL[0], WL[1], WL[2], WL[3], WR[0], WR[1], WR[2], WR[3], g, F)
+            else:
+                _hllc(WL[0], WL[1], WL[2], WL[3], WR[0], WR[1], WR[2], WR[3], g, F)
             if mu > 0.0:
                 un0, un1 = Wp[1, jj, i], Wp[1, jj, i + 1]
                 ut0, ut1 = Wp[2, jj, i], Wp[2, jj, i + 1]
@@ -156,14 +186,41 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, tran
                         out[kk, j, f] += v
 
 
-def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None) -> np.ndarray:
+@njit(cache=True)
+def hlle_faces(Wp, threshold):
+    """The faces of :func:`rombench.fom.gas.euler.hlle_faces` (same test, one pass):
+    ``(x faces (ny, nx + 1), y faces (ny + 1, nx))``."""
+    p = Wp[3]
+    ny, nx = p.shape[0] - 4, p.shape[1] - 4
+    along_x = np.zeros((ny + 2, nx + 2), dtype=np.bool_)  # cells with one ghost layer
+    along_y = np.zeros((ny + 2, nx + 2), dtype=np.bool_)
+    for j in range(1, ny + 3):
+        for i in range(1, nx + 3):
+            a, b, c = p[j, i - 1], p[j, i], p[j, i + 1]
+            along_x[j - 1, i - 1] = min(a, b, c) / max(a, b, c) < threshold
+            a, c = p[j - 1, i], p[j + 1, i]
+            along_y[j - 1, i - 1] = min(a, b, c) / max(a, b, c) < threshold
+    hx = np.empty((ny, nx + 1), dtype=np.bool_)
+    hy = np.empty((ny + 1, nx), dtype=np.bool_)
+    for j in range(ny):
+        for f in range(nx + 1):
+            hx[j, f] = along_y[j + 1, f] or along_y[j + 1, f + 1]
+    for f in range(ny + 1):
+        for i in range(nx):
+            hy[f, i] = along_x[f, i + 1] or along_x[f + 1, i + 1]
+    return hx, hy
+
+
+def rhs(
+    Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None, hlle=None
+) -> np.ndarray:
     """``dU/dt`` from the padded primitive state ``Wp`` (4, ny + 4, nx + 4); ``sealed``:
-    the faces without flux, as for :func:`rombench.fom.gas.euler.rhs`."""
+    the faces without flux, ``hlle``: the faces with the HLLE flux (x faces, y faces; as
+    :func:`rombench.fom.gas.euler.rhs` and :func:`rombench.fom.gas.euler.hlle_faces`)."""
     lim = LIMITER_ID[limiter]
-    if sealed is None:
-        sx = sy = np.zeros((0, 0), dtype=np.bool_)
-    else:
-        sx, sy = sealed[0], np.ascontiguousarray(sealed[1].T)
+    none = np.zeros((0, 0), dtype=np.bool_)
+    sx, sy = (none, none) if sealed is None else (sealed[0], np.ascontiguousarray(sealed[1].T))
+    hx, hy = (none, none) if hlle is None else (hlle[0], np.ascontiguousarray(hlle[1].T))
     out = np.zeros((4, grid.ny, grid.nx))
     mu, kc = gas.viscosity, gas.conductivity
     _sweep(
@@ -178,6 +235,7 @@ def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None
         bc["left"] == "wall",
         bc["right"] == "wall",
         sx,
+        hx,
         False,
         out,
     )
@@ -194,6 +252,7 @@ def rhs(Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None
         bc["bottom"] == "wall",
         bc["top"] == "wall",
         sy,
+        hy,
         True,
         out,
     )
