@@ -128,7 +128,7 @@ scenes:
     methods: [pod, nirom]
     domain: {width: 3.0, height: 3.0}     # docs/study.md: our reading (a 2 m block in a 3 m box)
     grid: {nx: 66, ny: 66}                # ours, reduced: 4356 cells (paper: 48600 nodes; 220 x 220
-                                          # is the paper-size grid, hours per run: see the README)
+                                          # is the paper-size grid, hours per run: docs/results.md)
     gas: {gamma: 1.4, gas_constant: 287.05, viscosity: 0.1, prandtl: 0.72}  # paper: viscosity 0.1 Pa s
     ambient: {pressure: 101325.0, temperature: 273.15}     # paper
     borehole: {radius: 0.2, temperature: 1000.0}           # paper
