@@ -21,7 +21,7 @@ if has_scene("immersed_wall"):
 
     figure_job(
         "figure_immersed_wall_fields", "fluid_fields",
-        input={"snapshots": paths.snapshots(RESULTS, "immersed_wall")},
+        input={"snapshots": rules.fom_immersed_wall.output[0]},
         output={"png": f"{IW}/figures/fom_fields.png",
                 "paraview": f"{IW}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("immersed_wall")["figure_times"],
@@ -66,7 +66,7 @@ if has_scene("blasting"):
 
     figure_job(
         "figure_blasting_fields", "fluid_fields",
-        input={"snapshots": paths.snapshots(RESULTS, "blasting")},
+        input={"snapshots": rules.gather_blasting.output[0]},
         output={"png": f"{BL}/figures/fom_fields.png",
                 "paraview": f"{BL}/paraview/fom_fields.pvd"},
         params={"times": scene_cfg("blasting")["figure_times"],

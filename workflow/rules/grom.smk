@@ -155,7 +155,7 @@ if has_scene("torn_spheroid"):
 
     figure_job(
         "figure_nodal_error", "nodal_error",
-        input={"fields": f"{TS}/nodal_error/fields.h5"},
+        input={"fields": rules.nodal_error_torn_spheroid.output.fields},
         output={"fig9": f"{TS}/figures/fig9_nodal_error.png"},
         report_files={"fig9": ("grom_fig9.rst", "torn_spheroid", "G-ROM, ML, POD-ML")},
         when=set(scene_cfg("torn_spheroid")["methods"]) >= {"grom", "ml", "podml"})
