@@ -28,9 +28,10 @@ def _slope(dl, dr, limiter):
     return s if dl > 0 else -s
 
 
-@njit(cache=True)
-def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
-    """HLLC with Einfeldt bounds, written into F[0:4] (same formulas as euler.hllc_flux)."""
+@njit(cache=True, inline="always")
+def _einfeldt(rl, ul, vl, pl, rr, ur, vr, pr, g):
+    """Einfeldt's bounds ``(S_L, S_R)`` with Roe averages, and the two total energies (as
+    euler.einfeldt_speeds)."""
     cl = math.sqrt(g * pl / rl)
     cr = math.sqrt(g * pr / rr)
     El = pl / (g - 1.0) + 0.5 * rl * (ul * ul + vl * vl)
@@ -42,8 +43,13 @@ def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
     v_roe = (sl_ * vl + sr_ * vr) / wsum
     H_roe = (sl_ * (El + pl) / rl + sr_ * (Er + pr) / rr) / wsum
     c_roe = math.sqrt(max((g - 1.0) * (H_roe - 0.5 * (u_roe * u_roe + v_roe * v_roe)), 0.0))
-    SL = min(ul - cl, u_roe - c_roe)
-    SR = max(ur + cr, u_roe + c_roe)
+    return min(ul - cl, u_roe - c_roe), max(ur + cr, u_roe + c_roe), El, Er
+
+
+@njit(cache=True)
+def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
+    """HLLC with Einfeldt bounds, written into F[0:4] (same formulas as euler.hllc_flux)."""
+    SL, SR, El, Er = _einfeldt(rl, ul, vl, pl, rr, ur, vr, pr, g)
     dl = rl * (SL - ul)
     dr = rr * (SR - ur)
     S_star = (pr - pl + ul * dl - ur * dr) / (dl - dr)
@@ -73,19 +79,8 @@ def _hllc(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
 @njit(cache=True)
 def _hlle(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
     """HLLE with the Einfeldt bounds of :func:`_hllc`, into F[0:4] (as euler.hlle_flux)."""
-    cl = math.sqrt(g * pl / rl)
-    cr = math.sqrt(g * pr / rr)
-    El = pl / (g - 1.0) + 0.5 * rl * (ul * ul + vl * vl)
-    Er = pr / (g - 1.0) + 0.5 * rr * (ur * ur + vr * vr)
-    sl_ = math.sqrt(rl)
-    sr_ = math.sqrt(rr)
-    wsum = sl_ + sr_
-    u_roe = (sl_ * ul + sr_ * ur) / wsum
-    v_roe = (sl_ * vl + sr_ * vr) / wsum
-    H_roe = (sl_ * (El + pl) / rl + sr_ * (Er + pr) / rr) / wsum
-    c_roe = math.sqrt(max((g - 1.0) * (H_roe - 0.5 * (u_roe * u_roe + v_roe * v_roe)), 0.0))
-    SL = min(min(ul - cl, u_roe - c_roe), 0.0)
-    SR = max(max(ur + cr, u_roe + c_roe), 0.0)
+    SL, SR, El, Er = _einfeldt(rl, ul, vl, pl, rr, ur, vr, pr, g)
+    SL, SR = min(SL, 0.0), max(SR, 0.0)
     ml, mr = rl * ul, rr * ur
     FL = (ml, ml * ul + pl, ml * vl, ul * (El + pl))
     FR = (mr, mr * ur + pr, mr * vr, ur * (Er + pr))
