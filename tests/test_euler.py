@@ -100,15 +100,18 @@ def test_planar_blast_reaches_exact_star_state():
     assert np.mean(np.abs(W[3][plateau] / p_star - 1) < 0.03) > 0.7
 
 
+@pytest.mark.parametrize("flux", eu.FLUXES)
 @pytest.mark.parametrize("viscosity", [0.0, 0.02])
-def test_closed_box_conserves_mass_and_energy_to_round_off(viscosity):
+def test_closed_box_conserves_mass_and_energy_to_round_off(viscosity, flux):
     gas = eu.Gas(1.4, 1.0, viscosity=viscosity)
     grid = eu.Grid(24, 16, 0, 1.5, 0, 1)
     X, Y = grid.centres()
     r = np.hypot(X - 0.5, Y - 0.4)
     W = np.stack([1 + 0.5 * (r < 0.2), 0.3 * np.sin(3 * Y), 0 * X, 1 + 9 * (r < 0.2)])
     U0 = eu.conservative(W, gas)
-    out, _ = eu.run(U0, [0.05, 0.1], gas, grid, WALLS, eu.Scheme("mc", 3, 0.5))
+    if flux == "hllc_hlle":  # the blob's pressure jump puts HLLE faces beside it
+        assert all(m.any() for m in eu.hlle_faces(eu.pad(W, WALLS)))
+    out, _ = eu.run(U0, [0.05, 0.1], gas, grid, WALLS, eu.Scheme("mc", 3, 0.5, flux=flux))
     for U in out:
         assert abs(U[0].sum() - U0[0].sum()) <= 1e-13 * U0[0].sum()
         assert abs(U[3].sum() - U0[3].sum()) <= 1e-13 * U0[3].sum()

@@ -58,3 +58,10 @@ def test_no_path_outside_the_repository():
         and outside.search((ROOT / f).read_text(encoding="utf-8", errors="ignore"))
     ]
     assert not offenders, offenders
+
+
+def test_the_headline_has_a_measure_for_every_method_that_writes_metrics():
+    """report.headline.MEASURE and paths.METHODS_WITH_METRICS name the same methods."""
+    from rombench.report.headline import LABEL, MEASURE
+
+    assert set(MEASURE) == set(LABEL) == set(paths.METHODS_WITH_METRICS)
