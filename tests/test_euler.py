@@ -11,6 +11,7 @@ from rombench.fom.gas.riemann import State, sample, star_state
 WALLS = {"left": "wall", "right": "wall", "bottom": "wall", "top": "wall"}
 PERIODIC = {"left": "periodic", "right": "periodic", "bottom": "periodic", "top": "periodic"}
 R_AIR = 287.05
+AMBIENT = eu.FarField(density=1.2, pressure=1.0)
 
 
 def riemann_1d(grid: eu.Grid, gas: eu.Gas, left: State, right: State, axis: str):
@@ -220,7 +221,9 @@ def test_bad_settings_are_refused():
     [
         {"left": "wall", "right": "open", "bottom": "wall", "top": "open"},
         {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"},
+        {"left": AMBIENT, "right": AMBIENT, "bottom": "wall", "top": AMBIENT},
     ],
+    ids=["wall-open", "periodic-open-wall", "far_field"],
 )
 @pytest.mark.parametrize("flux", eu.FLUXES)
 def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc, flux):
@@ -246,9 +249,15 @@ def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc, flux):
             faces, kernels.hlle_faces(eu.pad(W, bc), eu.SHOCK_PRESSURE_RATIO)
         ):
             np.testing.assert_array_equal(fast_faces, ref_faces)
-    ref = eu.rhs(U, gas, grid, bc, limiter, "numpy", None, flux)
-    fast = eu.rhs(U, gas, grid, bc, limiter, "numba", None, flux)
+    edges = np.zeros((2, 4, 4))
+    ref = eu.rhs(U, gas, grid, bc, limiter, "numpy", None, flux, edges[0])
+    fast = eu.rhs(U, gas, grid, bc, limiter, "numba", None, flux, edges[1])
     np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
+    np.testing.assert_allclose(edges[1], edges[0], rtol=0, atol=1e-13 * np.abs(edges).max())
+    # what leaves through the sides is what the cells lose
+    np.testing.assert_allclose(
+        edges[0].sum(axis=0), -ref.sum(axis=(1, 2)) * grid.cell_area, atol=1e-12 * np.abs(ref).max()
+    )
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])
@@ -372,3 +381,94 @@ def test_hllc_hlle_is_hllc_on_a_planar_sod_problem(axis):
     }
     assert any(m.any() for m in eu.hlle_faces(eu.pad(eu.primitive(U0, gas), WALLS)))
     np.testing.assert_allclose(out["hllc_hlle"], out["hllc"], rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_outflow_per_side_closes_the_box_totals(backend):
+    """A blast in a box open on two sides, a wall and a far field: totals plus what
+    :func:`advance` says left through the sides stay constant to round-off; a uniform
+    stream through a channel leaves by its downstream side at exactly rho u H per time."""
+    gas = eu.Gas(1.4, R_AIR)
+    grid = eu.Grid(30, 20, 0, 1.5, 0, 1)
+    X, Y = grid.centres()
+    inside = np.hypot(X - 0.5, Y - 0.4) < 0.2
+    p = np.where(inside, 1e6, 1e5)
+    U0 = eu.conservative(np.stack([p / (R_AIR * 300.0), 0 * X, 0 * X, p]), gas)
+    far = eu.FarField(1e5 / (R_AIR * 300.0), 1e5)
+    bc = {"left": "open", "right": far, "bottom": "wall", "top": "open"}
+    out = np.zeros((4, 4))
+    U = eu.advance(U0, 0.0, 2e-3, gas, grid, bc, eu.Scheme("minmod", 3, 0.4, backend), outflow=out)
+    total = lambda V: V.sum(axis=(1, 2)) * grid.cell_area
+    scale = np.abs(total(U0)).max(axis=0)
+    np.testing.assert_allclose(total(U) + out.sum(axis=0), total(U0), atol=1e-13 * scale)
+    assert np.all(out[[0, 1, 3], 0] > 0) and out[2, 0] == 0.0  # the wall passes no mass
+    channel = {"left": "open", "right": "open", "bottom": "periodic", "top": "periodic"}
+    W = np.stack([np.full((20, 30), 1.3), np.full((20, 30), 0.7), 0 * X, np.full((20, 30), 2e5)])
+    out = np.zeros((4, 4))
+    eu.advance(
+        eu.conservative(W, gas),
+        0.0,
+        0.01,
+        gas,
+        grid,
+        channel,
+        eu.Scheme(backend=backend),
+        outflow=out,
+    )
+    np.testing.assert_allclose(out[1, 0], 1.3 * 0.7 * 1.0 * 0.01, rtol=1e-12)
+    np.testing.assert_allclose(out[0, 0], -1.3 * 0.7 * 1.0 * 0.01, rtol=1e-12)
+
+
+def test_far_field_keeps_the_ambient_gas_and_passes_a_supersonic_stream():
+    far = eu.FarField(1.29, 101325.0)
+    W = np.stack(
+        [np.full((3, 4), 1.29), np.zeros((3, 4)), np.zeros((3, 4)), np.full((3, 4), 101325.0)]
+    )
+    for normal, outward in ((1, 1.0), (1, -1.0), (2, 1.0)):
+        np.testing.assert_allclose(eu.far_field_state(W, normal, outward, far, 1.4), W, rtol=1e-14)
+    fast = W.copy()
+    fast[1] = 800.0  # supersonic out through the right, in through the left
+    np.testing.assert_array_equal(eu.far_field_state(fast, 1, 1.0, far, 1.4), fast)
+    ambient = eu.far_field_state(fast, 1, -1.0, far, 1.4)
+    np.testing.assert_allclose(ambient[[0, 3]], W[[0, 3]])
+    np.testing.assert_array_equal(ambient[1], 0.0)
+
+
+def blast_in_box(width: float, n: int, boundary, t_end: list[float]) -> list[np.ndarray]:
+    """The borehole gas of the blasting scene (1 GPa, 1000 K, r = 0.2 m) alone in a
+    ``width`` square box of ``n`` x ``n`` cells: the primitive states at ``t_end``."""
+    gas = eu.Gas(1.4, R_AIR, 0.1, 0.72)
+    grid = eu.Grid(n, n, -width / 2, width / 2, -width / 2, width / 2)
+    X, Y = grid.centres()
+    inside = np.hypot(X, Y) < 0.2
+    p = np.where(inside, 1e9, 101325.0)
+    W = np.stack([p / (R_AIR * np.where(inside, 1000.0, 273.15)), 0 * X, 0 * X, p])
+    far = eu.FarField(101325.0 / (R_AIR * 273.15), 101325.0)
+    bc = eu.check_boundaries({side: boundary for side in eu.SIDES}, far)
+    out, _ = eu.run(
+        eu.conservative(W, gas),
+        t_end,
+        gas,
+        grid,
+        bc,
+        eu.Scheme("minmod", 2, 0.4, "numba", "hllc_hlle"),
+    )
+    return [eu.primitive(U, gas) for U in out]
+
+
+def test_blast_box_boundaries_against_a_three_times_larger_box():
+    """The 3 m box of the blasting scene against a 9 m box at the same spacing, inside
+    the 3 m region (docs/study.md, boundaries): the transmissive (``open``) box follows
+    the larger one (mean pressure difference under 5 % of its mean at 20 ms; measured
+    0.4 %), and the larger box's centre is still far below ambient (1.4 %: the blast
+    over-expands; measured 0.1 % at 50 ms in a 15 m box). The characteristic far field
+    pulls the box back to ambient (within 10 % at 50 ms; measured 0.97), which the larger
+    box shows is too early: it reflects the over-expansion as a compression."""
+    big = blast_in_box(9.0, 132, "open", [0.02])[0][:, 44:88, 44:88]
+    small = blast_in_box(3.0, 44, "open", [0.02])[0]
+    for k in (0, 3):
+        assert np.abs(small[k] - big[k]).mean() < 0.05 * np.abs(big[k]).mean()
+    assert big[3].mean() < 0.05 * 101325.0
+    far = blast_in_box(3.0, 44, "far_field", [0.02, 0.05])
+    assert np.all(np.abs(far[1][3] / 101325.0 - 1.0) < 0.1)
+    assert np.abs(far[0][3] - big[3]).mean() > np.abs(big[3]).mean()

@@ -88,7 +88,7 @@ def test_undamped_vibration_conserves_energy():
             v_k = 0.5 * (v_before + solid.v)
             energies.append(
                 fdem.strain_energy(solid, x_k)
-                + fdem.joint_energy_linear(solid, x_k)
+                + fdem.joint_energy(solid, x_k)
                 + 0.5 * float(np.sum(solid.mass[:, None] * v_k**2))
             )
     e = np.array(energies)
@@ -200,10 +200,13 @@ def test_compiled_forces_equal_numpy_reference(breakable, contact):
     if contact:
         assert np.count_nonzero(fdem.contact_forces(a, x).any(axis=1)) > 100
     v = rng.normal(size=x.shape)
-    fa = fdem.internal_forces(a, x, v)
-    fb = fdem.internal_forces(b, x, v)
+    fa, da = fdem.internal_forces(a, x, v)
+    fb, db = fdem.internal_forces(b, x, v)
     np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
     np.testing.assert_array_equal(b.damage, a.damage)
+    np.testing.assert_allclose(db, da, rtol=0, atol=1e-12 * np.abs(fa).max())
+    np.testing.assert_allclose(b.fracture_dissipated, a.fracture_dissipated, rtol=1e-10)
+    assert np.isclose(fdem.contact_energy(b, x), fdem.contact_energy(a, x), rtol=1e-12)
     if breakable:
         assert a.broken.any() and (a.damage > 0).any()
 
@@ -240,10 +243,12 @@ def test_fragments_bounce_off_each_other_conserving_momentum():
     single = 5.0 * np.exp(-np.pi * xi / np.sqrt(1 - xi**2))  # one damped spring's rebound
     vx_left = np.average(solid.v[:n_left, 0], weights=solid.mass[:n_left])
     assert -5.0 < vx_left < -single
-    energy = (
-        kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x)
-    )
+    energy = kinetic() + fdem.strain_energy(solid, solid.x) + fdem.joint_energy(solid, solid.x)
     assert energy < e0
+    # what the blocks lost is what the dashpots dissipated (the contact is a potential)
+    stored = energy + fdem.contact_energy(solid, solid.x)
+    assert solid.contact_dissipated > 0.1 * e0
+    np.testing.assert_allclose(stored + solid.contact_dissipated, e0, rtol=2e-2)  # measured 0.988
     # the three facing nodes store the kinetic energy as penalty energy 3 p d^2 / 2
     assert 0 < deepest < 2 * np.sqrt(2 * e0 / (3 * LAW.penalty))
 
@@ -289,15 +294,61 @@ def test_contact_force_is_penalty_depth_minus_dashpot_along_the_nearest_edge():
     np.testing.assert_allclose(f.sum(axis=0), 0.0, atol=1e-6)
     b = fdem.build_solid(mesh, MAT, LAW, breakable=False, contact=True, backend="numba")
     np.testing.assert_allclose(
-        fdem.internal_forces(b, solid.x, v), fdem.internal_forces(solid, solid.x, v), atol=1e-6
+        fdem.internal_forces(b, solid.x, v)[0],
+        fdem.internal_forces(solid, solid.x, v)[0],
+        atol=1e-6,
     )
 
 
-def test_broken_joint_contacts_only_while_its_sides_face_each_other():
-    h = np.full(4, 0.02)
-    op = 2 * 0.02 * LAW.tensile_strength / LAW.penalty
-    o = np.array([-0.5 * op, -0.5 * op, 0.5 * op, -0.03])
-    s = np.array([0.0, 0.06, 0.0, 0.0])  # the second has slid past its edge (L = 0.05)
-    sigma, tau, _ = fdem.joint_stresses(o, s, h, LAW, np.ones(4), length=np.full(4, 0.05))
-    np.testing.assert_allclose(sigma, [-LAW.tensile_strength, 0.0, 0.0, 0.0])
-    assert np.all(tau == 0.0)
+def test_joint_stresses_are_the_derivatives_of_its_potential():
+    """Intact points below the peak (no damage change): sigma = d phi / d o and
+    tau = d phi / d s by central differences; broken points carry nothing (the fragment
+    contact takes over)."""
+    h, L = 0.02, 0.05
+    op = 2 * h * LAW.tensile_strength / LAW.penalty
+    rng = np.random.default_rng(3)
+    o = np.r_[rng.uniform(-2, 0.9, 20) * op, rng.uniform(-3, 0, 20) * op]
+    s = np.r_[rng.uniform(-0.9, 0.9, 20) * op, rng.uniform(-1.2, 1.2, 20) * L]
+    hh, LL = np.full(40, h), np.full(40, L)
+    D = fdem.joint_state(o, s, hh, LAW, np.r_[np.zeros(20), np.ones(20)], LL).damage
+
+    def phi(o_, s_):
+        return fdem.joint_state(o_, s_, hh, LAW, D, LL).energy
+
+    st = fdem.joint_state(o, s, hh, LAW, D, LL)
+    eps = 1e-7 * op
+    # intact points in compression have a Mohr-Coulomb shear strength that depends on
+    # sigma: no potential of (o, s) there (friction); checked where o >= 0 and when broken
+    ok = (o >= 0) | (D >= 1)
+    assert ok.sum() >= 25
+    dphi_do = (phi(o + eps, s) - phi(o - eps, s)) / (2 * eps)
+    np.testing.assert_allclose(st.sigma[ok], dphi_do[ok], rtol=1e-5, atol=4.0)
+    dphi_ds = (phi(o, s + eps) - phi(o, s - eps)) / (2 * eps)
+    np.testing.assert_allclose(st.tau[ok], dphi_ds[ok], rtol=1e-5, atol=4.0)
+    assert np.all(st.dissipated == 0.0)
+    assert np.all(st.sigma[D >= 1] == 0) and np.all(st.energy[D >= 1] == 0)
+
+
+def test_a_joint_opened_to_failure_dissipates_its_fracture_energy():
+    """Monotonic mode-I opening in small steps: the dissipation summed over the steps
+    plus the energy still stored equals the work of the normal stress, and at failure
+    both are the area under the law: ``2/3 f_t o_p`` to the peak, then ``f_t o_t int z``
+    (``= G_f`` for the calibrated softening length ``o_t``)."""
+    h = 0.02
+    op = 2 * h * LAW.tensile_strength / LAW.penalty
+    o = np.linspace(0.0, 1.5 * LAW.softening_length(op, LAW.tensile_strength), 20001)
+    st = fdem.joint_state(o[:1], np.zeros(1), np.full(1, h), LAW, np.zeros(1))
+    dissipated, work, stored = 0.0, 0.0, []
+    for k in range(1, o.size):
+        sigma_prev = st.sigma[0]
+        st = fdem.joint_state(o[k : k + 1], np.zeros(1), np.full(1, h), LAW, st.damage)
+        dissipated += st.dissipated[0]
+        work += 0.5 * (sigma_prev + st.sigma[0]) * (o[k] - o[k - 1])
+        stored.append(st.energy[0] + dissipated - work)
+    assert st.damage[0] == 1.0 and st.energy[0] == 0.0
+    assert np.max(np.abs(stored)) < 1e-3 * LAW.fracture_energy
+    ft, ot = LAW.tensile_strength, LAW.softening_length(op, LAW.tensile_strength)
+    area = ft * op * 2 / 3 + ft * ot * fdem.z_integral()
+    np.testing.assert_allclose(dissipated, area, rtol=1e-3)
+    if ot > 2 * op:  # not floored
+        np.testing.assert_allclose(ft * ot * fdem.z_integral(), LAW.fracture_energy)

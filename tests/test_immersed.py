@@ -167,7 +167,7 @@ def test_gas_plus_solid_momentum_conserved_to_round_off(options):
     e = (
         U[3].sum() * grid.cell_area
         + 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
-        + (fdem.strain_energy(solid, solid.x) + fdem.joint_energy_linear(solid, solid.x))
+        + (fdem.strain_energy(solid, solid.x) + fdem.joint_energy(solid, solid.x))
     )
     assert e == pytest.approx(e0, rel=2e-4)
 

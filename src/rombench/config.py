@@ -326,6 +326,12 @@ def _semantic_errors_immersed_wall(scene: dict, where: str) -> list[str]:
         or s["height"] >= H
     ):
         errors.append(f"{where}.solid: the beam must lie inside the {W} x {H} domain")
+    for side, kind in scene["boundaries"].items():
+        if kind == "far_field":
+            errors.append(
+                f"{where}.boundaries.{side}: far_field needs an ambient state, which only "
+                "the blasting scene has"
+            )
     return errors
 
 

@@ -177,8 +177,32 @@ $defs:
       pressure:
         $ref: "#/$defs/positive_number"
 
+  energy_budget:
+    description: >-
+      The coupled run's energy budget (rombench.fom.coupling.budget): the stored, dissipated
+      and outflowing energy over the initial energy, checked at every output.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tolerance:
+        description: A budget further than this from 1 is a warning in the run's log.
+        $ref: "#/$defs/positive_number"
+        default: 0.02
+      stop_ratio:
+        description: >-
+          A run whose energy exceeds this multiple of its initial energy stops with an
+          error (and writes no snapshots).
+        type: number
+        exclusiveMinimum: 1
+        default: 1.5
+
   boundary_kind:
-    enum: [wall, open, periodic]
+    description: >-
+      wall (slip, adiabatic), open (transmissive: ghosts copy the edge cell), far_field
+      (characteristic condition against the scene's ambient gas at rest; blasting only),
+      periodic (on both opposite sides).
+    enum: [wall, open, far_field, periodic]
 
   flow_scheme:
     description: Finite-volume scheme (rombench.fom.gas.euler); ours, documented in docs/study.md.
@@ -546,6 +570,9 @@ $defs:
             default: 0.3
       scheme:
         $ref: "#/$defs/flow_scheme"
+        default: {}
+      budget:
+        $ref: "#/$defs/energy_budget"
         default: {}
       time:
         type: object
@@ -1188,6 +1215,9 @@ $defs:
             default: 0.1
       scheme:
         $ref: "#/$defs/flow_scheme"
+        default: {}
+      budget:
+        $ref: "#/$defs/energy_budget"
         default: {}
       time:
         type: object

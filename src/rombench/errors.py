@@ -50,6 +50,10 @@ class SolidStateError(RombenchError, FloatingPointError):
     """The solid reached an inverted triangle or a non-finite value."""
 
 
+class EnergyBudgetError(RombenchError, FloatingPointError):
+    """A coupled run's energy grew past its configured multiple of the initial energy."""
+
+
 # ----------------------------------------------------------------------------- reduced models
 
 

@@ -23,7 +23,8 @@ if has_scene("immersed_wall"):
         "figure_immersed_wall_fields", "fluid_fields",
         input={"snapshots": rules.fom_immersed_wall.output[0]},
         output={"png": f"{IW}/figures/fom_fields.png",
-                "paraview": f"{IW}/paraview/fom_fields.pvd"},
+                "paraview": f"{IW}/paraview/fom_fields.pvd",
+                "budget": f"{IW}/figures/energy_budget.png"},
         params={"times": scene_cfg("immersed_wall")["figure_times"],
                 "title": "immersed_wall ([NIROM] case 1): FOM fields"},
         report_files={"png": ("fom_fields.rst", "immersed_wall", "FOM")})
@@ -68,7 +69,8 @@ if has_scene("blasting"):
         "figure_blasting_fields", "fluid_fields",
         input={"snapshots": rules.gather_blasting.output[0]},
         output={"png": f"{BL}/figures/fom_fields.png",
-                "paraview": f"{BL}/paraview/fom_fields.pvd"},
+                "paraview": f"{BL}/paraview/fom_fields.pvd",
+                "budget": f"{BL}/figures/energy_budget.png"},
         params={"times": scene_cfg("blasting")["figure_times"],
                 "run": blasting_runs().index(scene_cfg("blasting")["figure_run"]),
                 "title": (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"

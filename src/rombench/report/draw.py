@@ -14,8 +14,9 @@ from rombench.io import atomic_write_text
 
 
 def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
-    """FOM fields of a fluid scene at the paper's times ([NIROM] Figs. 3, 9, 10)."""
-    from rombench.report.fluid import fields_figure
+    """FOM fields of a fluid scene at the paper's times ([NIROM] Figs. 3, 9, 10), and its
+    energy budget per run."""
+    from rombench.report.fluid import budget_figure, fields_figure
 
     fields_figure(
         inputs["snapshots"],
@@ -25,6 +26,7 @@ def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
         params.get("run", 0),
         outputs.get("paraview"),
     )
+    budget_figure(inputs["snapshots"], outputs["budget"], f"{params['title']}: energy budget")
 
 
 def nirom_report(inputs: dict, outputs: dict, params: dict) -> None:

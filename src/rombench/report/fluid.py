@@ -1,4 +1,4 @@
-"""Figures of the fluid-solid scenes ([NIROM]): FOM fields at the paper's times."""
+"""Figures of the fluid-solid scenes ([NIROM]): FOM fields at the paper's times, energy budgets."""
 
 from __future__ import annotations
 
@@ -144,3 +144,32 @@ def fields_figure(
             for j, k in enumerate(picked)
         ]
         io.write_pvd(solid, snaps.time[picked], files)
+
+
+def budget_figure(snapshots_path: str | Path, path: str | Path, title: str) -> None:
+    """The energy budget of every run (rombench.fom.coupling.budget): each term over the
+    run's initial energy against time, stacked, and their sum (1 when the run conserves
+    energy); one panel per run."""
+    from rombench.fom.coupling.budget import ENERGY_TERMS
+
+    snaps = io.read_snapshots(snapshots_path)
+    runs = np.unique(snaps.run)
+    fig, axes = plt.subplots(
+        1, runs.size, figsize=(4.2 * runs.size, 3.6), squeeze=False, layout="constrained"
+    )
+    for ax, r in zip(axes[0], runs):
+        rows = np.flatnonzero(snaps.run == r)
+        terms = np.array([snaps.extra[f"budget_energy_{t}"][rows] for t in ENERGY_TERMS])
+        initial = terms[:, 0].sum()
+        t = snaps.time[rows]
+        shown = np.abs(terms).max(axis=1) > 1e-4 * abs(initial)
+        ax.stackplot(t, terms[shown] / initial, labels=np.array(ENERGY_TERMS)[shown], alpha=0.8)
+        ax.plot(t, terms.sum(axis=0) / initial, "k-", lw=1.2, label="sum")
+        ax.set_title(
+            f"run {r}: {snaps.param_names[0]} = {snaps.params[rows[0], 0]:.4g}", fontsize=9
+        )
+        ax.set_xlabel(f"time ({snaps.units.get('time', '1')})")
+        ax.set_ylabel("energy / initial energy")
+    axes[0, -1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    fig.suptitle(title)
+    save_figure(fig, path)

@@ -112,6 +112,7 @@ def _write_run(
                 "cpu_s": np.array([result.cpu_s]),
                 "wall_s": np.array([result.wall_s]),
                 "grid_shape": np.array([problem.grid.ny, problem.grid.nx]),
+                **{f"budget_{key}": values for key, values in result.budget.items()},
             },
         ),
     )
@@ -198,6 +199,7 @@ def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str 
         ),
     }
     extra.update({key: cat(key) for key in _PER_RUN})
+    extra.update({key: cat(key) for key in first.extra if key.startswith("budget_")})
     return io.write_snapshots(
         out,
         io.Snapshots(

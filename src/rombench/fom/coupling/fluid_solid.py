@@ -19,7 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from rombench.config import config_hash
+from rombench.errors import EnergyBudgetError
 from rombench.fom import fdem
+from rombench.fom.coupling import budget as bu
 from rombench.fom.coupling import immersed as im
 from rombench.fom.gas import euler as eu
 from rombench.util.progress import progress
@@ -40,6 +42,8 @@ class FluidSolidProblem:
     solid: fdem.FDEMSolid
     coupling: im.Coupling
     output_times: np.ndarray
+    budget_tolerance: float = 0.02  # |energy / initial - 1| beyond this: a warning
+    budget_stop: float = 1.5  # energy / initial beyond this: the run stops
 
 
 def output_times(time_cfg: dict) -> np.ndarray:
@@ -66,6 +70,16 @@ def joint_law_from_config(j: dict) -> fdem.JointLaw:
         j["friction_angle_deg"],
         j["fracture_energy"],
         j["softening"],
+    )
+
+
+def far_field_from_config(cfg: dict) -> eu.FarField | None:
+    """The ambient gas at rest that ``far_field`` sides see (scenes with ``ambient``)."""
+    if "ambient" not in cfg:
+        return None
+    a = cfg["ambient"]
+    return eu.FarField(
+        a["pressure"] / (cfg["gas"]["gas_constant"] * a["temperature"]), a["pressure"]
     )
 
 
@@ -97,7 +111,7 @@ def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid) ->
     return FluidSolidProblem(
         gas,
         grid,
-        eu.check_boundaries(cfg["boundaries"]),
+        eu.check_boundaries(cfg["boundaries"], far_field_from_config(cfg)),
         scheme_from_config(cfg),
         eu.conservative(W0, gas),
         solid,
@@ -111,6 +125,8 @@ def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid) ->
             c["solid_safety"],
         ),
         output_times(cfg["time"]),
+        cfg["budget"]["tolerance"],
+        cfg["budget"]["stop_ratio"],
     )
 
 
@@ -124,6 +140,7 @@ class FluidSolidResult:
     solid_fraction: np.ndarray  # (n_out, ny, nx)
     solid_x: np.ndarray  # (n_out, 3 nt, 2) exploded node positions
     broken: np.ndarray  # (n_out, nj) bool
+    budget: dict[str, np.ndarray]  # (n_out,) per term of rombench.fom.coupling.budget
     step_log: eu.StepLog
     solid_substeps: int
     cpu_s: float
@@ -171,6 +188,9 @@ class _RunState:
     fraction: list
     solid_x: list
     broken: list
+    budget: list  # rows of rombench.fom.coupling.budget.budget_row
+    outflow: np.ndarray  # (4 sides, 4 conserved) left through the sides so far
+    budget_warned: float | None = None  # the budget's distance from 1 that warns next
     cpu_s: float = 0.0  # spent before this process took over
     wall_s: float = 0.0
 
@@ -234,6 +254,30 @@ def _compile_kernels(problem: FluidSolidProblem, U: np.ndarray, t: float) -> Non
     )
 
 
+def _check_budget(problem: FluidSolidProblem, state: _RunState) -> None:
+    """Warn once when the energy budget of the last output leaves its tolerance (and when
+    it gets twice as far from 1 again); stop the run when the energy exceeds
+    ``budget_stop`` times the initial."""
+    initial = bu.totals(state.budget[0])[0]
+    ratio = float(bu.totals(state.budget[-1])[0] / initial)
+    if ratio > problem.budget_stop:
+        raise EnergyBudgetError(
+            f"energy budget at t = {state.t:.6g}: {ratio:.4g} times the initial energy "
+            f"(stop above {problem.budget_stop:g}); terms: "
+            + bu.describe(state.budget[-1], initial)
+        )
+    off = abs(ratio - 1.0)
+    if off > (state.budget_warned or problem.budget_tolerance):
+        log.warning(
+            "energy budget at t = %.6g: %.4f of the initial energy (tolerance %g); terms: %s",
+            state.t,
+            ratio,
+            problem.budget_tolerance,
+            bu.describe(state.budget[-1], initial),
+        )
+        state.budget_warned = 2.0 * off
+
+
 def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -> FluidSolidResult:
     """March the coupled problem through its output times, recording every output.
 
@@ -247,7 +291,19 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -
     )
     state = _resume(checkpoint) if checkpoint is not None else None
     if state is None:
-        state = _RunState(problem, 0, problem.U0.copy(), 0.0, eu.StepLog.empty(), [], [], [], [])
+        state = _RunState(
+            problem,
+            0,
+            problem.U0.copy(),
+            0.0,
+            eu.StepLog.empty(),
+            [],
+            [],
+            [],
+            [],
+            [],
+            np.zeros((4, 4)),
+        )
     else:
         log.info(
             "resuming from %s at t = %g (%d of %d outputs done)",
@@ -275,8 +331,11 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -
                 p.scheme,
                 p.coupling,
                 state.log,
+                outflow=state.outflow,
             )
             state.t = float(times[k])
+            state.budget.append(bu.budget_row(p.coupling, state.U, state.outflow))
+            _check_budget(p, state)
             state.states.append(state.U.copy())
             state.fraction.append(p.coupling.fraction.copy())
             state.solid_x.append(p.solid.x.copy())
@@ -318,6 +377,7 @@ def simulate(problem: FluidSolidProblem, checkpoint: Checkpoint | None = None) -
         np.stack(state.fraction),
         np.stack(state.solid_x),
         np.stack(state.broken),
+        {key: np.array([row[key] for row in state.budget]) for key in state.budget[0]},
         state.log,
         p.coupling.substeps,
         cpu_s,

@@ -250,6 +250,7 @@ class Coupling:
         self.substeps = 0
         self.coverage_updates = 0
         self.escaped = np.zeros(solid.n_triangles, bool)
+        self.retired_energy = 0.0  # kinetic energy of the retired triangles (J per unit depth)
         self._update_coverage()
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
@@ -289,7 +290,8 @@ class Coupling:
     def _retire_escaped(self) -> None:
         """Hold still the triangles whose centroid has left the gas box by a cell: no gas
         acts on them any more, and a free spinning fragment would otherwise outrun the
-        explicit solid step (their kinetic energy leaves the model; :attr:`escaped`)."""
+        explicit solid step (their kinetic energy leaves the model, into
+        :attr:`retired_energy`; :attr:`escaped`)."""
         g = self.grid
         c = self.solid.x.reshape(-1, 3, 2).mean(axis=1)
         out = (
@@ -302,5 +304,7 @@ class Coupling:
         if new.any():
             nodes = (3 * np.flatnonzero(new)[:, None] + np.arange(3)).ravel()
             self.escaped |= new
+            v = self.solid.v[nodes]
+            self.retired_energy += float(0.5 * np.sum(self.solid.mass[nodes, None] * v * v))
             self.solid.fixed[nodes] = True
             self.solid.v[nodes] = 0.0

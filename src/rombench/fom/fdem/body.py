@@ -5,7 +5,8 @@ own three nodes, and every interior edge of the original mesh carries a 4-noded 
 element that ties the two copies of the edge together (Munjiza's combined single and
 smeared crack model). Before failure the joints are stiff penalty springs, so the body
 behaves as a continuum; a joint whose damage reaches 1 breaks, and the edge becomes two free
-surfaces (with a frictionless contact penalty against interpenetration).
+surfaces that meet, like any fragments, through the fragment contact (:func:`contact`, the
+exact gradient of one penalty potential, with a dashpot).
 
 - Triangles: plane strain, compressible neo-Hookean (Lame constants of E and nu), so that
   rigid rotations of fragments carry no stress and a crushed triangle stiffens (St.
@@ -39,7 +40,7 @@ from rombench.errors import SolidStateError
 from rombench.fom.fdem.laws import (
     CONTACT_DAMPING,
     JointLaw,
-    joint_stresses,
+    joint_state,
 )
 
 
@@ -179,10 +180,15 @@ class FDEMSolid:
     law: JointLaw
     breakable: bool  # False: joints are linear penalty springs p/h that never break
     backend: str = "numpy"  # "numba": the compiled forces of rombench.fom.fdem.kernels
-    contact: bool = False  # node-to-triangle penalty between fragments (contact_forces)
+    contact: bool = False  # node-to-edge penalty between fragments (contact)
     touching: np.ndarray | None = None  # (nt, k) triangles sharing a mesh vertex, -1 padded
     contact_list: object | None = None  # numba backend: fdem_kernels.ContactList (Verlet list)
     contact_builds: int = 0  # how often it was built
+    # energy (J per unit thickness) dissipated so far, by the joints' damage and by the
+    # contact dashpots (accumulated by :func:`step`)
+    fracture_dissipated: float = 0.0
+    contact_dissipated: float = 0.0
+    released: np.ndarray | None = None  # (nj,) joints whose triangles may now contact
 
     @property
     def n_triangles(self) -> int:
@@ -332,11 +338,13 @@ def joint_kinematics(solid: FDEMSolid, x: np.ndarray):
 
 
 def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) -> np.ndarray:
-    """Nodal forces of the joints (traction times half the edge length at each end)."""
+    """Nodal forces of the joints (traction times half the edge length at each end); with
+    ``update_damage`` the damage moves on and what it dissipates is added to
+    ``solid.fracture_dissipated``."""
     L, t, n, o, s = joint_kinematics(solid, x)
     h = solid.joint_h[:, None]
     if solid.breakable:
-        sigma, tau, D = joint_stresses(
+        state = joint_state(
             o,
             s,
             np.broadcast_to(h, o.shape),
@@ -344,8 +352,10 @@ def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) ->
             solid.damage,
             np.broadcast_to(L[:, None], o.shape),
         )
+        sigma, tau = state.sigma, state.tau
         if update_damage:
-            solid.damage = D
+            solid.damage = state.damage
+            solid.fracture_dissipated += float(np.sum(0.5 * L[:, None] * state.dissipated))
     else:
         k = solid.law.penalty / h
         sigma, tau = k * o, k * s
@@ -360,38 +370,30 @@ def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) ->
     return f
 
 
-def joint_energy_linear(solid: FDEMSolid, x: np.ndarray) -> float:
-    """Penalty energy ``sum (L/2) (p / 2h)(o^2 + s^2)`` of unbreakable (linear) joints."""
+def joint_energy(solid: FDEMSolid, x: np.ndarray) -> float:
+    """Energy stored in the joints: ``sum (L/2) phi(o, s)`` over both ends, ``phi`` the
+    joint law's potential at the damage reached (:func:`rombench.fom.fdem.laws.joint_state`;
+    ``(p / 2h)(o^2 + s^2)`` for unbreakable, linear joints)."""
     L, _, _, o, s = joint_kinematics(solid, x)
-    k = solid.law.penalty / solid.joint_h
-    return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
+    if not solid.breakable:
+        k = solid.law.penalty / solid.joint_h
+        return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
+    h = np.broadcast_to(solid.joint_h[:, None], o.shape)
+    length = np.broadcast_to(L[:, None], o.shape)
+    phi = joint_state(o, s, h, solid.law, solid.damage, length).energy
+    return float(np.sum(0.5 * L[:, None] * phi))
 
 
-def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
-    """Frictionless node-to-triangle penalty between triangles not joined by a joint.
-
-    A node inside another triangle (all barycentric coordinates positive) at depth ``d``
-    below that triangle's nearest edge (normal ``n``, outward) is pushed out by
-    ``(p d - c w) n`` (``p`` the joint penalty, per unit thickness; ``w`` the normal
-    velocity of the node relative to the triangle's point under it, if velocities ``v``
-    are given; ``c = 2 xi sqrt(p m)`` with the node's mass ``m`` and ``xi =``
-    :data:`CONTACT_DAMPING`: without the dashpot, a node that crosses the middle of a
-    triangle in a fast impact is pushed out of the far edge and gains energy), and the
-    triangle's nodes take the opposite force with the node's barycentric weights, so
-    momentum is conserved. Triangles
-    that share a vertex of the mesh never contact (a node of one sits on the other's
-    corner, and the joints around the vertex hold them: a corner contact would fight the
-    joints and feed energy into the body); pairs joined by a joint keep the joint's
-    contact while broken. Held (``fixed``) triangles push but do not move. This is the
-    reference (candidate pairs by bounding box, node chunk by chunk); the numba backend
-    finds the same pairs from a Verlet list (:func:`rombench.fom.fdem.kernels.contact_list`).
-    """
+def _contact_pairs(solid: FDEMSolid, x: np.ndarray):
+    """Every (node, triangle) of :func:`contact` with the node inside the triangle:
+    node, triangle and the barycentric coordinates (numpy reference: candidate pairs by
+    bounding box, node chunk by chunk)."""
     nt = solid.n_triangles
     P = x.reshape(nt, 3, 2)
     lo, hi = P.min(axis=1), P.max(axis=1)
     own = np.arange(3 * nt) // 3
-    f = np.zeros_like(x)
-    for start in range(0, 3 * nt, 1024):  # candidate pairs by bounding box, in chunks
+    found = []
+    for start in range(0, 3 * nt, 1024):
         nodes = np.arange(start, min(start + 1024, 3 * nt))
         xn = x[nodes]
         box = (
@@ -411,40 +413,119 @@ def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None)
         l2 = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
         lam = np.stack([1.0 - l1 - l2, l1, l2], 1)
         inside = np.all(lam > 0.0, axis=1)
-        node, t, lam = node[inside], t[inside], lam[inside]
-        if node.size == 0:
-            continue
-        edges = np.roll(P[t], -1, axis=1) - P[t]  # edge i runs from node i to node i + 1
-        length = np.linalg.norm(edges, axis=2)
-        depth = lam[:, [2, 0, 1]] * np.abs(det[inside])[:, None] / length  # opposite i + 2
-        i = np.argmin(depth, axis=1)
-        k = np.arange(node.size)
-        tangent = edges[k, i] / length[k, i, None]
-        n = np.stack([tangent[:, 1], -tangent[:, 0]], 1)  # outward (counter-clockwise)
-        w = (
-            np.zeros_like(n)
-            if v is None
-            else v[node] - np.einsum("ka,kad->kd", lam, v[3 * t[:, None] + np.arange(3)])
-        )
-        c = 2.0 * CONTACT_DAMPING * np.sqrt(solid.law.penalty * solid.mass[node])
-        force = (solid.law.penalty * depth[k, i] - c * np.sum(w * n, axis=1))[:, None] * n
-        np.add.at(f, node, force)
-        np.add.at(f, 3 * t[:, None] + np.arange(3), -lam[:, :, None] * force[:, None, :])
-    return f
+        found.append((node[inside], t[inside], lam[inside]))
+    return tuple(np.concatenate(a) for a in zip(*found))
 
 
-def internal_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
-    """Element plus joint (plus contact, damped with velocities ``v``) forces (updates the
-    joints' damage), by the solid's backend."""
+def contact(
+    solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None
+) -> tuple[np.ndarray, float, np.ndarray]:
+    """Frictionless node-to-edge penalty contact between triangles: forces (dashpots
+    included), the contact's potential energy and the dashpots' part of the forces.
+
+    A node inside another triangle at depth ``d`` below the triangle's nearest edge ``a b``
+    (``d`` the distance to the edge's line, ``n`` its inward normal) stores
+    ``E = p d^2 / 2`` (``p`` the joint penalty, per unit thickness). Since
+    ``d = min_i d_i`` over the three edges, ``E`` is one continuous potential of the node
+    and the triangle's nodes, and the forces are its exact gradient: with ``s`` the
+    position of the node's projection along ``a b`` (0 at ``a``, 1 at ``b``),
+    ``dd/dx = n``, ``dd/db = -s n``, ``dd/da = -(1 - s) n``, so the node takes
+    ``-f n`` and ``a``, ``b`` take ``(1 - s) f n`` and ``s f n`` (momentum and angular
+    momentum conserved; the third node takes nothing). With velocities ``v`` a dashpot
+    adds ``c dd/dt`` to ``f = p d + c dd/dt`` (never pulling: ``f >= 0``), ``c = 2 xi
+    sqrt(p m)`` with the node's mass and ``xi =`` :data:`CONTACT_DAMPING`; what it
+    dissipates is the work of its part of the forces, summed by :func:`step` (without it a node that crosses the middle of a triangle in a fast
+    impact leaves by the far edge: the potential allows that, a real impact loses energy).
+    Triangles that share a vertex of the mesh never contact (the joints around the vertex
+    hold them); pairs joined by a joint keep the joint's contact once it is broken
+    (:func:`rombench.fom.fdem.laws.joint_state`). Held (``fixed``) triangles push but do
+    not move. The numba backend finds the same pairs from a Verlet list
+    (:func:`rombench.fom.fdem.kernels.contact_list`).
+    """
+    f = np.zeros_like(x)
+    f_dash = np.zeros_like(x)
+    node, t, lam = _contact_pairs(solid, x)
+    if node.size == 0:
+        return f, 0.0, f_dash
+    P = x.reshape(-1, 3, 2)[t]
+    edges = np.roll(P, -1, axis=1) - P  # edge i runs from node i to node i + 1
+    length = np.linalg.norm(edges, axis=2)
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    area2 = np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    depths = lam[:, [2, 0, 1]] * area2[:, None] / length  # edge i is opposite node i + 2
+    k = np.arange(node.size)
+    i = np.argmin(depths, axis=1)
+    d = depths[k, i]
+    tangent = edges[k, i] / length[k, i, None]
+    n_in = np.stack([-tangent[:, 1], tangent[:, 0]], 1)  # counter-clockwise: inward
+    a, b = 3 * t + i, 3 * t + (i + 1) % 3
+    s = np.sum((x[node] - x[a]) * tangent, axis=1) / length[k, i]
+    pen = solid.law.penalty
+    fn = pen * d
+    if v is not None:
+        rate = np.sum(n_in * (v[node] - (1.0 - s)[:, None] * v[a] - s[:, None] * v[b]), axis=1)
+        c = 2.0 * CONTACT_DAMPING * np.sqrt(pen * solid.mass[node])
+        fn = np.maximum(fn + c * rate, 0.0)
+    for out, magnitude in ((f, fn), (f_dash, fn - pen * d)):
+        force = magnitude[:, None] * n_in
+        np.add.at(out, node, -force)
+        np.add.at(out, a, (1.0 - s)[:, None] * force)
+        np.add.at(out, b, s[:, None] * force)
+    return f, float(np.sum(0.5 * pen * d * d)), f_dash
+
+
+def contact_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+    """The forces of :func:`contact`."""
+    return contact(solid, x, v)[0]
+
+
+def contact_energy(solid: FDEMSolid, x: np.ndarray) -> float:
+    """The potential energy of :func:`contact` (by the solid's backend)."""
+    if not solid.contact:
+        return 0.0
     if solid.backend == "numba":
         from rombench.fom.fdem import kernels as fdem_kernels
 
-        f, bad = fdem_kernels.forces(solid, x, v)
+        return fdem_kernels.contact_terms(solid, x, None, np.zeros_like(x), np.zeros_like(x))
+    return contact(solid, x)[1]
+
+
+def internal_forces(
+    solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Element plus joint (plus contact, damped with velocities ``v``) forces, by the
+    solid's backend, and the contact dashpots' part of them; updates the joints' damage
+    and ``solid.fracture_dissipated``."""
+    if solid.backend == "numba":
+        from rombench.fom.fdem import kernels as fdem_kernels
+
+        f, bad, f_dash = fdem_kernels.forces(solid, x, v)
         if bad >= 0:
             raise SolidStateError(f"triangle {bad} inverted or non-finite")
-        return f
+        return f, f_dash
     f = element_forces(solid, x) + joint_forces(solid, x)
-    return f + contact_forces(solid, x, v) if solid.contact else f
+    if not solid.contact:
+        return f, np.zeros_like(x)
+    fc, _, f_dash = contact(solid, x, v)
+    return f + fc, f_dash
+
+
+def release_broken_pairs(solid: FDEMSolid) -> None:
+    """Let the two triangles of every newly broken joint contact each other: they share
+    mesh vertices, so :func:`contact` skips them (``touching``) while the joint holds, and
+    once it has broken they meet through the contact alone. (Triangles that share only a
+    vertex stay apart from each other's contact: a limitation, documented in
+    docs/study.md.)"""
+    if solid.released is None:
+        solid.released = np.zeros(solid.joints.shape[0], bool)
+    new = solid.broken & ~solid.released
+    if not new.any():
+        return
+    solid.released |= new
+    for a, b in zip(solid.joints[new, 0] // 3, solid.joints[new, 2] // 3):
+        solid.touching[a][solid.touching[a] == b] = -1
+        solid.touching[b][solid.touching[b] == a] = -1
+    solid.contact_list = None  # the Verlet list is rebuilt without them
 
 
 def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
@@ -457,14 +538,21 @@ def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
 
 
 def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
-    """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place)."""
-    f = internal_forces(solid, solid.x, solid.v)
+    """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place); the
+    work the contact dashpots take over it, ``-dt f_dash . (v_old + v_new) / 2`` (their
+    force at ``x`` times the displacement centred on it, as in the central-difference
+    energy balance), is added to ``solid.contact_dissipated``."""
+    f, f_dash = internal_forces(solid, solid.x, solid.v)
+    if solid.contact and solid.breakable:
+        release_broken_pairs(solid)
     if f_external is not None:
         f = f + f_external
     a = f / solid.mass[:, None]
     a[solid.fixed] = 0.0
+    v_old = solid.v
     solid.v = solid.v + dt * a
     solid.v[solid.fixed] = 0.0
+    solid.contact_dissipated -= 0.5 * dt * float(np.sum(f_dash * (v_old + solid.v)))
     solid.x = solid.x + dt * solid.v
     if not np.all(np.isfinite(solid.x)):
         raise SolidStateError("solid positions became non-finite")

@@ -84,11 +84,33 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
     return -1
 
 
+@njit(cache=True, inline="always")
+def _branch_energy(r):
+    """As rombench.fom.fdem.laws._branch_energy."""
+    return r * r - r * r * r / 3.0 if r <= 1.0 else r - 1.0 / 3.0
+
+
+@njit(cache=True, inline="always")
+def _joint_energy(D, r, q, ft, op, fs, sp):
+    """The joint potential of rombench.fom.fdem.laws.joint_state at damage ``D``."""
+    if D >= 1.0:
+        return 0.0
+    z = _z(D)
+    rc = min(r, 0.0)
+    return (
+        ft * op * rc * rc
+        + z * ft * op * _branch_energy(max(r, 0.0))
+        + z * fs * sp * _branch_energy(q)
+    )
+
+
 @njit(cache=True)
 def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, factor, breakable, f):
     """Joint tractions times half the edge length at both ends, into ``f``; updates
-    ``damage`` in place (breakable joints)."""
+    ``damage`` in place (breakable joints) and returns the energy that dissipated
+    (rombench.fom.fdem.laws.joint_state)."""
     nj = joints.shape[0]
+    dissipated = 0.0
     for j in range(nj):
         a1, b1, a2, b2 = joints[j, 0], joints[j, 1], joints[j, 2], joints[j, 3]
         xa0 = 0.5 * (x[a1, 0] + x[a2, 0])
@@ -109,13 +131,14 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
                 op = 2.0 * h[j] * ft / pen
                 ot = max(2.0 * op, factor * gf / ft)
                 r = o / op
-                sigma = _normal_stress(r, _z(damage[j, end]), ft)
+                D_old = damage[j, end]
+                sigma = _normal_stress(r, _z(D_old), ft)
                 fs = cohesion - sigma * tan_phi if sigma < 0.0 else cohesion
                 sp = 2.0 * h[j] * fs / pen
                 st = max(2.0 * sp, factor * gf / fs)
                 dn = max((o - op) / ot, 0.0)
                 ds = max((abs(s) - sp) / st, 0.0)
-                D = min(max(damage[j, end], math.sqrt(dn * dn + ds * ds)), 1.0)
+                D = min(max(D_old, math.sqrt(dn * dn + ds * ds)), 1.0)
                 damage[j, end] = D
                 z = _z(D)
                 q = abs(s) / sp
@@ -125,9 +148,12 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
                 elif s == 0.0:
                     tau = 0.0
                 sigma = _normal_stress(r, z, ft)
-                if D >= 1.0:  # contact only while the sides face each other
-                    facing = abs(s) <= L and o > -h[j]
-                    sigma = min(2.0 * r * ft, 0.0) if facing else 0.0
+                if D > D_old:
+                    e_old = _joint_energy(D_old, r, q, ft, op, fs, sp)
+                    e_new = _joint_energy(D, r, q, ft, op, fs, sp)
+                    dissipated += 0.5 * L * (e_old - e_new)
+                if D >= 1.0:  # broken: the fragment contact takes over
+                    sigma = 0.0
                     tau = 0.0
             else:
                 k = pen / h[j]
@@ -139,17 +165,20 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
             f[p1, 1] += T1
             f[p2, 0] -= T0
             f[p2, 1] -= T1
+    return dissipated
 
 
-def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarray, int]:
+def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarray, int, np.ndarray]:
     """Element, joint and (with ``solid.contact``) fragment-contact forces of ``solid`` at
-    ``x``, and the first inverted triangle."""
+    ``x``, the first inverted triangle and the contact dashpots' part of the forces; adds
+    the joints' dissipation to ``solid.fracture_dissipated``."""
     f = np.zeros_like(x)
+    f_dash = np.zeros_like(x)
     lam, mu = solid.material.lame
     bad = element_forces(x, solid.Dm_inv, solid.area0, lam, mu, f)
     law = solid.law
     factor = 3.0 if law.softening == "published" else 1.0 / z_integral()
-    joint_forces(
+    solid.fracture_dissipated += joint_forces(
         x,
         solid.joints,
         solid.joint_h,
@@ -165,19 +194,26 @@ def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarra
         f,
     )
     if solid.contact:
-        damping = 0.0 if v is None else CONTACT_DAMPING
-        start, tri = contact_list(solid, x)
-        contact_from_candidates(
-            x,
-            np.zeros_like(x) if v is None else v,
-            solid.mass,
-            start,
-            tri,
-            solid.law.penalty,
-            damping,
-            f,
-        )
-    return f, bad
+        contact_terms(solid, x, v, f, f_dash)
+    return f, bad, f_dash
+
+
+def contact_terms(solid, x: np.ndarray, v: np.ndarray | None, f: np.ndarray, f_dash) -> float:
+    """Add the fragment contact's forces to ``f`` and their dashpot part to ``f_dash``;
+    returns its potential energy."""
+    damping = 0.0 if v is None else CONTACT_DAMPING
+    start, tri = contact_list(solid, x)
+    return contact_from_candidates(
+        x,
+        np.zeros_like(x) if v is None else v,
+        solid.mass,
+        start,
+        tri,
+        solid.law.penalty,
+        damping,
+        f,
+        f_dash,
+    )
 
 
 #: Skin of the contact's Verlet list, in median triangle sizes: the list is rebuilt once a
@@ -318,9 +354,11 @@ def contact_candidates(x, touching, skin_factor):
 
 
 @njit(cache=True)
-def contact_from_candidates(x, v, mass, start, triangle, penalty, damping, f):
-    """Add the node-to-triangle contact of rombench.fom.fdem.contact_forces to ``f``, each
-    node tested against its candidates (:func:`contact_candidates`)."""
+def contact_from_candidates(x, v, mass, start, triangle, penalty, damping, f, f_dash):
+    """Add the node-to-edge contact of rombench.fom.fdem.contact to ``f`` (its dashpot
+    part also to ``f_dash``), each node tested against its candidates
+    (:func:`contact_candidates`); returns the contact's potential energy."""
+    energy = 0.0
     for node in range(x.shape[0]):
         px, py = x[node, 0], x[node, 1]
         for k in range(start[node], start[node + 1]):
@@ -344,23 +382,38 @@ def contact_from_candidates(x, v, mass, start, triangle, penalty, damping, f):
                 depth = lam * area2 / ln
                 if depth < best:
                     best, bi = depth, e
-            qx = x[3 * t + (bi + 1) % 3, 0] - x[3 * t + bi, 0]
-            qy = x[3 * t + (bi + 1) % 3, 1] - x[3 * t + bi, 1]
+            a = 3 * t + bi
+            b = 3 * t + (bi + 1) % 3
+            qx = x[b, 0] - x[a, 0]
+            qy = x[b, 1] - x[a, 1]
             ln = math.sqrt(qx * qx + qy * qy)
-            nx, ny = qy / ln, -qx / ln
-            wx = v[node, 0] - (l0 * v[3 * t, 0] + l1 * v[3 * t + 1, 0] + l2 * v[3 * t + 2, 0])
-            wy = v[node, 1] - (l0 * v[3 * t, 1] + l1 * v[3 * t + 1, 1] + l2 * v[3 * t + 2, 1])
-            c = 2.0 * damping * math.sqrt(penalty * mass[node])
-            fn = penalty * best - c * (wx * nx + wy * ny)
+            tx, ty = qx / ln, qy / ln
+            nx, ny = -ty, tx  # inward
+            s = ((px - x[a, 0]) * tx + (py - x[a, 1]) * ty) / ln
+            fn = penalty * best
+            energy += 0.5 * penalty * best * best
+            if damping > 0.0:
+                wx = v[node, 0] - (1.0 - s) * v[a, 0] - s * v[b, 0]
+                wy = v[node, 1] - (1.0 - s) * v[a, 1] - s * v[b, 1]
+                rate = wx * nx + wy * ny
+                c = 2.0 * damping * math.sqrt(penalty * mass[node])
+                fd = max(fn + c * rate, 0.0)
+                gx, gy = (fd - fn) * nx, (fd - fn) * ny
+                f_dash[node, 0] -= gx
+                f_dash[node, 1] -= gy
+                f_dash[a, 0] += (1.0 - s) * gx
+                f_dash[a, 1] += (1.0 - s) * gy
+                f_dash[b, 0] += s * gx
+                f_dash[b, 1] += s * gy
+                fn = fd
             fx, fy = fn * nx, fn * ny
-            f[node, 0] += fx
-            f[node, 1] += fy
-            f[3 * t, 0] -= l0 * fx
-            f[3 * t, 1] -= l0 * fy
-            f[3 * t + 1, 0] -= l1 * fx
-            f[3 * t + 1, 1] -= l1 * fy
-            f[3 * t + 2, 0] -= l2 * fx
-            f[3 * t + 2, 1] -= l2 * fy
+            f[node, 0] -= fx
+            f[node, 1] -= fy
+            f[a, 0] += (1.0 - s) * fx
+            f[a, 1] += (1.0 - s) * fy
+            f[b, 0] += s * fx
+            f[b, 1] += s * fy
+    return energy
 
 
 # ----------------------------------------------------------------------------- coverage

@@ -8,6 +8,7 @@ finite-discrete element method", 2004, ch. 7). The numpy reference
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import quad
@@ -62,21 +63,46 @@ def z_integral() -> float:
     return _Z_INTEGRAL[0]
 
 
-def joint_stresses(
+class JointState(NamedTuple):
+    """Joint points after a force evaluation: stresses, damage, stored energy and the
+    energy the damage increment dissipated (both per unit joint length)."""
+
+    sigma: np.ndarray
+    tau: np.ndarray
+    damage: np.ndarray
+    energy: np.ndarray
+    dissipated: np.ndarray
+
+
+def _branch_energy(r: np.ndarray) -> np.ndarray:
+    """``int_0^r`` of the unit hardening-then-plateau curve ``2r - r^2`` (then 1)."""
+    return np.where(r <= 1.0, r * r - r**3 / 3.0, r - 1.0 / 3.0)
+
+
+def joint_state(
     o: np.ndarray,
     s: np.ndarray,
     h: np.ndarray,
     law: JointLaw,
     damage: np.ndarray,
     length: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> JointState:
     """Normal and shear stress of joint points with opening ``o`` and sliding ``s``.
 
-    ``damage`` is the damage reached so far (irreversible); returns ``(sigma, tau, D)``
-    with ``D`` the updated damage. Broken points (``D >= 1``) carry only the contact
-    penalty in compression, and only while the two sides still face each other
-    (``|s| <= length`` of the edge, penetration ``-o < h``): past that the pair's normal
-    is no longer the contact's, and its force would feed energy into the fragments.
+    ``damage`` is the damage reached so far (irreversible); the stresses are the
+    derivatives ``d phi / d o``, ``d phi / d s`` of the potential at the updated damage
+    ``D`` (per unit length): ``f_t o_p r^2`` for ``r = o / o_p < 0`` and
+    ``z f_t o_p (r^2 - r^3 / 3)`` (``z f_t o_p (r - 1/3)`` past the peak) in the normal
+    direction, ``z f_s s_p (q^2 - q^3 / 3)`` (``q = |s| / s_p``) in shear. The damage
+    increment dissipates ``phi(D_old) - phi(D)`` at the current opening (>= 0: ``z``
+    decreases), which summed over a joint's failure is the area under its law. Broken
+    points (``D >= 1``) carry nothing: the two triangles of a broken edge then meet
+    through the fragment contact (:func:`rombench.fom.fdem.body.contact`), whose forces
+    are the exact gradient of its potential. (A penalty kept in the broken joint, along
+    the mean edge normal, is not: once the sides have turned against each other its
+    force does work no potential accounts for, and cutting it off where that happens
+    makes or destroys energy at the switch.) ``length`` is accepted for the callers'
+    symmetry and not used.
     """
     ft, pen = law.tensile_strength, law.penalty
     op = 2.0 * h * ft / pen
@@ -98,15 +124,36 @@ def joint_stresses(
         np.maximum((o - op) / ot, 0.0) ** 2 + np.maximum((np.abs(s) - sp) / st, 0.0) ** 2
     )
     D = np.minimum(np.maximum(damage, D_now), 1.0)
-    z = softening_factor(D)
     q = np.abs(s) / sp
-    tau = np.sign(s) * np.where(q <= 1.0, 2.0 * q - q * q, 1.0) * z * fs
-    sigma = normal_stress(z)
+
+    def energy(D_):
+        z = softening_factor(D_)
+        intact = (
+            ft * op * np.minimum(r, 0.0) ** 2
+            + z * ft * op * _branch_energy(np.maximum(r, 0.0))
+            + z * fs * sp * _branch_energy(q)
+        )
+        return np.where(D_ >= 1.0, 0.0, intact)
+
+    z = softening_factor(D)
     broken = D >= 1.0
-    facing = (np.abs(s) <= (np.inf if length is None else length)) & (o > -h)
-    sigma = np.where(broken, np.where(facing, np.minimum(2.0 * r * ft, 0.0), 0.0), sigma)
-    tau = np.where(broken, 0.0, tau)
-    return sigma, tau, D
+    tau = np.where(broken, 0.0, np.sign(s) * np.where(q <= 1.0, 2.0 * q - q * q, 1.0) * z * fs)
+    sigma = np.where(broken, 0.0, normal_stress(z))
+    phi = energy(D)
+    return JointState(sigma, tau, D, phi, energy(damage) - phi)
+
+
+def joint_stresses(
+    o: np.ndarray,
+    s: np.ndarray,
+    h: np.ndarray,
+    law: JointLaw,
+    damage: np.ndarray,
+    length: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(sigma, tau, D)`` of :func:`joint_state`."""
+    state = joint_state(o, s, h, law, damage, length)
+    return state.sigma, state.tau, state.damage
 
 
 #: Damping ratio of the contact dashpot: restitution exp(-pi xi / sqrt(1 - xi^2)) = 0.53

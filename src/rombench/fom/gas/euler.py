@@ -20,7 +20,12 @@ Discretisation (choices of rombench, documented in docs/study.md):
   :class:`FlowStateError` naming the time, the cell and its state.
 - boundaries per side: ``wall`` (slip, adiabatic: mirrored ghosts and a flux with zero
   mass, tangential momentum and energy components, so a closed box conserves mass and
-  energy to round-off), ``open`` (transmissive, zero-gradient ghosts) and ``periodic``.
+  energy to round-off), ``open`` (transmissive, zero-gradient ghosts), ``far_field``
+  (characteristic: the incoming Riemann invariant, and on inflow the entropy, from a gas
+  at rest at ambient pressure and density, :class:`FarField`; Blazek, "Computational Fluid
+  Dynamics: Principles and Applications", sec. 8.4) and ``periodic``. :func:`rhs` can
+  report the mass, momentum and energy leaving through each side, :func:`advance`
+  integrates them over its steps.
 
 Arrays are ``(4, ny, nx)``: index ``[k, j, i]`` is variable ``k`` in the cell of row ``j``
 (``y``) and column ``i`` (``x``).
@@ -36,7 +41,7 @@ import numpy as np
 from rombench.errors import FlowStateError
 
 SIDES = ("left", "right", "bottom", "top")
-BOUNDARY_KINDS = ("wall", "open", "periodic")
+BOUNDARY_KINDS = ("wall", "open", "far_field", "periodic")
 LIMITERS = ("minmod", "vanleer", "mc", "none")
 N_GHOST = 2
 
@@ -140,19 +145,55 @@ class Scheme:
             raise ValueError(f"flux must be one of {FLUXES}, got {self.flux!r}")
 
 
-def check_boundaries(bc: dict[str, str]) -> dict[str, str]:
-    """Validate a ``{side: kind}`` mapping (periodic sides must come in pairs)."""
+@dataclass(frozen=True)
+class FarField:
+    """The ambient gas a ``far_field`` side sees: at rest, ``density`` and ``pressure``;
+    ``relaxation`` (0 to 1) is how much of the incoming invariant it sets (1: all of it,
+    the classic far-field condition; 0: none, the incoming wave is the cell's own, as
+    ``open``; in between a partially non-reflecting condition in the spirit of Poinsot
+    and Lele, J. Comput. Phys. 101, 1992, that pulls the boundary toward ambient slowly)."""
+
+    density: float
+    pressure: float
+    relaxation: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not (self.density > 0.0 and self.pressure > 0.0):
+            raise ValueError(f"far field needs a positive density and pressure, got {self}")
+        if not 0.0 <= self.relaxation <= 1.0:
+            raise ValueError(f"far field relaxation must be in [0, 1], got {self.relaxation}")
+
+
+#: A side's condition: a kind of :data:`BOUNDARY_KINDS`, or the :class:`FarField` state of a
+#: ``far_field`` side.
+Boundary = str | FarField
+
+
+def boundary_kind(side: Boundary) -> str:
+    return "far_field" if isinstance(side, FarField) else side
+
+
+def check_boundaries(
+    bc: dict[str, Boundary], far_field: FarField | None = None
+) -> dict[str, Boundary]:
+    """Validate a ``{side: kind}`` mapping (periodic sides must come in pairs); a side
+    named ``far_field`` takes the state ``far_field`` (which it then needs)."""
     if set(bc) != set(SIDES):
         raise ValueError(f"boundaries must name exactly the sides {SIDES}, got {sorted(bc)}")
+    bc = dict(bc)
     for side, kind in bc.items():
-        if kind not in BOUNDARY_KINDS:
+        if kind == "far_field":
+            if far_field is None:
+                raise ValueError(f"boundary {side!r}: far_field needs the ambient state")
+            bc[side] = kind = far_field
+        if boundary_kind(kind) not in BOUNDARY_KINDS:
             raise ValueError(
                 f"boundary {side!r}: kind must be one of {BOUNDARY_KINDS}, got {kind!r}"
             )
     for a, b in (("left", "right"), ("bottom", "top")):
         if (bc[a] == "periodic") != (bc[b] == "periodic"):
             raise ValueError(f"boundaries {a!r} and {b!r}: periodic must be set on both")
-    return dict(bc)
+    return bc
 
 
 # ----------------------------------------------------------------------------- state
@@ -189,17 +230,59 @@ def sound_speed(W: np.ndarray, gas: Gas) -> np.ndarray:
 # ----------------------------------------------------------------------------- ghosts
 
 
-def _pad_axis(W: np.ndarray, axis: int, lo: str, hi: str, normal: int) -> np.ndarray:
+def far_field_state(W: np.ndarray, normal: int, outward: float, far: FarField, gamma: float):
+    """Boundary state of edge cells ``W`` (4, ...) against the ambient gas ``far``.
+
+    With ``u_n`` the outward normal velocity (component ``normal`` times ``outward`` = +-1)
+    and ``c`` the sound speed: supersonic outflow takes the cell's state, supersonic
+    inflow the ambient one; otherwise the outgoing invariant ``R+ = u_n + 2 c/(gamma - 1)``
+    comes from the cell and the incoming ``R- = -2 c_a/(gamma - 1)`` from the gas at rest
+    (blended with the cell's own ``u_n - 2 c/(gamma - 1)`` by ``far.relaxation``),
+    ``u_b = (R+ + R-)/2``, ``c_b = (gamma - 1)(R+ - R-)/4``, and the entropy ``p/rho^gamma``
+    and the tangential velocity come from upstream (the cell on outflow, the ambient gas
+    on inflow).
+    """
+    rho, p = W[0], W[3]
+    un = outward * W[normal]
+    c = np.sqrt(gamma * p / rho)
+    ca = np.sqrt(gamma * far.pressure / far.density)
+    r_plus = un + 2.0 * c / (gamma - 1.0)
+    r_minus_cell = un - 2.0 * c / (gamma - 1.0)
+    r_minus = r_minus_cell + far.relaxation * (-2.0 * ca / (gamma - 1.0) - r_minus_cell)
+    ub = 0.5 * (r_plus + r_minus)
+    cb = 0.25 * (gamma - 1.0) * (r_plus - r_minus)
+    out_flow = ub > 0.0
+    entropy = np.where(out_flow, p / rho**gamma, far.pressure / far.density**gamma)
+    rho_b = (cb**2 / (gamma * entropy)) ** (1.0 / (gamma - 1.0))
+    B = np.empty_like(W)
+    B[0] = rho_b
+    B[3] = rho_b * cb**2 / gamma
+    B[normal] = outward * ub
+    tangential = 3 - normal
+    B[tangential] = np.where(out_flow, W[tangential], 0.0)
+    ambient = np.zeros_like(W)
+    ambient[0], ambient[3] = far.density, far.pressure
+    B = np.where(un >= c, W, np.where(un <= -c, ambient, B))
+    return B
+
+
+def _pad_axis(
+    W: np.ndarray, axis: int, lo: Boundary, hi: Boundary, normal: int, gamma: float
+) -> np.ndarray:
     """Two ghost layers along ``axis`` (-1: x, -2: y) of primitive ``W``.
 
     ``wall``: mirror image with the normal velocity (component ``normal``) negated;
-    ``open``: copies of the edge cell; ``periodic``: the opposite edge.
+    ``open``: copies of the edge cell; ``far_field``: both layers hold
+    :func:`far_field_state` of the edge cell; ``periodic``: the opposite edge.
     """
     g = N_GHOST
     n = W.shape[axis]
     take = lambda idx: np.take(W, idx, axis=axis)
 
-    def ghosts(kind: str, low: bool) -> np.ndarray:
+    def ghosts(kind: Boundary, low: bool) -> np.ndarray:
+        if isinstance(kind, FarField):
+            edge = take(np.zeros(g, int) if low else np.full(g, n - 1))
+            return far_field_state(edge, normal, -1.0 if low else 1.0, kind, gamma)
         if kind == "periodic":
             idx = np.arange(n - g, n) if low else np.arange(g)
             return take(idx)
@@ -214,10 +297,11 @@ def _pad_axis(W: np.ndarray, axis: int, lo: str, hi: str, normal: int) -> np.nda
     return np.concatenate([ghosts(lo, True), W, ghosts(hi, False)], axis=axis)
 
 
-def pad(W: np.ndarray, bc: dict[str, str]) -> np.ndarray:
-    """``W`` (4, ny, nx) with two ghost layers on every side: (4, ny + 4, nx + 4)."""
-    Wx = _pad_axis(W, -1, bc["left"], bc["right"], normal=1)
-    return _pad_axis(Wx, -2, bc["bottom"], bc["top"], normal=2)
+def pad(W: np.ndarray, bc: dict[str, Boundary], gamma: float = 1.4) -> np.ndarray:
+    """``W`` (4, ny, nx) with two ghost layers on every side: (4, ny + 4, nx + 4);
+    ``gamma`` is the gas's (far-field sides need it)."""
+    Wx = _pad_axis(W, -1, bc["left"], bc["right"], 1, gamma)
+    return _pad_axis(Wx, -2, bc["bottom"], bc["top"], 2, gamma)
 
 
 # ----------------------------------------------------------------------------- reconstruction
@@ -449,7 +533,7 @@ def fluxes(
     flux: str = "hllc",
 ):
     """Face fluxes ``(Fx (4, ny, nx + 1), Fy (4, ny + 1, nx))`` of state ``U``."""
-    Wp = pad(primitive(U, gas), bc)
+    Wp = pad(primitive(U, gas), bc, gas.gamma)
     hx, hy = hlle_faces(Wp) if flux == "hllc_hlle" else (None, None)
     Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"], hx)
     Wt = Wp[_SWAP].transpose(0, 2, 1)
@@ -472,20 +556,29 @@ def rhs(
     backend: str = "numpy",
     sealed: SealedFaces | None = None,
     flux: str = "hllc",
+    edge_flux: np.ndarray | None = None,
 ) -> np.ndarray:
     """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``, with the
     face fluxes of ``flux`` (:data:`FLUXES`).
 
     ``sealed`` faces carry no flux at all (mass, momentum, energy): the immersed solid
     closes the faces between cells it covers completely (:class:`rombench.fom.coupling.immersed.Coupling`).
+    ``edge_flux`` (4 sides in the order of :data:`SIDES`, 4 conserved variables), if
+    given, receives the rates at which each leaves the grid through each side (the face
+    fluxes times the face lengths, positive outward); they sum to ``-sum(dU/dt) dx dy``.
     """
     if backend == "numba":
         from rombench.fom.gas import kernels as euler_kernels
 
-        Wp = pad(primitive(U, gas), bc)
+        Wp = pad(primitive(U, gas), bc, gas.gamma)
         hlle = euler_kernels.hlle_faces(Wp, SHOCK_PRESSURE_RATIO) if flux == "hllc_hlle" else None
-        return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle)
+        return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle, edge_flux)
     Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed, flux)
+    if edge_flux is not None:
+        edge_flux[0] = -Fx[:, :, 0].sum(axis=1) * grid.dy
+        edge_flux[1] = Fx[:, :, -1].sum(axis=1) * grid.dy
+        edge_flux[2] = -Fy[:, 0, :].sum(axis=1) * grid.dx
+        edge_flux[3] = Fy[:, -1, :].sum(axis=1) * grid.dx
     return -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
 
 
@@ -499,6 +592,11 @@ def stable_dt(U: np.ndarray, gas: Gas, grid: Grid, cfl: float) -> float:
         nu = gas.viscosity * max(4.0 / 3.0, gas.gamma / gas.prandtl) / np.min(W[0])
         dt = min(dt, 0.25 * cfl / (nu * (1.0 / grid.dx**2 + 1.0 / grid.dy**2)))
     return float(dt)
+
+
+#: The weights ``b_i`` of the stage right-hand sides in each SSP scheme, written as
+#: ``U_new = U + dt sum_i b_i L(U_i)`` (what leaves through a side over a step).
+RK_WEIGHTS = {1: (1.0,), 2: (0.5, 0.5), 3: (1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0)}
 
 
 def ssp_rk_step(
@@ -554,8 +652,14 @@ def advance(
     source: Callable[[np.ndarray, float, float], np.ndarray] | None = None,
     log: StepLog | None = None,
     max_halvings: int = 4,
+    outflow: np.ndarray | None = None,
 ) -> np.ndarray:
     """March ``U`` from ``t`` to exactly ``t_end``.
+
+    ``outflow`` (4 sides, 4 conserved variables), if given, accumulates what left the grid
+    through each side (per unit depth; :func:`rhs`), by the scheme's stage weights
+    (:data:`RK_WEIGHTS`), so a box's totals plus its outflow are constant to round-off
+    (the source aside).
 
     ``source(U, t, dt)`` (optional) is applied once after every accepted flow step (Lie
     splitting) and returns the new state; it is how the immersed solid acts on the gas
@@ -579,15 +683,16 @@ def advance(
         attempts.append(("none", scheme.rk_order, dt))
         attempts += [("none", scheme.rk_order, dt / 2**h) for h in range(1, max_halvings + 1)]
         for level, (limiter, order, h) in enumerate(attempts):
+            stage_out: list[np.ndarray] = []
+
+            def L(V, lim=limiter, sf=sealed, stages=stage_out, record=outflow is not None):
+                edge = np.zeros((4, 4)) if record else None
+                dU = rhs(V, gas, grid, bc, lim, scheme.backend, sf, scheme.flux, edge)
+                stages.append(edge)
+                return dU
+
             with np.errstate(all="ignore"):
-                new = ssp_rk_step(
-                    U,
-                    h,
-                    lambda V, lim=limiter, sf=sealed: rhs(
-                        V, gas, grid, bc, lim, scheme.backend, sf, scheme.flux
-                    ),
-                    order,
-                )
+                new = ssp_rk_step(U, h, L, order)
             if not invalid_cells(new, gas).any():
                 break
         else:
@@ -598,6 +703,8 @@ def advance(
                 raise FlowStateError(
                     "after the source term: " + _describe_invalid(new, gas, grid, t + h)
                 )
+        if outflow is not None:
+            outflow += h * sum(b * e for b, e in zip(RK_WEIGHTS[order], stage_out))
         U, t = new, (t_end if h == remaining else t + h)
         if log is not None:
             log.t.append(t)

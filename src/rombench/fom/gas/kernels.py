@@ -91,8 +91,12 @@ def _hlle(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
 
 
 @njit(cache=True)
-def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, hlle, transpose, out):
-    """Add ``-(F_{i+1/2} - F_{i-1/2}) / dn`` of one direction to ``out``.
+def _sweep(
+    Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, hlle, transpose, out, edge
+):
+    """Add ``-(F_{i+1/2} - F_{i-1/2}) / dn`` of one direction to ``out``, and the rates
+    out of the grid through its two sides (face flux times face length, positive outward)
+    to ``edge`` (2 sides, 4 conserved variables of the untransposed grid).
 
     ``Wp`` is the padded primitive state (4, m + 4, n + 4) with the face-normal direction
     last; ``sealed`` (m, n + 1) marks faces that carry no flux (empty: none), ``hlle``
@@ -169,6 +173,10 @@ def _sweep(Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, hlle
                 if transpose and (k == 1 or k == 2):
                     kk = 3 - k
                 v = F[k] / dn
+                if f == 0:
+                    edge[0, kk] -= F[k] * dt_
+                elif f == n:
+                    edge[1, kk] += F[k] * dt_
                 if transpose:
                     if f >= 1:
                         out[kk, f - 1, j] -= v
@@ -207,16 +215,25 @@ def hlle_faces(Wp, threshold):
 
 
 def rhs(
-    Wp: np.ndarray, gas, grid, bc: dict[str, str], limiter: str, sealed=None, hlle=None
+    Wp: np.ndarray,
+    gas,
+    grid,
+    bc: dict,
+    limiter: str,
+    sealed=None,
+    hlle=None,
+    edge_flux: np.ndarray | None = None,
 ) -> np.ndarray:
     """``dU/dt`` from the padded primitive state ``Wp`` (4, ny + 4, nx + 4); ``sealed``:
     the faces without flux, ``hlle``: the faces with the HLLE flux (x faces, y faces; as
-    :func:`rombench.fom.gas.euler.rhs` and :func:`rombench.fom.gas.euler.hlle_faces`)."""
+    :func:`rombench.fom.gas.euler.rhs` and :func:`rombench.fom.gas.euler.hlle_faces`);
+    ``edge_flux`` (4 sides, 4 variables), if given, receives the rates out of each side."""
     lim = LIMITER_ID[limiter]
     none = np.zeros((0, 0), dtype=np.bool_)
     sx, sy = (none, none) if sealed is None else (sealed[0], np.ascontiguousarray(sealed[1].T))
     hx, hy = (none, none) if hlle is None else (hlle[0], np.ascontiguousarray(hlle[1].T))
     out = np.zeros((4, grid.ny, grid.nx))
+    edge = np.zeros((4, 4))
     mu, kc = gas.viscosity, gas.conductivity
     _sweep(
         Wp,
@@ -233,6 +250,7 @@ def rhs(
         hx,
         False,
         out,
+        edge[0:2],
     )
     Wt = np.ascontiguousarray(Wp[[0, 2, 1, 3]].transpose(0, 2, 1))
     _sweep(
@@ -250,5 +268,8 @@ def rhs(
         hy,
         True,
         out,
+        edge[2:4],
     )
+    if edge_flux is not None:
+        edge_flux[...] = edge
     return out
