@@ -29,8 +29,8 @@ def smoke_blasting(boundary: str, contact: bool, t_end: float) -> dict:
     "boundary, contact", [("wall", True), ("wall", False), ("open", True)], ids=str
 )
 def test_blasting_closes_its_energy_and_mass_budget(boundary, contact):
-    """To 20 ms, every output within 2 % of the initial energy (measured: 0.994 closed with
-    contact, 0.997 without; before the contact was a potential, 13 times the initial
+    """To 20 ms, every output within 2 % of the initial energy (measured: 1.000 to 1.010 with
+    contact, 0.999 to 1.000 without; before the contact was a potential, 13 times the initial
     energy), the gas mass plus what left through the sides to round-off; the joints
     break and dissipate, the dashpots dissipate."""
     result = fs.simulate(bl.build_from_config(smoke_blasting(boundary, contact, 0.02), "base"))
@@ -40,6 +40,7 @@ def test_blasting_closes_its_energy_and_mass_budget(boundary, contact):
     assert result.budget["energy_fracture"][-1] > 0 and result.broken[-1].any()
     assert np.all(np.diff(result.budget["energy_fracture"]) >= 0)
     assert (result.budget["energy_dashpot"][-1] > 0) == contact
+    assert np.all(np.abs(result.budget["energy_positivity"]) < 1e-3 * energy[0])
     out = sum(result.budget[f"energy_out_{s}"] for s in ("left", "right", "bottom", "top"))
     assert (np.abs(out[-1]) > 1e-3 * energy[0]) == (boundary == "open")
 

@@ -14,15 +14,17 @@ and the energy that left it is
   (:attr:`rombench.fom.fdem.FDEMSolid.fracture_dissipated`, ``contact_dissipated``);
 - carried off by fragments retired from the gas box
   (:attr:`rombench.fom.coupling.immersed.Coupling.retired_energy`);
+- (with a minus sign) added by the gas-solid exchange where the work its reaction did on
+  the solid would have left a cell with less than half its internal energy
+  (``positivity``: :attr:`rombench.fom.coupling.immersed.Coupling.positivity_energy`);
 - carried out through each side of the gas box
   (:func:`rombench.fom.gas.euler.advance`'s ``outflow``).
 
 Their sum over the initial one is the budget ratio: 1 when the discrete model conserves
-energy. What it does not count is the model's error: the explicit time steps, the
-gas-solid exchange (the gas gives up the kinetic energy the solid gains in each cell's
-relaxation, :func:`rombench.fom.coupling.immersed.brinkman`, while the solid receives the
-reaction through its nodes), and the joints' Mohr-Coulomb friction (a sliding strength
-that depends on the normal stress has no potential). The mass budget is the gas's mass
+energy. The gas gives up exactly the work its reaction does on the solid
+(:class:`rombench.fom.coupling.immersed.Coupling`), so what the ratio does not count is
+the model's error: the explicit time steps of the solid and the joints' Mohr-Coulomb
+friction (a sliding strength that depends on the normal stress has no potential). The mass budget is the gas's mass
 plus what left through each side.
 """
 
@@ -43,6 +45,7 @@ ENERGY_TERMS = (
     "fracture",
     "dashpot",
     "retired",
+    "positivity",
     *(f"out_{side}" for side in SIDES),
 )
 #: Mass terms (kg per unit depth).
@@ -65,6 +68,7 @@ def budget_row(coupling, U: np.ndarray, outflow: np.ndarray) -> dict[str, float]
         "energy_fracture": float(solid.fracture_dissipated),
         "energy_dashpot": float(solid.contact_dissipated),
         "energy_retired": float(coupling.retired_energy),
+        "energy_positivity": -float(coupling.positivity_energy),
         "mass_gas": float(U[0].sum() * dA),
     }
     for k, side in enumerate(SIDES):

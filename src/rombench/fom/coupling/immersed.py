@@ -15,9 +15,16 @@ coverage whenever the solid has moved by a fraction of a sample spacing or a joi
   ``dM = rho (u_new - u)`` per unit volume, is taken from the solid: ``-dM`` times the
   cell area is split equally over the cell's covered samples and passed to the nodes
   with the samples' barycentric weights, so gas + solid momentum is conserved to
-  round-off. The gas energy changes by minus the kinetic energy the solid in the cell
-  gains, so the kinetic energy the exchange dissipates stays in the gas as heat and the
-  source never makes a pressure negative.
+  round-off. The gas energy changes by minus the work that reaction does on the solid
+  over the step (the solid's nodes move under it in explicit substeps; the work is
+  ``dM`` times the cell's mean solid displacement per ``dt``, exact for a force held over
+  the substeps), so gas + solid energy is conserved by the exchange and the kinetic
+  energy it dissipates stays in the gas as heat. (The pair model's own estimate, the
+  solid's kinetic-energy gain if the solid in the cell were a free lump, lost 3.4 % of
+  the smoke blasting scene's energy by 20 ms with the block held and made 1.5 times it
+  with the seal on.) Where the work would leave a cell with less than half the internal
+  energy the pair model leaves, that half is kept and the energy added is counted
+  (:attr:`Coupling.positivity_energy`).
 
 Relaxation alone leaves the body porous: a pressure difference ``dp`` across it drives a
 Darcy-like seepage of speed about ``eta dp / (rho dx)`` (a 1 GPa borehole empties through
@@ -251,6 +258,7 @@ class Coupling:
         self.coverage_updates = 0
         self.escaped = np.zeros(solid.n_triangles, bool)
         self.retired_energy = 0.0  # kinetic energy of the retired triangles (J per unit depth)
+        self.positivity_energy = 0.0  # energy the exchange added to keep pressures positive
         self._update_coverage()
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
@@ -280,9 +288,26 @@ class Coupling:
         )
         n_sub = max(1, math.ceil(dt / self.dt_solid))
         force = reaction / dt
+        x_start = self.solid.x.copy()
         for _ in range(n_sub):
             fdem.step(self.solid, dt / n_sub, force)
         self.substeps += n_sub
+        # the gas gives up the work its reaction did on the solid, cell by cell:
+        # ``force . (x_end - x_start)`` (exact for a force held over the substeps) through
+        # the same samples, i.e. ``dM`` times the cell's mean solid displacement over ``dt``
+        # (in place of the pair model's estimate in ``brinkman``); the rest of the gas's
+        # kinetic energy change stays in it as heat
+        moved = solid_velocity(
+            self.cov, (self.solid.x - x_start) / dt, self.grid, self.solid.backend
+        )
+        exact = U[3] + np.sum(dM * moved, axis=0)
+        # where that would leave less than half the internal energy the pair model leaves
+        # (a solid surface that turned within the step under dense gas), keep the half:
+        # the energy this adds is counted (:attr:`positivity_energy`, in the budget)
+        kinetic = 0.5 * np.sum(U_new[1:3] ** 2, axis=0) / U_new[0]
+        floor = kinetic + 0.5 * (U_new[3] - kinetic)
+        U_new[3] = np.maximum(exact, floor)
+        self.positivity_energy += float(np.sum(U_new[3] - exact) * self.grid.cell_area)
         self._retire_escaped()
         self.refresh()
         return U_new
