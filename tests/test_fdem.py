@@ -200,8 +200,8 @@ def test_compiled_forces_equal_numpy_reference(breakable, contact):
     if contact:
         assert np.count_nonzero(fdem.contact_forces(a, x).any(axis=1)) > 100
     v = rng.normal(size=x.shape)
-    fa, da = fdem.internal_forces(a, x, v)
-    fb, db = fdem.internal_forces(b, x, v)
+    fa, da, _ = fdem.internal_forces(a, x, v)
+    fb, db, _ = fdem.internal_forces(b, x, v)
     np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
     np.testing.assert_array_equal(b.damage, a.damage)
     np.testing.assert_allclose(db, da, rtol=0, atol=1e-12 * np.abs(fa).max())
@@ -352,3 +352,33 @@ def test_a_joint_opened_to_failure_dissipates_its_fracture_energy():
     np.testing.assert_allclose(dissipated, area, rtol=1e-3)
     if ot > 2 * op:  # not floored
         np.testing.assert_allclose(ft * ot * fdem.z_integral(), LAW.fracture_energy)
+
+
+def test_element_damping_is_viscous_objective_and_dissipates_what_the_block_loses():
+    """Rigid motion: no damping force; the compiled forces equal the numpy ones; a block
+    set vibrating (free, no contact) loses its kinetic + strain energy to the damping,
+    and what the damping dissipated closes the balance to 1 %."""
+    mat = fdem.SolidMaterial(2340.0, 2.65e10, 0.25, damping_ratio=0.05)
+    mesh = fdem.rectangle_mesh(0.0, 0.1, 0.0, 0.1, 4, 4)
+    a = fdem.build_solid(mesh, mat, LAW, breakable=False)
+    b = fdem.build_solid(mesh, mat, LAW, breakable=False, backend="numba")
+    th = 0.3
+    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    spin = 2.0 * np.stack([-a.X[:, 1], a.X[:, 0]], 1) @ R.T + [1.0, -3.0]
+    assert np.abs(fdem.damping_forces(a, a.X @ R.T, spin)).max() < 1e-9
+    rng = np.random.default_rng(2)
+    x, v = a.X + 1e-5 * rng.normal(size=a.X.shape), rng.normal(size=a.X.shape)
+    for fa, fb in zip(fdem.internal_forces(a, x, v), fdem.internal_forces(b, x, v)):
+        np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max() + 1e-300)
+    b.v[:] = 0.5 * np.stack([b.X[:, 0] - 0.05, 0.05 - b.X[:, 1]], 1)  # a squeezing mode
+    energy = lambda: (
+        0.5 * np.sum(b.mass[:, None] * b.v**2)
+        + fdem.strain_energy(b, b.x)
+        + fdem.joint_energy(b, b.x)
+    )
+    e0 = energy()
+    dt = fdem.stable_time_step(b, 0.1)
+    for _ in range(4000):
+        fdem.step(b, dt)
+    assert energy() < 0.5 * e0 and b.damping_dissipated > 0.4 * e0
+    np.testing.assert_allclose(energy() + b.damping_dissipated, e0, rtol=1e-2)

@@ -521,6 +521,15 @@ $defs:
             minimum: 0
             exclusiveMaximum: 0.5
             default: 0.3
+          damping_ratio:
+            description: >-
+              Viscous element damping as a fraction of critical (Munjiza 2004, sec. 4.4:
+              eta = 2 xi h sqrt(E rho); rombench.fom.fdem.damping_forces). Ours: the papers
+              give none; 0 keeps the elements elastic.
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.0
           contact:
             description: Penalty contact between fragments (needs fracture to matter).
             type: boolean
@@ -1158,6 +1167,15 @@ $defs:
             minimum: 0
             exclusiveMaximum: 0.5
             default: 0.25
+          damping_ratio:
+            description: >-
+              Viscous element damping as a fraction of critical (Munjiza 2004, sec. 4.4:
+              eta = 2 xi h sqrt(E rho); rombench.fom.fdem.damping_forces). Ours: the papers
+              give none; 0 keeps the elements elastic.
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.0
           contact:
             description: >-
               Penalty contact between fragments (node in triangle; rombench.fom.fdem.contact_forces).

@@ -10,8 +10,9 @@ Per unit depth (J/m, kg/m), at an output time, the energy of the model sits in
 
 and the energy that left it is
 
-- dissipated by the joints' damage (fracture), by the contact dashpots
-  (:attr:`rombench.fom.fdem.FDEMSolid.fracture_dissipated`, ``contact_dissipated``);
+- dissipated by the joints' damage (fracture), by the contact dashpots and by the element
+  damping (:attr:`rombench.fom.fdem.FDEMSolid.fracture_dissipated`,
+  ``contact_dissipated``, ``damping_dissipated``);
 - carried off by fragments retired from the gas box
   (:attr:`rombench.fom.coupling.immersed.Coupling.retired_energy`);
 - (with a minus sign) added by the gas-solid exchange where the work its reaction did on
@@ -44,6 +45,7 @@ ENERGY_TERMS = (
     "contact",
     "fracture",
     "dashpot",
+    "damping",
     "retired",
     "positivity",
     *(f"out_{side}" for side in SIDES),
@@ -67,6 +69,7 @@ def budget_row(coupling, U: np.ndarray, outflow: np.ndarray) -> dict[str, float]
         "energy_contact": fdem.contact_energy(solid, solid.x),
         "energy_fracture": float(solid.fracture_dissipated),
         "energy_dashpot": float(solid.contact_dissipated),
+        "energy_damping": float(solid.damping_dissipated),
         "energy_retired": float(coupling.retired_energy),
         "energy_positivity": -float(coupling.positivity_energy),
         "mass_gas": float(U[0].sum() * dA),

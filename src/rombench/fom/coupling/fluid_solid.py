@@ -95,7 +95,9 @@ def solid_from_config(
     s = solid_cfg
     return fdem.build_solid(
         mesh,
-        fdem.SolidMaterial(s["density"], s["youngs_modulus"], s["poisson_ratio"]),
+        fdem.SolidMaterial(
+            s["density"], s["youngs_modulus"], s["poisson_ratio"], s["damping_ratio"]
+        ),
         joint_law_from_config(s["joints"]),
         breakable=s["fracture"],
         fixed=fixed,

@@ -46,15 +46,19 @@ from rombench.fom.fdem.laws import (
 
 @dataclass(frozen=True)
 class SolidMaterial:
-    """Linear-elastic constants of the triangles (plane strain) and their density."""
+    """Linear-elastic constants of the triangles (plane strain), their density, and the
+    element damping ratio (fraction of critical; :func:`damping_forces`)."""
 
     density: float
     youngs_modulus: float
     poisson_ratio: float = 0.25
+    damping_ratio: float = 0.0
 
     def __post_init__(self) -> None:
         if not (self.density > 0 and self.youngs_modulus > 0 and -1 < self.poisson_ratio < 0.5):
             raise ValueError(f"invalid solid material {self}")
+        if not 0.0 <= self.damping_ratio <= 1.0:
+            raise ValueError(f"damping_ratio must be in [0, 1], got {self.damping_ratio}")
 
     @property
     def lame(self) -> tuple[float, float]:
@@ -189,6 +193,13 @@ class FDEMSolid:
     fracture_dissipated: float = 0.0
     contact_dissipated: float = 0.0
     released: np.ndarray | None = None  # (nj,) joints whose triangles may now contact
+    damping_dissipated: float = 0.0  # by the element damping (accumulated by :func:`step`)
+
+    @property
+    def element_viscosity(self) -> np.ndarray:
+        """(nt,) ``eta_e = 2 xi h_e sqrt(E rho)``, ``h_e = sqrt(2 A_e)`` (:func:`damping_forces`)."""
+        m = self.material
+        return 2.0 * m.damping_ratio * np.sqrt(2.0 * self.area0 * m.youngs_modulus * m.density)
 
     @property
     def n_triangles(self) -> int:
@@ -306,6 +317,29 @@ def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
         / J[:, None, None]
     )
     P = mu * (F - F_inv_T) + (lam * np.log(J))[:, None, None] * F_inv_T
+    H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
+    f = np.empty_like(x)
+    f[1::3] = H[:, :, 0]
+    f[2::3] = H[:, :, 1]
+    f[0::3] = -H[:, :, 0] - H[:, :, 1]
+    return f
+
+
+def damping_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Viscous element forces: Cauchy stress ``sigma = eta_e (L + L^T) / 2`` of the rate of
+    deformation, ``L = dF/dt F^-1``, ``dF/dt = Vs Dm^-1`` (Munjiza, "The combined
+    finite-discrete element method", 2004, sec. 4.4: ``eta_e = 2 xi h_e sqrt(E rho)``,
+    ``xi = 1`` the critical damping of the element's highest mode; Y2D damps its
+    elements so), nodal forces as the elastic ones with ``P = J sigma F^-T``. They vanish
+    for rigid motions and dissipate ``A J eta |D|^2 >= 0``."""
+    F = deformation_gradients(solid, x)
+    Vs = np.stack([v[1::3] - v[0::3], v[2::3] - v[0::3]], axis=-1)
+    F_inv = np.linalg.inv(F)
+    L = Vs @ solid.Dm_inv @ F_inv
+    eta = solid.element_viscosity
+    sigma = 0.5 * eta[:, None, None] * (L + np.swapaxes(L, 1, 2))
+    J = np.linalg.det(F)
+    P = J[:, None, None] * sigma @ np.swapaxes(F_inv, 1, 2)
     H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
     f = np.empty_like(x)
     f[1::3] = H[:, :, 0]
@@ -492,22 +526,27 @@ def contact_energy(solid: FDEMSolid, x: np.ndarray) -> float:
 
 def internal_forces(
     solid: FDEMSolid, x: np.ndarray, v: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Element plus joint (plus contact, damped with velocities ``v``) forces, by the
-    solid's backend, and the contact dashpots' part of them; updates the joints' damage
-    and ``solid.fracture_dissipated``."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Element plus joint (plus contact, and with velocities ``v`` the contact dashpots and
+    the element damping) forces, by the solid's backend, then the dashpots' and the
+    damping's parts of them; updates the joints' damage and ``solid.fracture_dissipated``."""
     if solid.backend == "numba":
         from rombench.fom.fdem import kernels as fdem_kernels
 
-        f, bad, f_dash = fdem_kernels.forces(solid, x, v)
+        f, bad, f_dash, f_damp = fdem_kernels.forces(solid, x, v)
         if bad >= 0:
             raise SolidStateError(f"triangle {bad} inverted or non-finite")
-        return f, f_dash
+        return f, f_dash, f_damp
     f = element_forces(solid, x) + joint_forces(solid, x)
-    if not solid.contact:
-        return f, np.zeros_like(x)
-    fc, _, f_dash = contact(solid, x, v)
-    return f + fc, f_dash
+    f_dash = np.zeros_like(x)
+    f_damp = np.zeros_like(x)
+    if solid.contact:
+        fc, _, f_dash = contact(solid, x, v)
+        f = f + fc
+    if v is not None and solid.material.damping_ratio > 0:
+        f_damp = damping_forces(solid, x, v)
+        f = f + f_damp
+    return f, f_dash, f_damp
 
 
 def release_broken_pairs(solid: FDEMSolid) -> None:
@@ -541,8 +580,9 @@ def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> N
     """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place); the
     work the contact dashpots take over it, ``-dt f_dash . (v_old + v_new) / 2`` (their
     force at ``x`` times the displacement centred on it, as in the central-difference
-    energy balance), is added to ``solid.contact_dissipated``."""
-    f, f_dash = internal_forces(solid, solid.x, solid.v)
+    energy balance), is added to ``solid.contact_dissipated``, the element damping's to
+    ``solid.damping_dissipated``."""
+    f, f_dash, f_damp = internal_forces(solid, solid.x, solid.v)
     if solid.contact and solid.breakable:
         release_broken_pairs(solid)
     if f_external is not None:
@@ -552,7 +592,9 @@ def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> N
     v_old = solid.v
     solid.v = solid.v + dt * a
     solid.v[solid.fixed] = 0.0
-    solid.contact_dissipated -= 0.5 * dt * float(np.sum(f_dash * (v_old + solid.v)))
+    v_mid = 0.5 * (v_old + solid.v)
+    solid.contact_dissipated -= dt * float(np.sum(f_dash * v_mid))
+    solid.damping_dissipated -= dt * float(np.sum(f_damp * v_mid))
     solid.x = solid.x + dt * solid.v
     if not np.all(np.isfinite(solid.x)):
         raise SolidStateError("solid positions became non-finite")

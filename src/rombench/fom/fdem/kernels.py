@@ -84,6 +84,52 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
     return -1
 
 
+@njit(cache=True)
+def damping_forces(x, v, Dm_inv, area0, eta, f):
+    """The viscous element forces of rombench.fom.fdem.damping_forces into ``f``."""
+    nt = area0.shape[0]
+    for e in range(nt):
+        i0, i1, i2 = 3 * e, 3 * e + 1, 3 * e + 2
+        D = Dm_inv[e]
+        a00, a10 = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1]
+        a01, a11 = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1]
+        b00, b10 = v[i1, 0] - v[i0, 0], v[i1, 1] - v[i0, 1]
+        b01, b11 = v[i2, 0] - v[i0, 0], v[i2, 1] - v[i0, 1]
+        F00 = a00 * D[0, 0] + a01 * D[1, 0]
+        F01 = a00 * D[0, 1] + a01 * D[1, 1]
+        F10 = a10 * D[0, 0] + a11 * D[1, 0]
+        F11 = a10 * D[0, 1] + a11 * D[1, 1]
+        G00 = b00 * D[0, 0] + b01 * D[1, 0]  # dF/dt
+        G01 = b00 * D[0, 1] + b01 * D[1, 1]
+        G10 = b10 * D[0, 0] + b11 * D[1, 0]
+        G11 = b10 * D[0, 1] + b11 * D[1, 1]
+        J = F00 * F11 - F01 * F10
+        I00, I01, I10, I11 = F11 / J, -F01 / J, -F10 / J, F00 / J  # F^-1
+        L00 = G00 * I00 + G01 * I10
+        L01 = G00 * I01 + G01 * I11
+        L10 = G10 * I00 + G11 * I10
+        L11 = G10 * I01 + G11 * I11
+        s00 = eta[e] * L00
+        s11 = eta[e] * L11
+        s01 = 0.5 * eta[e] * (L01 + L10)
+        # P = J sigma F^-T
+        P00 = J * (s00 * I00 + s01 * I01)
+        P01 = J * (s00 * I10 + s01 * I11)
+        P10 = J * (s01 * I00 + s11 * I01)
+        P11 = J * (s01 * I10 + s11 * I11)
+        A = -area0[e]
+        H00 = A * (P00 * D[0, 0] + P01 * D[0, 1])
+        H10 = A * (P10 * D[0, 0] + P11 * D[0, 1])
+        H01 = A * (P00 * D[1, 0] + P01 * D[1, 1])
+        H11 = A * (P10 * D[1, 0] + P11 * D[1, 1])
+        f[i1, 0] += H00
+        f[i1, 1] += H10
+        f[i2, 0] += H01
+        f[i2, 1] += H11
+        f[i0, 0] -= H00 + H01
+        f[i0, 1] -= H10 + H11
+
+
 @njit(cache=True, inline="always")
 def _branch_energy(r):
     """As rombench.fom.fdem.laws._branch_energy."""
@@ -169,13 +215,18 @@ def joint_forces(x, joints, h, sign, damage, pen, ft, cohesion, tan_phi, gf, fac
 
 
 def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarray, int, np.ndarray]:
-    """Element, joint and (with ``solid.contact``) fragment-contact forces of ``solid`` at
-    ``x``, the first inverted triangle and the contact dashpots' part of the forces; adds
-    the joints' dissipation to ``solid.fracture_dissipated``."""
+    """Element, joint, (with ``solid.contact``) fragment-contact and (with velocities)
+    element-damping forces of ``solid`` at ``x``, the first inverted triangle, and the
+    contact dashpots' and the damping's parts of the forces; adds the joints'
+    dissipation to ``solid.fracture_dissipated``."""
     f = np.zeros_like(x)
     f_dash = np.zeros_like(x)
+    f_damp = np.zeros_like(x)
     lam, mu = solid.material.lame
     bad = element_forces(x, solid.Dm_inv, solid.area0, lam, mu, f)
+    if v is not None and solid.material.damping_ratio > 0 and bad < 0:
+        damping_forces(x, v, solid.Dm_inv, solid.area0, solid.element_viscosity, f_damp)
+        f += f_damp
     law = solid.law
     factor = 3.0 if law.softening == "published" else 1.0 / z_integral()
     solid.fracture_dissipated += joint_forces(
@@ -195,7 +246,7 @@ def forces(solid, x: np.ndarray, v: np.ndarray | None = None) -> tuple[np.ndarra
     )
     if solid.contact:
         contact_terms(solid, x, v, f, f_dash)
-    return f, bad, f_dash
+    return f, bad, f_dash, f_damp
 
 
 def contact_terms(solid, x: np.ndarray, v: np.ndarray | None, f: np.ndarray, f_dash) -> float:
