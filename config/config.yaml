@@ -120,7 +120,7 @@ scenes:
         fracture_energy: 1.0
         softening: calibrated
     coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell
-    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc}  # ours
+    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
     figure_times: [0.3, 0.8]              # paper Figs. 4-5
 
@@ -161,6 +161,6 @@ scenes:
         fracture_energy: 20.0             # paper (our reading)
         softening: calibrated
     coupling: {relaxation_time: 1.0e-5, samples: 3, seal: false, margin: 0.25, solid_safety: 0.1}  # ours
-    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc}  # ours
+    scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.2, output_interval: 0.0008}   # paper: 250 snapshots every 8e-4 s
     figure_times: [0.04, 0.16]                    # paper Figs. 9-10

@@ -231,7 +231,7 @@ $defs:
           shock that runs across them (no odd-even decoupling, the carbuncle of HLLC;
           rombench.fom.gas.euler.hlle_faces).
         enum: [hllc, hllc_hlle]
-        default: hllc
+        default: hllc_hlle
 
   nirom_case:
     description: >-
