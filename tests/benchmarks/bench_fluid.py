@@ -9,7 +9,10 @@ Per kernel, on one core, median of repeats after a warm-up (``rombench.util.timi
   viscous), numpy reference vs compiled: cell updates per second = cells / time;
 - one FEMDEM solid step (forces of 16200 triangles and their joints, the paper's rock
   mesh; compiled: with the contact's Verlet list reused) and one coverage of the fluid
-  grid by it, numpy vs compiled; one build of the contact's Verlet list.
+  grid by it, numpy vs compiled; one build of the contact's Verlet list;
+- what the energy budget adds: the forces with element damping (5 % of critical) and
+  velocities, one budget row (every output: strain, joint and contact energies of the
+  paper's rock), the gas right-hand side with the outflow per side recorded.
 Whole runs are timed by the pipeline (results/{study}/benchmarks/fom_*.tsv).
 """
 
@@ -101,6 +104,39 @@ def main() -> None:
         threads=1,
     )
     add("contact_list_build_numba", "blasting", n_tri, t, n_tri)
+    v = 1e-3 * rng.normal(size=x.shape)
+    for ratio in (0.0, 0.05):
+        damped = fdem.build_solid(
+            bl.rock_mesh(blast_cfg),
+            fdem.SolidMaterial(2340.0, 2.65e10, 0.25, ratio),
+            solid.law,
+            backend="numba",
+            contact=True,
+        )
+        _, t = time_call(fdem.internal_forces, damped, x, v, repeats=7, threads=1)
+        add(f"solid_forces_numba_with_v_damping{ratio:g}", "blasting", n_tri, t, n_tri)
+    from rombench.fom.coupling import budget as bu
+
+    p = problems["blasting"]
+    _, t = time_call(bu.budget_row, p.coupling, p.U0, np.zeros((4, 4)), repeats=5, threads=1)
+    add("budget_row", "blasting", n_tri, t, 1)
+    cells = p.grid.nx * p.grid.ny
+    edge = np.zeros((4, 4))
+    _, t = time_call(
+        eu.rhs,
+        p.U0,
+        p.gas,
+        p.grid,
+        p.boundaries,
+        p.scheme.limiter,
+        "numba",
+        None,
+        p.scheme.flux,
+        edge,
+        repeats=7,
+        threads=1,
+    )
+    add(f"gas_rhs_numba_{p.scheme.flux}_with_outflow", "blasting", cells, t, cells)
     io.atomic_write_text(OUT / "fluid_solid.csv", pd.DataFrame(rows).to_csv(index=False))
 
 
