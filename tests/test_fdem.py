@@ -309,13 +309,13 @@ def test_joint_stresses_are_the_derivatives_of_its_potential():
     rng = np.random.default_rng(3)
     o = np.r_[rng.uniform(-2, 0.9, 20) * op, rng.uniform(-3, 0, 20) * op]
     s = np.r_[rng.uniform(-0.9, 0.9, 20) * op, rng.uniform(-1.2, 1.2, 20) * L]
-    hh, LL = np.full(40, h), np.full(40, L)
-    D = fdem.joint_state(o, s, hh, LAW, np.r_[np.zeros(20), np.ones(20)], LL).damage
+    hh = np.full(40, h)
+    D = fdem.joint_state(o, s, hh, LAW, np.r_[np.zeros(20), np.ones(20)]).damage
 
     def phi(o_, s_):
-        return fdem.joint_state(o_, s_, hh, LAW, D, LL).energy
+        return fdem.joint_state(o_, s_, hh, LAW, D).energy
 
-    st = fdem.joint_state(o, s, hh, LAW, D, LL)
+    st = fdem.joint_state(o, s, hh, LAW, D)
     eps = 1e-7 * op
     # intact points in compression have a Mohr-Coulomb shear strength that depends on
     # sigma: no potential of (o, s) there (friction); checked where o >= 0 and when broken

@@ -378,14 +378,7 @@ def joint_forces(solid: FDEMSolid, x: np.ndarray, update_damage: bool = True) ->
     L, t, n, o, s = joint_kinematics(solid, x)
     h = solid.joint_h[:, None]
     if solid.breakable:
-        state = joint_state(
-            o,
-            s,
-            np.broadcast_to(h, o.shape),
-            solid.law,
-            solid.damage,
-            np.broadcast_to(L[:, None], o.shape),
-        )
+        state = joint_state(o, s, np.broadcast_to(h, o.shape), solid.law, solid.damage)
         sigma, tau = state.sigma, state.tau
         if update_damage:
             solid.damage = state.damage
@@ -413,8 +406,7 @@ def joint_energy(solid: FDEMSolid, x: np.ndarray) -> float:
         k = solid.law.penalty / solid.joint_h
         return float(np.sum(0.25 * L * k * np.sum(o * o + s * s, axis=1)))
     h = np.broadcast_to(solid.joint_h[:, None], o.shape)
-    length = np.broadcast_to(L[:, None], o.shape)
-    phi = joint_state(o, s, h, solid.law, solid.damage, length).energy
+    phi = joint_state(o, s, h, solid.law, solid.damage).energy
     return float(np.sum(0.5 * L[:, None] * phi))
 
 

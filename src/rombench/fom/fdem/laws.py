@@ -85,7 +85,6 @@ def joint_state(
     h: np.ndarray,
     law: JointLaw,
     damage: np.ndarray,
-    length: np.ndarray | None = None,
 ) -> JointState:
     """Normal and shear stress of joint points with opening ``o`` and sliding ``s``.
 
@@ -101,8 +100,7 @@ def joint_state(
     are the exact gradient of its potential. (A penalty kept in the broken joint, along
     the mean edge normal, is not: once the sides have turned against each other its
     force does work no potential accounts for, and cutting it off where that happens
-    makes or destroys energy at the switch.) ``length`` is accepted for the callers'
-    symmetry and not used.
+    makes or destroys energy at the switch.)
     """
     ft, pen = law.tensile_strength, law.penalty
     op = 2.0 * h * ft / pen
@@ -149,10 +147,9 @@ def joint_stresses(
     h: np.ndarray,
     law: JointLaw,
     damage: np.ndarray,
-    length: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(sigma, tau, D)`` of :func:`joint_state`."""
-    state = joint_state(o, s, h, law, damage, length)
+    state = joint_state(o, s, h, law, damage)
     return state.sigma, state.tau, state.damage
 
 
