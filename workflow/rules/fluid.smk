@@ -26,7 +26,8 @@ if has_scene("immersed_wall"):
                 "paraview": f"{IW}/paraview/fom_fields.pvd",
                 "budget": f"{IW}/figures/energy_budget.png"},
         params={"times": scene_cfg("immersed_wall")["figure_times"],
-                "title": "immersed_wall ([NIROM] case 1): FOM fields"},
+                "title": "immersed_wall ([NIROM] case 1): FOM fields",
+                "budget_title": "immersed_wall ([NIROM] case 1): FOM energy budget"},
         report_files={"png": ("fom_fields.rst", "immersed_wall", "FOM")})
 
 
@@ -74,5 +75,6 @@ if has_scene("blasting"):
         params={"times": scene_cfg("blasting")["figure_times"],
                 "run": blasting_runs().index(scene_cfg("blasting")["figure_run"]),
                 "title": (f"blasting ([NIROM] case 2), run {scene_cfg('blasting')['figure_run']}"
-                          ": FOM fields (SI units)")},
+                          ": FOM fields (SI units)"),
+                "budget_title": "blasting ([NIROM] case 2): FOM energy budget per run"},
         report_files={"png": ("fom_fields.rst", "blasting", "FOM")})

@@ -26,7 +26,7 @@ def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
         params.get("run", 0),
         outputs.get("paraview"),
     )
-    budget_figure(inputs["snapshots"], outputs["budget"], f"{params['title']}: energy budget")
+    budget_figure(inputs["snapshots"], outputs["budget"], params["budget_title"])
 
 
 def nirom_report(inputs: dict, outputs: dict, params: dict) -> None:

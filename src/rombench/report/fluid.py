@@ -148,28 +148,31 @@ def fields_figure(
 
 def budget_figure(snapshots_path: str | Path, path: str | Path, title: str) -> None:
     """The energy budget of every run (rombench.fom.coupling.budget): each term over the
-    run's initial energy against time, stacked, and their sum (1 when the run conserves
-    energy); one panel per run."""
+    run's initial energy against time (a fixed colour per term; the outflow terms are
+    negative where gas came in), and their sum (1 when the run conserves energy); one
+    panel per run."""
     from rombench.fom.coupling.budget import ENERGY_TERMS
 
     snaps = io.read_snapshots(snapshots_path)
     runs = np.unique(snaps.run)
     fig, axes = plt.subplots(
-        1, runs.size, figsize=(4.2 * runs.size, 3.6), squeeze=False, layout="constrained"
+        1, runs.size, figsize=(3.6 * runs.size + 1.2, 3.4), squeeze=False, layout="constrained"
     )
+    colours = dict(zip(ENERGY_TERMS, plt.get_cmap("tab20").colors))
     for ax, r in zip(axes[0], runs):
         rows = np.flatnonzero(snaps.run == r)
-        terms = np.array([snaps.extra[f"budget_energy_{t}"][rows] for t in ENERGY_TERMS])
-        initial = terms[:, 0].sum()
+        terms = {t: snaps.extra[f"budget_energy_{t}"][rows] for t in ENERGY_TERMS}
+        initial = sum(v[0] for v in terms.values())
         t = snaps.time[rows]
-        shown = np.abs(terms).max(axis=1) > 1e-4 * abs(initial)
-        ax.stackplot(t, terms[shown] / initial, labels=np.array(ENERGY_TERMS)[shown], alpha=0.8)
-        ax.plot(t, terms.sum(axis=0) / initial, "k-", lw=1.2, label="sum")
-        ax.set_title(
-            f"run {r}: {snaps.param_names[0]} = {snaps.params[rows[0], 0]:.4g}", fontsize=9
-        )
+        for name, values in terms.items():
+            if np.abs(values).max() > 1e-3 * abs(initial):
+                ax.plot(t, values / initial, color=colours[name], lw=1.0, label=name)
+        ax.plot(t, sum(terms.values()) / initial, "k-", lw=1.6, label="sum")
+        ax.set_title(f"{snaps.param_names[0]} = {snaps.params[rows[0], 0]:.4g}", fontsize=9)
         ax.set_xlabel(f"time ({snaps.units.get('time', '1')})")
         ax.set_ylabel("energy / initial energy")
-    axes[0, -1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
+        ax.grid(alpha=0.3)
+    handles = {h.get_label(): h for ax in axes[0] for h in ax.get_lines()}
+    fig.legend(handles.values(), handles.keys(), fontsize=7, loc="outside right center")
     fig.suptitle(title)
     save_figure(fig, path)

@@ -23,6 +23,7 @@ import logging
 import numpy as np
 import pandas as pd
 
+from rombench.fom.coupling import budget
 from rombench.fom.coupling import fluid_solid as fs
 from rombench.fom.gas import euler as eu
 from rombench.rom import metrics
@@ -156,7 +157,9 @@ def long_rollout(truth: dict, centering: str, modes: int, sigma: dict, scaling: 
 
 def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
     """``build(ratio)`` gives the closed-box problem; each is run to ``t_end`` and its
-    smallest pressure and density are taken over 11 equally spaced outputs."""
+    smallest pressure and density, and its energy budget (rombench.fom.coupling.budget),
+    are taken over 11 equally spaced outputs: a budget off by more than the problem's
+    tolerance makes the row ``degraded``, a run stopped by it ``fails``."""
     rows = []
     for r in ratios:
         problem = build(r)
@@ -166,9 +169,11 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
         row = {"family": "fluid", "case": f"pressure ratio {r:.0e}", "pressure_ratio": r}
         try:
             result = fs.simulate(problem)
-        except (eu.FlowStateError, FloatingPointError) as exc:
+        except (eu.FlowStateError, FloatingPointError) as exc:  # EnergyBudgetError too
             rows.append({**row, "verdict": "fails", "note": str(exc)})
             continue
+        energy, _ = budget.totals(result.budget)
+        off = float(np.abs(energy / energy[0] - 1.0).max())
         W = result.W.min(axis=(0, 2, 3))  # smallest density, ..., pressure over the outputs
         dt = np.asarray(result.step_log.dt)
         p0 = float(eu.primitive(problem.U0, gas)[3].min())
@@ -181,14 +186,20 @@ def pressure_ratios(build, ratios: list[float], t_end: float) -> list[dict]:
                 "min_pressure_ratio": float(W[3]) / p0,
                 "min_density": float(W[0]),
                 "mass_drift": float(abs(result.U[-1][0].sum() - mass0) / mass0),
+                "energy_budget_off": off,
                 "cpu_s": result.cpu_s,
             }
         )
-        ok = row["mass_drift"] < 1e-12 and row["fallback_steps"] == 0
+        ok = (
+            row["mass_drift"] < 1e-12
+            and row["fallback_steps"] == 0
+            and off <= problem.budget_tolerance
+        )
         row["verdict"] = "stable" if ok else "degraded"
         row["note"] = (
             f"min p / p_ambient {row['min_pressure_ratio']:.2e}, "
-            f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}"
+            f"{row['fallback_steps']} fallback steps, mass drift {row['mass_drift']:.1e}, "
+            f"energy budget off by at most {off:.1e} (tolerance {problem.budget_tolerance:g})"
         )
         rows.append(row)
     return rows
