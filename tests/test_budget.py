@@ -36,6 +36,8 @@ def test_blasting_closes_its_energy_and_mass_budget(boundary, contact):
     result = fs.simulate(bl.build_from_config(smoke_blasting(boundary, contact, 0.02), "base"))
     energy, mass = bu.totals(result.budget)
     assert np.all(np.abs(energy / energy[0] - 1.0) < 0.02), energy / energy[0]
+    if not contact:  # the broken joints hand over without a switch that makes energy
+        assert energy.max() <= 1.01 * energy[0]
     np.testing.assert_allclose(mass, mass[0], rtol=1e-12)
     assert result.budget["energy_fracture"][-1] > 0 and result.broken[-1].any()
     assert np.all(np.diff(result.budget["energy_fracture"]) >= 0)
