@@ -261,7 +261,11 @@ def test_compiled_rhs_equals_numpy_reference(limiter, viscosity, bc, flux):
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])
-def test_sealed_faces_carry_nothing(backend):
+def test_sealed_faces_are_slip_walls_on_both_sides(backend):
+    """A sealed face passes no mass or energy; each of its cells sees a slip wall (its own
+    wall pressure as momentum), reported in ``wall_rate``: without those rates the update
+    is the open one minus exactly the sealed faces' fluxes; gas at rest stays at rest;
+    the compiled backend equals numpy."""
     gas = eu.Gas(1.4, 1.0, viscosity=0.01)
     rng = np.random.default_rng(4)
     grid = eu.Grid(12, 10, 0, 1.2, 0, 1.0)
@@ -278,14 +282,19 @@ def test_sealed_faces_carry_nothing(backend):
     closed[3:7, 4:9] = True
     sealed = eu.sealed_faces(closed)
     bc = {"left": "periodic", "right": "periodic", "bottom": "open", "top": "wall"}
-    ref = eu.rhs(U, gas, grid, bc, "mc", "numpy", sealed)
-    out = eu.rhs(U, gas, grid, bc, "mc", backend, sealed)
-    np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
-    np.testing.assert_array_equal(out[:, 4:6, 5:8], 0.0)  # cells with four closed faces
+    walls = np.zeros((2, 2, 10, 12))
+    ref = eu.rhs(U, gas, grid, bc, "mc", "numpy", sealed, wall_rate=walls[0])
+    out = eu.rhs(U, gas, grid, bc, "mc", backend, sealed, wall_rate=walls[1])
+    np.testing.assert_allclose(out, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    np.testing.assert_allclose(walls[1], walls[0], rtol=0, atol=1e-13 * np.abs(ref).max())
+    inner = (slice(4, 6), slice(5, 8))  # cells with four sealed faces
+    np.testing.assert_array_equal(ref[0][inner], 0.0)
+    np.testing.assert_array_equal(ref[3][inner], 0.0)
+    np.testing.assert_allclose(ref[1:3][(slice(None), *inner)], walls[0][(slice(None), *inner)])
+    assert np.abs(walls[0][(slice(None), *inner)]).min() > 0
     Fx, Fy = eu.fluxes(U, gas, grid, bc, "mc")
     open_ = eu.rhs(U, gas, grid, bc, "mc", "numpy")
-    # closing a face removes exactly its flux from the two cells beside it
-    extra = np.zeros_like(open_)
+    extra = np.zeros_like(open_)  # closing a face removes its flux from its two cells
     sx, sy = sealed
     for jj, ff in zip(*np.nonzero(sx)):
         extra[:, jj, ff - 1] += Fx[:, jj, ff] / grid.dx
@@ -293,7 +302,14 @@ def test_sealed_faces_carry_nothing(backend):
     for jj, ii in zip(*np.nonzero(sy)):
         extra[:, jj - 1, ii] += Fy[:, jj, ii] / grid.dy
         extra[:, jj, ii] -= Fy[:, jj, ii] / grid.dy
-    np.testing.assert_allclose(ref, open_ + extra, atol=1e-13 * np.abs(ref).max())
+    without_walls = ref.copy()
+    without_walls[1:3] -= walls[0]
+    np.testing.assert_allclose(without_walls, open_ + extra, atol=1e-13 * np.abs(ref).max())
+    rest = eu.conservative(
+        np.stack([np.full((10, 12), 1.3), 0 * W[1], 0 * W[2], 0 * W[0] + 2.0]), gas
+    )
+    still = eu.rhs(rest, gas, grid, bc, "mc", backend, sealed)
+    np.testing.assert_allclose(still, 0.0, atol=1e-13)
 
 
 def test_compiled_backend_runs_sod_like_the_reference():

@@ -558,8 +558,9 @@ $defs:
             default: 4
           seal:
             description: >-
-              Close the faces between cells the solid covers completely (no seepage
-              through the body; rombench.fom.coupling.immersed).
+              Make the faces between cells the solid covers completely impermeable: no mass
+              or energy, a slip wall on each side whose pressure difference acts on the solid
+              (no seepage through the body; rombench.fom.coupling.immersed).
             type: boolean
             default: false
           margin:
@@ -1211,9 +1212,9 @@ $defs:
             default: 3
           seal:
             description: >-
-              Close the faces between fully covered cells (see immersed_wall). Off: with
-              fracture on, every joint is open within about 1 ms at 1e9 Pa, and at that
-              pressure with seal on a borehole triangle inverted on a reduced block.
+              Make the faces between fully covered cells impermeable (see immersed_wall).
+              Off: at 1e9 Pa the sealed run is unstable (the held block oscillates, the
+              energy budget needs its positivity floor; docs/results.md).
             type: boolean
             default: false
           margin:

@@ -29,14 +29,17 @@ coverage whenever the solid has moved by a fraction of a sample spacing or a joi
 Relaxation alone leaves the body porous: a pressure difference ``dp`` across it drives a
 Darcy-like seepage of speed about ``eta dp / (rho dx)`` (a 1 GPa borehole empties through
 0.8 m of rock in milliseconds). With ``seal=True`` the faces between two cells the solid
-covers completely (every sample covered) carry no flux at all (:func:`rombench.fom.gas.euler.rhs`):
-the body is impermeable at the grid's resolution and gas reaches its inside only through
+covers completely (every sample covered) pass no mass and no energy, and each of their
+two cells sees a slip wall there (:func:`rombench.fom.gas.euler.rhs`): the body is
+impermeable at the grid's resolution and gas reaches its inside only through
 part-covered cells, i.e. where it is within a cell of a surface or of an opened crack.
-The pressure still acts on the body: the gas of a surface cell, pushed toward the closed
-face, is stopped by the relaxation, whose reaction is the surface force. This is the
-zero-porosity limit of the porous-continuity cure of Liu and Vasilyev (2007), taken on
-faces so that it costs no time-step reduction (their finite porosity raises the wave
-speed inside the body by ``1 / sqrt(phi)``).
+The two wall pressures of a face differ; the gas's momentum change by their difference
+(:attr:`wall_momentum`, set by :func:`rombench.fom.gas.euler.advance`) is taken from
+the solid like the relaxation's. This is the zero-porosity limit of the porous-continuity
+cure of Liu and Vasilyev (2007), taken on faces so that it costs no time-step reduction
+(their finite porosity raises the wave speed inside the body by ``1 / sqrt(phi)``). It
+is not yet usable at the blasting scene's pressures (docs/results.md: the held block
+oscillates and the budget needs its positivity floor), so it is off by default.
 """
 
 from __future__ import annotations
@@ -259,6 +262,7 @@ class Coupling:
         self.escaped = np.zeros(solid.n_triangles, bool)
         self.retired_energy = 0.0  # kinetic energy of the retired triangles (J per unit depth)
         self.positivity_energy = 0.0  # energy the exchange added to keep pressures positive
+        self.wall_momentum = None  # set by euler.advance: what the sealed faces gave the gas
         self._update_coverage()
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
@@ -283,6 +287,9 @@ class Coupling:
         U_new, dM = brinkman(
             U, self.cov.fraction, self.us, dt, self.eta, self.solid.material.density
         )
+        if self.seal and self.wall_momentum is not None:
+            dM = dM + self.wall_momentum  # the sealed faces' pressure difference acts on it
+            self.wall_momentum = None
         reaction = -distribute(
             self.cov, dM * self.grid.cell_area, self.solid.x.shape[0], self.solid.backend
         )

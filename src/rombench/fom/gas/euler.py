@@ -547,6 +547,18 @@ def fluxes(
     return Fx, Fy
 
 
+def _sealed_wall_rates(Wp: np.ndarray, gas: Gas, limiter: str, dn: float, sealed: np.ndarray):
+    """Normal-momentum rate per unit volume (m, n) that the sealed faces (m, n + 1) along
+    the last axis give the cells beside them: each side sees a slip wall, the HLLC flux of
+    its face state against its own mirror image (the normal velocity negated), of which
+    only the pressure (normal-momentum) part passes."""
+    WL, WR = face_states(Wp[:, N_GHOST:-N_GHOST, :], limiter)
+    mirror = np.array([1.0, -1.0, 1.0, 1.0])[:, None, None]
+    left = np.where(sealed, hllc_flux(WL, WL * mirror, gas)[1], 0.0)  # the wall to its right
+    right = np.where(sealed, hllc_flux(WR * mirror, WR, gas)[1], 0.0)  # the wall to its left
+    return (right[:, :-1] - left[:, 1:]) / dn
+
+
 def rhs(
     U: np.ndarray,
     gas: Gas,
@@ -557,29 +569,52 @@ def rhs(
     sealed: SealedFaces | None = None,
     flux: str = "hllc",
     edge_flux: np.ndarray | None = None,
+    wall_rate: np.ndarray | None = None,
 ) -> np.ndarray:
     """``dU/dt = -(F_{i+1/2} - F_{i-1/2})/dx - (G_{j+1/2} - G_{j-1/2})/dy``, with the
     face fluxes of ``flux`` (:data:`FLUXES`).
 
-    ``sealed`` faces carry no flux at all (mass, momentum, energy): the immersed solid
-    closes the faces between cells it covers completely (:class:`rombench.fom.coupling.immersed.Coupling`).
+    ``sealed`` faces (between cells the immersed solid covers completely,
+    :class:`rombench.fom.coupling.immersed.Coupling`) carry no mass and no energy: each
+    of their two cells sees a slip wall there and gets its own wall pressure as momentum
+    (:func:`_sealed_wall_rates`). The two pressures differ, so the gas's momentum changes
+    at the face by their difference: that is the force on the solid, and ``wall_rate``
+    (2, ny, nx), if given, receives the momentum rate per unit volume the sealed faces
+    give each cell (the caller passes its opposite to the solid).
     ``edge_flux`` (4 sides in the order of :data:`SIDES`, 4 conserved variables), if
     given, receives the rates at which each leaves the grid through each side (the face
-    fluxes times the face lengths, positive outward); they sum to ``-sum(dU/dt) dx dy``.
+    fluxes times the face lengths, positive outward); with no sealed face they sum to
+    ``-sum(dU/dt) dx dy``.
     """
     if backend == "numba":
         from rombench.fom.gas import kernels as euler_kernels
 
         Wp = pad(primitive(U, gas), bc, gas.gamma)
         hlle = euler_kernels.hlle_faces(Wp, SHOCK_PRESSURE_RATIO) if flux == "hllc_hlle" else None
-        return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle, edge_flux)
+        return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle, edge_flux, wall_rate)
     Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed, flux)
     if edge_flux is not None:
         edge_flux[0] = -Fx[:, :, 0].sum(axis=1) * grid.dy
         edge_flux[1] = Fx[:, :, -1].sum(axis=1) * grid.dy
         edge_flux[2] = -Fy[:, 0, :].sum(axis=1) * grid.dx
         edge_flux[3] = Fy[:, -1, :].sum(axis=1) * grid.dx
-    return -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
+    dU = -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
+    if sealed is not None:
+        Wp = pad(primitive(U, gas), bc, gas.gamma)
+        walls = np.stack(
+            [
+                _sealed_wall_rates(Wp, gas, limiter, grid.dx, sealed[0]),
+                _sealed_wall_rates(
+                    Wp[_SWAP].transpose(0, 2, 1), gas, limiter, grid.dy, sealed[1].T
+                ).T,
+            ]
+        )
+        dU[1:3] += walls
+        if wall_rate is not None:
+            wall_rate[...] = walls
+    elif wall_rate is not None:
+        wall_rate[...] = 0.0
+    return dU
 
 
 def stable_dt(U: np.ndarray, gas: Gas, grid: Grid, cfl: float) -> float:
@@ -664,8 +699,11 @@ def advance(
     ``source(U, t, dt)`` (optional) is applied once after every accepted flow step (Lie
     splitting) and returns the new state; it is how the immersed solid acts on the gas
     (and it may advance the solid). A source with an attribute ``sealed_faces`` (a
-    :data:`SealedFaces` pair or None) closes those faces for the step (:func:`rhs`). Raises :class:`FlowStateError` when no fallback gives a
-    valid flow step, or when the source makes a state invalid.
+    :data:`SealedFaces` pair or None) closes those faces for the step (:func:`rhs`), and
+    before it is called its attribute ``wall_momentum`` is set to the momentum per unit
+    volume (2, ny, nx) the sealed faces gave the gas over the step (by the stage
+    weights), for it to take from the solid. Raises :class:`FlowStateError` when no
+    fallback gives a valid flow step, or when the source makes a state invalid.
     """
     while t < t_end:
         sealed = getattr(source, "sealed_faces", None)
@@ -684,11 +722,21 @@ def advance(
         attempts += [("none", scheme.rk_order, dt / 2**h) for h in range(1, max_halvings + 1)]
         for level, (limiter, order, h) in enumerate(attempts):
             stage_out: list[np.ndarray] = []
+            stage_wall: list[np.ndarray] = []
 
-            def L(V, lim=limiter, sf=sealed, stages=stage_out, record=outflow is not None):
+            def L(
+                V,
+                lim=limiter,
+                sf=sealed,
+                stages=stage_out,
+                walls=stage_wall,
+                record=outflow is not None,
+            ):
                 edge = np.zeros((4, 4)) if record else None
-                dU = rhs(V, gas, grid, bc, lim, scheme.backend, sf, scheme.flux, edge)
+                wall = None if sf is None else np.zeros((2, *V.shape[1:]))
+                dU = rhs(V, gas, grid, bc, lim, scheme.backend, sf, scheme.flux, edge, wall)
                 stages.append(edge)
+                walls.append(wall)
                 return dU
 
             with np.errstate(all="ignore"):
@@ -698,6 +746,8 @@ def advance(
         else:
             raise FlowStateError(_describe_invalid(new, gas, grid, t + h))
         if source is not None:  # physics, not the scheme: applied once, never retried
+            if sealed is not None:
+                source.wall_momentum = h * sum(b * w for b, w in zip(RK_WEIGHTS[order], stage_wall))
             new = source(new, t, h)
             if invalid_cells(new, gas).any():
                 raise FlowStateError(

@@ -92,11 +92,28 @@ def _hlle(rl, ul, vl, pl, rr, ur, vr, pr, g, F):
 
 @njit(cache=True)
 def _sweep(
-    Wp, g, R, mu, kcond, dn, dt_, limiter, wall_lo, wall_hi, sealed, hlle, transpose, out, edge
+    Wp,
+    g,
+    R,
+    mu,
+    kcond,
+    dn,
+    dt_,
+    limiter,
+    wall_lo,
+    wall_hi,
+    sealed,
+    hlle,
+    transpose,
+    out,
+    edge,
+    wall,
 ):
     """Add ``-(F_{i+1/2} - F_{i-1/2}) / dn`` of one direction to ``out``, and the rates
     out of the grid through its two sides (face flux times face length, positive outward)
-    to ``edge`` (2 sides, 4 conserved variables of the untransposed grid).
+    to ``edge`` (2 sides, 4 conserved variables of the untransposed grid). A sealed face
+    gives each of its cells the pressure of a slip wall, added to ``out`` and to ``wall``
+    (the normal momentum component, untransposed; as rombench.fom.gas.euler.rhs).
 
     ``Wp`` is the padded primitive state (4, m + 4, n + 4) with the face-normal direction
     last; ``sealed`` (m, n + 1) marks faces that carry no flux (empty: none), ``hlle``
@@ -111,11 +128,10 @@ def _sweep(
     F = np.empty(4)
     WL = np.empty(4)
     WR = np.empty(4)
+    normal = 2 if transpose else 1  # the face-normal momentum in ``out``
     for j in range(m):
         jj = j + 2
         for f in range(n + 1):
-            if use_seal and sealed[j, f]:
-                continue
             i = f + 1  # padded index of the face's left cell
             bad = False
             for k in range(4):
@@ -131,6 +147,22 @@ def _sweep(
                 for k in range(4):
                     WL[k] = Wp[k, jj, i]
                     WR[k] = Wp[k, jj, i + 1]
+            if use_seal and sealed[j, f]:  # interior: both cells exist
+                _hllc(WL[0], WL[1], WL[2], WL[3], WL[0], -WL[1], WL[2], WL[3], g, F)
+                left = -F[1] / dn
+                _hllc(WR[0], -WR[1], WR[2], WR[3], WR[0], WR[1], WR[2], WR[3], g, F)
+                right = F[1] / dn
+                if transpose:
+                    out[normal, f - 1, j] += left
+                    out[normal, f, j] += right
+                    wall[normal - 1, f - 1, j] += left
+                    wall[normal - 1, f, j] += right
+                else:
+                    out[normal, j, f - 1] += left
+                    out[normal, j, f] += right
+                    wall[normal - 1, j, f - 1] += left
+                    wall[normal - 1, j, f] += right
+                continue
             if use_hlle and hlle[j, f]:
                 _hlle(WL[0], WL[1], WL[2], WL[3], WR[0], WR[1], WR[2], WR[3], g, F)
             else:
@@ -223,17 +255,20 @@ def rhs(
     sealed=None,
     hlle=None,
     edge_flux: np.ndarray | None = None,
+    wall_rate: np.ndarray | None = None,
 ) -> np.ndarray:
     """``dU/dt`` from the padded primitive state ``Wp`` (4, ny + 4, nx + 4); ``sealed``:
     the faces without flux, ``hlle``: the faces with the HLLE flux (x faces, y faces; as
     :func:`rombench.fom.gas.euler.rhs` and :func:`rombench.fom.gas.euler.hlle_faces`);
-    ``edge_flux`` (4 sides, 4 variables), if given, receives the rates out of each side."""
+    ``edge_flux`` (4 sides, 4 variables), if given, receives the rates out of each side,
+    ``wall_rate`` (2, ny, nx) the sealed faces' momentum rates."""
     lim = LIMITER_ID[limiter]
     none = np.zeros((0, 0), dtype=np.bool_)
     sx, sy = (none, none) if sealed is None else (sealed[0], np.ascontiguousarray(sealed[1].T))
     hx, hy = (none, none) if hlle is None else (hlle[0], np.ascontiguousarray(hlle[1].T))
     out = np.zeros((4, grid.ny, grid.nx))
     edge = np.zeros((4, 4))
+    wall = np.zeros((2, grid.ny, grid.nx))
     mu, kc = gas.viscosity, gas.conductivity
     _sweep(
         Wp,
@@ -251,6 +286,7 @@ def rhs(
         False,
         out,
         edge[0:2],
+        wall,
     )
     Wt = np.ascontiguousarray(Wp[[0, 2, 1, 3]].transpose(0, 2, 1))
     _sweep(
@@ -269,7 +305,10 @@ def rhs(
         True,
         out,
         edge[2:4],
+        wall,
     )
     if edge_flux is not None:
         edge_flux[...] = edge
+    if wall_rate is not None:
+        wall_rate[...] = wall
     return out
