@@ -160,7 +160,7 @@ scenes:
         friction_angle_deg: 30.0          # ours
         fracture_energy: 20.0             # paper (our reading)
         softening: calibrated
-    coupling: {relaxation_time: 1.0e-5, samples: 3, seal: false, margin: 0.25, solid_safety: 0.1}  # ours
+    coupling: {relaxation_time: 1.0e-4, samples: 3, seal: true, margin: 0.25, solid_safety: 0.1}  # ours
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.2, output_interval: 0.0008}   # paper: 250 snapshots every 8e-4 s
     figure_times: [0.04, 0.16]                    # paper Figs. 9-10

@@ -97,3 +97,21 @@ def test_a_run_whose_energy_grows_stops_naming_the_time_and_the_largest_term(cap
     state.budget.append({**row, "energy_gas": 1.6 * row["energy_gas"]})
     with pytest.raises(EnergyBudgetError, match=r"t = 0.002: 1.6 times the initial.*gas 1.6"):
         fs._check_budget(problem, state)
+
+
+@pytest.mark.parametrize("boundary, t_end", [("wall", 0.02), ("open", 0.04)])
+def test_sealed_intact_rock_keeps_the_borehole_gas_in(boundary, t_end):
+    """Fracture off, 1 GPa, the scene's seal: the gap between block and wall stays below
+    0.2 MPa to 20 ms in a closed box (measured 0.101 MPa; unsealed 9 to 16 MPa), and less
+    than 1 % of the gas leaves an open box by 40 ms (measured 0.00 %), energy within 2 %."""
+    cfg = smoke_blasting(boundary, True, t_end)
+    cfg["rock"]["fracture"] = False
+    assert cfg["coupling"]["seal"]
+    problem = bl.build_from_config(cfg, "base")
+    X, Y = problem.grid.centres()
+    gap = np.maximum(np.abs(X - 1.5), np.abs(Y - 1.5)) > 1.05  # outside the 2 m block
+    result = fs.simulate(problem)
+    energy, mass = bu.totals(result.budget)
+    assert np.all(np.abs(energy / energy[0] - 1.0) < 0.02)
+    out = sum(result.budget[f"mass_out_{s}"] for s in ("left", "right", "bottom", "top"))
+    assert result.W[-1, 3][gap].max() < 0.2e6 and out[-1] < 0.01 * mass[0]

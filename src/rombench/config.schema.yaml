@@ -1202,21 +1202,23 @@ $defs:
         properties:
           relaxation_time:
             description: >-
-              Brinkman eta (s), about 2 gas steps; 1e-6 s inverts the borehole's triangles
-              (the exchange of part-covered cells lands on few nodes).
+              Brinkman eta (s), about 5 gas steps; 1e-6 s inverts the borehole's triangles
+              (the exchange of part-covered cells lands on few nodes), and with the seal
+              1e-5 s (under one gas step) lets the gas trapped against the sealed faces
+              throw the held block into an oscillation (docs/results.md).
             $ref: "#/$defs/positive_number"
-            default: 1.0e-5
+            default: 1.0e-4
           samples:
             type: integer
             minimum: 1
             default: 3
           seal:
             description: >-
-              Make the faces between fully covered cells impermeable (see immersed_wall).
-              Off: at 1e9 Pa the sealed run is unstable (the held block oscillates, the
-              energy budget needs its positivity floor; docs/results.md).
+              Make the faces between fully covered cells impermeable (see immersed_wall):
+              the intact rock keeps the borehole gas out (docs/results.md); cracks that
+              open uncover cells and let it in.
             type: boolean
-            default: false
+            default: true
           margin:
             description: >-
               Coverage tolerance in sample spacings: a sample this close to a triangle is
