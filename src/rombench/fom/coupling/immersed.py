@@ -22,7 +22,7 @@ coverage whenever the solid has moved by a fraction of a sample spacing or a joi
   energy it dissipates stays in the gas as heat. (The pair model's own estimate, the
   solid's kinetic-energy gain if the solid in the cell were a free lump, lost 3.4 % of
   the smoke blasting scene's energy by 20 ms with the block held and made 1.5 times it
-  with the seal on.) Where the work would leave a cell with less than half the internal
+  with the seal on and a relaxation time under one gas step.) Where the work would leave a cell with less than half the internal
   energy the pair model leaves, that half is kept and the energy added is counted
   (:attr:`Coupling.positivity_energy`).
 
@@ -38,8 +38,9 @@ The two wall pressures of a face differ; the gas's momentum change by their diff
 the solid like the relaxation's. This is the zero-porosity limit of the porous-continuity
 cure of Liu and Vasilyev (2007), taken on faces so that it costs no time-step reduction
 (their finite porosity raises the wave speed inside the body by ``1 / sqrt(phi)``). It
-is not yet usable at the blasting scene's pressures (docs/results.md: the held block
-oscillates and the budget needs its positivity floor), so it is off by default.
+needs a relaxation time of several gas steps: at 1 GPa with ``eta`` under one gas step,
+the gas trapped against the sealed faces threw the held block into an oscillation
+(docs/results.md).
 """
 
 from __future__ import annotations
