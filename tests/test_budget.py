@@ -29,9 +29,9 @@ def smoke_blasting(boundary: str, contact: bool, t_end: float) -> dict:
     "boundary, contact", [("wall", True), ("wall", False), ("open", True)], ids=str
 )
 def test_blasting_closes_its_energy_and_mass_budget(boundary, contact):
-    """To 20 ms, every output within 2 % of the initial energy (measured: 1.000 to 1.010 with
-    contact, 0.999 to 1.000 without; before the contact was a potential, 13 times the initial
-    energy), the gas mass plus what left through the sides to round-off; the joints
+    """To 20 ms, every output within 2 % of the initial energy (measured, sealed: 1.000 to
+    1.013 with contact, 0.9975 to 1.000 without; before the contact was a potential, 13
+    times the initial energy), the gas mass plus what left through the sides to round-off; the joints
     break and dissipate, the dashpots dissipate."""
     result = fs.simulate(bl.build_from_config(smoke_blasting(boundary, contact, 0.02), "base"))
     energy, mass = bu.totals(result.budget)
