@@ -7,7 +7,9 @@ The `base` run (1 GPa) of config/config.yaml's reduced blasting scene to 10 ms, 
 the broken fraction of the joints per radius band (joint midpoints' distance from the
 borehole's centre) at 0.5, 2 and 10 ms, for the element damping ratios 0, 2, 5 and 10 %
 of critical on the config's rock mesh, and with no damping on a mesh refined twice in
-each direction (4 times the triangles); the energy budget of each run at those times.
+each direction (4 times the triangles); then, on the config's mesh, explosive pressures
+of 30 and 100 MPa, and 1 GPa with the block's outer edge free; the energy budget of each
+run at those times.
 Writes results/benchmarks/blasting_fracture.csv and blasting_fracture.png (the crack
 pattern: the rock's triangles at the three times, coarse and fine mesh).
 """
@@ -34,9 +36,11 @@ TIMES = (0.0005, 0.002, 0.01)
 BANDS = np.array([0.2, 0.4, 0.6, 0.8, 1.0, 1.45])
 
 
-def run(base: dict, damping: float, refine: int):
+def run(base: dict, damping: float, refine: int, pressure_mpa: float = 1000.0, held=True):
     cfg = copy.deepcopy(base)
     cfg["time"] = {"t_end": TIMES[-1], "output_interval": 0.0005}
+    cfg["runs"] = {"base": pressure_mpa}
+    cfg["rock"]["held_outer_edge"] = held
     cfg["rock"]["damping_ratio"] = damping
     cfg["rock"]["n_around"] *= refine
     cfg["rock"]["n_radial"] *= refine
@@ -52,6 +56,8 @@ def run(base: dict, damping: float, refine: int):
         k = int(np.argmin(np.abs(result.times - t)))
         broken = result.broken[k]
         row = {
+            "explosive_pressure_mpa": pressure_mpa,
+            "held_outer_edge": held,
             "damping_ratio": damping,
             "triangles": solid.n_triangles,
             "joints": broken.size,
@@ -72,11 +78,13 @@ def main() -> None:
     base = load_and_validate("config/config.yaml")["scenes"]["blasting"]
     machine = f"{platform.node()} {platform.processor() or platform.machine()}"
     rows, drawn = [], {}
-    for damping, refine in [(0.0, 1), (0.02, 1), (0.05, 1), (0.1, 1), (0.0, 2)]:
-        r, shapes, tri = run(base, damping, refine)
+    cases = [(0.0, 1), (0.02, 1), (0.05, 1), (0.1, 1), (0.0, 2)]
+    cases += [(0.0, 1, 30.0), (0.0, 1, 100.0), (0.0, 1, 1000.0, False)]
+    for case in cases:
+        r, shapes, tri = run(base, *case)
         rows += r
-        if damping == 0.0:
-            drawn[refine] = (shapes, tri)
+        if case in ((0.0, 1), (0.0, 2)):
+            drawn[case[1]] = (shapes, tri)
         print(r)
     frame = pd.DataFrame(rows).assign(threads=1, machine=machine)
     io.atomic_write_text(OUT / "blasting_fracture.csv", frame.to_csv(index=False))
