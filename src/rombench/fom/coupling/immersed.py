@@ -22,9 +22,9 @@ coverage whenever the solid has moved by a fraction of a sample spacing or a joi
   energy it dissipates stays in the gas as heat. (The pair model's own estimate, the
   solid's kinetic-energy gain if the solid in the cell were a free lump, lost 3.4 % of
   the smoke blasting scene's energy by 20 ms with the block held and made 1.5 times it
-  with the seal on and a relaxation time under one gas step.) Where the work would leave a cell with less than half the internal
-  energy the pair model leaves, that half is kept and the energy added is counted
-  (:attr:`Coupling.positivity_energy`).
+  with the seal on and a relaxation time under one gas step.) Where the work would
+  leave a cell with less than half the internal energy the pair model leaves, that half
+  is kept and the energy added is counted (:attr:`Coupling.positivity_energy`).
 
 Relaxation alone leaves the body porous: a pressure difference ``dp`` across it drives a
 Darcy-like seepage of speed about ``eta dp / (rho dx)`` (a 1 GPa borehole empties through
