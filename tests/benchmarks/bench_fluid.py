@@ -61,6 +61,11 @@ def main() -> None:
         )
         print(rows[-1])
 
+    def time_rhs(p, backend, flux, edge_flux=None):
+        """One gas right-hand side of problem ``p``'s initial state."""
+        args = (p.U0, p.gas, p.grid, p.boundaries, p.scheme.limiter, backend, None, flux)
+        return time_call(eu.rhs, *args, edge_flux, repeats=7, threads=1)[1]
+
     problems = {
         "immersed_wall": iw.build_from_config(cfg["immersed_wall"]),
         "blasting": bl.build_from_config(blast_cfg, "base"),
@@ -69,19 +74,7 @@ def main() -> None:
         cells = p.grid.nx * p.grid.ny
         for backend in ("numpy", "numba"):
             for flux in eu.FLUXES:  # hllc_hlle: the shock sensor and HLLE faces too
-                _, t = time_call(
-                    eu.rhs,
-                    p.U0,
-                    p.gas,
-                    p.grid,
-                    p.boundaries,
-                    p.scheme.limiter,
-                    backend,
-                    None,
-                    flux,
-                    repeats=7,
-                    threads=1,
-                )
+                t = time_rhs(p, backend, flux)
                 suffix = "" if flux == "hllc" else f"_{flux}"
                 add(f"gas_rhs_{backend}{suffix}", scene, cells, t, cells)
     solid = problems["blasting"].solid
@@ -121,21 +114,7 @@ def main() -> None:
     _, t = time_call(bu.budget_row, p.coupling, p.U0, np.zeros((4, 4)), repeats=5, threads=1)
     add("budget_row", "blasting", n_tri, t, 1)
     cells = p.grid.nx * p.grid.ny
-    edge = np.zeros((4, 4))
-    _, t = time_call(
-        eu.rhs,
-        p.U0,
-        p.gas,
-        p.grid,
-        p.boundaries,
-        p.scheme.limiter,
-        "numba",
-        None,
-        p.scheme.flux,
-        edge,
-        repeats=7,
-        threads=1,
-    )
+    t = time_rhs(p, "numba", p.scheme.flux, np.zeros((4, 4)))
     add(f"gas_rhs_numba_{p.scheme.flux}_with_outflow", "blasting", cells, t, cells)
     io.atomic_write_text(OUT / "fluid_solid.csv", pd.DataFrame(rows).to_csv(index=False))
 

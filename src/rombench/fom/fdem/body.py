@@ -317,8 +317,14 @@ def element_forces(solid: FDEMSolid, x: np.ndarray) -> np.ndarray:
         / J[:, None, None]
     )
     P = mu * (F - F_inv_T) + (lam * np.log(J))[:, None, None] * F_inv_T
+    return _nodal_forces(solid, P)
+
+
+def _nodal_forces(solid: FDEMSolid, P: np.ndarray) -> np.ndarray:
+    """Nodal forces of first Piola-Kirchhoff stresses ``P`` (nt, 2, 2): the columns of
+    ``-A0 P Dm^-T`` on nodes 1 and 2, node 0 balancing them."""
     H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
-    f = np.empty_like(x)
+    f = np.empty((3 * solid.n_triangles, 2))
     f[1::3] = H[:, :, 0]
     f[2::3] = H[:, :, 1]
     f[0::3] = -H[:, :, 0] - H[:, :, 1]
@@ -333,19 +339,12 @@ def damping_forces(solid: FDEMSolid, x: np.ndarray, v: np.ndarray) -> np.ndarray
     elements so), nodal forces as the elastic ones with ``P = J sigma F^-T``. They vanish
     for rigid motions and dissipate ``A J eta |D|^2 >= 0``."""
     F = deformation_gradients(solid, x)
-    Vs = np.stack([v[1::3] - v[0::3], v[2::3] - v[0::3]], axis=-1)
     F_inv = np.linalg.inv(F)
-    L = Vs @ solid.Dm_inv @ F_inv
+    L = deformation_gradients(solid, v) @ F_inv  # dF/dt = Vs Dm^-1 is F of the velocities
     eta = solid.element_viscosity
     sigma = 0.5 * eta[:, None, None] * (L + np.swapaxes(L, 1, 2))
     J = np.linalg.det(F)
-    P = J[:, None, None] * sigma @ np.swapaxes(F_inv, 1, 2)
-    H = -solid.area0[:, None, None] * P @ np.swapaxes(solid.Dm_inv, 1, 2)
-    f = np.empty_like(x)
-    f[1::3] = H[:, :, 0]
-    f[2::3] = H[:, :, 1]
-    f[0::3] = -H[:, :, 0] - H[:, :, 1]
-    return f
+    return _nodal_forces(solid, J[:, None, None] * sigma @ np.swapaxes(F_inv, 1, 2))
 
 
 def strain_energy(solid: FDEMSolid, x: np.ndarray) -> float:

@@ -43,6 +43,37 @@ def _normal_stress(r, z, ft):
     return z * ft
 
 
+@njit(cache=True, inline="always")
+def _times_dm_inv(x, i0, i1, i2, D):
+    """``Ds Dm^-1`` of the triangle's edge matrix of ``x`` (positions: F; velocities: dF/dt)."""
+    a00 = x[i1, 0] - x[i0, 0]
+    a10 = x[i1, 1] - x[i0, 1]
+    a01 = x[i2, 0] - x[i0, 0]
+    a11 = x[i2, 1] - x[i0, 1]
+    return (
+        a00 * D[0, 0] + a01 * D[1, 0],
+        a00 * D[0, 1] + a01 * D[1, 1],
+        a10 * D[0, 0] + a11 * D[1, 0],
+        a10 * D[0, 1] + a11 * D[1, 1],
+    )
+
+
+@njit(cache=True, inline="always")
+def _add_nodal_forces(P00, P01, P10, P11, D, area, i0, i1, i2, f):
+    """Add the nodal forces of stress ``P``: ``H = -A0 P Dm^-T``, its columns on nodes 1
+    and 2, node 0 balancing them."""
+    H00 = -area * (P00 * D[0, 0] + P01 * D[0, 1])
+    H10 = -area * (P10 * D[0, 0] + P11 * D[0, 1])
+    H01 = -area * (P00 * D[1, 0] + P01 * D[1, 1])
+    H11 = -area * (P10 * D[1, 0] + P11 * D[1, 1])
+    f[i1, 0] += H00
+    f[i1, 1] += H10
+    f[i2, 0] += H01
+    f[i2, 1] += H11
+    f[i0, 0] -= H00 + H01
+    f[i0, 1] -= H10 + H11
+
+
 @njit(cache=True)
 def element_forces(x, Dm_inv, area0, lam, mu, f):
     """Neo-Hookean forces of every triangle into ``f``; returns the index of the first
@@ -50,15 +81,8 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
     nt = area0.shape[0]
     for e in range(nt):
         i0, i1, i2 = 3 * e, 3 * e + 1, 3 * e + 2
-        a00 = x[i1, 0] - x[i0, 0]
-        a10 = x[i1, 1] - x[i0, 1]
-        a01 = x[i2, 0] - x[i0, 0]
-        a11 = x[i2, 1] - x[i0, 1]
         D = Dm_inv[e]
-        F00 = a00 * D[0, 0] + a01 * D[1, 0]
-        F01 = a00 * D[0, 1] + a01 * D[1, 1]
-        F10 = a10 * D[0, 0] + a11 * D[1, 0]
-        F11 = a10 * D[0, 1] + a11 * D[1, 1]
+        F00, F01, F10, F11 = _times_dm_inv(x, i0, i1, i2, D)
         J = F00 * F11 - F01 * F10
         if not (J > 0.0):
             return e
@@ -69,18 +93,7 @@ def element_forces(x, Dm_inv, area0, lam, mu, f):
         P01 = mu * (F01 - G01) + c * G01
         P10 = mu * (F10 - G10) + c * G10
         P11 = mu * (F11 - G11) + c * G11
-        A = -area0[e]
-        # H = -A0 P Dm^-T: columns are the forces on nodes 1 and 2
-        H00 = A * (P00 * D[0, 0] + P01 * D[0, 1])
-        H10 = A * (P10 * D[0, 0] + P11 * D[0, 1])
-        H01 = A * (P00 * D[1, 0] + P01 * D[1, 1])
-        H11 = A * (P10 * D[1, 0] + P11 * D[1, 1])
-        f[i1, 0] += H00
-        f[i1, 1] += H10
-        f[i2, 0] += H01
-        f[i2, 1] += H11
-        f[i0, 0] -= H00 + H01
-        f[i0, 1] -= H10 + H11
+        _add_nodal_forces(P00, P01, P10, P11, D, area0[e], i0, i1, i2, f)
     return -1
 
 
@@ -91,18 +104,8 @@ def damping_forces(x, v, Dm_inv, area0, eta, f):
     for e in range(nt):
         i0, i1, i2 = 3 * e, 3 * e + 1, 3 * e + 2
         D = Dm_inv[e]
-        a00, a10 = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1]
-        a01, a11 = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1]
-        b00, b10 = v[i1, 0] - v[i0, 0], v[i1, 1] - v[i0, 1]
-        b01, b11 = v[i2, 0] - v[i0, 0], v[i2, 1] - v[i0, 1]
-        F00 = a00 * D[0, 0] + a01 * D[1, 0]
-        F01 = a00 * D[0, 1] + a01 * D[1, 1]
-        F10 = a10 * D[0, 0] + a11 * D[1, 0]
-        F11 = a10 * D[0, 1] + a11 * D[1, 1]
-        G00 = b00 * D[0, 0] + b01 * D[1, 0]  # dF/dt
-        G01 = b00 * D[0, 1] + b01 * D[1, 1]
-        G10 = b10 * D[0, 0] + b11 * D[1, 0]
-        G11 = b10 * D[0, 1] + b11 * D[1, 1]
+        F00, F01, F10, F11 = _times_dm_inv(x, i0, i1, i2, D)
+        G00, G01, G10, G11 = _times_dm_inv(v, i0, i1, i2, D)  # dF/dt
         J = F00 * F11 - F01 * F10
         I00, I01, I10, I11 = F11 / J, -F01 / J, -F10 / J, F00 / J  # F^-1
         L00 = G00 * I00 + G01 * I10
@@ -117,17 +120,7 @@ def damping_forces(x, v, Dm_inv, area0, eta, f):
         P01 = J * (s00 * I10 + s01 * I11)
         P10 = J * (s01 * I00 + s11 * I01)
         P11 = J * (s01 * I10 + s11 * I11)
-        A = -area0[e]
-        H00 = A * (P00 * D[0, 0] + P01 * D[0, 1])
-        H10 = A * (P10 * D[0, 0] + P11 * D[0, 1])
-        H01 = A * (P00 * D[1, 0] + P01 * D[1, 1])
-        H11 = A * (P10 * D[1, 0] + P11 * D[1, 1])
-        f[i1, 0] += H00
-        f[i1, 1] += H10
-        f[i2, 0] += H01
-        f[i2, 1] += H11
-        f[i0, 0] -= H00 + H01
-        f[i0, 1] -= H10 + H11
+        _add_nodal_forces(P00, P01, P10, P11, D, area0[e], i0, i1, i2, f)
 
 
 @njit(cache=True, inline="always")

@@ -533,7 +533,13 @@ def fluxes(
     flux: str = "hllc",
 ):
     """Face fluxes ``(Fx (4, ny, nx + 1), Fy (4, ny + 1, nx))`` of state ``U``."""
-    Wp = pad(primitive(U, gas), bc, gas.gamma)
+    return _padded_fluxes(
+        pad(primitive(U, gas), bc, gas.gamma), gas, grid, bc, limiter, sealed, flux
+    )
+
+
+def _padded_fluxes(Wp, gas, grid, bc, limiter, sealed, flux):
+    """:func:`fluxes` from the padded primitive state ``Wp``."""
     hx, hy = hlle_faces(Wp) if flux == "hllc_hlle" else (None, None)
     Fx = _direction_fluxes(Wp, gas, limiter, grid.dx, grid.dy, bc["left"], bc["right"], hx)
     Wt = Wp[_SWAP].transpose(0, 2, 1)
@@ -592,7 +598,8 @@ def rhs(
         Wp = pad(primitive(U, gas), bc, gas.gamma)
         hlle = euler_kernels.hlle_faces(Wp, SHOCK_PRESSURE_RATIO) if flux == "hllc_hlle" else None
         return euler_kernels.rhs(Wp, gas, grid, bc, limiter, sealed, hlle, edge_flux, wall_rate)
-    Fx, Fy = fluxes(U, gas, grid, bc, limiter, sealed, flux)
+    Wp = pad(primitive(U, gas), bc, gas.gamma)
+    Fx, Fy = _padded_fluxes(Wp, gas, grid, bc, limiter, sealed, flux)
     if edge_flux is not None:
         edge_flux[0] = -Fx[:, :, 0].sum(axis=1) * grid.dy
         edge_flux[1] = Fx[:, :, -1].sum(axis=1) * grid.dy
@@ -600,7 +607,6 @@ def rhs(
         edge_flux[3] = Fy[:, -1, :].sum(axis=1) * grid.dx
     dU = -(Fx[:, :, 1:] - Fx[:, :, :-1]) / grid.dx - (Fy[:, 1:, :] - Fy[:, :-1, :]) / grid.dy
     if sealed is not None:
-        Wp = pad(primitive(U, gas), bc, gas.gamma)
         walls = np.stack(
             [
                 _sealed_wall_rates(Wp, gas, limiter, grid.dx, sealed[0]),
