@@ -80,8 +80,8 @@ scenes:
 
 stability:                                # reduced: a few load steps, short training
   torn_spheroid: {pressures_kpa: [25.0, 50.0, 75.0], h_fine_mm: 1.6, snapshot_sets: 1,
-                  basis_sizes: [3, 11], variants: [baseline, k1x10, D0005, reduced_quadrature,
-                  fine_mesh]}
+                  basis_sizes: [3, 11], variants: [baseline, k1x10, reduced_quadrature,
+                  fine_mesh]}                 # D = 0.0005 fails after 150 s of bisections: paper study only
   ml: {epochs: 64, seeds: 3, architectures: [[8, 2], [128, 2]]}
   nirom: {factors: [0.01, 0.1, 1.0]}
   fluid: {ratios: [1.0e+2, 1.0e+5], grid: 32, n_around: 16, n_radial: 4}

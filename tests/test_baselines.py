@@ -93,6 +93,14 @@ def test_leave_one_set_out_holds_each_set_out_with_all_its_loads():
         assert np.unique(groups[f.test]).size == 1 and f.test.size == 5
         assert not np.isin(groups[f.train], groups[f.test]).any()
     assert np.array_equal(np.sort(np.concatenate([f.test for f in folds])), np.arange(20))
+    from sklearn.model_selection import LeaveOneGroupOut
+
+    shuffled = np.random.default_rng(0).permutation(groups)
+    for f, (train, test) in zip(
+        splits.folds("leave_one_set_out", params, shuffled),
+        LeaveOneGroupOut().split(params, groups=shuffled),
+    ):
+        assert np.array_equal(f.train, train) and np.array_equal(f.test, test)
 
 
 def test_pressure_extrapolation_trains_below_and_tests_above_the_limit():
@@ -103,11 +111,9 @@ def test_pressure_extrapolation_trains_below_and_tests_above_the_limit():
 
 
 def test_kfold_is_the_networks_folds():
-    from rombench.rom.ml import kfold_indices
-
     params, groups = grid()
     folds = splits.folds("kfold", params, groups, n_folds=4, seed=3)
-    for f, test in zip(folds, kfold_indices(20, 4, 3)):
+    for f, test in zip(folds, splits.kfold_indices(20, 4, 3)):
         assert np.array_equal(f.test, test) and np.intersect1d(f.train, f.test).size == 0
 
 

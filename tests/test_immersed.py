@@ -229,3 +229,72 @@ def test_compiled_coverage_velocity_and_distribution_equal_numpy():
         im.distribute(a, J, solid.x.shape[0], "numpy"),
         atol=1e-13,
     )
+
+
+def cracked_block(gap: float):
+    """A 0.4 x 0.4 breakable block cut at x = 0.51 (its joints there broken) and its right
+    half moved by ``gap``: a straight crack of height 0.4, open by ``gap``, inside one
+    column of cells of a 24 x 24 or a 40 x 40 grid on the unit square (0.5 < x < 0.525)."""
+    solid = block(0.31, 0.71, 0.31, 0.71, 4, 4, breakable=True)
+    X = solid.X[solid.joints]  # (nj, 4, 2)
+    cut = np.all(np.isclose(X[:, :, 0], 0.51), axis=1)
+    solid.damage[cut] = 1.0
+    right = np.repeat(solid.X.reshape(-1, 3, 2).mean(axis=1)[:, 0] > 0.51, 3)
+    solid.x[right, 0] += gap
+    return solid, cut, right
+
+
+def test_gas_in_an_open_crack_pushes_its_faces_apart_with_p_times_their_length():
+    grid = eu.Grid(40, 40, 0, 1, 0, 1)  # S = 4: samples 1/160 apart
+    pressure = np.full((40, 40), 3.0)
+    for gap, loaded in ((0.0, False), (0.002, False), (0.01, True), (0.03, False)):
+        solid, cut, right = cracked_block(gap)
+        cov = im.coverage(solid.x, grid, 4, margin=0.25 / 160)
+        load = im.crack_load(solid, cov, grid, pressure)
+        if not loaded:  # closed, open by less than a sample spacing (no gas reaches it),
+            # or wider than a cell (the grid resolves it: the relaxation pushes each face)
+            assert load.cell.size == 0
+            continue
+        assert load.cell.size == cut.sum() == 4
+        assert np.all(load.cell % 40 == 20)  # the column that holds the crack
+        f = np.zeros_like(solid.x)
+        np.add.at(f, load.nodes.ravel(), load.force.reshape(-1, 2))
+        np.testing.assert_allclose(f[right].sum(axis=0), [3.0 * 0.4, 0.0], atol=1e-12)
+        np.testing.assert_allclose(f[~right].sum(axis=0), [-3.0 * 0.4, 0.0], atol=1e-12)
+        np.testing.assert_allclose(np.abs(f[:, 1]).max(), 0.0, atol=1e-12)  # normal to the faces
+    intact = block(0.31, 0.71, 0.31, 0.71, 4, 4, breakable=True)
+    intact.x[np.repeat(intact.X.reshape(-1, 3, 2).mean(axis=1)[:, 0] > 0.51, 3), 0] += 0.01
+    cov = im.coverage(intact.x, grid, 4)
+    assert im.crack_load(intact, cov, grid, pressure).cell.size == 0  # unbroken joints: none
+
+
+def test_gas_in_an_open_crack_conserves_momentum_and_energy_and_opens_it():
+    gas = eu.Gas(1.4, 1.0)
+
+    def W(grid):
+        X, _ = grid.centres()
+        return np.stack([1 + 0 * X, 0 * X, 0 * X, 2 + 0 * X])
+
+    moved = {}
+    for crack_gas in (None, gas):
+        solid, _, right = cracked_block(0.01)
+        e0 = 0.5 * np.sum(solid.mass[:, None] * solid.v**2) + fdem.strain_energy(solid, solid.x)
+        grid, U0, U = run_box(solid, W, 0.01, gas=crack_gas, reference_pressure=1.0)
+        p_solid = (solid.mass[:, None] * solid.v).sum(axis=0)
+        p_gas = U[1:3].sum(axis=(1, 2)) * grid.cell_area
+        np.testing.assert_allclose(p_gas + p_solid, 0.0, atol=1e-13)
+        e = (
+            U[3].sum() * grid.cell_area
+            + 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
+            + fdem.strain_energy(solid, solid.x)
+            + fdem.joint_energy(solid, solid.x)
+            + solid.fracture_dissipated
+        )
+        assert e == pytest.approx(U0[3].sum() * grid.cell_area + e0, rel=1e-6)
+        moved[crack_gas is None] = (solid.x - solid.X)[right, 0].mean() - 0.01
+    # uniform gas at rest: without the crack pressure nothing happens; with it the gauge
+    # pressure of 1 on the 0.4 high faces accelerates each half (mass 20 x 0.08) by 0.25,
+    # so the halves move apart by t^2 / 8 each (within 10 %: the gas in the cells they
+    # enter and leave follows them, and the crack's gas cools as it opens)
+    assert abs(moved[True]) < 1e-12
+    assert moved[False] == pytest.approx(0.5 * 0.25 * 0.01**2, rel=0.1)

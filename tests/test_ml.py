@@ -3,18 +3,18 @@
 import numpy as np
 import pytest
 
-from rombench.rom import ml
+from rombench.rom import ml, splits
 
 
 def test_folds_partition_the_snapshots_and_are_seeded():
-    folds = ml.kfold_indices(240, 10, seed=0)
+    folds = splits.kfold_indices(240, 10, seed=0)
     allidx = np.concatenate(folds)
     assert sorted(allidx) == list(range(240)) and all(f.size == 24 for f in folds)
-    assert all(np.array_equal(a, b) for a, b in zip(folds, ml.kfold_indices(240, 10, seed=0)))
-    assert not np.array_equal(folds[0], ml.kfold_indices(240, 10, seed=1)[0])
+    assert all(np.array_equal(a, b) for a, b in zip(folds, splits.kfold_indices(240, 10, seed=0)))
+    assert not np.array_equal(folds[0], splits.kfold_indices(240, 10, seed=1)[0])
     assert not np.array_equal(folds[0], np.arange(24))  # shuffled
     with pytest.raises(ValueError):
-        ml.kfold_indices(5, 10, 0)
+        splits.kfold_indices(5, 10, 0)
 
 
 def test_scalers_see_only_the_training_rows():

@@ -72,12 +72,21 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     for e in (ml["e"], podml["e"][-1]):
         assert np.median(np.sqrt(e[ml["heldout"]])) < 0.05
     assert set(pd.read_csv(tmp_path / "grom.csv").scene) == {"spring_chain"}
+    # on a predictive split: fold 2 of leave_one_set_out holds set s3 out, all its loads
+    ml_fold_stage(scene, snaps_path, 16, 2, 2, tmp_path / "ml_s3.h5", split="leave_one_set_out")
+    podml_fold_stage(scene, snaps_path, 2, tmp_path / "podml_s3.h5", split="leave_one_set_out")
+    for name in ("ml_s3", "podml_s3"):
+        arrays, _ = io.read_arrays_h5(tmp_path / f"{name}.h5")
+        assert np.array_equal(arrays["heldout"], np.flatnonzero(snaps.run == 2))
 
 
 def test_toy_scene_runs_through_the_workflow(tmp_path):
     """The scene's FOM rule and config section are all a new static scene needs: the
     workflow's method rules and report run on it unchanged."""
-    (tmp_path / "toy.yaml").write_text(TOY)
+    toy = yaml.safe_load(TOY)  # the networks on kfold only: 14 jobs (70 s) fewer; the
+    # smoke study and test_toy_scene_runs_through_pod_grom_ml_and_podml train them on splits
+    toy["scenes"]["spring_chain"]["comparison"]["networks"] = False
+    (tmp_path / "toy.yaml").write_text(yaml.safe_dump(toy))
     done = subprocess.run(
         [
             sys.executable,
@@ -117,13 +126,8 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     c = pd.read_csv(out / "spring_chain/tables/comparison_full.csv")
     assert set(c.split) == {"kfold", "leave_one_set_out", "pressure_extrapolation"}
     for split in set(c.split):
-        assert set(c[c.split == split].method) == {
-            "projection",
-            "pod_rbf",
-            "pod_gpr",
-            "ml",
-            "podml",
-        }
+        networks = {"ml", "podml"} if split == "kfold" else set()
+        assert set(c[c.split == split].method) == {"projection", "pod_rbf", "pod_gpr", *networks}
     assert "G-ROM" in (out / "spring_chain/tables/comparison.md").read_text()
     for split in set(c.split):
         assert (out / f"spring_chain/figures/comparison_{split}.png").stat().st_size > 0

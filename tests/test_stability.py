@@ -178,3 +178,17 @@ def test_stiff_variant_grom_is_exact_once_the_basis_spans_its_snapshots():
     assert row["grom_E_l1"] > 1e-2 and row["grom_E_l6"] < 1e-10
     assert row["grom_l10_used"] == 6 and row["grom_E_l10"] == row["grom_E_l6"]
     assert row["grom_cond_l6"] >= row["grom_cond_l1"] == 1.0
+
+
+def test_a_variant_whose_newton_fails_is_a_fails_row_naming_the_load():
+    """The near-incompressible variant fails on the paper's tolerance after its bisections
+    (docs/results.md); here Newton is given one iteration and no bisection, so the first
+    load step fails at once, and the row says so instead of raising."""
+    from rombench.config import load_and_validate
+    from rombench.stages.stiff_cases import torn_spheroid_case
+
+    cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
+    cfg = {**cfg, "newton": {**cfg["newton"], "max_iterations": 1, "max_bisections": 0}}
+    row = torn_spheroid_case(cfg, "one iteration", ["mu1", "mu2"], [25.0, 50.0], 2.0, [1])
+    assert row["verdict"] == "fails" and "25" in row["note"]
+    assert "grom_E_l1" not in row

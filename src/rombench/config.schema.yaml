@@ -580,6 +580,16 @@ $defs:
             minimum: 0
             maximum: 0.5
             default: 0.25
+          crack_pressure:
+            description: >-
+              The gas pressure (over the ambient one, where the scene has one; absolute
+              otherwise) as a traction on both faces of every broken joint that has opened
+              to the gas: the gas pushes a crack's faces apart and gives up the work it does
+              (rombench.fom.coupling.immersed.crack_load). Without it the gas in a crack
+              acts on the rock only through the relaxation, a force spread over the cell
+              that pushes both faces the same way.
+            type: boolean
+            default: true
           solid_safety:
             description: >-
               Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step).
@@ -731,6 +741,13 @@ $defs:
         uniqueItems: true
         items: {enum: [pod_rbf, pod_gpr]}
         default: [pod_rbf, pod_gpr]
+      networks:
+        description: >-
+          Train the networks on the predictive splits too (ML: ml_architectures; POD-ML
+          where the scene's methods have it), one job per fold and network; false: there
+          the baselines alone are compared, the networks stay on kfold.
+        type: boolean
+        default: true
       ml_architectures:
         description: >-
           The ML networks (width, depth; the paper's recipe, ml section) trained on the
@@ -1349,6 +1366,13 @@ $defs:
             minimum: 0
             maximum: 0.5
             default: 0.25
+          crack_pressure:
+            description: >-
+              The gas pressure over the ambient one as a traction on both faces of every
+              broken joint open to the gas (see immersed_wall): the gas that enters a crack
+              pushes its faces apart, as it drives radial cracks in blasting.
+            type: boolean
+            default: true
           solid_safety:
             description: >-
               Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step); at 0.3 fast fragments near the borehole crossed a triangle in a few sub-steps and the contact inverted triangles on a reduced block.

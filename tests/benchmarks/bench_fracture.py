@@ -49,7 +49,8 @@ HISTORY_INTERVAL = 5e-5  # outputs of the run whose borehole pressure drives ``t
 
 def scene(base: dict, pressure_mpa: float, **change) -> dict:
     """``base`` with the explosive pressure and the changes ``samples``, ``damping``,
-    ``damping_length``, ``refine`` (rock mesh), ``grid_refine``, ``held`` applied."""
+    ``damping_length``, ``refine`` (rock mesh), ``grid_refine``, ``held``, ``crack`` (the gas
+    pressure on open cracks' faces) applied."""
     cfg = copy.deepcopy(base)
     cfg["time"] = {"t_end": TIMES[-1], "output_interval": HISTORY_INTERVAL}
     cfg["runs"] = {"base": pressure_mpa}
@@ -60,6 +61,7 @@ def scene(base: dict, pressure_mpa: float, **change) -> dict:
     rock["n_around"] *= change.get("refine", 1)
     rock["n_radial"] *= change.get("refine", 1)
     cfg["coupling"]["samples"] = change.get("samples", cfg["coupling"]["samples"])
+    cfg["coupling"]["crack_pressure"] = change.get("crack", cfg["coupling"]["crack_pressure"])
     cfg["grid"]["nx"] *= change.get("grid_refine", 1)
     cfg["grid"]["ny"] *= change.get("grid_refine", 1)
     return cfg
@@ -93,6 +95,7 @@ def describe(cfg: dict, loading: str) -> dict:
         "loading": loading,
         "explosive_pressure_mpa": cfg["runs"]["base"],
         "samples": cfg["coupling"]["samples"],
+        "crack_pressure": cfg["coupling"]["crack_pressure"],
         "damping_ratio": cfg["rock"]["damping_ratio"],
         "damping_length_m": cfg["rock"]["damping_length"],
         "held_outer_edge": cfg["rock"]["held_outer_edge"],
@@ -119,6 +122,7 @@ def coupled(base: dict, pressure_mpa: float, **change):
         row |= {"triangles": solid.n_triangles, "joints": groups.radius.size}
         row |= {"t_s": float(result.times[k])} | groups.row(result.broken[k])
         row |= {"budget": float(energy[k] / energy[0]), "cpu_s_run": result.cpu_s}
+        row |= {"crack_work": float(result.budget["exchange_crack_work"][k] / energy[0])}
         rows.append(row)
         frames.append((result.solid_x[k].reshape(-1, 2), result.broken[k]))
     return rows, (frames, solid), history
@@ -164,7 +168,7 @@ def traction(base: dict, pressure_mpa: float, history, damping: float):
             p = float(np.interp(t, *history))
             fdem.step(solid, dt, wall_pressure_forces(solid.x, edges, centre, p))
             t += dt
-        row = describe(cfg, "traction") | {"samples": None, "gas_cells": 0}
+        row = describe(cfg, "traction") | {"samples": None, "crack_pressure": None, "gas_cells": 0}
         row |= {"triangles": solid.n_triangles, "joints": groups.radius.size, "t_s": t}
         row |= groups.row(solid.broken)
         rows.append(row)
@@ -197,20 +201,24 @@ def draw(panels: dict, path: Path) -> None:
 def main() -> None:
     base = load_and_validate("config/config.yaml")["scenes"]["blasting"]
     machine = f"{platform.node()} {platform.processor() or platform.machine()}"
-    before = {"samples": 3, "damping": 0.0}  # the scene's coupling until 2026-12-17
+    before = {"samples": 3, "damping": 0.0, "crack": False}  # the scene until 2026-12-17
     cases = [  # (explosive pressure in MPa, changes to the config, title if drawn)
         (30.0, {}, "30 MPa, coupled"),
-        (30.0, before, "30 MPa, coupled, 3 x 3 samples, no damping"),
+        (30.0, {"crack": False}, "30 MPa, coupled, no pressure on the crack faces"),
+        (30.0, before, "30 MPa, coupled, 3 x 3 samples, no damping, no crack pressure"),
         (30.0, {"samples": 3}, None),
         (30.0, {"damping": 0.0}, None),
         (30.0, {"damping_length": None}, None),  # xi of each element's own size
         (30.0, {"samples": 16}, None),
+        (30.0, {"samples": 16, "crack": False}, None),
         (30.0, {"refine": 2}, None),
         (30.0, {"refine": 2, "damping_length": None}, None),
         (30.0, {"grid_refine": 2, "samples": 5}, None),  # about the same sample spacing
         (100.0, {}, None),
+        (100.0, {"crack": False}, None),
         (100.0, {"refine": 2}, None),
         (1000.0, {}, "1 GPa, coupled"),
+        (1000.0, {"crack": False}, None),
         (1000.0, before, None),
         (1000.0, {"refine": 2}, None),
         (1000.0, {"held": False}, None),

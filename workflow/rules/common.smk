@@ -128,6 +128,8 @@ def split_network_files(scene, split):
     n = {"leave_one_set_out": len(cfg["parameter_sets"]), "pressure_extrapolation": 1}[split]
     base = f"{RESULTS}/{scene}/comparison/{split}"
     out = {}
+    if not cfg["comparison"]["networks"]:
+        return out
     if "ml" in cfg["methods"] and cfg["comparison"]["ml_architectures"]:
         out[f"ml_{split}"] = [f"{base}/ml/{w}x{d}/fold{k}.h5"
                               for w, d in cfg["comparison"]["ml_architectures"] for k in range(n)]

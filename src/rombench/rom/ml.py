@@ -220,11 +220,3 @@ def train(
     if not np.all(np.isfinite(history)):
         raise FloatingPointError("training loss became non-finite")
     return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)
-
-
-def kfold_indices(n: int, k: int, seed: int) -> list[np.ndarray]:
-    """Shuffled, seeded partition of range(n) into k folds (sizes differ by at most one)."""
-    if not 2 <= k <= n:
-        raise ValueError(f"need 2 <= folds <= n_snapshots, got folds={k}, n={n}")
-    perm = np.random.default_rng(seed).permutation(n)
-    return [np.sort(f) for f in np.array_split(perm, k)]

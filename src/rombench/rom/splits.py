@@ -4,11 +4,11 @@ Each split is a list of folds ``(train, test)`` of snapshot indices; every fitte
 (POD basis, scalers, networks, interpolants, kernel hyperparameters) sees ``train`` only.
 
 - ``kfold``: [GROM]'s 10-fold cross validation, shuffled and seeded
-  (:func:`rombench.rom.ml.kfold_indices`, the folds of the paper-recipe networks). A
+  (:func:`kfold_indices`, the folds of the paper-recipe networks). A
   held-out snapshot usually has trained neighbours in load and parameter set:
   interpolation within the sampled grid.
 - ``leave_one_set_out``: one fold per parameter set (``snaps.run``), the set held out with
-  all its loads (scikit-learn's ``LeaveOneGroupOut``): an unseen material.
+  all its loads (as scikit-learn's ``LeaveOneGroupOut``): an unseen material.
 - ``pressure_extrapolation``: one fold, trained on the loads ``<= train_max`` (the last
   parameter, torn_spheroid's pressure), tested on the loads above it.
 """
@@ -18,12 +18,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.model_selection import LeaveOneGroupOut
 
 from rombench.errors import ConfigError
-from rombench.rom.ml import kfold_indices
 
 SPLITS = ("kfold", "leave_one_set_out", "pressure_extrapolation")
+
+
+def kfold_indices(n: int, k: int, seed: int) -> list[np.ndarray]:
+    """Shuffled, seeded partition of range(n) into k folds (sizes differ by at most one)."""
+    if not 2 <= k <= n:
+        raise ValueError(f"need 2 <= folds <= n_snapshots, got folds={k}, n={n}")
+    perm = np.random.default_rng(seed).permutation(n)
+    return [np.sort(f) for f in np.array_split(perm, k)]
 
 
 @dataclass(frozen=True)
@@ -55,10 +61,12 @@ def folds(
             for k, test in enumerate(kfold_indices(n, n_folds, seed))
         ]
     elif split == "leave_one_set_out":
+        # scikit-learn's LeaveOneGroupOut, in numpy: importing it costs a job 1.7 s
         names = group_names or [str(g) for g in np.unique(groups)]
-        out = []
-        for k, (train, test) in enumerate(LeaveOneGroupOut().split(params, groups=groups)):
-            out.append(Fold(split, k, train, test, names[int(groups[test[0]])]))
+        out = [
+            Fold(split, k, np.flatnonzero(groups != g), np.flatnonzero(groups == g), names[int(g)])
+            for k, g in enumerate(np.unique(groups))
+        ]
     elif split == "pressure_extrapolation":
         if train_max is None:
             raise ConfigError("split pressure_extrapolation needs comparison.train_max (a load)")

@@ -24,7 +24,6 @@ from rombench.errors import ConfigError, ResultFileError
 from rombench.fom import fom_module
 from rombench.io.tables import MetricRow, metric_rows, metrics_frame, write_metrics
 from rombench.rom import grom, metrics, splits
-from rombench.rom import ml as mlmod
 from rombench.rom.pod import pod
 from rombench.util.timing import Stopwatch, fixed_threads, time_call
 
@@ -167,7 +166,9 @@ def _inputs(snaps: io.Snapshots) -> np.ndarray:
     return snaps.params  # (beta_d, beta_m, beta_p, pressure_kpa), eq. (11)
 
 
-def _settings(scene_cfg: dict) -> mlmod.TrainSettings:
+def _settings(scene_cfg: dict):
+    from rombench.rom import ml as mlmod
+
     mc = scene_cfg["ml"]
     return mlmod.TrainSettings(
         epochs=mc["epochs"], learning_rate=mc["learning_rate"], seed=mc["seed"], dtype=mc["dtype"]
@@ -219,6 +220,8 @@ def ml_fold_stage(
     x, U = _inputs(snaps), snaps.fields["displacement"]
     f = scene_folds(scene_cfg, snaps, split)[fold]
     heldout, train_idx = f.test, f.train
+    from rombench.rom import ml as mlmod  # torch: 2.6 s to import, so only in the ML stages
+
     arch = mlmod.Architecture(width, depth)
     with Stopwatch(threads=threads) as sw:
         model = mlmod.train(x[train_idx], [U[train_idx]], arch, _settings(scene_cfg))
@@ -268,6 +271,8 @@ def podml_fold_stage(
     f = scene_folds(scene_cfg, snaps, split)[fold]
     heldout, train_idx = f.test, f.train
     mc = scene_cfg["ml"]
+    from rombench.rom import ml as mlmod
+
     arch = mlmod.Architecture(*mc["podml_architecture"])
     with Stopwatch(threads=threads) as sw:
         basis = pod(

@@ -14,7 +14,7 @@ from rombench.config import validate_config
 from rombench.errors import ConfigError
 from rombench.fom.scenes import blasting as bl
 from rombench.io.tables import VERDICT_COLUMNS
-from rombench.rom import ml as mlmod
+from rombench.rom import splits
 from rombench.stages import stiff_cases as st
 from rombench.stages.fluid import read_fluid_snapshots
 from rombench.stages.nirom import trajectory
@@ -158,7 +158,7 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
 
         ts = cfg["scenes"]["torn_spheroid"]
         snaps = read_fom(inputs["torn_spheroid"], ts)
-        heldout = mlmod.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
+        heldout = splits.kfold_indices(snaps.n_snapshots, ts["ml"]["folds"], ts["ml"]["seed"])[0]
         return st.ml_variants(
             snaps.params,
             snaps.fields["displacement"],

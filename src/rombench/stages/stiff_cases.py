@@ -27,7 +27,6 @@ from rombench.fom.coupling import budget
 from rombench.fom.coupling import fluid_solid as fs
 from rombench.fom.gas import euler as eu
 from rombench.rom import metrics
-from rombench.rom import ml as mlmod
 from rombench.rom import nirom as nr
 from rombench.rom.pod import pod
 
@@ -222,6 +221,8 @@ def ml_variants(
     (``E >= 0.95 E_mean``, the error of predicting the mean training displacement
     everywhere) has not left the first plateau of its loss in ``epochs``: degraded,
     whatever its spread."""
+    from rombench.rom import ml as mlmod  # torch: imported by the ML families only
+
     train_idx = np.setdiff1d(np.arange(x.shape[0]), heldout)
     family, label = "ml", ""
     targets, lift = U, (lambda y: y)

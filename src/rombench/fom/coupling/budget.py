@@ -21,6 +21,9 @@ and the energy that left it is
 - carried out through each side of the gas box
   (:func:`rombench.fom.gas.euler.advance`'s ``outflow``).
 
+Not a term but a part of the exchange, ``exchange_crack_work`` is the work the gas in open
+cracks has done on their faces so far (:func:`rombench.fom.coupling.immersed.crack_load`).
+
 Their sum over the initial one is the budget ratio: 1 when the discrete model conserves
 energy. The gas gives up exactly the work its reaction does on the solid
 (:class:`rombench.fom.coupling.immersed.Coupling`), so what the ratio does not count is
@@ -73,6 +76,8 @@ def budget_row(coupling, U: np.ndarray, outflow: np.ndarray) -> dict[str, float]
         "energy_retired": float(coupling.retired_energy),
         "energy_positivity": -float(coupling.positivity_energy),
         "mass_gas": float(U[0].sum() * dA),
+        # not a term: the part of the exchange that the gas in open cracks did on their faces
+        "exchange_crack_work": float(coupling.crack_work),
     }
     for k, side in enumerate(SIDES):
         row[f"energy_out_{side}"] = float(outflow[k, 3])

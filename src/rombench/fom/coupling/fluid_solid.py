@@ -129,6 +129,8 @@ def assemble(cfg: dict, grid: eu.Grid, W0: np.ndarray, solid: fdem.FDEMSolid) ->
             c["seal"],
             c["margin"],
             c["solid_safety"],
+            gas=gas if c["crack_pressure"] else None,
+            reference_pressure=cfg["ambient"]["pressure"] if "ambient" in cfg else 0.0,
         ),
         output_times(cfg["time"]),
         cfg["budget"]["tolerance"],

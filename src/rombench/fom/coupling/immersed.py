@@ -41,6 +41,15 @@ cure of Liu and Vasilyev (2007), taken on faces so that it costs no time-step re
 needs a relaxation time of several gas steps: at 1 GPa with ``eta`` under one gas step,
 the gas trapped against the sealed faces threw the held block into an oscillation
 (docs/results.md).
+
+Gas that enters a crack pushes its faces apart. The relaxation cannot say so: it acts on
+a cell's solid as one force spread over its covered samples, so the two faces of a crack
+in a cell are pushed the same way. With ``gas`` given, every broken joint whose midpoint
+lies on an uncovered sample (the crack open beyond a sample spacing) carries the cell's
+gauge pressure ``p - reference_pressure`` on both faces, ``-p L n / 2`` on each face node
+(:func:`crack_load`). The pair cancels while the faces are parallel; what does not, and
+the work of all four forces over the step, are taken from the cell's gas (momentum and
+energy), so the exchange still conserves both, and :attr:`Coupling.crack_work` counts it.
 """
 
 from __future__ import annotations
@@ -64,6 +73,17 @@ class Coverage:
     triangle: np.ndarray  # (k,) triangle that covers it
     weights: np.ndarray  # (k, 3) barycentric weights of the triangle's nodes
     count: np.ndarray  # (ny * nx,) covered samples per cell
+    covered: np.ndarray  # (ny S, nx S) bool: the fine lattice's covered samples
+
+    def in_gas(self, points: np.ndarray, grid: Grid) -> np.ndarray:
+        """(k,) bool: ``points`` (k, 2) in the box whose lattice sample is not covered."""
+        nsy, nsx = self.covered.shape
+        p = np.floor((points[:, 0] - grid.x0) / grid.dx * (nsx / grid.nx)).astype(int)
+        q = np.floor((points[:, 1] - grid.y0) / grid.dy * (nsy / grid.ny)).astype(int)
+        inside = (p >= 0) & (p < nsx) & (q >= 0) & (q < nsy)
+        out = np.zeros(points.shape[0], bool)
+        out[inside] = ~self.covered[q[inside], p[inside]]
+        return out
 
 
 def coverage(
@@ -137,12 +157,15 @@ def _coverage_from_samples(sample, tri, w, grid: Grid, S: int) -> Coverage:
     sq, sp = np.divmod(sample, grid.nx * S)
     cell = (sq // S) * grid.nx + sp // S
     count = np.bincount(cell, minlength=grid.nx * grid.ny)
+    covered = np.zeros(grid.ny * S * grid.nx * S, bool)
+    covered[sample] = True
     return Coverage(
         fraction=(count / S**2).reshape(grid.ny, grid.nx),
         cell=cell,
         triangle=tri,
         weights=w,
         count=count,
+        covered=covered.reshape(grid.ny * S, grid.nx * S),
     )
 
 
@@ -225,6 +248,54 @@ def brinkman(
     return out, dM
 
 
+@dataclass(frozen=True)
+class CrackLoad:
+    """The gas pressure on the faces of the open cracks it reaches, over one gas step."""
+
+    cell: np.ndarray  # (k,) flat gas cell of each loaded joint (where its pressure is read)
+    nodes: np.ndarray  # (k, 4) the joint's nodes a1, b1, a2, b2
+    force: np.ndarray  # (k, 4, 2) force on each of them
+
+
+def crack_load(solid: fdem.FDEMSolid, cov: Coverage, grid: Grid, pressure: np.ndarray) -> CrackLoad:
+    """Pressure ``pressure`` (ny, nx; gauge) on both faces of every broken joint whose
+    midpoint (the mean of its four nodes) lies in gas, i.e. on a lattice sample no
+    triangle covers (the crack has opened beyond a sample spacing and twice the coverage
+    margin, and the gas of that cell fills it), and whose two faces' midpoints lie in
+    that same cell (a crack the grid does not resolve).
+
+    A face of length ``L`` with outward normal ``n`` (out of its own triangle, into the
+    crack) carries ``-p L n / 2`` on each of its two nodes (a uniform pressure on a linear
+    edge). The two faces' forces cancel while they are parallel and of equal length; what
+    is left, ``-p (L1 n1 + L2 n2)``, is the pressure's net force on the crack's walls, and
+    :class:`Coupling` takes it from the gas of the cell, with the work of all four forces.
+    """
+    j = np.flatnonzero(solid.broken)
+    nodes = solid.joints[j]
+    x = solid.x
+    mid = x[nodes].mean(axis=1)
+    cell = grid.cell_of(mid)
+    # a crack within one cell: wider, the gas resolves it and the relaxation of the cells
+    # along each face gives that face its force
+    same = (grid.cell_of(x[nodes[:, :2]].mean(axis=1)) == cell) & (
+        grid.cell_of(x[nodes[:, 2:]].mean(axis=1)) == cell
+    )
+    reached = same & (cell >= 0) & cov.in_gas(mid, grid)
+    j, nodes, cell = j[reached], nodes[reached], cell[reached]
+    a1, b1, a2, b2 = nodes.T
+    sign = solid.joint_sign[j][:, None]
+
+    def normal_times_length(a, b):  # R90 (x_b - x_a): the joint's normal convention
+        d = x[b] - x[a]
+        return np.stack([-d[:, 1], d[:, 0]], -1)
+
+    face1 = sign * normal_times_length(a1, b1)  # out of side 1, toward side 2
+    face2 = -sign * normal_times_length(a2, b2)  # out of side 2, toward side 1
+    P = 0.5 * pressure.ravel()[cell][:, None]
+    force = np.stack([-P * face1, -P * face1, -P * face2, -P * face2], axis=1)
+    return CrackLoad(cell=cell, nodes=nodes, force=force)
+
+
 class Coupling:
     """The solid as a source of the gas: called by :func:`rombench.fom.gas.euler.advance`
     after every accepted gas step of size ``dt`` (Lie splitting).
@@ -250,6 +321,9 @@ class Coupling:
         margin: float = 0.0,
         solid_safety: float = 0.3,
         refresh_tolerance: float = 0.25,
+        *,
+        gas: eu.Gas | None = None,
+        reference_pressure: float = 0.0,
     ) -> None:
         if not relaxation_time > 0:
             raise ValueError(f"relaxation_time must be > 0, got {relaxation_time}")
@@ -264,6 +338,8 @@ class Coupling:
         self.retired_energy = 0.0  # kinetic energy of the retired triangles (J per unit depth)
         self.positivity_energy = 0.0  # energy the exchange added to keep pressures positive
         self.wall_momentum = None  # set by euler.advance: what the sealed faces gave the gas
+        self.crack_gas, self.reference_pressure = gas, reference_pressure
+        self.crack_work = 0.0  # work the gas did on the faces of open cracks (J per unit depth)
         self._update_coverage()
         self.us = solid_velocity(self.cov, self.solid.v, self.grid, self.solid.backend)
 
@@ -296,6 +372,11 @@ class Coupling:
         )
         n_sub = max(1, math.ceil(dt / self.dt_solid))
         force = reaction / dt
+        crack = None
+        if self.crack_gas is not None and self.solid.breakable:
+            gauge = eu.primitive(U, self.crack_gas)[3] - self.reference_pressure
+            crack = crack_load(self.solid, self.cov, self.grid, gauge)
+            np.add.at(force, crack.nodes.ravel(), crack.force.reshape(-1, 2))
         x_start = self.solid.x.copy()
         for _ in range(n_sub):
             fdem.step(self.solid, dt / n_sub, force)
@@ -309,11 +390,24 @@ class Coupling:
             self.cov, (self.solid.x - x_start) / dt, self.grid, self.solid.backend
         )
         exact = U[3] + np.sum(dM * moved, axis=0)
+        internal = U_new[3] - 0.5 * np.sum(U_new[1:3] ** 2, axis=0) / U_new[0]  # pair model's
+        if crack is not None and crack.cell.size:
+            # the crack pressure's net force and its work come out of the cell that gave it
+            n, A = self.grid.nx * self.grid.ny, self.grid.cell_area
+            work = np.sum(crack.force * (self.solid.x - x_start)[crack.nodes], axis=(1, 2))
+            net = crack.force.sum(axis=1)
+            for d in range(2):
+                given = np.bincount(crack.cell, weights=net[:, d], minlength=n)
+                U_new[1 + d] -= (given * dt / A).reshape(U_new[0].shape)
+            exact = exact - (np.bincount(crack.cell, weights=work, minlength=n) / A).reshape(
+                exact.shape
+            )
+            self.crack_work += float(work.sum())
         # where that would leave less than half the internal energy the pair model leaves
         # (a solid surface that turned within the step under dense gas), keep the half:
         # the energy this adds is counted (:attr:`positivity_energy`, in the budget)
         kinetic = 0.5 * np.sum(U_new[1:3] ** 2, axis=0) / U_new[0]
-        floor = kinetic + 0.5 * (U_new[3] - kinetic)
+        floor = kinetic + 0.5 * internal
         U_new[3] = np.maximum(exact, floor)
         self.positivity_energy += float(np.sum(U_new[3] - exact) * self.grid.cell_area)
         self._retire_escaped()

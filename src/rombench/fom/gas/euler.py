@@ -103,6 +103,14 @@ class Grid:
     def cell_area(self) -> float:
         return self.dx * self.dy
 
+    def cell_of(self, points: np.ndarray) -> np.ndarray:
+        """(k,) flat index ``j nx + i`` of the cell holding each of ``points`` (k, 2); -1
+        outside the grid."""
+        i = np.floor((points[:, 0] - self.x0) / self.dx).astype(int)
+        j = np.floor((points[:, 1] - self.y0) / self.dy).astype(int)
+        inside = (i >= 0) & (i < self.nx) & (j >= 0) & (j < self.ny)
+        return np.where(inside, j * self.nx + i, -1)
+
     def centres(self) -> tuple[np.ndarray, np.ndarray]:
         """Cell-centre coordinates ``(X, Y)``, each ``(ny, nx)``."""
         x = self.x0 + (np.arange(self.nx) + 0.5) * self.dx
