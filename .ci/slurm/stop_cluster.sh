@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Stop the one-node SLURM cluster of .ci/slurm/start_cluster.sh: cancel what is still
-# queued or running, stop slurmd, slurmctld and munged. Leaves the packages, the
-# configuration and the logs (/var/log/slurm) in place. Safe to run when nothing runs.
+# queued or running, stop slurmd, slurmctld and munged, and move slurm.conf aside (the next
+# start writes it anew): with a config and no controller, `scontrol` waits 9 s for an
+# answer, and snakemake's SLURM plugin calls it on every snakemake command, even a local
+# one. Leaves the packages and the logs (/var/log/slurm) in place. Safe to run when
+# nothing runs.
 set -uo pipefail
 
 RUN_DIR=/run/slurm
@@ -38,5 +41,9 @@ if [[ -S /run/munge/munge.socket.2 ]]; then
     munged --stop >/dev/null 2>&1 || stop_pidfile munged /run/munge/munged.pid
 else
     log "munged not running"
+fi
+if [[ -f /etc/slurm/slurm.conf ]]; then
+    mv -f /etc/slurm/slurm.conf /etc/slurm/slurm.conf.stopped
+    log "moved /etc/slurm/slurm.conf to slurm.conf.stopped"
 fi
 log "stopped"

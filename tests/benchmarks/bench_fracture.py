@@ -1,7 +1,7 @@
 """The blasting scene's fracture, measured and taken apart (run on demand, not by pytest;
 writes a CSV and a figure).
 
-    python tests/benchmarks/bench_fracture.py
+    python tests/benchmarks/bench_fracture.py [--only 0 3 ...]
 
 Runs of config/config.yaml's reduced blasting scene to 10 ms, one core, and per run the
 fraction of broken joints at 0.5, 2 and 10 ms: all joints, radial and circumferential
@@ -27,6 +27,7 @@ from __future__ import annotations
 import copy
 import platform
 import time
+from io import StringIO
 from itertools import pairwise
 from pathlib import Path
 
@@ -198,7 +199,23 @@ def draw(panels: dict, path: Path) -> None:
     save_figure(fig, path)
 
 
-def main() -> None:
+#: The columns that name a run: a rerun of some cases (``--only``) replaces their rows.
+CASE_KEY = [
+    "loading",
+    "explosive_pressure_mpa",
+    "samples",
+    "crack_pressure",
+    "damping_ratio",
+    "damping_length_m",
+    "held_outer_edge",
+    "gas_cells",
+    "triangles",
+]
+
+
+def main(only: list[int] | None = None) -> None:
+    """Every case, or those numbered ``only`` (0-based, in the order below: their rows
+    replace the same cases' rows in the CSV, and the figure is left as it is)."""
     base = load_and_validate("config/config.yaml")["scenes"]["blasting"]
     machine = f"{platform.node()} {platform.processor() or platform.machine()}"
     before = {"samples": 3, "damping": 0.0, "crack": False}  # the scene until 2026-12-17
@@ -214,6 +231,8 @@ def main() -> None:
         (30.0, {"refine": 2}, None),
         (30.0, {"refine": 2, "damping_length": None}, None),
         (30.0, {"grid_refine": 2, "samples": 5}, None),  # about the same sample spacing
+        (30.0, {"grid_refine": 2, "samples": 5, "crack": False}, None),
+        (30.0, {"grid_refine": 3, "samples": 3}, None),
         (100.0, {}, None),
         (100.0, {"crack": False}, None),
         (100.0, {"refine": 2}, None),
@@ -224,7 +243,9 @@ def main() -> None:
         (1000.0, {"held": False}, None),
     ]
     rows, panels = [], {}
-    for pressure, change, title in cases:
+    for i, (pressure, change, title) in enumerate(cases):
+        if only is not None and i not in only:
+            continue
         new, drawn, history = coupled(base, pressure, **change)
         if pressure == 30.0 and not change:
             for damping in (0.1, 0.0):
@@ -236,9 +257,19 @@ def main() -> None:
         rows += new
         print(pd.DataFrame(new).to_string())
     frame = pd.DataFrame(rows).assign(threads=1, machine=machine)
-    io.atomic_write_text(OUT / "blasting_fracture.csv", frame.to_csv(index=False))
-    draw(panels, OUT / "blasting_fracture.png")
+    csv = OUT / "blasting_fracture.csv"
+    if only is not None:  # compared as read back, so that 9 and 9.0 are one case
+        old, frame = pd.read_csv(csv), pd.read_csv(StringIO(frame.to_csv(index=False)))
+        key = lambda f: f[CASE_KEY].apply(lambda r: "|".join(map(str, r)), axis=1)
+        frame = pd.concat([old[~key(old).isin(set(key(frame)))], frame], ignore_index=True)
+    io.atomic_write_text(csv, frame.to_csv(index=False))
+    if only is None:
+        draw(panels, OUT / "blasting_fracture.png")
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--only", type=int, nargs="+", help="case numbers (0-based) to rerun")
+    main(parser.parse_args().only)
