@@ -61,6 +61,84 @@ def test_batched_members_train_exactly_like_single_networks(dtype):
         assert np.all(W[:, t.shape[1] :] == 0)
 
 
+def test_batched_members_stop_early_exactly_like_single_networks():
+    """Each member keeps the weights of its own least validation loss, with the decaying
+    learning rate: batched, as alone (the converged recipe)."""
+    rng = np.random.default_rng(4)
+    x = rng.random((30, 2))
+    targets = [np.sin(3 * x[:, :1]) + 0.2 * rng.normal(size=(30, 1)), rng.random((30, 3))]
+    s = ml.TrainSettings(
+        epochs=400,
+        learning_rate=1e-2,
+        dtype="float64",
+        validation_fraction=0.2,
+        patience=40,
+        final_learning_rate=1e-4,
+    )
+    batched = ml.train(x, targets, ml.Architecture(16, 2), s, seeds=[5, 6])
+    assert batched.validation_history.shape == (batched.loss_history.size, 2)
+    for k, t in enumerate(targets):
+        single = ml.train(x, [t], ml.Architecture(16, 2), s, seeds=[5 + k])
+        assert single.best_epoch[0] == batched.best_epoch[k]
+        np.testing.assert_allclose(batched.predict(x, k), single.predict(x), atol=1e-12)
+        best = batched.validation_history[:, k].min()
+        assert batched.validation_history[batched.best_epoch[k], k] == best
+
+
+def test_per_output_scaling_learns_an_output_ten_thousand_times_smaller():
+    """The paper's one output scale leaves a 1e-4 output at the level of the fit's error
+    of the large one; standardising each output learns both (POD-ML's small coefficients)."""
+    x = np.linspace(0, 3, 40)[:, None]
+    y = np.hstack([np.sin(x), 1e-4 * np.cos(2 * x)])
+    err = {}
+    for scaling in ("global", "per_output"):
+        s = ml.TrainSettings(
+            epochs=1000, learning_rate=1e-2, dtype="float64", output_scaling=scaling
+        )
+        model = ml.train(x, [y], ml.Architecture(16, 2), s)
+        err[scaling] = np.linalg.norm(model.predict(x) - y, axis=0) / np.linalg.norm(y, axis=0)
+    assert err["per_output"].max() < 0.05 and err["global"][0] < 0.05
+    assert err["global"][1] > 0.5  # the small output is not learned with one scale
+
+
+def test_early_stopping_keeps_the_weights_of_its_least_validation_loss():
+    """The stopped network equals one trained plainly for its best epoch + 1 epochs on
+    the same training rows (its validation rows left out: a seeded permutation), and it
+    stopped ``patience`` epochs after that epoch."""
+    rng = np.random.default_rng(0)
+    x = rng.uniform(0, 3, (60, 1))
+    y = np.sin(x) + 0.3 * rng.normal(size=x.shape)  # noisy: the validation loss turns up
+    arch = ml.Architecture(32, 2)
+    s = ml.TrainSettings(
+        epochs=1000, learning_rate=3e-2, dtype="float64", validation_fraction=0.25, patience=100
+    )
+    early = ml.train(x, [y], arch, s)
+    best = int(early.best_epoch[0])
+    assert early.loss_history.size == best + 101 < 1000
+    validation = np.sort(np.random.default_rng(s.seed).permutation(60)[:15])
+    keep = np.setdiff1d(np.arange(60), validation)
+    plain = ml.train(
+        x[keep],
+        [y[keep]],
+        arch,
+        ml.TrainSettings(epochs=best + 1, learning_rate=3e-2, dtype="float64"),
+    )
+    grid = np.linspace(0, 3, 50)[:, None]
+    np.testing.assert_allclose(early.predict(grid), plain.predict(grid), rtol=0, atol=1e-12)
+
+
+def test_early_stopping_needs_validation_rows():
+    with pytest.raises(ValueError, match="validation_fraction"):
+        ml.TrainSettings(patience=10)
+    with pytest.raises(ValueError, match="leaves 0 for validation"):
+        ml.train(
+            np.zeros((3, 1)),
+            [np.zeros((3, 1))],
+            ml.Architecture(2, 1),
+            ml.TrainSettings(validation_fraction=0.1, patience=5),
+        )
+
+
 def test_non_finite_training_data_refused():
     with pytest.raises(ValueError, match="NaN"):
         ml.train(

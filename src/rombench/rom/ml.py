@@ -45,10 +45,37 @@ class Architecture:
 
 @dataclass(frozen=True)
 class TrainSettings:
+    """The paper's recipe by default (1024 epochs of Adam at 1e-3, one output scale).
+
+    The converged recipe (issue 16) adds: ``output_scaling="per_output"`` (each output
+    standardised on its own, so POD-ML's small coefficients weigh as much as the first);
+    ``validation_fraction`` of the training rows held back (seeded) and the weights of
+    the epoch with the least validation loss kept, training stopping once ``patience``
+    epochs have passed without a new least (per network: a batched member keeps its own
+    best epoch); and a learning rate decaying geometrically from ``learning_rate`` to
+    ``final_learning_rate`` over ``epochs`` (a fixed schedule, so batched members still
+    train exactly as alone)."""
+
     epochs: int = 1024
     learning_rate: float = 1e-3
     seed: int = 0
     dtype: str = "float32"
+    output_scaling: str = "global"  # or "per_output"
+    validation_fraction: float = 0.0
+    patience: int | None = None
+    final_learning_rate: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.output_scaling not in ("global", "per_output"):
+            raise ValueError(
+                f"output_scaling must be global or per_output, not {self.output_scaling!r}"
+            )
+        if not 0.0 <= self.validation_fraction < 1.0:
+            raise ValueError(
+                f"validation_fraction must be in [0, 1), got {self.validation_fraction}"
+            )
+        if self.patience is not None and self.validation_fraction == 0.0:
+            raise ValueError("patience (early stopping) needs a validation_fraction > 0")
 
     @property
     def torch_dtype(self) -> torch.dtype:
@@ -68,8 +95,13 @@ class Scaler:
         return cls(x.mean(axis=0), np.where(std > 0, std, 1.0))
 
     @classmethod
-    def fit_outputs(cls, y: np.ndarray) -> Scaler:
+    def fit_outputs(cls, y: np.ndarray, per_output: bool = False) -> Scaler:
+        """Training mean off, then one overall standard deviation (the paper: the loss is
+        its MSE up to a factor) or each output's own (outputs that do not vary keep 1)."""
         mean = y.mean(axis=0)
+        if per_output:
+            std = y.std(axis=0)
+            return cls(mean, np.where(std > 1e-12 * max(std.max(), 1e-300), std, 1.0))
         std = float(np.sqrt(np.mean((y - mean) ** 2)))
         return cls(mean, np.array(std if std > 0 else 1.0))
 
@@ -149,7 +181,9 @@ class TrainedModel:
     y_scalers: list[Scaler]
     n_out: list[int]
     dtype: torch.dtype
-    loss_history: np.ndarray  # (epochs,) total training loss (scaled units)
+    loss_history: np.ndarray  # (epochs run,) total training loss (scaled units)
+    validation_history: np.ndarray | None = None  # (epochs run, B) per member, if any
+    best_epoch: np.ndarray | None = None  # (B,) epoch whose weights each member kept
 
     def predict(self, x: np.ndarray, member: int = 0) -> np.ndarray:
         """Outputs of one member network: only its own weights are used (as if alone)."""
@@ -192,31 +226,98 @@ def train(
         raise ValueError("training data contain NaN or inf")
     dtype = settings.torch_dtype
     seeds = [settings.seed] * len(targets) if seeds is None else seeds
+    validation = None
+    if settings.validation_fraction > 0:
+        n_val = round(settings.validation_fraction * x.shape[0])
+        if not 1 <= n_val < x.shape[0]:
+            raise ValueError(
+                f"validation_fraction {settings.validation_fraction} of {x.shape[0]} training "
+                f"rows leaves {n_val} for validation"
+            )
+        order = np.random.default_rng(settings.seed).permutation(x.shape[0])
+        validation, keep = np.sort(order[:n_val]), np.sort(order[n_val:])
+        x_val, targets_val = x[validation], [t[validation] for t in targets]
+        x, targets = x[keep], [t[keep] for t in targets]
     if scaled:
+        per_output = settings.output_scaling == "per_output"
         x_scaler = Scaler.fit_inputs(x)
-        y_scalers = [Scaler.fit_outputs(t) for t in targets]
+        y_scalers = [Scaler.fit_outputs(t, per_output) for t in targets]
     else:
         x_scaler = Scaler(np.zeros(x.shape[1]), np.ones(x.shape[1]))
         y_scalers = [Scaler(np.zeros(t.shape[1]), np.ones(1)) for t in targets]
     n_out = [t.shape[1] for t in targets]
-    n_max = max(n_out)
-    Y = np.zeros((len(targets), x.shape[0], n_max))
-    for k, (t, s) in enumerate(zip(targets, y_scalers)):
-        Y[k, :, : t.shape[1]] = s.transform(t)
-    xt = torch.as_tensor(x_scaler.transform(x), dtype=dtype)
-    yt = torch.as_tensor(Y, dtype=dtype)
+
+    def tensors(x, targets):
+        Y = np.zeros((len(targets), x.shape[0], max(n_out)))
+        for k, (t, sc) in enumerate(zip(targets, y_scalers)):
+            Y[k, :, : t.shape[1]] = sc.transform(t)
+        xt = torch.as_tensor(x_scaler.transform(x), dtype=dtype)
+        return xt.expand(len(targets), *xt.shape), torch.as_tensor(Y, dtype=dtype)
+
+    xb, yt = tensors(x, targets)
     net = BatchedMLP(arch, x.shape[1], n_out, seeds, dtype)
     opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
-    xb = xt.expand(len(targets), *xt.shape)
+    decay = 1.0
+    if settings.final_learning_rate is not None:
+        decay = (settings.final_learning_rate / settings.learning_rate) ** (1 / settings.epochs)
     history = np.empty(settings.epochs)
+    stopper = None if validation is None else _EarlyStopping(net, *tensors(x_val, targets_val))
+    epoch = 0
     with progress(total=settings.epochs, desc=f"training {arch}", unit="epoch") as bar:
         for epoch in range(settings.epochs):
             opt.zero_grad(set_to_none=True)
             loss = net.loss(xb, yt)
             loss.backward()
             opt.step()
+            for group in opt.param_groups:
+                group["lr"] *= decay
             history[epoch] = loss.item()
             bar.update()
+            if stopper is not None and stopper.update(epoch, settings.patience):
+                break
+    history = history[: epoch + 1]
     if not np.all(np.isfinite(history)):
         raise FloatingPointError("training loss became non-finite")
-    return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)
+    if stopper is None:
+        return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)
+    stopper.restore()
+    return TrainedModel(
+        net, x_scaler, y_scalers, n_out, dtype, history, stopper.history(), stopper.best_epoch
+    )
+
+
+class _EarlyStopping:
+    """Each member's validation MSE after every epoch, and its weights at its least one."""
+
+    def __init__(self, net: BatchedMLP, x_val: torch.Tensor, y_val: torch.Tensor) -> None:
+        self.net, self.x, self.y = net, x_val, y_val
+        B = net.mask.shape[0]
+        self.best = np.full(B, np.inf)
+        self.best_epoch = np.zeros(B, int)
+        self.saved = [p.detach().clone() for p in net.parameters()]
+        self._history: list[np.ndarray] = []
+
+    def member_losses(self) -> np.ndarray:
+        with torch.no_grad():
+            r = (self.net(self.x) - self.y) * self.net.mask
+            return (r.pow(2).sum(dim=(1, 2)) / (self.x.shape[-2] * self.net.n_out)).double().numpy()
+
+    def update(self, epoch: int, patience: int | None) -> bool:
+        """Record this epoch; True when every member has waited ``patience`` epochs
+        (never with ``patience=None``: then the least epoch is kept, training runs on)."""
+        loss = self.member_losses()
+        self._history.append(loss)
+        better = loss < self.best
+        if better.any():
+            self.best[better], self.best_epoch[better] = loss[better], epoch
+            for saved, p in zip(self.saved, self.net.parameters()):
+                saved[better] = p.detach()[better]
+        return patience is not None and bool(np.all(epoch - self.best_epoch >= patience))
+
+    def restore(self) -> None:
+        with torch.no_grad():
+            for saved, p in zip(self.saved, self.net.parameters()):
+                p.copy_(saved)
+
+    def history(self) -> np.ndarray:
+        return np.array(self._history)
