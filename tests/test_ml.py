@@ -93,7 +93,7 @@ def test_per_output_scaling_learns_an_output_ten_thousand_times_smaller():
     err = {}
     for scaling in ("global", "per_output"):
         s = ml.TrainSettings(
-            epochs=1000, learning_rate=1e-2, dtype="float64", output_scaling=scaling
+            epochs=600, learning_rate=1e-2, dtype="float64", output_scaling=scaling
         )
         model = ml.train(x, [y], ml.Architecture(16, 2), s)
         err[scaling] = np.linalg.norm(model.predict(x) - y, axis=0) / np.linalg.norm(y, axis=0)
