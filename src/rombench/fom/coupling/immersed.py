@@ -45,8 +45,10 @@ the gas trapped against the sealed faces threw the held block into an oscillatio
 Gas that enters a crack pushes its faces apart. The relaxation cannot say so: it acts on
 a cell's solid as one force spread over its covered samples, so the two faces of a crack
 in a cell are pushed the same way. With ``gas`` given, every broken joint whose midpoint
-lies on an uncovered sample (the crack open beyond a sample spacing) carries the cell's
-gauge pressure ``p - reference_pressure`` on both faces, ``-p L n / 2`` on each face node
+lies on an uncovered sample (the crack open beyond a sample spacing) and whose two faces
+lie in one cell (a crack the grid does not resolve; along a wider one the relaxation of
+the cells at each face pushes that face) carries the cell's gauge pressure
+``p - reference_pressure`` on both faces, ``-p L n / 2`` on each face node
 (:func:`crack_load`). The pair cancels while the faces are parallel; what does not, and
 the work of all four forces over the step, are taken from the cell's gas (momentum and
 energy), so the exchange still conserves both, and :attr:`Coupling.crack_work` counts it.

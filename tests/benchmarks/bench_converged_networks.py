@@ -1,0 +1,145 @@
+"""Are the paper-recipe networks undertrained? (run on demand, not by pytest; writes a CSV)
+
+    python tests/benchmarks/bench_converged_networks.py --split kfold --folds 0 1
+
+On the paper-size torn_spheroid snapshots (results/paper/torn_spheroid/fom/snapshots.h5,
+made by the study), for each fold asked for: ML 128 x 2 and POD-ML 128 x 2 (basis sizes
+5, 11, 20, one batched model) trained twice on the fold's training rows,
+
+- ``paper``: [GROM]'s recipe, as the study trains them (1024 epochs of Adam at 1e-3, one
+  output scale);
+- ``converged``: up to ``--max-epochs`` epochs, the learning rate decaying geometrically
+  from 1e-3 to 1e-5, 10 % of the training rows held back for early stopping (patience
+  ``--patience`` epochs, the weights of the least validation loss kept), and for POD-ML
+  each coefficient standardised on its own (rombench.rom.ml.TrainSettings);
+
+and the projection floor of the fold's basis (``Psi Psi^T u`` on the held-out rows, the
+best any model in that basis can do). Columns: held-out E (eq. 19 over the fold's test
+rows), epochs run, the epoch kept, the final training and least validation loss (scaled
+units), CPU seconds of the training, one thread.
+
+Writes (merging by split and fold) results/benchmarks/converged_networks.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.config import load_and_validate
+from rombench.rom import metrics
+from rombench.rom import ml as mlmod
+from rombench.rom.pod import pod
+from rombench.stages.grom import read_fom, scene_folds
+from rombench.util.timing import fixed_threads
+
+OUT = Path("results/benchmarks/converged_networks.csv")
+SNAPSHOTS = Path("results/paper/torn_spheroid/fom/snapshots.h5")
+SIZES = (5, 11, 20)
+ARCH = mlmod.Architecture(128, 2)
+
+
+def recipes(
+    scene: dict, max_epochs: int, patience: int
+) -> dict[str, dict[str, mlmod.TrainSettings]]:
+    """recipe -> {"ml": settings, "podml": settings}."""
+    mc = scene["ml"]
+    paper = mlmod.TrainSettings(
+        epochs=mc["epochs"], learning_rate=mc["learning_rate"], seed=mc["seed"], dtype=mc["dtype"]
+    )
+    converged = {
+        "epochs": max_epochs,
+        "learning_rate": mc["learning_rate"],
+        "final_learning_rate": 1e-2 * mc["learning_rate"],
+        "seed": mc["seed"],
+        "dtype": mc["dtype"],
+        "validation_fraction": 0.1,
+        "patience": patience,
+    }
+    return {
+        "paper": {"ml": paper, "podml": paper},
+        "converged": {
+            "ml": mlmod.TrainSettings(**converged),
+            "podml": mlmod.TrainSettings(**converged, output_scaling="per_output"),
+        },
+    }
+
+
+def held_out_error(prediction: np.ndarray, truth: np.ndarray) -> float:
+    return metrics.total_error(metrics.relative_squared_errors(prediction, truth))
+
+
+def row(split, fold, method, recipe, l, E, model, cpu) -> dict:
+    out = {"split": split, "fold": fold, "method": method, "recipe": recipe, "basis_size": l}
+    out |= {"E_heldout": E, "cpu_s": cpu}
+    if model is not None:
+        member = 0 if l is None else SIZES.index(l)
+        out |= {
+            "epochs_run": int(model.loss_history.size),
+            "final_train_loss": float(model.loss_history[-1]),
+        }
+        if model.best_epoch is not None:
+            out |= {
+                "epoch_kept": int(model.best_epoch[member]),
+                "least_validation_loss": float(model.validation_history[:, member].min()),
+            }
+    return out
+
+
+def one_fold(scene: dict, snaps, split: str, fold: int, settings: dict) -> list[dict]:
+    f = scene_folds(scene, snaps, split)[fold]
+    x, U = snaps.params, snaps.fields["displacement"]
+    basis = pod(U[f.train], "nomean", scene["pod"]["method"], max_modes=max(SIZES))
+    zeta = basis.project(U[f.train])
+    rows = []
+    for l in SIZES:
+        modes = basis.modes[:, :l]
+        floor = held_out_error(U[f.test] @ modes @ modes.T, U[f.test])
+        rows.append(row(split, fold, "projection", "-", l, floor, None, 0.0))
+    for recipe, s in settings.items():
+        start = time.process_time()
+        net = mlmod.train(x[f.train], [U[f.train]], ARCH, s["ml"])
+        cpu = time.process_time() - start
+        E = held_out_error(net.predict(x[f.test]), U[f.test])
+        rows.append(row(split, fold, "ml", recipe, None, E, net, cpu))
+        start = time.process_time()
+        net = mlmod.train(x[f.train], [zeta[:, :l] for l in SIZES], ARCH, s["podml"])
+        cpu = time.process_time() - start
+        for k, l in enumerate(SIZES):
+            coefficients = net.predict(x[f.test], k)
+            E = held_out_error(coefficients @ basis.modes[:, :l].T, U[f.test])
+            rows.append(row(split, fold, "podml", recipe, l, E, net, cpu))
+        print(pd.DataFrame(rows).to_string(), flush=True)
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--split", default="kfold")
+    parser.add_argument("--folds", type=int, nargs="+", default=[0])
+    parser.add_argument("--max-epochs", type=int, default=8000)
+    parser.add_argument("--patience", type=int, default=400)
+    args = parser.parse_args()
+    scene = load_and_validate("config/config.yaml")["scenes"]["torn_spheroid"]
+    snaps = read_fom(SNAPSHOTS, scene)
+    settings = recipes(scene, args.max_epochs, args.patience)
+    machine = f"{platform.node()} {platform.processor() or platform.machine()}"
+    with fixed_threads(1):
+        rows = [r for k in args.folds for r in one_fold(scene, snaps, args.split, k, settings)]
+    frame = pd.DataFrame(rows).assign(threads=1, machine=machine, date=time.strftime("%Y-%m-%d"))
+    if OUT.exists():
+        old = pd.read_csv(OUT)
+        done = set(zip(frame.split, frame.fold))
+        old = old[[(s, k) not in done for s, k in zip(old.split, old.fold)]]
+        frame = pd.concat([old, frame], ignore_index=True)
+    io.atomic_write_text(OUT, frame.to_csv(index=False))
+
+
+if __name__ == "__main__":
+    main()
