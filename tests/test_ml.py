@@ -147,3 +147,20 @@ def test_non_finite_training_data_refused():
             ml.Architecture(4, 1),
             ml.TrainSettings(epochs=1),
         )
+
+
+def test_lbfgs_fits_a_smooth_map_a_hundred_times_below_adam_in_as_many_iterations():
+    """Full-batch L-BFGS (the converged recipe's other optimizer) on 40 points of a smooth
+    map: 15 epochs of 20 iterations against 300 Adam steps (measured: a training loss of
+    1.1e-5 against 1.3e-3)."""
+    x = np.linspace(0, 3, 40)[:, None]
+    y = np.hstack([np.sin(x), np.cos(2 * x)])
+    loss = {}
+    for optimizer, epochs in (("adam", 300), ("lbfgs", 15)):
+        s = ml.TrainSettings(
+            epochs=epochs, learning_rate=1e-2, dtype="float64", optimizer=optimizer
+        )
+        loss[optimizer] = ml.train(x, [y], ml.Architecture(16, 2), s).loss_history[-1]
+    assert loss["lbfgs"] < 1e-2 * loss["adam"]
+    with pytest.raises(ValueError, match="one network at a time"):
+        ml.train(x, [y, y], ml.Architecture(4, 1), ml.TrainSettings(epochs=2, optimizer="lbfgs"))

@@ -12,13 +12,16 @@ made by the study), for each fold asked for: ML 128 x 2 and POD-ML 128 x 2 (basi
   from 1e-3 to 1e-5, 10 % of the training rows held back for early stopping (patience
   ``--patience`` epochs, the weights of the least validation loss kept), and for POD-ML
   each coefficient standardised on its own (rombench.rom.ml.TrainSettings);
+- ``lbfgs``: as ``converged`` but full-batch L-BFGS in float64 (``--max-epochs`` / 10
+  iterations at most, patience ``--patience`` / 10 iterations), POD-ML one network per
+  basis size;
 
 and the projection floor of the fold's basis (``Psi Psi^T u`` on the held-out rows, the
 best any model in that basis can do). Columns: held-out E (eq. 19 over the fold's test
 rows), epochs run, the epoch kept, the final training and least validation loss (scaled
 units), CPU seconds of the training, one thread.
 
-Writes (merging by split and fold) results/benchmarks/converged_networks.csv.
+Writes (merging by split, fold and recipe) results/benchmarks/converged_networks.csv.
 """
 
 from __future__ import annotations
@@ -62,11 +65,23 @@ def recipes(
         "validation_fraction": 0.1,
         "patience": patience,
     }
+    lbfgs = {
+        "epochs": max_epochs // (10 * mlmod.LBFGS_ITERATIONS),
+        "seed": mc["seed"],
+        "dtype": "float64",  # its line search needs the digits
+        "validation_fraction": 0.1,
+        "patience": patience // (10 * mlmod.LBFGS_ITERATIONS),
+        "optimizer": "lbfgs",
+    }
     return {
         "paper": {"ml": paper, "podml": paper},
         "converged": {
             "ml": mlmod.TrainSettings(**converged),
             "podml": mlmod.TrainSettings(**converged, output_scaling="per_output"),
+        },
+        "lbfgs": {
+            "ml": mlmod.TrainSettings(**lbfgs),
+            "podml": mlmod.TrainSettings(**lbfgs, output_scaling="per_output"),
         },
     }
 
@@ -75,11 +90,10 @@ def held_out_error(prediction: np.ndarray, truth: np.ndarray) -> float:
     return metrics.total_error(metrics.relative_squared_errors(prediction, truth))
 
 
-def row(split, fold, method, recipe, l, E, model, cpu) -> dict:
+def row(split, fold, method, recipe, l, E, model, cpu, member=0) -> dict:
     out = {"split": split, "fold": fold, "method": method, "recipe": recipe, "basis_size": l}
     out |= {"E_heldout": E, "cpu_s": cpu}
     if model is not None:
-        member = 0 if l is None else SIZES.index(l)
         out |= {
             "epochs_run": int(model.loss_history.size),
             "final_train_loss": float(model.loss_history[-1]),
@@ -92,7 +106,9 @@ def row(split, fold, method, recipe, l, E, model, cpu) -> dict:
     return out
 
 
-def one_fold(scene: dict, snaps, split: str, fold: int, settings: dict) -> list[dict]:
+def one_fold(
+    scene: dict, snaps, split: str, fold: int, settings: dict, chosen: list[str]
+) -> list[dict]:
     f = scene_folds(scene, snaps, split)[fold]
     x, U = snaps.params, snaps.fields["displacement"]
     basis = pod(U[f.train], "nomean", scene["pod"]["method"], max_modes=max(SIZES))
@@ -103,18 +119,28 @@ def one_fold(scene: dict, snaps, split: str, fold: int, settings: dict) -> list[
         floor = held_out_error(U[f.test] @ modes @ modes.T, U[f.test])
         rows.append(row(split, fold, "projection", "-", l, floor, None, 0.0))
     for recipe, s in settings.items():
+        if recipe not in chosen:
+            continue
         start = time.process_time()
         net = mlmod.train(x[f.train], [U[f.train]], ARCH, s["ml"])
         cpu = time.process_time() - start
         E = held_out_error(net.predict(x[f.test]), U[f.test])
         rows.append(row(split, fold, "ml", recipe, None, E, net, cpu))
-        start = time.process_time()
-        net = mlmod.train(x[f.train], [zeta[:, :l] for l in SIZES], ARCH, s["podml"])
-        cpu = time.process_time() - start
-        for k, l in enumerate(SIZES):
-            coefficients = net.predict(x[f.test], k)
-            E = held_out_error(coefficients @ basis.modes[:, :l].T, U[f.test])
-            rows.append(row(split, fold, "podml", recipe, l, E, net, cpu))
+        if s["podml"].optimizer == "lbfgs":  # one network per basis size
+            for l in SIZES:
+                start = time.process_time()
+                net = mlmod.train(x[f.train], [zeta[:, :l]], ARCH, s["podml"])
+                cpu = time.process_time() - start
+                E = held_out_error(net.predict(x[f.test]) @ basis.modes[:, :l].T, U[f.test])
+                rows.append(row(split, fold, "podml", recipe, l, E, net, cpu, member=0))
+        else:  # one batched model, every basis size a member
+            start = time.process_time()
+            net = mlmod.train(x[f.train], [zeta[:, :l] for l in SIZES], ARCH, s["podml"])
+            cpu = time.process_time() - start
+            for k, l in enumerate(SIZES):
+                coefficients = net.predict(x[f.test], k)
+                E = held_out_error(coefficients @ basis.modes[:, :l].T, U[f.test])
+                rows.append(row(split, fold, "podml", recipe, l, E, net, cpu, member=k))
         print(pd.DataFrame(rows).to_string(), flush=True)
     return rows
 
@@ -125,18 +151,23 @@ def main() -> None:
     parser.add_argument("--folds", type=int, nargs="+", default=[0])
     parser.add_argument("--max-epochs", type=int, default=8000)
     parser.add_argument("--patience", type=int, default=400)
+    parser.add_argument("--recipes", nargs="+", default=["paper", "converged", "lbfgs"])
     args = parser.parse_args()
     scene = load_and_validate("config/config.yaml")["scenes"]["torn_spheroid"]
     snaps = read_fom(SNAPSHOTS, scene)
     settings = recipes(scene, args.max_epochs, args.patience)
     machine = f"{platform.node()} {platform.processor() or platform.machine()}"
     with fixed_threads(1):
-        rows = [r for k in args.folds for r in one_fold(scene, snaps, args.split, k, settings)]
+        rows = [
+            r
+            for k in args.folds
+            for r in one_fold(scene, snaps, args.split, k, settings, args.recipes)
+        ]
     frame = pd.DataFrame(rows).assign(threads=1, machine=machine, date=time.strftime("%Y-%m-%d"))
     if OUT.exists():
         old = pd.read_csv(OUT)
-        done = set(zip(frame.split, frame.fold))
-        old = old[[(s, k) not in done for s, k in zip(old.split, old.fold)]]
+        done = set(zip(frame.split, frame.fold, frame.recipe))
+        old = old[[key not in done for key in zip(old.split, old.fold, old.recipe)]]
         frame = pd.concat([old, frame], ignore_index=True)
     io.atomic_write_text(OUT, frame.to_csv(index=False))
 

@@ -43,6 +43,10 @@ class Architecture:
         return f"{self.width}x{self.depth}"
 
 
+#: L-BFGS iterations per epoch (per call of its step, each with its own line searches).
+LBFGS_ITERATIONS = 20
+
+
 @dataclass(frozen=True)
 class TrainSettings:
     """The paper's recipe by default (1024 epochs of Adam at 1e-3, one output scale).
@@ -54,7 +58,12 @@ class TrainSettings:
     epochs have passed without a new least (per network: a batched member keeps its own
     best epoch); and a learning rate decaying geometrically from ``learning_rate`` to
     ``final_learning_rate`` over ``epochs`` (a fixed schedule, so batched members still
-    train exactly as alone)."""
+    train exactly as alone). ``optimizer="lbfgs"``: full-batch L-BFGS (PyTorch's, strong
+    Wolfe line search) in place of Adam, an epoch being :data:`LBFGS_ITERATIONS`
+    iterations (one iteration per call restarts its line search badly: measured, a
+    40-point fit stalls at 0.95 of its initial loss, where 20 per call reach 1e-5), one
+    network at a time (its line search and curvature pairs would couple batched
+    members)."""
 
     epochs: int = 1024
     learning_rate: float = 1e-3
@@ -64,8 +73,13 @@ class TrainSettings:
     validation_fraction: float = 0.0
     patience: int | None = None
     final_learning_rate: float | None = None
+    optimizer: str = "adam"  # or "lbfgs"
 
     def __post_init__(self) -> None:
+        if self.optimizer not in ("adam", "lbfgs"):
+            raise ValueError(f"optimizer must be adam or lbfgs, not {self.optimizer!r}")
+        if self.optimizer == "lbfgs" and self.final_learning_rate is not None:
+            raise ValueError("final_learning_rate is Adam's schedule; L-BFGS takes none")
         if self.output_scaling not in ("global", "per_output"):
             raise ValueError(
                 f"output_scaling must be global or per_output, not {self.output_scaling!r}"
@@ -256,7 +270,27 @@ def train(
 
     xb, yt = tensors(x, targets)
     net = BatchedMLP(arch, x.shape[1], n_out, seeds, dtype)
-    opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
+    if settings.optimizer == "lbfgs":
+        if len(targets) > 1:
+            raise ValueError("optimizer lbfgs trains one network at a time: one target array")
+        opt = torch.optim.LBFGS(
+            net.parameters(),
+            lr=1.0,
+            max_iter=LBFGS_ITERATIONS,
+            history_size=50,
+            line_search_fn="strong_wolfe",
+            tolerance_grad=1e-14,
+            tolerance_change=1e-16,
+        )
+    else:
+        opt = torch.optim.Adam(net.parameters(), lr=settings.learning_rate)
+
+    def closure():
+        opt.zero_grad(set_to_none=True)
+        loss = net.loss(xb, yt)
+        loss.backward()
+        return loss
+
     decay = 1.0
     if settings.final_learning_rate is not None:
         decay = (settings.final_learning_rate / settings.learning_rate) ** (1 / settings.epochs)
@@ -265,10 +299,7 @@ def train(
     epoch = 0
     with progress(total=settings.epochs, desc=f"training {arch}", unit="epoch") as bar:
         for epoch in range(settings.epochs):
-            opt.zero_grad(set_to_none=True)
-            loss = net.loss(xb, yt)
-            loss.backward()
-            opt.step()
+            loss = opt.step(closure)  # Adam: one step; L-BFGS: LBFGS_ITERATIONS iterations
             for group in opt.param_groups:
                 group["lr"] *= decay
             history[epoch] = loss.item()
