@@ -9,7 +9,9 @@ a fixed number of epochs (1024 in the paper), Glorot-uniform weights and zero bi
 
 Scaling (fitted on the training rows only): inputs are standardised per feature; outputs
 have their training mean subtracted and are divided by one overall standard deviation, so
-the loss is the paper's MSE up to a constant factor (per-output scaling would reweight it).
+the loss is the paper's MSE up to a constant factor (``TrainSettings.output_scaling =
+"per_output"`` standardises each output instead: the converged recipe, which also holds
+back validation rows for early stopping; see :class:`TrainSettings`).
 
 ``BatchedMLP`` trains B independent networks at once (stacked weights, ``torch.bmm``):
 POD-ML trains every basis size of a fold together. Member k has ``n_out[k]`` outputs; its
@@ -179,11 +181,14 @@ class BatchedMLP(torch.nn.Module):
                 h = torch.sigmoid(h)
         return h
 
-    def loss(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
-        """Sum over members of each member's MSE (mean over its samples and outputs)."""
+    def member_losses(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """(B,) each member's MSE (mean over its samples and outputs)."""
         r = (self.forward(x) - y) * self.mask
-        per_member = r.pow(2).sum(dim=(1, 2)) / (x.shape[-2] * self.n_out)
-        return per_member.sum()
+        return r.pow(2).sum(dim=(1, 2)) / (x.shape[-2] * self.n_out)
+
+    def loss(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        """Sum over members of each member's MSE."""
+        return self.member_losses(x, y).sum()
 
 
 @dataclass
@@ -328,15 +333,11 @@ class _EarlyStopping:
         self.saved = [p.detach().clone() for p in net.parameters()]
         self._history: list[np.ndarray] = []
 
-    def member_losses(self) -> np.ndarray:
-        with torch.no_grad():
-            r = (self.net(self.x) - self.y) * self.net.mask
-            return (r.pow(2).sum(dim=(1, 2)) / (self.x.shape[-2] * self.net.n_out)).double().numpy()
-
     def update(self, epoch: int, patience: int | None) -> bool:
         """Record this epoch; True when every member has waited ``patience`` epochs
         (never with ``patience=None``: then the least epoch is kept, training runs on)."""
-        loss = self.member_losses()
+        with torch.no_grad():
+            loss = self.net.member_losses(self.x, self.y).double().numpy()
         self._history.append(loss)
         better = loss < self.best
         if better.any():
