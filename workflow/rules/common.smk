@@ -125,11 +125,11 @@ def podml_fold_files(wc=None, scene=None):
 def split_network_files(scene, split):
     """The network fold files of a predictive split: {"ml_<split>": [...], "podml_<split>": [...]}."""
     cfg = scene_cfg(scene)
-    n = {"leave_one_set_out": len(cfg["parameter_sets"]), "pressure_extrapolation": 1}[split]
-    base = f"{RESULTS}/{scene}/comparison/{split}"
     out = {}
     if not cfg["comparison"]["networks"]:
         return out
+    n = {"leave_one_set_out": len(cfg["parameter_sets"]), "pressure_extrapolation": 1}[split]
+    base = f"{RESULTS}/{scene}/comparison/{split}"
     if "ml" in cfg["methods"] and cfg["comparison"]["ml_architectures"]:
         out[f"ml_{split}"] = [f"{base}/ml/{w}x{d}/fold{k}.h5"
                               for w, d in cfg["comparison"]["ml_architectures"] for k in range(n)]

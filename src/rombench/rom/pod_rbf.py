@@ -113,9 +113,12 @@ class PodRbf:
     loo_error: dict[int, float]  # basis size -> sum of squared LOO residuals
     interpolants: dict[Candidate, RBFInterpolator] = field(repr=False)
 
+    @staticmethod
+    def _in_span(xs: np.ndarray, span: np.ndarray | None) -> np.ndarray:
+        return xs if span is None else xs @ span
+
     def inputs(self, x: np.ndarray) -> np.ndarray:
-        xs = self.box(np.atleast_2d(x))
-        return xs if self.span is None else xs @ self.span
+        return self._in_span(self.box(np.atleast_2d(x)), self.span)
 
     @classmethod
     def fit(
@@ -133,7 +136,7 @@ class PodRbf:
         with the smallest leave-one-out error of the first ``l`` coefficients."""
         box = UnitBox.fit(x)
         span = affine_span(box(x))
-        xs = box(x) if span is None else box(x) @ span
+        xs = cls._in_span(box(x), span)
         shapes = [1.0] if kernel == "thin_plate_spline" else list(epsilon)
         best: dict[int, tuple[float, Candidate]] = {}
         skipped = []

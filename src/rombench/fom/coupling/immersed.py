@@ -80,12 +80,8 @@ class Coverage:
     def in_gas(self, points: np.ndarray, grid: Grid) -> np.ndarray:
         """(k,) bool: ``points`` (k, 2) in the box whose lattice sample is not covered."""
         nsy, nsx = self.covered.shape
-        p = np.floor((points[:, 0] - grid.x0) / grid.dx * (nsx / grid.nx)).astype(int)
-        q = np.floor((points[:, 1] - grid.y0) / grid.dy * (nsy / grid.ny)).astype(int)
-        inside = (p >= 0) & (p < nsx) & (q >= 0) & (q < nsy)
-        out = np.zeros(points.shape[0], bool)
-        out[inside] = ~self.covered[q[inside], p[inside]]
-        return out
+        sample = Grid(nsx, nsy, grid.x0, grid.x1, grid.y0, grid.y1).cell_of(points)
+        return (sample >= 0) & ~self.covered.ravel()[np.maximum(sample, 0)]
 
 
 def coverage(
