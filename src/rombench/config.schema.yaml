@@ -748,11 +748,22 @@ $defs:
           the baselines alone are compared, the networks stay on kfold.
         type: boolean
         default: true
+      recipes:
+        description: >-
+          The network training recipes compared: paper ([GROM]'s, the ml section; on
+          kfold these are the Table 2 jobs) and converged (ml.converged: more epochs, a
+          decaying learning rate, early stopping on validation rows, POD-ML's
+          coefficients standardised one by one), each on every split.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [paper, converged]}
+        default: [paper, converged]
       ml_architectures:
         description: >-
-          The ML networks (width, depth; the paper's recipe, ml section) trained on the
-          predictive splits too, beside POD-ML (ml.podml_architecture) where the scene's
-          methods have podml; on kfold every ml.architectures network is there.
+          The ML networks (width, depth) trained on the comparison's splits by every
+          recipe, beside POD-ML (ml.podml_architecture) where the scene's methods have
+          podml; the paper recipe's kfold networks are every ml.architectures one.
         type: array
         items:
           type: array
@@ -863,6 +874,32 @@ $defs:
       dtype:
         enum: [float32, float64]
         default: float32
+      converged:
+        description: >-
+          The converged recipe of the fair comparison (ours, beyond [GROM];
+          rombench.rom.ml.TrainSettings): Adam from ml.learning_rate decaying
+          geometrically to final_learning_rate over at most epochs, validation_fraction
+          of the training rows held back and the weights of the least validation loss
+          kept, stopping after patience epochs without a new least.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epochs: {type: integer, minimum: 1, default: 8000}
+          final_learning_rate: {$ref: "#/$defs/positive_number", default: 1.0e-5}
+          validation_fraction:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.1
+          patience: {type: integer, minimum: 1, default: 400}
+          ml_output_scaling:
+            description: global (one scale, as the paper) or per_output (each dof its own).
+            enum: [global, per_output]
+            default: global
+          podml_output_scaling:
+            enum: [global, per_output]
+            default: per_output
 
   spring_chain:
     description: >-

@@ -123,18 +123,32 @@ def podml_fold_files(wc=None, scene=None):
 
 
 def split_network_files(scene, split):
-    """The network fold files of a predictive split: {"ml_<split>": [...], "podml_<split>": [...]}."""
+    """The network files the comparison reads on ``split``, per method and recipe:
+    {"ml_<split>_<recipe>": [...], "podml_<split>_<recipe>": [...]} of fold files. The
+    paper recipe's kfold networks are the Table 2 jobs (every ml.architectures network),
+    read as ml_gather wrote them (ml_errors, ml_metrics, podml_errors); every other
+    (split, recipe) has its own jobs, which ``comparison.networks: false`` turns off."""
     cfg = scene_cfg(scene)
+    c, methods = cfg["comparison"], cfg["methods"]
+    n = {"kfold": cfg["ml"]["folds"], "leave_one_set_out": len(cfg["parameter_sets"]),
+         "pressure_extrapolation": 1}[split]
     out = {}
-    if not cfg["comparison"]["networks"]:
-        return out
-    n = {"leave_one_set_out": len(cfg["parameter_sets"]), "pressure_extrapolation": 1}[split]
-    base = f"{RESULTS}/{scene}/comparison/{split}"
-    if "ml" in cfg["methods"] and cfg["comparison"]["ml_architectures"]:
-        out[f"ml_{split}"] = [f"{base}/ml/{w}x{d}/fold{k}.h5"
-                              for w, d in cfg["comparison"]["ml_architectures"] for k in range(n)]
-    if "podml" in cfg["methods"]:
-        out[f"podml_{split}"] = [f"{base}/podml/fold{k}.h5" for k in range(n)]
+    for recipe in c["recipes"]:
+        if split == "kfold" and recipe == "paper":  # the Table 2 jobs, gathered
+            if {"ml", "podml"} <= set(methods):
+                base = f"{RESULTS}/{scene}"
+                out |= {"ml_errors": f"{base}/ml/errors.csv", "ml_metrics": f"{base}/ml/metrics.csv",
+                        "podml_errors": f"{base}/podml/errors.csv"}
+            continue
+        if c["networks"]:
+            base = f"{RESULTS}/{scene}/comparison/{split}/{recipe}"
+            ml = ([f"{base}/ml/{w}x{d}/fold{k}.h5" for w, d in c["ml_architectures"]
+                   for k in range(n)] if "ml" in methods else [])
+            podml = [f"{base}/podml/fold{k}.h5" for k in range(n)] if "podml" in methods else []
+        else:
+            continue
+        out |= {k: v for k, v in ((f"ml_{split}_{recipe}", ml),
+                                  (f"podml_{split}_{recipe}", podml)) if v}
     return out
 
 

@@ -154,13 +154,16 @@ rule comparison_baselines:
         "../scripts/comparison_baselines.py"
 
 
+# The comparison's networks: every recipe on every split, except the paper recipe on
+# kfold, which is the Table 2 jobs above (split_network_files asks for no such file).
 rule ml_split_fold:
     input:
         paths.snapshots(RESULTS, "{scene}"),
     output:
-        f"{RESULTS}/{{scene}}/comparison/{{split}}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
+        f"{RESULTS}/{{scene}}/comparison/{{split}}/{{recipe}}/ml/{{width}}x{{depth}}/fold{{fold}}.h5",
     wildcard_constraints:
-        split="leave_one_set_out|pressure_extrapolation",
+        split="kfold|leave_one_set_out|pressure_extrapolation",
+        recipe="paper|converged",
         width=r"[0-9]+",
         depth=r"[0-9]+",
         fold=r"[0-9]+",
@@ -168,9 +171,9 @@ rule ml_split_fold:
         scene=static_params("ml", "comparison"),
     threads: 1
     log:
-        f"{RESULTS}/logs/ml_split_fold_{{scene}}/{{split}}_{{width}}x{{depth}}_fold{{fold}}.log",
+        f"{RESULTS}/logs/ml_split_fold_{{scene}}/{{split}}_{{recipe}}_{{width}}x{{depth}}_fold{{fold}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/ml_split_fold_{{scene}}/{{split}}_{{width}}x{{depth}}_fold{{fold}}.tsv"
+        f"{RESULTS}/benchmarks/ml_split_fold_{{scene}}/{{split}}_{{recipe}}_{{width}}x{{depth}}_fold{{fold}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -181,17 +184,18 @@ rule podml_split_fold:
     input:
         paths.snapshots(RESULTS, "{scene}"),
     output:
-        f"{RESULTS}/{{scene}}/comparison/{{split}}/podml/fold{{fold}}.h5",
+        f"{RESULTS}/{{scene}}/comparison/{{split}}/{{recipe}}/podml/fold{{fold}}.h5",
     wildcard_constraints:
-        split="leave_one_set_out|pressure_extrapolation",
+        split="kfold|leave_one_set_out|pressure_extrapolation",
+        recipe="paper|converged",
         fold=r"[0-9]+",
     params:
         scene=static_params("pod", "ml", "comparison"),
     threads: 1
     log:
-        f"{RESULTS}/logs/podml_split_fold_{{scene}}/{{split}}_fold{{fold}}.log",
+        f"{RESULTS}/logs/podml_split_fold_{{scene}}/{{split}}_{{recipe}}_fold{{fold}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/podml_split_fold_{{scene}}/{{split}}_fold{{fold}}.tsv"
+        f"{RESULTS}/benchmarks/podml_split_fold_{{scene}}/{{split}}_{{recipe}}_fold{{fold}}.tsv"
     conda:
         "../envs/rombench.yaml"
     script:
@@ -202,19 +206,14 @@ for _scene in STATIC:
     _base = f"{RESULTS}/{_scene}"
     _cfg = scene_cfg(_scene)
     _splits = _cfg["comparison"]["splits"]
-    _networks = {"ml", "podml"} <= set(_cfg["methods"])
     figure_job(
         f"comparison_{_scene}", "comparison_report",
         input={"baseline_errors": [f"{_base}/comparison/{s}/errors.csv" for s in _splits],
                "baseline_costs": [f"{_base}/comparison/{s}/costs.csv" for s in _splits],
-               **({"ml_errors": f"{_base}/ml/errors.csv",
-                   "podml_errors": f"{_base}/podml/errors.csv",
-                   "ml_metrics": f"{_base}/ml/metrics.csv"} if _networks else {}),
                **({"grom_errors": f"{_base}/grom/errors.csv"}
                   if "grom" in _cfg["methods"] else {}),
                "snapshots": paths.snapshots(RESULTS, _scene),
-               **{k: v for s in _splits if s != "kfold"
-                  for k, v in split_network_files(_scene, s).items()}},
+               **{k: v for s in _splits for k, v in split_network_files(_scene, s).items()}},
         output={"table": f"{_base}/tables/comparison.csv",
                 "full": f"{_base}/tables/comparison_full.csv",
                 "by_load": f"{_base}/tables/comparison_by_load.csv",

@@ -13,4 +13,5 @@ ml_fold_stage(
     sm.output[0],
     threads=sm.threads,
     split=getattr(w, "split", "kfold"),
+    recipe=getattr(w, "recipe", "paper"),
 )

@@ -3,11 +3,16 @@ from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
 setup_logging(sm.log)
+w = sm.wildcards
+# a comparison job trains the basis sizes it compares; a Table 2 job every size
+comparison = hasattr(w, "split")
 podml_fold_stage(
     sm.params.scene,
     sm.input[0],
-    int(sm.wildcards.fold),
+    int(w.fold),
     sm.output[0],
     threads=sm.threads,
-    split=getattr(sm.wildcards, "split", "kfold"),
+    split=getattr(w, "split", "kfold"),
+    recipe=getattr(w, "recipe", "paper"),
+    basis_sizes=sm.params.scene["comparison"]["basis_sizes"] if comparison else None,
 )

@@ -4,10 +4,12 @@ every split, each test row predicted by the fold model that held it out.
 Per (split, method, variant, basis size): ``E_cv = sqrt(sum_i e_i)`` over the split's
 test rows, per fold ``E`` (mean, min, max over folds), the median and 95th percentile of
 the per-snapshot relative error ``sqrt(e_i)``, the offline CPU time per fold (mean) and
-the online CPU time per snapshot (median over folds). The networks (ML, POD-ML, the
-paper's recipe) come from their k-fold jobs, so they appear on ``kfold`` only; the
-linearized G-ROM, which needs the FOM's solution to form its load, appears on ``kfold``
-as a reference, never as a predictor.
+the online CPU time per snapshot (median over folds), and for the networks the epochs
+run, the epoch kept and the final training loss. The networks (ML, POD-ML) come from
+their fold jobs, one per split, fold and training recipe (``paper``: [GROM]'s; the paper
+recipe's kfold networks are the Table 2 jobs; ``converged``: ours). The linearized
+G-ROM, which needs the FOM's solution to form its load, appears on ``kfold`` as a
+reference, never as a predictor.
 """
 
 from __future__ import annotations
@@ -34,31 +36,39 @@ LABELS = {
 }
 
 
+def network_variant(width: int, depth: int, recipe: str) -> str:
+    """The ``variant`` of a network row: its architecture and training recipe."""
+    return f"{width}x{depth} {recipe}"
+
+
 def label(method: str, variant: str) -> str:
     if method in ("ml", "podml"):
-        return f"{'ML' if method == 'ml' else 'POD-ML'} {variant} (paper recipe)"
+        arch, recipe = variant.split(" ")
+        return f"{'ML' if method == 'ml' else 'POD-ML'} {arch} ({recipe} recipe)"
     return LABELS.get((method, variant), f"{method} {variant}".strip())
 
 
-def gather(inputs: dict, splits: list[str], basis_sizes: list[int]):
+def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs: int):
     """Per-snapshot test errors and per-fold costs of every method, long format."""
     errors, costs = [], []
     for split, e_csv, c_csv in zip(splits, inputs["baseline_errors"], inputs["baseline_costs"]):
         e, c = pd.read_csv(e_csv), pd.read_csv(c_csv)
         errors.append(e.assign(split=split))
         costs.append(c.assign(split=split))
-    if "kfold" in splits and "ml_errors" in inputs:
-        e, c = kfold_networks(inputs, basis_sizes)
+    if "ml_errors" in inputs:
+        e, c = kfold_networks(inputs, basis_sizes, paper_epochs)
         errors += e
         costs.append(c)
-    predictive = [s for s in splits if f"ml_{s}" in inputs or f"podml_{s}" in inputs]
-    snaps = io.read_snapshots(inputs["snapshots"]) if predictive else None
-    for split in predictive:
-        e, c = split_networks(inputs, split, snaps, basis_sizes)
+    networks = [
+        k for k in inputs if k.startswith(("ml_", "podml_")) and isinstance(inputs[k], list)
+    ]
+    snaps = io.read_snapshots(inputs["snapshots"]) if networks else None
+    for key in networks:
+        e, c = network_folds(inputs[key], snaps, basis_sizes)
         errors.append(e)
         costs.append(c)
     cols_e = KEY + ["fold", "held_out", "snapshot", "load", "e"]
-    cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"]
+    cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"] + TRAINING
     errors = pd.concat([f.reindex(columns=cols_e) for f in errors], ignore_index=True)
     costs = pd.concat([f.reindex(columns=cols_c) for f in costs], ignore_index=True)
     errors["variant"] = errors.variant.fillna("")
@@ -66,54 +76,73 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int]):
     return errors, costs
 
 
-def kfold_networks(inputs: dict, basis_sizes: list[int]):
-    """The paper-recipe networks of the k-fold jobs: their held-out rows and costs."""
+#: What the cost table records of a network's training, per fold: the epochs run, the
+#: epoch whose weights were kept (the last without early stopping) and the final training
+#: loss (scaled units; POD-ML: summed over its batched basis sizes).
+TRAINING = ["epochs", "epoch_kept", "final_loss"]
+
+
+def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
+    """The paper recipe's kfold networks (the Table 2 jobs), as ml_gather wrote them:
+    their held-out rows and costs. Every epoch is run (no early stopping); the gathered
+    files keep no training loss."""
     m = read_metrics(inputs["ml_metrics"])
     m = m[(m.split == "heldout") & (m.error_kind == "E_total") & m.method.isin(["ml", "podml"])]
-    arch = m.width.astype(str) + "x" + m.depth.astype(str)
+    variant = [network_variant(w, d, "paper") for w, d in zip(m.width, m.depth)]
     ml = pd.read_csv(inputs["ml_errors"])
     ml = ml[ml.heldout].assign(
-        method="ml", variant=ml.width.astype(str) + "x" + ml.depth.astype(str), basis_size=0
+        method="ml",
+        variant=[network_variant(w, d, "paper") for w, d in zip(ml.width, ml.depth)],
+        basis_size=0,
     )
     podml = pd.read_csv(inputs["podml_errors"])
     podml = podml[podml.heldout & podml.basis_size.isin(basis_sizes)]
-    podml = podml.assign(method="podml", variant=arch[m.method == "podml"].iloc[0])
+    podml_variant = pd.Series(variant, index=m.index)[m.method == "podml"].iloc[0]
+    podml = podml.assign(method="podml", variant=podml_variant)
     errors = [
         f.rename(columns={"pressure_kpa": "load"}).assign(split="kfold", held_out="")
         for f in (ml, podml)
     ]
     costs = m.assign(
-        variant=arch, offline_cpu_s=m.offline_s, online_cpu_s=m.online_s, split="kfold"
+        variant=variant, offline_cpu_s=m.offline_s, online_cpu_s=m.online_s, split="kfold"
     )
+    costs = costs.assign(epochs=epochs, epoch_kept=epochs)
     return errors, costs
 
 
-def split_networks(inputs: dict, split: str, snaps: io.Snapshots, basis_sizes: list[int]):
-    """The paper-recipe networks trained on a predictive split (their fold files)."""
+def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
+    """The test rows and costs of network fold files (rombench.stages.grom: ML or POD-ML,
+    any split and recipe; the split and recipe are in the file)."""
     names = list(snaps.config["parameter_sets"])
     errors, costs = [], []
-    for method in ("ml", "podml"):
-        for path in inputs.get(f"{method}_{split}", []):
-            a, attrs = io.read_arrays_h5(path)
-            test = a["heldout"]
-            held = names[int(snaps.run[test[0]])] if split == "leave_one_set_out" else ""
-            variant = f"{attrs['width']}x{attrs['depth']}"
-            e = a["e"] if method == "podml" else a["e"][None]
-            sizes = [l for l in basis_sizes if l <= e.shape[0]] if method == "podml" else [0]
-            for l in sizes:
-                row = {"method": method, "variant": variant, "basis_size": l}
-                row |= {"fold": attrs["fold"], "split": split}
-                err = e[max(l, 1) - 1, test]
-                errors.append(
-                    pd.DataFrame(
-                        row
-                        | {"held_out": held, "snapshot": test}
-                        | {"load": snaps.params[test, -1], "e": err}
-                    )
+    for path in paths:
+        a, attrs = io.read_arrays_h5(path)
+        split, method = attrs.get("split", "kfold"), "podml" if a["e"].ndim == 2 else "ml"
+        test = a["heldout"]
+        held = names[int(snaps.run[test[0]])] if split == "leave_one_set_out" else ""
+        variant = network_variant(attrs["width"], attrs["depth"], attrs.get("recipe", "paper"))
+        e = a["e"] if method == "podml" else a["e"][None]
+        trained = a.get("basis_sizes", np.arange(1, e.shape[0] + 1)).tolist()
+        sizes = [l for l in basis_sizes if l in trained] if method == "podml" else [0]
+        for l in sizes:
+            member = trained.index(l) if method == "podml" else 0
+            row = {"method": method, "variant": variant, "basis_size": l}
+            row |= {"fold": attrs["fold"], "split": split}
+            errors.append(
+                pd.DataFrame(
+                    row
+                    | {"held_out": held, "snapshot": test}
+                    | {"load": snaps.params[test, -1], "e": e[member, test]}
                 )
-                online = a["online_cpu_s"].ravel()[max(l, 1) - 1]
-                offline = a["offline_cpu_s"].item()
-                costs.append(row | {"offline_cpu_s": offline, "online_cpu_s": float(online)})
+            )
+            kept = a["best_epoch"][member] if "best_epoch" in a else a["loss"].size - 1
+            costs.append(
+                row
+                | {"offline_cpu_s": a["offline_cpu_s"].item()}
+                | {"online_cpu_s": float(a["online_cpu_s"].ravel()[member])}
+                | {"epochs": a["loss"].size, "epoch_kept": int(kept) + 1}
+                | {"final_loss": float(a["loss"][-1])}
+            )
     return pd.concat(errors, ignore_index=True), pd.DataFrame(costs)
 
 
@@ -138,15 +167,20 @@ def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
         )
     table = pd.DataFrame(rows)
     cost = costs.groupby(KEY, sort=False).agg(
-        offline_cpu_s=("offline_cpu_s", "mean"), online_cpu_s=("online_cpu_s", "median")
+        offline_cpu_s=("offline_cpu_s", "mean"),
+        online_cpu_s=("online_cpu_s", "median"),
+        epochs=("epochs", "mean"),
+        epoch_kept=("epoch_kept", "mean"),
+        final_loss=("final_loss", "median"),
     )
     return table.join(cost, on=KEY)
 
 
 def best(table: pd.DataFrame) -> pd.DataFrame:
-    """Per (split, method, variant) the basis size of smallest ``E_cv``; per (split, ML)
-    the architecture of smallest ``E_cv``."""
-    t = table.assign(group=np.where(table.method == "ml", "", table.variant))
+    """Per (split, method, variant) the basis size of smallest ``E_cv``; per (split, ML,
+    recipe) the architecture of smallest ``E_cv``."""
+    recipe = table.variant.str.split(" ").str[-1]
+    t = table.assign(group=np.where(table.method == "ml", recipe, table.variant))
     idx = t.groupby(["split", "method", "group"], sort=False).E_cv.idxmin()
     return table.loc[idx.to_numpy()].sort_values(["split", "E_cv"]).reset_index(drop=True)
 
@@ -172,6 +206,11 @@ def readable(table: pd.DataFrame) -> pd.DataFrame:
             ],
             "offline CPU s per fold": table.offline_cpu_s.map(_g),
             "online CPU ms per snapshot": [_g(t, 1e3) for t in table.online_cpu_s],
+            "epochs run / kept (fold mean)": [
+                "-" if not np.isfinite(a) else f"{a:.0f} / {b:.0f}"
+                for a, b in zip(table.epochs, table.epoch_kept)
+            ],
+            "final training loss (median)": table.final_loss.map(_g),
         }
     )
 
@@ -279,7 +318,7 @@ def summary_part(scene_cfg: dict, chosen: pd.DataFrame, table_md: str) -> str:
 
 def report(scene_cfg: dict, inputs: dict, outputs: dict) -> None:
     c = scene_cfg["comparison"]
-    errors, costs = gather(inputs, c["splits"], c["basis_sizes"])
+    errors, costs = gather(inputs, c["splits"], c["basis_sizes"], scene_cfg["ml"]["epochs"])
     table = summarise(errors, costs)
     chosen = best(table)
     write_table(table.round(6), outputs["full"])

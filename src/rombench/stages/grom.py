@@ -166,13 +166,41 @@ def _inputs(snaps: io.Snapshots) -> np.ndarray:
     return snaps.params  # (beta_d, beta_m, beta_p, pressure_kpa), eq. (11)
 
 
-def _settings(scene_cfg: dict):
+#: The network training recipes (config ``comparison.recipes``).
+RECIPES = ("paper", "converged")
+
+
+def train_settings(scene_cfg: dict, recipe: str = "paper", method: str = "ml"):
+    """The TrainSettings of ``recipe`` for ``method`` (ml or podml): ``paper`` is [GROM]'s
+    (the ml section: a fixed number of Adam epochs, one output scale); ``converged`` is
+    ours (ml.converged: a decaying learning rate, early stopping on validation rows and,
+    for POD-ML by default, each coefficient standardised on its own)."""
     from rombench.rom import ml as mlmod
 
     mc = scene_cfg["ml"]
+    common = {"learning_rate": mc["learning_rate"], "seed": mc["seed"], "dtype": mc["dtype"]}
+    if recipe == "paper":
+        return mlmod.TrainSettings(epochs=mc["epochs"], **common)
+    if recipe != "converged":
+        raise ConfigError(f"network recipe {recipe!r}: not one of {list(RECIPES)}")
+    c = mc["converged"]
     return mlmod.TrainSettings(
-        epochs=mc["epochs"], learning_rate=mc["learning_rate"], seed=mc["seed"], dtype=mc["dtype"]
+        epochs=c["epochs"],
+        final_learning_rate=c["final_learning_rate"],
+        validation_fraction=c["validation_fraction"],
+        patience=c["patience"],
+        output_scaling=c[f"{method}_output_scaling"],
+        **common,
     )
+
+
+def _training_record(model) -> dict[str, np.ndarray]:
+    """What a fold file keeps of the training: the loss per epoch and, with early
+    stopping, each member's validation loss per epoch and the epoch whose weights it kept."""
+    out = {"loss": model.loss_history}
+    if model.best_epoch is not None:
+        out |= {"validation_loss": model.validation_history, "best_epoch": model.best_epoch}
+    return out
 
 
 def scene_folds(scene_cfg: dict, snaps: io.Snapshots, split: str = "kfold") -> list[splits.Fold]:
@@ -213,9 +241,10 @@ def ml_fold_stage(
     out: str | Path,
     threads: int = 1,
     split: str = "kfold",
+    recipe: str = "paper",
 ) -> Path:
-    """Train the ML network (inputs -> full displacement) on the training rows of fold
-    ``fold`` of ``split``."""
+    """Train the ML network (inputs -> full displacement) by ``recipe`` on the training
+    rows of fold ``fold`` of ``split``."""
     snaps = read_fom(snapshots_path, scene_cfg)
     x, U = _inputs(snaps), snaps.fields["displacement"]
     f = scene_folds(scene_cfg, snaps, split)[fold]
@@ -224,7 +253,7 @@ def ml_fold_stage(
 
     arch = mlmod.Architecture(width, depth)
     with Stopwatch(threads=threads) as sw:
-        model = mlmod.train(x[train_idx], [U[train_idx]], arch, _settings(scene_cfg))
+        model = mlmod.train(x[train_idx], [U[train_idx]], arch, train_settings(scene_cfg, recipe))
     with fixed_threads(threads):
         pred = model.predict(x)
         _, t = time_call(
@@ -236,7 +265,7 @@ def ml_fold_stage(
         {
             "e": e,
             "heldout": heldout,
-            "loss": model.loss_history,
+            **_training_record(model),
             "offline_cpu_s": np.array(sw.cpu_s),
             "offline_wall_s": np.array(sw.wall_s),
             "online_cpu_s": np.array(t.cpu_s),
@@ -247,6 +276,8 @@ def ml_fold_stage(
             "width": width,
             "depth": depth,
             "fold": fold,
+            "split": split,
+            "recipe": recipe,
             "threads": threads,
             "config_hash": config_hash(scene_cfg),
         },
@@ -260,12 +291,15 @@ def podml_fold_stage(
     out: str | Path,
     threads: int = 1,
     split: str = "kfold",
+    recipe: str = "paper",
+    basis_sizes: list[int] | None = None,
 ) -> Path:
-    """POD-ML for every basis size 1..L of one fold of ``split``, trained as one batched
-    model.
+    """POD-ML for the basis sizes ``basis_sizes`` (default: every size 1..L) of one fold of
+    ``split``, trained by ``recipe`` as one batched model (a network per size).
 
     The POD basis is computed from the training rows only (so the held-out snapshots never
-    shape it), targets ``zeta = Psi_l^T u`` (eq. 18)."""
+    shape it), targets ``zeta = Psi_l^T u`` (eq. 18). Row k of the stored ``e``,
+    ``online_cpu_s`` and ``coefficients_run0`` is basis size ``basis_sizes[k]``."""
     snaps = read_fom(snapshots_path, scene_cfg)
     x, U = _inputs(snaps), snaps.fields["displacement"]
     f = scene_folds(scene_cfg, snaps, split)[fold]
@@ -278,37 +312,48 @@ def podml_fold_stage(
         basis = pod(
             U[train_idx], "nomean", scene_cfg["pod"]["method"], max_modes=mc["podml_max_basis"]
         )
-        L = basis.size
+        sizes = list(range(1, basis.size + 1)) if basis_sizes is None else list(basis_sizes)
+        if max(sizes) > basis.size:
+            raise ConfigError(
+                f"POD-ML on split {split}, fold {fold}: basis size {max(sizes)} asked, but "
+                f"the training rows give {basis.size} modes (ml.podml_max_basis "
+                f"{mc['podml_max_basis']}, {train_idx.size} training rows)"
+            )
         zeta = basis.project(U[train_idx])
         model = mlmod.train(
-            x[train_idx], [zeta[:, :l] for l in range(1, L + 1)], arch, _settings(scene_cfg)
+            x[train_idx],
+            [zeta[:, :l] for l in sizes],
+            arch,
+            train_settings(scene_cfg, recipe, "podml"),
         )
-    e = np.empty((L, snaps.n_snapshots))
-    online_cpu = np.empty(L)
+    e = np.empty((len(sizes), snaps.n_snapshots))
+    online_cpu = np.empty(len(sizes))
     run0 = snaps.run == 0
-    coefficients_run0 = np.zeros((L, int(run0.sum()), L))  # row l-1: zeta of size l, zero-padded
+    # row k: zeta of size sizes[k], zero-padded
+    coefficients_run0 = np.zeros((len(sizes), int(run0.sum()), max(sizes)))
     with fixed_threads(threads):
-        for l, zeta_ml in enumerate(model.predict_all(x), start=1):
-            e[l - 1] = metrics.relative_squared_errors(zeta_ml @ basis.modes[:, :l].T, U)
-            coefficients_run0[l - 1, :, :l] = zeta_ml[run0]
+        for k, (l, zeta_ml) in enumerate(zip(sizes, model.predict_all(x))):
+            e[k] = metrics.relative_squared_errors(zeta_ml @ basis.modes[:, :l].T, U)
+            coefficients_run0[k, :, :l] = zeta_ml[run0]
 
         def online(xq, member, modes):  # one network alone, then u = Psi_l zeta (eq. 6)
             return model.predict(xq, member) @ modes.T
 
-        for l in range(1, L + 1):
+        for k, l in enumerate(sizes):
             modes = np.ascontiguousarray(basis.modes[:, :l])
-            online_cpu[l - 1] = time_call(
-                online, x[:1], l - 1, modes, repeats=mc["timing_repeats"], threads=threads
+            online_cpu[k] = time_call(
+                online, x[:1], k, modes, repeats=mc["timing_repeats"], threads=threads
             )[1].cpu_s
     return io.write_arrays_h5(
         out,
         {
             "e": e,
             "heldout": heldout,
-            "loss": model.loss_history,
+            **_training_record(model),
             "offline_cpu_s": np.array(sw.cpu_s),
             "offline_wall_s": np.array(sw.wall_s),
             "online_cpu_s": online_cpu,
+            "basis_sizes": np.array(sizes),
             "modes": basis.modes,
             "coefficients_run0": coefficients_run0,
         },
@@ -316,6 +361,8 @@ def podml_fold_stage(
             "width": arch.width,
             "depth": arch.depth,
             "fold": fold,
+            "split": split,
+            "recipe": recipe,
             "threads": threads,
             "config_hash": config_hash(scene_cfg),
         },
@@ -367,7 +414,8 @@ def ml_gather(
         )
     for f in podml_files:
         a, attrs = io.read_arrays_h5(f)
-        for l in range(1, a["e"].shape[0] + 1):
+        sizes = a.get("basis_sizes", np.arange(1, a["e"].shape[0] + 1))
+        for k, l in enumerate(sizes.tolist()):
             base = {
                 "scene": snaps.scene,
                 "method": "podml",
@@ -377,12 +425,12 @@ def ml_gather(
                 "depth": attrs["depth"],
                 "fold": attrs["fold"],
                 "offline_s": float(a["offline_cpu_s"].item()),
-                "online_s": float(a["online_cpu_s"][l - 1]),
+                "online_s": float(a["online_cpu_s"][k]),
                 "online_kind": "per_snapshot",
                 "threads": attrs["threads"],
                 "device": "cpu",
             }
-            mrows += _split_rows(a["e"][l - 1], a["heldout"], base)
+            mrows += _split_rows(a["e"][k], a["heldout"], base)
             err_podml.append(
                 pd.DataFrame(
                     {
@@ -391,7 +439,7 @@ def ml_gather(
                         "snapshot": np.arange(a["e"].shape[1]),
                         "run": snaps.run,
                         "pressure_kpa": snaps.params[:, -1],
-                        "e": a["e"][l - 1],
+                        "e": a["e"][k],
                         "heldout": np.isin(np.arange(a["e"].shape[1]), a["heldout"]),
                     }
                 )
