@@ -37,6 +37,7 @@ scenes:
       podml_max_basis: 12
       epochs: 100
       folds: 3
+      converged: {epochs: 400, patience: 50}   # the converged recipe of the comparison, short
 
     comparison:
       train_max: 50.0                     # pressure_extrapolation: 12 training rows

@@ -10,6 +10,7 @@ scenes:
                      s5: [2.0, -1.0], s6: [0.5, 0.5]}
     grom: {max_basis: 6, timing_snapshots: 1, timing_repeats: 1}
     ml: {architectures: [[16, 2]], podml_architecture: [16, 2], podml_max_basis: 4,
-         epochs: 400, learning_rate: 0.01, folds: 3}
+         epochs: 400, learning_rate: 0.01, folds: 3,
+         converged: {epochs: 3000, patience: 300}}
     comparison: {basis_sizes: [1, 2, 4], train_max: 2.5, ml_architectures: [[16, 2]]}
 stability: {enabled: false}

@@ -201,3 +201,75 @@ def test_a_basis_larger_than_a_fold_allows_is_refused_before_fitting(toy):
     folds = cmp.scene_folds(cfg, io.read_snapshots(path), "pressure_extrapolation")
     with pytest.raises(ConfigError, match="40 modes.*pressure_extrapolation fold 0.*30 training"):
         cmp.check_sizes(cfg, folds)
+
+
+@pytest.mark.parametrize(
+    ("kernel", "eps", "s"), [("thin_plate_spline", 1.0, 0.0), ("gaussian", 2.0, 1e-3)]
+)
+def test_leave_one_group_out_block_form_equals_refitting_without_the_group(kernel, eps, s):
+    """The block form of Rippa's identity against scipy's RBFInterpolator fitted without
+    each group (five 'parameter sets' of six rows each)."""
+    rng = np.random.default_rng(2)
+    x = rng.uniform(size=(30, 2))
+    groups = np.repeat(np.arange(5), 6)
+    Z = np.stack([np.sin(3 * x[:, 0]) + x[:, 1] ** 2, np.cos(2 * x.sum(axis=1))], 1)
+    fast = pod_rbf.loo_residuals(pod_rbf.saddle_matrix(x, kernel, eps, s), Z, groups)
+    slow = np.empty_like(Z)
+    for g in range(5):
+        out = groups == g
+        f = RBFInterpolator(x[~out], Z[~out], kernel=kernel, epsilon=eps, smoothing=s, degree=1)
+        slow[out] = Z[out] - f(x[out])
+    np.testing.assert_allclose(fast, slow, rtol=1e-6, atol=1e-10)
+
+
+def test_choice_by_group_falls_back_to_leave_one_out_when_a_group_carries_the_tail():
+    """Two groups along a line in 2-D: without either, the other's rows cannot fix the
+    tail's slope across the line, so the choice is by row; three spanning groups: by
+    group."""
+    rng = np.random.default_rng(3)
+    t = rng.uniform(size=20)
+    x = np.stack([t, np.repeat([0.0, 1.0], 10)], axis=1)
+    z = np.stack([np.sin(3 * t) + x[:, 1], t**2], axis=1)
+    two = pod_rbf.PodRbf.fit(x, z, [2], "gaussian", [1e-6], [1.0, 2.0], groups=x[:, 1])
+    assert two.selection == "leave_one_out"
+    x3 = np.vstack([x, np.stack([t[:10], np.full(10, 0.5) + t[:10]], axis=1)])
+    z3 = np.vstack([z, z[:10]])
+    three = pod_rbf.PodRbf.fit(
+        x3, z3, [2], "gaussian", [1e-6], [1.0, 2.0], groups=np.repeat([0, 1, 2], 10)
+    )
+    assert three.selection == "leave_one_group_out"
+
+
+def test_comparison_metrics_rows_follow_the_metrics_contract(tmp_path):
+    """Per fold the held-out E; per configuration the cross-validated E over every test
+    row (not the mean of the folds' E) and the folds' spread; the split in cv_split;
+    the projection floor, a bound without online time, left out."""
+    import pandas as pd
+
+    from rombench.io.tables import read_metrics, write_metrics
+    from rombench.report.comparison import metric_rows
+
+    e = {0: [0.04, 0.09], 1: [0.01, 0.0, 0.16]}
+    rows = [
+        {"split": "leave_one_set_out", "method": m, "variant": v, "basis_size": l}
+        | {"fold": k, "e": x}
+        for m, v, l in (("ml", "32x2 converged", 0), ("projection", "", 5))
+        for k, xs in e.items()
+        for x in xs
+    ]
+    errors = pd.DataFrame(rows)
+    costs = errors.drop(columns="e").drop_duplicates().assign(offline_cpu_s=2.0, online_cpu_s=1e-3)
+    path = write_metrics(tmp_path / "metrics.csv", metric_rows("toy", errors, costs))
+    m = read_metrics(path)
+    assert set(m.method) == {"ml"} and set(m.cv_split) == {"leave_one_set_out"}
+    assert set(zip(m.width, m.depth)) == {(32, 2)}
+    E = m[m.error_kind == "E_total"].set_index(["split", "fold"]).error
+    assert np.isclose(E["heldout", 0], np.sqrt(0.13)) and np.isclose(E["heldout", 1], np.sqrt(0.17))
+    assert np.isclose(E["cv", -1], np.sqrt(0.30))
+    spread = m[m.error_kind.str.startswith("E_total_fold")].set_index("error_kind").error
+    assert np.isclose(spread["E_total_fold_mean"], (np.sqrt(0.13) + np.sqrt(0.17)) / 2)
+    assert np.isclose(spread["E_total_fold_max"], np.sqrt(0.17))
+    # a metrics.csv written before cv_split existed: its fold models were kfold's
+    old = m.drop(columns="cv_split").assign(fold=[0] * (len(m) - 1) + [-1])
+    old.to_csv(tmp_path / "old.csv", index=False)
+    assert list(read_metrics(tmp_path / "old.csv").cv_split) == ["kfold"] * (len(m) - 1) + [""]

@@ -15,6 +15,7 @@ import yaml
 
 from rombench import io
 from rombench.config import load_and_validate, validate_config
+from rombench.errors import ConfigError
 from rombench.fom.scenes import spring_chain as sc
 from rombench.stages.grom import grom_stage, ml_fold_stage, pod_stage, podml_fold_stage, read_fom
 from rombench.stages.spring_chain import snapshots_stage
@@ -78,6 +79,42 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     for name in ("ml_s3", "podml_s3"):
         arrays, _ = io.read_arrays_h5(tmp_path / f"{name}.h5")
         assert np.array_equal(arrays["heldout"], np.flatnonzero(snaps.run == 2))
+
+
+def test_converged_recipe_stops_early_and_the_comparison_reads_its_folds(scene, tmp_path):
+    """The converged recipe (ml.converged) on a predictive split: each network keeps the
+    weights of its least validation loss, the fold file says which epoch, and the
+    comparison's reader finds split, recipe, basis sizes and training record in it."""
+    from rombench.report.comparison import network_folds
+
+    snaps_path = snapshots_stage(scene, tmp_path / "snapshots.h5")
+    snaps = read_fom(snaps_path, scene)
+    run = {"split": "leave_one_set_out", "recipe": "converged"}
+    ml_fold_stage(scene, snaps_path, 16, 2, 2, tmp_path / "ml.h5", **run)
+    podml_fold_stage(scene, snaps_path, 2, tmp_path / "podml.h5", **run, basis_sizes=[1, 4])
+    ml, attrs = io.read_arrays_h5(tmp_path / "ml.h5")
+    podml, _ = io.read_arrays_h5(tmp_path / "podml.h5")
+    assert (attrs["split"], attrs["recipe"]) == ("leave_one_set_out", "converged")
+    c = scene["ml"]["converged"]
+    assert podml["e"].shape == (2, snaps.n_snapshots) and list(podml["basis_sizes"]) == [1, 4]
+    for a, members in ((ml, 1), (podml, 2)):
+        epochs = a["loss"].size
+        assert a["validation_loss"].shape == (epochs, members)
+        assert np.all(a["best_epoch"] < epochs) and epochs <= c["epochs"]
+        # stopped by patience, or ran to the end: never stopped before patience ran out
+        assert epochs == c["epochs"] or np.all(epochs - 1 - a["best_epoch"] >= c["patience"])
+        kept = a["validation_loss"][a["best_epoch"], np.arange(members)]
+        assert np.allclose(kept, a["validation_loss"].min(axis=0))
+    errors, costs = network_folds([tmp_path / "ml.h5", tmp_path / "podml.h5"], snaps, [1, 2, 4])
+    assert set(errors.variant) == {"16x2 converged"} and set(errors.held_out) == {"s3"}
+    assert sorted(costs.basis_size) == [0, 1, 4]  # size 2 was not trained: not read
+    assert (costs.epoch_kept <= costs.epochs).all() and np.isfinite(costs.final_loss).all()
+    with pytest.raises(ConfigError, match="leave_one_set_out, fold 2: basis size 5 asked"):
+        podml_fold_stage(scene, snaps_path, 2, tmp_path / "no.h5", **run, basis_sizes=[1, 5])
+    assert not (tmp_path / "no.h5").exists()
+    # the held-out set (an extrapolation: s3's b = 2 is the largest) is predicted, better
+    # than zero (e = 1) at most loads
+    assert np.median(errors[errors.basis_size == 4].e) < 0.25
 
 
 def test_toy_scene_runs_through_the_workflow(tmp_path):

@@ -798,6 +798,14 @@ $defs:
             description: A candidate whose system has a larger condition number is skipped.
             $ref: "#/$defs/positive_number"
             default: 1.0e+14
+          selection:
+            description: >-
+              How smoothing and shape are chosen inside a fold's training rows:
+              leave_one_set_out (each training parameter set left out with all its loads,
+              Rippa's block form; leave_one_out where too few sets are left to fix the
+              degree-1 tail) or leave_one_out (each row).
+            enum: [leave_one_set_out, leave_one_out]
+            default: leave_one_set_out
       gpr:
         type: object
         additionalProperties: false

@@ -215,13 +215,14 @@ for _scene in STATIC:
                "snapshots": paths.snapshots(RESULTS, _scene),
                **{k: v for s in _splits for k, v in split_network_files(_scene, s).items()}},
         output={"table": f"{_base}/tables/comparison.csv",
+                "metrics": f"{_base}/comparison/metrics.csv",
                 "full": f"{_base}/tables/comparison_full.csv",
                 "by_load": f"{_base}/tables/comparison_by_load.csv",
                 **({"by_set": f"{_base}/tables/comparison_by_set.csv"}
                    if "leave_one_set_out" in _splits else {}),
                 **{f"fig_{s}": f"{_base}/figures/comparison_{s}.png" for s in _splits},
                 "summary": f"{_base}/comparison/summary_part.md"},
-        params={"scene": _cfg},
+        params={"scene": _cfg, "name": _scene},
         report_files={"table": ("comparison_table.rst", _scene, "comparison"),
                       **{f"fig_{s}": ("comparison_pareto.rst", _scene, "comparison")
                          for s in _splits}},

@@ -6,8 +6,8 @@ Every method of every scene reports into the same long table (docs/design.md, "m
 so that one Pareto plot and one comparison table read them all. A row says what was
 measured (``error`` of kind ``error_kind`` over ``n_eval`` evaluations of ``split``) of
 which model (``method``, ``variant``, ``basis_size``, network ``width`` x ``depth``, CV
-``fold``), and what it cost (``offline_s`` to build, ``online_s`` per ``online_kind``, CPU
-seconds on ``threads`` threads of ``device``).
+``fold`` of the cross-validation split ``cv_split``), and what it cost (``offline_s`` to
+build, ``online_s`` per ``online_kind``, CPU seconds on ``threads`` threads of ``device``).
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ class MetricRow:
     threads: int
     device: str
     n_eval: int
+    cv_split: str = ""  # the folds' split: kfold, leave_one_set_out, ...; "" without folds
 
 
 #: The columns of metrics.csv, in order.
@@ -105,4 +106,9 @@ def read_metrics(path: str | Path) -> pd.DataFrame:
     path = Path(path)
     if not path.is_file():
         raise ResultFileError(f"{path}: file does not exist")
-    return check_metrics(pd.read_csv(path), path)
+    table = pd.read_csv(path)
+    if "cv_split" in table:
+        table["cv_split"] = table["cv_split"].fillna("")
+    else:  # written before the column existed, when kfold was the only split
+        table["cv_split"] = ["kfold" if fold >= 0 else "" for fold in table["fold"]]
+    return check_metrics(table, path)

@@ -18,7 +18,8 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
-from rombench.io.tables import read_metrics
+from rombench.io import tables
+from rombench.io.tables import MetricRow, read_metrics, write_metrics
 from rombench.report.plots import plt, save_figure
 from rombench.report.tables import write_table
 from rombench.rom import metrics
@@ -90,7 +91,8 @@ def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
     m = m[(m.split == "heldout") & (m.error_kind == "E_total") & m.method.isin(["ml", "podml"])]
     variant = [network_variant(w, d, "paper") for w, d in zip(m.width, m.depth)]
     ml = pd.read_csv(inputs["ml_errors"])
-    ml = ml[ml.heldout].assign(
+    ml = ml[ml.heldout]
+    ml = ml.assign(
         method="ml",
         variant=[network_variant(w, d, "paper") for w, d in zip(ml.width, ml.depth)],
         basis_size=0,
@@ -174,6 +176,54 @@ def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
         final_loss=("final_loss", "median"),
     )
     return table.join(cost, on=KEY)
+
+
+def _measures(e: np.ndarray) -> dict[str, float]:
+    rel = np.sqrt(e)
+    return {
+        "E_total": metrics.total_error(e),
+        "rel_l2_median": float(np.median(rel)),
+        "rel_l2_p95": float(np.percentile(rel, 95)),
+    }
+
+
+def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[MetricRow]:
+    """The comparison in the metrics.csv contract (rombench.io.tables), ``cv_split`` the
+    split: per fold model its ``heldout`` rows (E_total, rel_l2_median, rel_l2_p95 over
+    the fold's test rows); per configuration (``fold = -1``) the ``cv`` rows (the same
+    measures over all the split's test rows, each by the model that held it out) and the
+    ``heldout`` rows E_total_fold_mean / _min / _max over its folds, with the mean offline
+    and median online time. The projection floor is left out: it is a bound that needs
+    the answer, with no online time (it is in tables/comparison*)."""
+    cost = costs.set_index(KEY + ["fold"]).sort_index()
+    rows = []
+    for key, g in errors[errors.method != "projection"].groupby(KEY, sort=False):
+        split, method, variant, l = key
+        arch = variant.split(" ")[0].split("x") if method in ("ml", "podml") else (0, 0)
+        model = {"scene": scene, "method": method, "variant": variant, "basis_size": int(l)}
+        model |= {"width": int(arch[0]), "depth": int(arch[1]), "online_kind": "per_snapshot"}
+        model |= {"threads": 1, "device": "cpu", "cv_split": split}
+        per_fold = {}
+        for fold, h in g.groupby("fold"):
+            c = cost.loc[(*key, fold)]
+            c = c.iloc[0] if isinstance(c, pd.DataFrame) else c
+            timing = {"offline_s": float(c.offline_cpu_s), "online_s": float(c.online_cpu_s)}
+            measures = _measures(h.e.to_numpy())
+            per_fold[fold] = (measures["E_total"], timing)
+            rows += tables.metric_rows(
+                model | {"fold": int(fold)} | timing, measures, "heldout", len(h)
+            )
+        E = np.array([v[0] for v in per_fold.values()])
+        timing = {
+            "offline_s": float(np.mean([v[1]["offline_s"] for v in per_fold.values()])),
+            "online_s": float(np.median([v[1]["online_s"] for v in per_fold.values()])),
+        }
+        everything = model | {"fold": -1} | timing
+        rows += tables.metric_rows(everything, _measures(g.e.to_numpy()), "cv", len(g))
+        spread = {"E_total_fold_mean": E.mean(), "E_total_fold_min": E.min()}
+        spread |= {"E_total_fold_max": E.max()}
+        rows += tables.metric_rows(everything, spread, "heldout", len(g))
+    return rows
 
 
 def best(table: pd.DataFrame) -> pd.DataFrame:
@@ -316,10 +366,11 @@ def summary_part(scene_cfg: dict, chosen: pd.DataFrame, table_md: str) -> str:
     )
 
 
-def report(scene_cfg: dict, inputs: dict, outputs: dict) -> None:
+def report(scene: str, scene_cfg: dict, inputs: dict, outputs: dict) -> None:
     c = scene_cfg["comparison"]
     errors, costs = gather(inputs, c["splits"], c["basis_sizes"], scene_cfg["ml"]["epochs"])
     table = summarise(errors, costs)
+    write_metrics(outputs["metrics"], metric_rows(scene, errors, costs))
     chosen = best(table)
     write_table(table.round(6), outputs["full"])
     write_table(by_group(errors, chosen, "load").round(6), outputs["by_load"])

@@ -47,7 +47,7 @@ def comparison_report(inputs: dict, outputs: dict, params: dict) -> None:
     """The fair comparison's tables and Pareto figures (rombench.report.comparison)."""
     from rombench.report.comparison import report
 
-    report(params["scene"], inputs, outputs)
+    report(params["name"], params["scene"], inputs, outputs)
 
 
 def mesh_convergence(inputs: dict, outputs: dict, params: dict) -> None:

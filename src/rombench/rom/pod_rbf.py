@@ -16,7 +16,14 @@ coefficient is
 this module chooses ``s`` and ``eps`` per basis size by the leave-one-out error of the
 training rows, in Rippa's closed form (Rippa, Adv. Comput. Math. 11, 1999): with
 ``M`` the matrix above and ``C = M^-1 [Z; 0]``, the residual of row ``i`` left out is
-``C_i / (M^-1)_ii`` (tested against refitting without the row). Inputs that do not vary
+``C_i / (M^-1)_ii`` (tested against refitting without the row). With ``groups`` (the
+training rows' parameter set, say) the choice is by leave-one-group-out instead, the
+block form of the same identity: the residuals of group ``g`` left out are
+``[(M^-1)_gg]^-1 C_g`` (tested against refitting without the group). It chooses for
+predicting an unseen group rather than a row whose neighbours in its own group were
+seen; where leaving a group out would leave a tail the remaining rows cannot determine
+(too few groups to span the inputs), the fit falls back to leave-one-out and says so
+(``PodRbf.selection``). Inputs that do not vary
 independently over the training rows are reduced to their affine span first
 (:func:`affine_span`). A candidate whose ``M``
 has a condition number past ``max_condition`` is skipped; if none is left, the fit fails
@@ -72,12 +79,30 @@ def saddle_matrix(x: np.ndarray, kernel: str, epsilon: float, smoothing: float) 
     return np.block([[K, P], [P.T, np.zeros((P.shape[1], P.shape[1]))]])
 
 
-def loo_residuals(M: np.ndarray, Z: np.ndarray) -> np.ndarray:
-    """Rippa's leave-one-out residuals (n, L) of the system ``M`` for values ``Z``."""
+def loo_residuals(M: np.ndarray, Z: np.ndarray, groups: np.ndarray | None = None) -> np.ndarray:
+    """Rippa's leave-one-out residuals (n, L) of the system ``M`` for values ``Z``; with
+    ``groups`` (n,), the leave-one-group-out residuals (the block form)."""
     n = Z.shape[0]
     Minv = np.linalg.inv(M)
     C = Minv[:n, :n] @ Z  # the tail block of the right-hand side is 0
-    return C / np.diag(Minv)[:n, None]
+    if groups is None:
+        return C / np.diag(Minv)[:n, None]
+    out = np.empty_like(C)
+    for g in np.unique(groups):
+        idx = np.flatnonzero(groups == g)
+        out[idx] = np.linalg.solve(Minv[np.ix_(idx, idx)], C[idx])
+    return out
+
+
+def groups_leave_a_tail(xs: np.ndarray, groups: np.ndarray) -> bool:
+    """Whether the degree-1 tail stays determined with any one group left out: the rows
+    of the other groups span the affine hull of all rows."""
+    rank = np.linalg.matrix_rank
+    full = rank(np.hstack([np.ones((xs.shape[0], 1)), xs]))
+    return np.unique(groups).size > 1 and all(
+        rank(np.hstack([np.ones((int(np.sum(groups != g)), 1)), xs[groups != g]])) == full
+        for g in np.unique(groups)
+    )
 
 
 @dataclass(frozen=True)
@@ -110,8 +135,9 @@ class PodRbf:
     box: UnitBox
     span: np.ndarray | None  # affine_span of the scaled training inputs
     chosen: dict[int, Candidate]  # basis size -> candidate
-    loo_error: dict[int, float]  # basis size -> sum of squared LOO residuals
+    loo_error: dict[int, float]  # basis size -> sum of squared LOO (or LOGO) residuals
     interpolants: dict[Candidate, RBFInterpolator] = field(repr=False)
+    selection: str = "leave_one_out"  # or leave_one_group_out
 
     @staticmethod
     def _in_span(xs: np.ndarray, span: np.ndarray | None) -> np.ndarray:
@@ -131,12 +157,23 @@ class PodRbf:
         epsilon: list[float],
         max_condition: float = 1e12,
         where: str = "",
+        groups: np.ndarray | None = None,
     ) -> PodRbf:
         """Choose, per basis size in ``sizes``, the (smoothing, epsilon) of ``kernel``
-        with the smallest leave-one-out error of the first ``l`` coefficients."""
+        with the smallest leave-one-out error of the first ``l`` coefficients (with
+        ``groups``: leave-one-group-out, where the groups allow it)."""
         box = UnitBox.fit(x)
         span = affine_span(box(x))
         xs = cls._in_span(box(x), span)
+        if groups is not None and not groups_leave_a_tail(xs, np.asarray(groups)):
+            log.info(
+                "%sPOD-RBF: %d group(s) do not determine the tail with one left out; "
+                "choosing by leave-one-out",
+                where,
+                np.unique(groups).size,
+            )
+            groups = None
+        selection = "leave_one_out" if groups is None else "leave_one_group_out"
         shapes = [1.0] if kernel == "thin_plate_spline" else list(epsilon)
         best: dict[int, tuple[float, Candidate]] = {}
         skipped = []
@@ -148,7 +185,7 @@ class PodRbf:
                 if not cond <= max_condition:
                     skipped.append(f"{cand.name} (condition {cond:.1e})")
                     continue
-                cum = np.cumsum(np.sum(loo_residuals(M, zeta) ** 2, axis=0))
+                cum = np.cumsum(np.sum(loo_residuals(M, zeta, groups) ** 2, axis=0))
                 for l in sizes:
                     if l not in best or cum[l - 1] < best[l][0]:
                         best[l] = (float(cum[l - 1]), cand)
@@ -172,7 +209,8 @@ class PodRbf:
             )
             for c in set(chosen.values())
         }
-        return cls(box, span, chosen, {l: e for l, (e, _) in best.items()}, interpolants)
+        loo = {l: e for l, (e, _) in best.items()}
+        return cls(box, span, chosen, loo, interpolants, selection)
 
     def predict(self, x: np.ndarray, size: int) -> np.ndarray:
         """Coefficients (m, size) of the first ``size`` modes at inputs ``x``."""

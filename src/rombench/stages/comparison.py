@@ -45,16 +45,26 @@ def check_sizes(scene_cfg: dict, folds: list[splits.Fold]) -> list[int]:
     return sizes
 
 
-def _fits(scene_cfg: dict, x, zeta, sizes, where: str):
-    """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time."""
+def _fits(scene_cfg: dict, x, zeta, sizes, where: str, sets: np.ndarray | None):
+    """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time;
+    ``sets``: the parameter set of each training row (POD-RBF's choice by set)."""
     c = scene_cfg["comparison"]
     out = {}
     if "pod_rbf" in c["methods"]:
         r = c["rbf"]
+        groups = sets if r["selection"] == "leave_one_set_out" else None
         for kernel in r["kernels"]:
             with Stopwatch(threads=1) as sw:
                 fit = pod_rbf.PodRbf.fit(
-                    x, zeta, sizes, kernel, r["smoothing"], r["epsilon"], r["max_condition"], where
+                    x,
+                    zeta,
+                    sizes,
+                    kernel,
+                    r["smoothing"],
+                    r["epsilon"],
+                    r["max_condition"],
+                    where,
+                    groups,
                 )
             out[("pod_rbf", kernel)] = (fit, sw.cpu_s)
     if "pod_gpr" in c["methods"]:
@@ -66,9 +76,18 @@ def _fits(scene_cfg: dict, x, zeta, sizes, where: str):
     return out
 
 
-def fit_fold(scene_cfg: dict, x: np.ndarray, U: np.ndarray, fold: splits.Fold, sizes, where=""):
+def fit_fold(
+    scene_cfg: dict,
+    x: np.ndarray,
+    U: np.ndarray,
+    fold: splits.Fold,
+    sizes,
+    where="",
+    sets: np.ndarray | None = None,
+):
     """The POD basis of the fold's training rows (uncentred, as [GROM]) and every
-    baseline fitted to their coefficients; reads ``U[fold.train]`` only."""
+    baseline fitted to their coefficients; reads ``U[fold.train]`` (and ``sets``, each
+    snapshot's parameter set, at the training rows) only."""
     with Stopwatch(threads=1) as sw:
         basis = pod(U[fold.train], "nomean", scene_cfg["pod"]["method"], max_modes=sizes[-1])
     if basis.size < sizes[-1]:
@@ -77,7 +96,8 @@ def fit_fold(scene_cfg: dict, x: np.ndarray, U: np.ndarray, fold: splits.Fold, s
             f"have {basis.size} above rounding"
         )
     zeta = basis.project(U[fold.train])
-    return basis, sw.cpu_s, _fits(scene_cfg, x[fold.train], zeta, sizes, where)
+    groups = None if sets is None else sets[fold.train]
+    return basis, sw.cpu_s, _fits(scene_cfg, x[fold.train], zeta, sizes, where, groups)
 
 
 def baselines_stage(
@@ -94,7 +114,7 @@ def baselines_stage(
     errors, costs = [], []
     for f in folds:
         where = f"split {split} fold {f.index} ({f.label}): "
-        basis, pod_cpu, fits = fit_fold(scene_cfg, x, U, f, sizes, where)
+        basis, pod_cpu, fits = fit_fold(scene_cfg, x, U, f, sizes, where, snaps.run)
         truth = U[f.test]
 
         def score(method, variant, l, pred, offline, online, choice="", f=f, truth=truth):
@@ -120,7 +140,7 @@ def baselines_stage(
                     return fit.predict(xq, l) @ modes.T
 
                 _, t = time_call(online, x[f.test[:1]], repeats=repeats, threads=1)
-                choice = fit.chosen[l].name if method == "pod_rbf" else ""
+                choice = f"{fit.chosen[l].name}, by {fit.selection}" if method == "pod_rbf" else ""
                 score(method, variant, l, online(x[f.test]), pod_cpu + fit_cpu, t.cpu_s, choice)
         log.info("%sdone (%d training rows, %d test rows)", where, f.train.size, f.test.size)
     errors_frame = pd.concat(errors, ignore_index=True)

@@ -396,6 +396,7 @@ def ml_gather(
             "online_kind": "per_snapshot",
             "threads": attrs["threads"],
             "device": "cpu",
+            "cv_split": attrs.get("split", "kfold"),
         }
         mrows += _split_rows(a["e"], a["heldout"], base)
         err_ml.append(
@@ -429,6 +430,7 @@ def ml_gather(
                 "online_kind": "per_snapshot",
                 "threads": attrs["threads"],
                 "device": "cpu",
+                "cv_split": attrs.get("split", "kfold"),
             }
             mrows += _split_rows(a["e"][k], a["heldout"], base)
             err_podml.append(
