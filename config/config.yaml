@@ -74,6 +74,8 @@ scenes:
 
     comparison:                           # ours: the fair comparison (docs/study.md, comparison)
       train_max: 50.0                     # pressure_extrapolation: train on p <= 50 kPa, test above
+      recipes: [paper, converged]         # the networks by the paper's recipe and by ml.converged
+      ml_architectures: [[128, 2]]        # ML on every split (a cluster: every ml.architectures one)
     ml:                                   # paper sec. 2.3-2.4
       architectures: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
       podml_architecture: [128, 2]        # paper: POD-ML with LS = 128, ND = 2
@@ -84,6 +86,11 @@ scenes:
       seed: 0                             # ours
       dtype: float32                      # ours: TensorFlow's default precision
       timing_repeats: 5                   # ours: median of 5 timed predictions after a warm-up
+      converged:                          # ours: the comparison's networks trained to convergence
+        epochs: 8000                      # at most; Adam, learning rate 1e-3 decaying to ...
+        final_learning_rate: 1.0e-5
+        validation_fraction: 0.1          # of each fold's training rows, for early stopping
+        patience: 400                     # epochs without a new least validation loss
 
     table2:                               # paper Table 2: its rows (and every network above)
       grom_basis_sizes: null              # paper: G-ROM with l = 1, 11, 100 (null: those)

@@ -155,9 +155,12 @@ def test_no_fitted_baseline_sees_a_held_out_row(toy, split):
     for f in folds:
         poisoned = U.copy()
         poisoned[f.test] = np.nan
-        basis, _, fits = cmp.fit_fold(cfg, x, poisoned, f, sizes)
+        basis, _, fits = cmp.fit_fold(cfg, x, poisoned, f, sizes, sets=snaps.run)
         assert np.all(np.isfinite(basis.modes))
         assert {m for m, _ in fits} == {"pod_rbf", "pod_gpr"}
+        # the hyperparameters by the split's own test: a row on kfold, a set elsewhere
+        by = {"kfold": "leave_one_out"}.get(split, "leave_one_group_out")
+        assert {fits["pod_rbf", k][0].selection for k in pod_rbf.KERNELS} == {by}
         for fit, _ in fits.values():
             for l in sizes:
                 assert np.all(np.isfinite(fit.predict(x[f.test], l)))

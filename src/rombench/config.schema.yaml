@@ -167,6 +167,9 @@ $defs:
     type: number
     exclusiveMinimum: 0
 
+  rbf_selection:
+    enum: [leave_one_out, leave_one_set_out]
+
   gas_state:
     type: object
     additionalProperties: false
@@ -800,12 +803,21 @@ $defs:
             default: 1.0e+14
           selection:
             description: >-
-              How smoothing and shape are chosen inside a fold's training rows:
-              leave_one_set_out (each training parameter set left out with all its loads,
-              Rippa's block form; leave_one_out where too few sets are left to fix the
-              degree-1 tail) or leave_one_out (each row).
-            enum: [leave_one_set_out, leave_one_out]
-            default: leave_one_set_out
+              Per split, how smoothing and shape are chosen inside a fold's training rows:
+              leave_one_out (each row, Rippa's closed form) or leave_one_set_out (each
+              training parameter set with all its loads, Rippa's block form; leave_one_out
+              where too few sets are left to fix the degree-1 tail). The defaults match
+              the split's task: a row between seen ones on kfold, an unseen set or beyond
+              the seen loads on the others (both measured: docs/results.md).
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              kfold: {$ref: "#/$defs/rbf_selection", default: leave_one_out}
+              leave_one_set_out: {$ref: "#/$defs/rbf_selection", default: leave_one_set_out}
+              pressure_extrapolation:
+                $ref: "#/$defs/rbf_selection"
+                default: leave_one_set_out
       gpr:
         type: object
         additionalProperties: false

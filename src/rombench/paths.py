@@ -34,18 +34,27 @@ def metrics(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/metrics.csv"
 
 
-#: The methods that write metrics.csv rows.
-METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom")
+def comparison_metrics(results: str, scene_name: str) -> str:
+    """A static scene's fair-comparison metrics (the metrics.csv contract, ``cv_split``
+    set), written by its comparison drawing job."""
+    return f"{results}/{scene_name}/comparison/metrics.csv"
+
+
+#: The methods that write metrics.csv rows (the last two in a static scene's comparison).
+METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom", "pod_rbf", "pod_gpr")
 
 
 def metrics_files(results: str, config: dict) -> list[str]:
-    """The metrics.csv of every scene of ``config`` that runs a method, in the config's
-    order: the headline's inputs."""
-    return [
-        metrics(results, name)
-        for name, scene_cfg in config["scenes"].items()
-        if set(scene_cfg["methods"]) & set(METHODS_WITH_METRICS)
-    ]
+    """The metrics.csv of every scene of ``config`` that runs a method, and the
+    comparison's of every static scene with a POD, in the config's order: the headline's
+    inputs."""
+    out = []
+    for name, scene_cfg in config["scenes"].items():
+        if set(scene_cfg["methods"]) & set(METHODS_WITH_METRICS):
+            out.append(metrics(results, name))
+        if "comparison" in scene_cfg and "pod" in scene_cfg["methods"]:
+            out.append(comparison_metrics(results, name))
+    return out
 
 
 def summary_part(results: str, scene_name: str) -> str:

@@ -15,6 +15,10 @@ made by the study), for each fold asked for: ML 128 x 2 and POD-ML 128 x 2 (basi
 - ``lbfgs``: as ``converged`` but full-batch L-BFGS in float64 (``--max-epochs`` / 10
   iterations at most, patience ``--patience`` / 10 iterations), POD-ML one network per
   basis size;
+- ``per_coefficient``: POD-ML only, as ``converged`` but one network per POD coefficient
+  (20 single-output networks trained as one batched model, each stopping on its own);
+  basis size l uses the first l of them, so no coefficient shares a hidden layer with
+  another (ML is not trained again);
 
 and the projection floor of the fold's basis (``Psi Psi^T u`` on the held-out rows, the
 best any model in that basis can do). Columns: held-out E (eq. 19 over the fold's test
@@ -83,6 +87,7 @@ def recipes(
             "ml": mlmod.TrainSettings(**lbfgs),
             "podml": mlmod.TrainSettings(**lbfgs, output_scaling="per_output"),
         },
+        "per_coefficient": {"podml": mlmod.TrainSettings(**converged, output_scaling="per_output")},
     }
 
 
@@ -120,6 +125,18 @@ def one_fold(
         rows.append(row(split, fold, "projection", "-", l, floor, None, 0.0))
     for recipe, s in settings.items():
         if recipe not in chosen:
+            continue
+        if recipe == "per_coefficient":  # a single-output network per coefficient
+            start = time.process_time()
+            net = mlmod.train(
+                x[f.train], [zeta[:, [k]] for k in range(max(SIZES))], ARCH, s["podml"]
+            )
+            cpu = time.process_time() - start
+            coefficients = np.hstack([net.predict(x[f.test], k) for k in range(max(SIZES))])
+            for l in SIZES:
+                E = held_out_error(coefficients[:, :l] @ basis.modes[:, :l].T, U[f.test])
+                rows.append(row(split, fold, "podml", recipe, l, E, net, cpu, member=l - 1))
+            print(pd.DataFrame(rows).to_string(), flush=True)
             continue
         start = time.process_time()
         net = mlmod.train(x[f.train], [U[f.train]], ARCH, s["ml"])

@@ -215,7 +215,7 @@ for _scene in STATIC:
                "snapshots": paths.snapshots(RESULTS, _scene),
                **{k: v for s in _splits for k, v in split_network_files(_scene, s).items()}},
         output={"table": f"{_base}/tables/comparison.csv",
-                "metrics": f"{_base}/comparison/metrics.csv",
+                "metrics": paths.comparison_metrics(RESULTS, _scene),
                 "full": f"{_base}/tables/comparison_full.csv",
                 "by_load": f"{_base}/tables/comparison_by_load.csv",
                 **({"by_set": f"{_base}/tables/comparison_by_set.csv"}

@@ -6,7 +6,10 @@ Each row is the lowest error a method reached on a scene, with what it cost and,
 whether the model saw the answer: *reconstructs* (the G-ROM forms its load from the FOM's
 own solution and tangent; a NIROM case trained on the run it rolls out) or *predicts* (an
 ML or POD-ML fold model on the snapshots it did not see; NIROM case 2c on an unseen
-explosive pressure).
+explosive pressure). A static scene's fair comparison adds a row per method and split
+(its ``cv`` rows: every test row predicted by the fold model that held it out), so the
+table says which surrogate wins where: on shuffled folds, an unseen parameter set, loads
+beyond the trained ones.
 """
 
 from __future__ import annotations
@@ -28,36 +31,67 @@ MEASURE = {
     "grom": "rel_l2_median",
     "ml": "rel_l2_median",
     "podml": "rel_l2_median",
+    "pod_rbf": "rel_l2_median",
+    "pod_gpr": "rel_l2_median",
     "nirom": "E_total_pressure",
 }
-LABEL = {"grom": "G-ROM", "ml": "ML", "podml": "POD-ML", "nirom": "NIROM"}
+LABEL = {
+    "grom": "G-ROM",
+    "ml": "ML",
+    "podml": "POD-ML",
+    "pod_rbf": "POD-RBF",
+    "pod_gpr": "POD-GPR",
+    "nirom": "NIROM",
+}
+#: What a comparison split asks of a model.
+SPLIT_TASK = {
+    "kfold": "predicts (kfold: shuffled folds, interpolation)",
+    "leave_one_set_out": "predicts (leave_one_set_out: an unseen parameter set)",
+    "pressure_extrapolation": "predicts (pressure_extrapolation: loads above the trained)",
+}
 
 
-def _task(method: str, split: str) -> str:
+def _task(method: str, split: str, cv_split: str = "") -> str:
     if method == "grom":
         return "reconstructs (load from the FOM solution)"
+    if split == "cv":
+        return SPLIT_TASK.get(cv_split, f"predicts ({cv_split})")
     if split == "heldout":
         return "predicts (unseen snapshots)" if method != "nirom" else "predicts (unseen run)"
     return "reconstructs (trained on the run)"
 
 
 def _configuration(r) -> str:
+    l = f"l={int(r.basis_size)}"
+    if r.method == "nirom":
+        return f"case {r.variant}, {l}"
+    if r.method == "grom":
+        return f"{l}, {r.variant} load"
+    if r.method in ("ml", "podml") and r.variant:  # the comparison's: "{arch} {recipe}"
+        arch, recipe = r.variant.split(" ")
+        network = f"{arch}, {recipe} recipe"
+        return network if r.method == "ml" else f"{l}, {network}"
     if r.method == "ml":
         return f"{int(r.width)}x{int(r.depth)}"
-    case = f"case {r.variant}, " if r.method == "nirom" else ""
-    load = f", {r.variant} load" if r.method == "grom" else ""
-    return f"{case}l={int(r.basis_size)}{load}"
+    return f"{l}, {r.variant}" if r.variant else l
 
 
 def _models(m: pd.DataFrame) -> pd.DataFrame:
     """One row per model (fold models averaged) of the headline measure: G-ROM with the
-    consistent load, ML and POD-ML on their held-out folds, NIROM cases as they ran."""
+    consistent load, ML and POD-ML on their held-out folds, NIROM cases as they ran, and
+    the comparison's models over their split (its ``cv`` rows)."""
     unknown = sorted(set(m.method) - set(MEASURE))
     if unknown:
         raise ValueError(f"headline: no error measure for the method(s) {unknown} (MEASURE)")
+    m = m.assign(variant=m.variant.fillna(""), cv_split=m.cv_split.fillna(""))
     m = m[m.error_kind == m.method.map(MEASURE)]
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
-    m = m[~(m.method.isin(["ml", "podml"]) & (m.split != "heldout"))]
+    # the comparison's rows (a variant naming kernel, sharing or recipe): its cv rows only
+    comparison = m.method.isin(["pod_rbf", "pod_gpr"]) | (
+        m.method.isin(["ml", "podml"]) & (m.variant != "")
+    )
+    m = m[~comparison | (m.split == "cv")]
+    m = m[~(m.method.isin(["ml", "podml"]) & ~m.split.isin(["heldout", "cv"]))]
     keys = [
         "scene",
         "method",
@@ -66,41 +100,43 @@ def _models(m: pd.DataFrame) -> pd.DataFrame:
         "width",
         "depth",
         "split",
+        "cv_split",
         "error_kind",
         "online_kind",
     ]
-    return (
-        m.assign(variant=m.variant.fillna(""))
-        .groupby(keys, as_index=False, sort=False)
-        .agg(
-            error=("error", "mean"),
-            online_s=("online_s", "mean"),
-            offline_s=("offline_s", "mean"),
-            threads=("threads", "max"),
-        )
+    return m.groupby(keys, as_index=False, sort=False).agg(
+        error=("error", "mean"),
+        online_s=("online_s", "mean"),
+        offline_s=("offline_s", "mean"),
+        threads=("threads", "max"),
     )
 
 
 def headline_table(metrics: list[pd.DataFrame]) -> pd.DataFrame:
     """The lowest-error model of every method on every scene (of every NIROM case)."""
     models = _models(pd.concat(metrics, ignore_index=True))
-    models["case"] = models.variant.where(models.method == "nirom", "")  # a row per case
+    # a row per NIROM case and per comparison split
+    models["case"] = models.variant.where(models.method == "nirom", "")
+    models["case"] = models.case.where(models.split != "cv", models.cv_split)
     rows = []
-    for _, g in models.groupby(["scene", "method", "case"], sort=False):
-        r = g.loc[g.error.idxmin()]
-        rows.append(
+    for _, block in models.groupby(["scene", "split", "case"], sort=False):
+        best = [g.loc[g.error.idxmin()] for _, g in block.groupby("method", sort=False)]
+        if block.split.iloc[0] == "cv":  # a comparison split: its winner first
+            best.sort(key=lambda r: r.error)
+        rows += [
             {
                 "scene": r.scene,
                 "method": LABEL[r.method],
                 "configuration": _configuration(r),
-                "task": _task(r.method, r.split),
+                "task": _task(r.method, r.split, r.cv_split),
                 "error_measure": r.error_kind,
                 "error": float(r.error),
                 "online_cpu_s": float(r.online_s),
                 "online_per": r.online_kind,
                 "offline_cpu_s": float(r.offline_s),
             }
-        )
+            for r in best
+        ]
     return pd.DataFrame(rows)
 
 
@@ -108,10 +144,12 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
     """Error against online CPU time of every model: open markers reconstruct, filled ones
     predict; the static scene left, the fluid scenes right."""
     models = _models(pd.concat(metrics, ignore_index=True))
-    static = models[models.method != "nirom"]
+    cv = models.split == "cv"
+    static = models[(models.method != "nirom") & ~cv]
     fluid = models[models.method == "nirom"]
     panels = [
         (static, "static scenes: median relative L2 error per snapshot"),
+        (models[cv], "the fair comparison: each method's best per split"),
         (fluid, "fluid scenes: E_total of the pressure over the run"),
     ]
     panels = [(d, t) for d, t in panels if len(d)]
@@ -119,6 +157,10 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
         1, len(panels), figsize=(6.2 * len(panels), 4.4), layout="constrained", squeeze=False
     )
     for ax, (data, title) in zip(axes[0], panels, strict=True):
+        if (data.split == "cv").all():
+            _comparison_panel(ax, data)
+            ax.set_title(title, fontsize=10)
+            continue
         for (scene, method, variant), g in data.groupby(["scene", "method", "variant"]):
             g = g.sort_values("online_s")
             predicts = bool((g.split == "heldout").all()) and method != "grom"
@@ -146,6 +188,24 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
         fontsize=10,
     )
     save_figure(fig, path)
+
+
+def _comparison_panel(ax, data: pd.DataFrame) -> None:
+    """Each method's lowest-error configuration per comparison split: colour the
+    method, marker the split (every point predicts)."""
+    markers = dict(zip(SPLIT_TASK, "o^s"))
+    colors = {m: plt.get_cmap("tab10")(i) for i, m in enumerate(LABEL)}
+    for (scene, split, method), g in data.groupby(["scene", "cv_split", "method"], sort=False):
+        r = g.loc[g.error.idxmin()]
+        ax.loglog(r.online_s, r.error, markers.get(split, "D"), c=colors[method], ms=7)
+    for method in data.method.unique():
+        ax.plot([], [], "o", c=colors[method], label=LABEL[method])
+    for split in data.cv_split.unique():
+        ax.plot([], [], markers.get(split, "D"), c="grey", mfc="none", label=split)
+    ax.set_xlabel("online CPU time per snapshot (s, one thread)")
+    ax.set_ylabel("median relative L2 error, held-out rows")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
 
 
 def write_headline(

@@ -45,14 +45,15 @@ def check_sizes(scene_cfg: dict, folds: list[splits.Fold]) -> list[int]:
     return sizes
 
 
-def _fits(scene_cfg: dict, x, zeta, sizes, where: str, sets: np.ndarray | None):
+def _fits(scene_cfg: dict, x, zeta, sizes, where: str, sets: np.ndarray | None, split: str):
     """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time;
-    ``sets``: the parameter set of each training row (POD-RBF's choice by set)."""
+    ``sets``: the parameter set of each training row (POD-RBF's choice by set, where
+    ``comparison.rbf.selection`` says so for ``split``)."""
     c = scene_cfg["comparison"]
     out = {}
     if "pod_rbf" in c["methods"]:
         r = c["rbf"]
-        groups = sets if r["selection"] == "leave_one_set_out" else None
+        groups = sets if r["selection"][split] == "leave_one_set_out" else None
         for kernel in r["kernels"]:
             with Stopwatch(threads=1) as sw:
                 fit = pod_rbf.PodRbf.fit(
@@ -97,7 +98,8 @@ def fit_fold(
         )
     zeta = basis.project(U[fold.train])
     groups = None if sets is None else sets[fold.train]
-    return basis, sw.cpu_s, _fits(scene_cfg, x[fold.train], zeta, sizes, where, groups)
+    fits = _fits(scene_cfg, x[fold.train], zeta, sizes, where, groups, fold.split)
+    return basis, sw.cpu_s, fits
 
 
 def baselines_stage(

@@ -94,11 +94,12 @@ set-resources:
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
-  ml_split_fold:              # threads 1; measured 45 s
-    runtime: 60
+  ml_split_fold:              # threads 1; measured 73 s, 817 MB (paper recipe), 643 s
+    runtime: 240              # (converged, 128x2; its 5.5 GB was a leak, fixed: README);
+                              # converged 2048x2: about 1.9 h estimated
     mem_mb: 4000
     cpus_per_task: 1
-  podml_split_fold:           # threads 1; measured 104 s
+  podml_split_fold:           # threads 1; measured 135 s (paper recipe), 129 s, 1849 MB (converged)
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
