@@ -95,7 +95,7 @@ set-resources:
     mem_mb: 4000
     cpus_per_task: 1
   ml_split_fold:              # threads 1; measured 73 s, 817 MB (paper recipe), 643 s
-    runtime: 240              # (converged, 128x2; its 5.5 GB was a leak, fixed: README);
+    runtime: 240              # (converged, 128x2; its 5.5 GB was a leak, fixed: docs/results.md);
                               # converged 2048x2: about 1.9 h estimated
     mem_mb: 4000
     cpus_per_task: 1
