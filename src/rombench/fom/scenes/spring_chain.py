@@ -52,6 +52,12 @@ class SpringChain:
             (np.concatenate([k, k, -k, -k]), (rows, cols)), shape=(self.n_dofs, self.n_dofs)
         )
 
+    def residual_and_tangent(self, u: np.ndarray, load: float):
+        """``R = K u - f``, ``K`` and ``||f||`` on the free dofs (a NonlinearSystem, so
+        the nonlinear POD-Galerkin and the FOM's Newton solve it too)."""
+        K, f = self.tangent_and_load(u, load)
+        return K @ u[self.free] - f, K, float(np.linalg.norm(f))
+
     def tangent_and_load(self, u: np.ndarray, load: float):
         """``K`` and ``f`` on the free dofs (linear: the tangent is ``K`` at every ``u``)."""
         f = np.zeros(self.n_dofs)
