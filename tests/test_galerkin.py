@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rombench.config import load_and_validate
 from rombench.fom.scenes import spring_chain as sc
 from rombench.fom.scenes import torn_spheroid as ts
