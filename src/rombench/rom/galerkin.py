@@ -60,6 +60,61 @@ class ReducedSystem:
 
 
 @dataclass
+class HyperReducedSystem:
+    """The reduced system with ECSW (rombench.rom.ecsw): residual and tangent summed over
+    the sampled cells (weights ``cell_weights``) and pressure faces (``face_weights``)
+    only,
+
+        r~(q) = sum_e xi_e Psi_e^T f_e(u) - sum_f eta_f Psi_f^T f_p,f(u) - p Psi^T f_dead,
+        k~(q) = sum_e xi_e Psi_e^T K_e(u) Psi_e - sum_f eta_f Psi_f^T K_p,f(u) Psi_f,
+
+    with ``u = Psi q`` evaluated at the sampled elements' dofs only, ``Psi_e`` the basis
+    rows of element ``e``'s dofs (zero at fixed dofs), and the dead load (the end cap,
+    linear in ``p``) projected once. ``full`` gives ``free``, ``n_dofs``, ``cell_dofs``,
+    ``face_dofs``, ``dead_load_per_kpa`` and ``element_parts(u, load, cells, faces) ->
+    (f_e, K_e, f_p, K_p)``. Unit weights on every element give ``Psi^T R`` and
+    ``Psi^T K Psi`` (tested). The convergence reference is ``||Psi^T f_ext||`` of the same
+    sample."""
+
+    full: object
+    basis: np.ndarray  # (n_free, l)
+    cells: np.ndarray  # sampled cells
+    cell_weights: np.ndarray
+    faces: np.ndarray  # sampled pressure faces
+    face_weights: np.ndarray
+
+    def __post_init__(self) -> None:
+        ReducedSystem(self.full, self.basis)  # the same checks of the basis
+        for name in ("cell_weights", "face_weights"):
+            w = getattr(self, name)
+            if w.shape != getattr(self, name.split("_")[0] + "s").shape or np.any(w < 0):
+                raise ValueError(f"{name}: one non-negative weight per sampled element")
+        full = np.zeros((self.full.n_dofs, self.basis.shape[1]))
+        full[self.full.free] = self.basis
+        self.free = np.arange(self.basis.shape[1])
+        self._cell_basis = full[self.full.cell_dofs[self.cells]]  # (n_c, n_edof, l)
+        self._face_basis = full[self.full.face_dofs[self.faces]]
+        self._dofs = np.unique(
+            np.concatenate(
+                [self.full.cell_dofs[self.cells].ravel(), self.full.face_dofs[self.faces].ravel()]
+            )
+        )
+        self._basis_at_dofs = full[self._dofs]
+        self._dead = full.T @ self.full.dead_load_per_kpa
+
+    def residual_and_tangent(self, q: np.ndarray, load: float):
+        u = np.zeros(self.full.n_dofs)
+        u[self._dofs] = self._basis_at_dofs @ q
+        fe, Ke, fp, Kp = self.full.element_parts(u, load, self.cells, self.faces)
+        Pc, Pf = self._cell_basis, self._face_basis
+        r_int = np.einsum("eal,ea,e->l", Pc, fe, self.cell_weights)
+        r_ext = np.einsum("fal,fa,f->l", Pf, fp, self.face_weights) + load * self._dead
+        k = np.einsum("eal,eab,ebm,e->lm", Pc, Ke, Pc, self.cell_weights, optimize=True)
+        k -= np.einsum("fal,fab,fbm,f->lm", Pf, Kp, Pf, self.face_weights, optimize=True)
+        return r_int - r_ext, sp.csr_matrix(k), float(np.linalg.norm(r_ext))
+
+
+@dataclass
 class LoadPath:
     """The ROM's solution along a load path: one entry per load reached."""
 

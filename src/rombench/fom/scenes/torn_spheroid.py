@@ -25,7 +25,7 @@ formed them at its final iterate, so the G-ROM (eq. 8 of [GROM]) needs no stored
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -169,6 +169,21 @@ class TornSpheroid:
     def n_dofs(self) -> int:
         return self.disc.n_dofs
 
+    @property
+    def dead_load_per_kpa(self) -> np.ndarray:
+        """The end cap's nodal forces per kPa (all dofs): the part of ``f_ext`` that is
+        not a face integral over the current configuration."""
+        return self.endcap_per_mpa * KPA_TO_MPA
+
+    @property
+    def cell_dofs(self) -> np.ndarray:
+        return self.disc.edofs
+
+    @property
+    def face_dofs(self) -> np.ndarray:
+        """Dofs of each pressure face's cell (the face forces live on all its nodes)."""
+        return self.disc.edofs[self.disc.pressure_cells]
+
     def _parts(self, u: np.ndarray, p_mpa: float, with_tangent: bool):
         F = solid.deformation_gradient(self.disc, u)
         if with_tangent:
@@ -183,6 +198,27 @@ class TornSpheroid:
         if with_tangent:
             Ke[self.disc.pressure_cells] -= Kp_e  # K = d(f_int - f_ext)/du
         return f_int, f_ext, Ke
+
+    def element_parts(
+        self, u: np.ndarray, pressure_kpa: float, cells: np.ndarray, faces: np.ndarray
+    ):
+        """The element pieces of ``R`` on a subset (the ECSW sample): for ``cells``
+        (indices into the mesh's cells) the internal forces ``f_e`` (n, 60) and tangents
+        ``K_e`` (n, 60, 60) at their dofs ``disc.edofs[cells]``; for ``faces`` (indices
+        into ``disc.pressure_cells``) the follower-pressure forces and their stiffness.
+        ``R = sum_e f_e - sum_f f_p,f - p f_endcap`` over all cells and faces."""
+        d = self.disc
+        sub = replace(
+            d, cells=d.cells[cells], edofs=d.edofs[cells], dNdX=d.dNdX[cells], wdetJ=d.wdetJ[cells]
+        )
+        F = solid.deformation_gradient(sub, u)
+        P, AA = first_elasticity(F, self.fibres[cells], self.material)
+        fe = solid.internal_force_elements(sub, P)
+        Ke = solid.material_stiffness_elements(sub, AA)
+        fp, Kp = solid.follower_pressure_elements(
+            replace(d, pressure_cells=d.pressure_cells[faces]), u, pressure_kpa * KPA_TO_MPA
+        )
+        return fe, Ke, fp, Kp
 
     def residual_and_tangent(self, u: np.ndarray, load: float):
         """R_free, K_free, ||f_ext,free|| at displacement u and pressure ``load`` (kPa)."""
