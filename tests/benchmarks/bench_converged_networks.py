@@ -31,8 +31,10 @@ Writes (merging by split, fold and recipe) results/benchmarks/converged_networks
 from __future__ import annotations
 
 import argparse
+import copy
 import platform
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +45,7 @@ from rombench.config import load_and_validate
 from rombench.rom import metrics
 from rombench.rom import ml as mlmod
 from rombench.rom.pod import pod
-from rombench.stages.grom import read_fom, scene_folds
+from rombench.stages.grom import RECIPES, read_fom, scene_folds, train_settings
 from rombench.util.timing import fixed_threads
 
 OUT = Path("results/benchmarks/converged_networks.csv")
@@ -55,40 +57,22 @@ ARCH = mlmod.Architecture(128, 2)
 def recipes(
     scene: dict, max_epochs: int, patience: int
 ) -> dict[str, dict[str, mlmod.TrainSettings]]:
-    """recipe -> {"ml": settings, "podml": settings}."""
-    mc = scene["ml"]
-    paper = mlmod.TrainSettings(
-        epochs=mc["epochs"], learning_rate=mc["learning_rate"], seed=mc["seed"], dtype=mc["dtype"]
-    )
-    converged = {
-        "epochs": max_epochs,
-        "learning_rate": mc["learning_rate"],
-        "final_learning_rate": 1e-2 * mc["learning_rate"],
-        "seed": mc["seed"],
-        "dtype": mc["dtype"],
-        "validation_fraction": 0.1,
-        "patience": patience,
-    }
+    """recipe -> {"ml": settings, "podml": settings}: the pipeline's paper and converged
+    recipes (rombench.stages.grom.train_settings, the converged one with ``max_epochs``
+    and ``patience``), and the two variants of this benchmark built on the converged one."""
+    scene = copy.deepcopy(scene)
+    scene["ml"]["converged"] |= {"epochs": max_epochs, "patience": patience}
+    out = {r: {m: train_settings(scene, r, m) for m in ("ml", "podml")} for r in RECIPES}
     lbfgs = {
         "epochs": max_epochs // (10 * mlmod.LBFGS_ITERATIONS),
-        "seed": mc["seed"],
         "dtype": "float64",  # its line search needs the digits
-        "validation_fraction": 0.1,
         "patience": patience // (10 * mlmod.LBFGS_ITERATIONS),
         "optimizer": "lbfgs",
+        "final_learning_rate": None,
     }
-    return {
-        "paper": {"ml": paper, "podml": paper},
-        "converged": {
-            "ml": mlmod.TrainSettings(**converged),
-            "podml": mlmod.TrainSettings(**converged, output_scaling="per_output"),
-        },
-        "lbfgs": {
-            "ml": mlmod.TrainSettings(**lbfgs),
-            "podml": mlmod.TrainSettings(**lbfgs, output_scaling="per_output"),
-        },
-        "per_coefficient": {"podml": mlmod.TrainSettings(**converged, output_scaling="per_output")},
-    }
+    out["lbfgs"] = {m: replace(s, **lbfgs) for m, s in out["converged"].items()}
+    out["per_coefficient"] = {"podml": out["converged"]["podml"]}
+    return out
 
 
 def held_out_error(prediction: np.ndarray, truth: np.ndarray) -> float:

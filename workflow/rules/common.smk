@@ -124,7 +124,8 @@ def podml_fold_files(wc=None, scene=None):
 
 def split_network_files(scene, split):
     """The network files the comparison reads on ``split``, per method and recipe:
-    {"ml_<split>_<recipe>": [...], "podml_<split>_<recipe>": [...]} of fold files. The
+    {"folds_ml_<split>_<recipe>": [...], "folds_podml_<split>_<recipe>": [...]} of fold files
+    (report.comparison.FOLD_FILES). The
     paper recipe's kfold networks are the Table 2 jobs (every ml.architectures network),
     read as ml_gather wrote them (ml_errors, ml_metrics, podml_errors); every other
     (split, recipe) has its own jobs, which ``comparison.networks: false`` turns off."""
@@ -147,8 +148,8 @@ def split_network_files(scene, split):
             podml = [f"{base}/podml/fold{k}.h5" for k in range(n)] if "podml" in methods else []
         else:
             continue
-        out |= {k: v for k, v in ((f"ml_{split}_{recipe}", ml),
-                                  (f"podml_{split}_{recipe}", podml)) if v}
+        out |= {k: v for k, v in ((f"folds_ml_{split}_{recipe}", ml),
+                                  (f"folds_podml_{split}_{recipe}", podml)) if v}
     return out
 
 

@@ -42,10 +42,18 @@ def network_variant(width: int, depth: int, recipe: str) -> str:
     return f"{width}x{depth} {recipe}"
 
 
+def network_parts(variant: str) -> tuple[int, int, str]:
+    """``(width, depth, recipe)`` of a :func:`network_variant`."""
+    arch, recipe = variant.split(" ")
+    width, depth = arch.split("x")
+    return int(width), int(depth), recipe
+
+
 def label(method: str, variant: str) -> str:
     if method in ("ml", "podml"):
-        arch, recipe = variant.split(" ")
-        return f"{'ML' if method == 'ml' else 'POD-ML'} {arch} ({recipe} recipe)"
+        width, depth, recipe = network_parts(variant)
+        kind = "ML" if method == "ml" else "POD-ML"
+        return f"{kind} {width}x{depth} ({recipe} recipe)"
     return LABELS.get((method, variant), f"{method} {variant}".strip())
 
 
@@ -60,9 +68,7 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
         e, c = kfold_networks(inputs, basis_sizes, paper_epochs)
         errors += e
         costs.append(c)
-    networks = [
-        k for k in inputs if k.startswith(("ml_", "podml_")) and isinstance(inputs[k], list)
-    ]
+    networks = [k for k in inputs if k.startswith(FOLD_FILES)]
     snaps = io.read_snapshots(inputs["snapshots"]) if networks else None
     for key in networks:
         e, c = network_folds(inputs[key], snaps, basis_sizes)
@@ -77,6 +83,9 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
     return errors, costs
 
 
+#: The prefix of the inputs that list network fold files (``folds_{method}_{split}_{recipe}``).
+FOLD_FILES = "folds_"
+
 #: What the cost table records of a network's training, per fold: the epochs run, the
 #: epoch whose weights were kept (the last without early stopping) and the final training
 #: loss (scaled units; POD-ML: summed over its batched basis sizes).
@@ -90,6 +99,7 @@ def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
     m = read_metrics(inputs["ml_metrics"])
     m = m[(m.split == "heldout") & (m.error_kind == "E_total") & m.method.isin(["ml", "podml"])]
     variant = [network_variant(w, d, "paper") for w, d in zip(m.width, m.depth)]
+    arch = m[m.method == "podml"].iloc[0]
     ml = pd.read_csv(inputs["ml_errors"])
     ml = ml[ml.heldout]
     ml = ml.assign(
@@ -99,8 +109,7 @@ def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
     )
     podml = pd.read_csv(inputs["podml_errors"])
     podml = podml[podml.heldout & podml.basis_size.isin(basis_sizes)]
-    podml_variant = pd.Series(variant, index=m.index)[m.method == "podml"].iloc[0]
-    podml = podml.assign(method="podml", variant=podml_variant)
+    podml = podml.assign(method="podml", variant=network_variant(arch.width, arch.depth, "paper"))
     errors = [
         f.rename(columns={"pressure_kpa": "load"}).assign(split="kfold", held_out="")
         for f in (ml, podml)
@@ -148,21 +157,30 @@ def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
     return pd.concat(errors, ignore_index=True), pd.DataFrame(costs)
 
 
+def _measures(e: np.ndarray) -> dict[str, float]:
+    rel = np.sqrt(e)
+    return {
+        "E_total": metrics.total_error(e),
+        "rel_l2_median": float(np.median(rel)),
+        "rel_l2_p95": float(np.percentile(rel, 95)),
+    }
+
+
 def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
     """One row per (split, method, variant, basis size): the measures of the module."""
     rows = []
     for key, g in errors.groupby(KEY, sort=False):
-        rel = np.sqrt(g.e.to_numpy())
+        m = _measures(g.e.to_numpy())
         per_fold = g.groupby("fold").e.apply(lambda e: metrics.total_error(e.to_numpy()))
         rows.append(
             dict(zip(KEY, key))
             | {
-                "E_cv": metrics.total_error(g.e.to_numpy()),
+                "E_cv": m["E_total"],
                 "E_fold_mean": per_fold.mean(),
                 "E_fold_min": per_fold.min(),
                 "E_fold_max": per_fold.max(),
-                "rel_median": float(np.median(rel)),
-                "rel_p95": float(np.percentile(rel, 95)),
+                "rel_median": m["rel_l2_median"],
+                "rel_p95": m["rel_l2_p95"],
                 "n_test": len(g),
                 "folds": per_fold.size,
             }
@@ -178,15 +196,6 @@ def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
     return table.join(cost, on=KEY)
 
 
-def _measures(e: np.ndarray) -> dict[str, float]:
-    rel = np.sqrt(e)
-    return {
-        "E_total": metrics.total_error(e),
-        "rel_l2_median": float(np.median(rel)),
-        "rel_l2_p95": float(np.percentile(rel, 95)),
-    }
-
-
 def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[MetricRow]:
     """The comparison in the metrics.csv contract (rombench.io.tables), ``cv_split`` the
     split: per fold model its ``heldout`` rows (E_total, rel_l2_median, rel_l2_p95 over
@@ -199,9 +208,9 @@ def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[M
     rows = []
     for key, g in errors[errors.method != "projection"].groupby(KEY, sort=False):
         split, method, variant, l = key
-        arch = variant.split(" ")[0].split("x") if method in ("ml", "podml") else (0, 0)
+        width, depth, _ = network_parts(variant) if method in ("ml", "podml") else (0, 0, "")
         model = {"scene": scene, "method": method, "variant": variant, "basis_size": int(l)}
-        model |= {"width": int(arch[0]), "depth": int(arch[1]), "online_kind": "per_snapshot"}
+        model |= {"width": width, "depth": depth, "online_kind": "per_snapshot"}
         model |= {"threads": 1, "device": "cpu", "cv_split": split}
         per_fold = {}
         for fold, h in g.groupby("fold"):
@@ -229,8 +238,8 @@ def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[M
 def best(table: pd.DataFrame) -> pd.DataFrame:
     """Per (split, method, variant) the basis size of smallest ``E_cv``; per (split, ML,
     recipe) the architecture of smallest ``E_cv``."""
-    recipe = table.variant.str.split(" ").str[-1]
-    t = table.assign(group=np.where(table.method == "ml", recipe, table.variant))
+    recipe = [network_parts(v)[2] if m == "ml" else v for m, v in zip(table.method, table.variant)]
+    t = table.assign(group=recipe)
     idx = t.groupby(["split", "method", "group"], sort=False).E_cv.idxmin()
     return table.loc[idx.to_numpy()].sort_values(["split", "E_cv"]).reset_index(drop=True)
 

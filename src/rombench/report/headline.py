@@ -21,6 +21,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.io.tables import read_metrics
+from rombench.report.comparison import network_parts
 from rombench.report.plots import plt, save_figure
 from rombench.report.tables import markdown
 
@@ -68,8 +69,8 @@ def _configuration(r) -> str:
     if r.method == "grom":
         return f"{l}, {r.variant} load"
     if r.method in ("ml", "podml") and r.variant:  # the comparison's: "{arch} {recipe}"
-        arch, recipe = r.variant.split(" ")
-        network = f"{arch}, {recipe} recipe"
+        width, depth, recipe = network_parts(r.variant)
+        network = f"{width}x{depth}, {recipe} recipe"
         return network if r.method == "ml" else f"{l}, {network}"
     if r.method == "ml":
         return f"{int(r.width)}x{int(r.depth)}"

@@ -28,6 +28,16 @@ import numpy as np
 import scipy.sparse as sp
 
 
+def check_basis(full, basis: np.ndarray) -> None:
+    """A basis of one row per free dof of ``full``, finite; else ValueError naming it."""
+    if basis.ndim != 2 or basis.shape[0] != full.free.size:
+        raise ValueError(
+            f"basis of shape {basis.shape}: needs one row per free dof ({full.free.size})"
+        )
+    if not np.all(np.isfinite(basis)):
+        raise ValueError("basis contains NaN or inf")
+
+
 @dataclass
 class ReducedSystem:
     """``r(q) = Psi^T R(u(q))`` and ``k(q) = Psi^T K(u(q)) Psi`` (module docstring);
@@ -38,13 +48,7 @@ class ReducedSystem:
     basis: np.ndarray  # (n_free, l), orthonormal columns
 
     def __post_init__(self) -> None:
-        if self.basis.ndim != 2 or self.basis.shape[0] != self.full.free.size:
-            raise ValueError(
-                f"basis of shape {self.basis.shape}: needs one row per free dof "
-                f"({self.full.free.size})"
-            )
-        if not np.all(np.isfinite(self.basis)):
-            raise ValueError("basis contains NaN or inf")
+        check_basis(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
 
     def displacement(self, q: np.ndarray) -> np.ndarray:
@@ -84,10 +88,12 @@ class HyperReducedSystem:
     face_weights: np.ndarray
 
     def __post_init__(self) -> None:
-        ReducedSystem(self.full, self.basis)  # the same checks of the basis
-        for name in ("cell_weights", "face_weights"):
-            w = getattr(self, name)
-            if w.shape != getattr(self, name.split("_")[0] + "s").shape or np.any(w < 0):
+        check_basis(self.full, self.basis)
+        for name, sample, w in (
+            ("cell_weights", self.cells, self.cell_weights),
+            ("face_weights", self.faces, self.face_weights),
+        ):
+            if w.shape != sample.shape or np.any(w < 0):
                 raise ValueError(f"{name}: one non-negative weight per sampled element")
         full = np.zeros((self.full.n_dofs, self.basis.shape[1]))
         full[self.full.free] = self.basis

@@ -184,56 +184,68 @@ class TornSpheroid:
         """Dofs of each pressure face's cell (the face forces live on all its nodes)."""
         return self.disc.edofs[self.disc.pressure_cells]
 
-    def _parts(self, u: np.ndarray, p_mpa: float, with_tangent: bool):
-        F = solid.deformation_gradient(self.disc, u)
-        if with_tangent:
-            P, AA = first_elasticity(F, self.fibres, self.material)
-            Ke = solid.material_stiffness_elements(self.disc, AA)
-        else:
-            P, Ke = F @ second_piola_kirchhoff(F, self.fibres, self.material), None
-        f_int = solid.scatter_vector(self.disc, solid.internal_force_elements(self.disc, P))
-        fp_e, Kp_e = solid.follower_pressure_elements(self.disc, u, p_mpa, with_tangent)
-        f_ext = solid.scatter_vector(self.disc, fp_e, self.disc.pressure_cells)
-        f_ext += p_mpa * self.endcap_per_mpa
-        if with_tangent:
-            Ke[self.disc.pressure_cells] -= Kp_e  # K = d(f_int - f_ext)/du
-        return f_int, f_ext, Ke
-
     def element_parts(
-        self, u: np.ndarray, pressure_kpa: float, cells: np.ndarray, faces: np.ndarray
+        self,
+        u: np.ndarray,
+        pressure_kpa: float,
+        cells: np.ndarray | None = None,
+        faces: np.ndarray | None = None,
+        with_tangent: bool = True,
     ):
-        """The element pieces of ``R`` on a subset (the ECSW sample): for ``cells``
-        (indices into the mesh's cells) the internal forces ``f_e`` (n, 60) and tangents
-        ``K_e`` (n, 60, 60) at their dofs ``disc.edofs[cells]``; for ``faces`` (indices
-        into ``disc.pressure_cells``) the follower-pressure forces and their stiffness.
-        ``R = sum_e f_e - sum_f f_p,f - p f_endcap`` over all cells and faces."""
+        """The element pieces of ``R``, on every element or on a subset (the ECSW
+        sample): for ``cells`` (indices into the mesh's cells) the internal forces
+        ``f_e`` (n, 60) and tangents ``K_e`` (n, 60, 60) at their dofs
+        ``disc.edofs[cells]``; for ``faces`` (indices into ``disc.pressure_cells``) the
+        follower-pressure forces and their stiffness (tangents None without
+        ``with_tangent``). ``R = sum_e f_e - sum_f f_p,f - p f_endcap``."""
         d = self.disc
-        sub = replace(
-            d, cells=d.cells[cells], edofs=d.edofs[cells], dNdX=d.dNdX[cells], wdetJ=d.wdetJ[cells]
-        )
+        sub, fibres = d, self.fibres
+        if cells is not None:
+            sub = replace(
+                d,
+                cells=d.cells[cells],
+                edofs=d.edofs[cells],
+                dNdX=d.dNdX[cells],
+                wdetJ=d.wdetJ[cells],
+            )
+            fibres = self.fibres[cells]
         F = solid.deformation_gradient(sub, u)
-        P, AA = first_elasticity(F, self.fibres[cells], self.material)
+        if with_tangent:
+            P, AA = first_elasticity(F, fibres, self.material)
+            Ke = solid.material_stiffness_elements(sub, AA)
+        else:
+            P, Ke = F @ second_piola_kirchhoff(F, fibres, self.material), None
         fe = solid.internal_force_elements(sub, P)
-        Ke = solid.material_stiffness_elements(sub, AA)
+        face_disc = d if faces is None else replace(d, pressure_cells=d.pressure_cells[faces])
         fp, Kp = solid.follower_pressure_elements(
-            replace(d, pressure_cells=d.pressure_cells[faces]), u, pressure_kpa * KPA_TO_MPA
+            face_disc, u, pressure_kpa * KPA_TO_MPA, with_tangent
         )
         return fe, Ke, fp, Kp
 
+    def _parts(self, u: np.ndarray, pressure_kpa: float, with_tangent: bool):
+        """Assembled ``f_int``, ``f_ext`` (all dofs) and the element tangents of ``R``."""
+        fe, Ke, fp, Kp = self.element_parts(u, pressure_kpa, with_tangent=with_tangent)
+        f_int = solid.scatter_vector(self.disc, fe)
+        f_ext = solid.scatter_vector(self.disc, fp, self.disc.pressure_cells)
+        f_ext += (pressure_kpa * KPA_TO_MPA) * self.endcap_per_mpa
+        if with_tangent:
+            Ke[self.disc.pressure_cells] -= Kp  # K = d(f_int - f_ext)/du
+        return f_int, f_ext, Ke
+
     def residual_and_tangent(self, u: np.ndarray, load: float):
         """R_free, K_free, ||f_ext,free|| at displacement u and pressure ``load`` (kPa)."""
-        f_int, f_ext, Ke = self._parts(u, load * KPA_TO_MPA, True)
+        f_int, f_ext, Ke = self._parts(u, load, True)
         R = (f_int - f_ext)[self.free]
         return R, self.pattern.assemble(Ke), float(np.linalg.norm(f_ext[self.free]))
 
     def forces(self, u: np.ndarray, pressure_kpa: float) -> tuple[np.ndarray, np.ndarray]:
         """Full internal and external force vectors (N) at (u, p)."""
-        f_int, f_ext, _ = self._parts(u, pressure_kpa * KPA_TO_MPA, False)
+        f_int, f_ext, _ = self._parts(u, pressure_kpa, False)
         return f_int, f_ext
 
     def tangent_and_load(self, u: np.ndarray, pressure_kpa: float):
         """Rebuild the free-dof tangent K and external load f at (u, p) (the G-ROM's K_i, f_i)."""
-        _, f_ext, Ke = self._parts(u, pressure_kpa * KPA_TO_MPA, True)
+        _, f_ext, Ke = self._parts(u, pressure_kpa, True)
         return self.pattern.assemble(Ke), f_ext[self.free]
 
 
