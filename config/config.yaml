@@ -76,6 +76,11 @@ scenes:
       train_max: 50.0                     # pressure_extrapolation: train on p <= 50 kPa, test above
       recipes: [paper, converged]         # the networks by the paper's recipe and by ml.converged
       ml_architectures: [[128, 2]]        # ML on every split (a cluster: every ml.architectures one)
+      galerkin:                           # ours: nonlinear POD-Galerkin, unreduced and ECSW (issue 17)
+        splits: [leave_one_set_out, pressure_extrapolation]   # a cluster: add kfold (10 jobs
+                                          # of about 35 min each: 8 load paths per fold)
+        basis_sizes: [5, 11, 20, 50, 100]
+        taus: [1.0e-2, 1.0e-3, 1.0e-4]
     ml:                                   # paper sec. 2.3-2.4
       architectures: [[8, 2], [32, 2], [128, 2], [512, 2], [2048, 2], [128, 3], [128, 4], [128, 5]]
       podml_architecture: [128, 2]        # paper: POD-ML with LS = 128, ND = 2

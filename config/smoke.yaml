@@ -43,6 +43,8 @@ scenes:
       train_max: 50.0                     # pressure_extrapolation: 12 training rows
       basis_sizes: [1, 2, 5, 10]
       ml_architectures: [[32, 2]]
+      galerkin: {splits: [kfold, leave_one_set_out, pressure_extrapolation],
+                 basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3]}
 
     nodal_error:                          # Fig. 9 on the smoke sweep's lowest and a high pressure
       pressures_kpa: [12.5, 50.0]

@@ -164,7 +164,11 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     assert set(c.split) == {"kfold", "leave_one_set_out", "pressure_extrapolation"}
     for split in set(c.split):
         networks = {"ml", "podml"} if split == "kfold" else set()
-        assert set(c[c.split == split].method) == {"projection", "pod_rbf", "pod_gpr", *networks}
+        methods = {"projection", "pod_rbf", "pod_gpr", "galerkin", *networks}
+        assert set(c[c.split == split].method) == methods
     assert "G-ROM" in (out / "spring_chain/tables/comparison.md").read_text()
+    # the nonlinear POD-Galerkin on every split, unreduced and with ECSW, none failed
+    g = pd.read_csv(out / "spring_chain/tables/comparison_galerkin.csv")
+    assert set(g.split) == set(c.split) and (g["failed paths"].str.startswith("0 of")).all()
     for split in set(c.split):
         assert (out / f"spring_chain/figures/comparison_{split}.png").stat().st_size > 0

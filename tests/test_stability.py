@@ -173,7 +173,7 @@ def test_stiff_variant_grom_is_exact_once_the_basis_spans_its_snapshots():
     from rombench.stages.stiff_cases import torn_spheroid_case
 
     cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
-    row = torn_spheroid_case(cfg, "baseline", ["mu1", "mu2"], [2.5, 5.0, 7.5], 2.0, [1, 6, 10])
+    [row] = torn_spheroid_case(cfg, "baseline", ["mu1", "mu2"], [2.5, 5.0, 7.5], 2.0, [1, 6, 10])
     assert row["verdict"] == "stable" and row["n_snapshots"] == 6
     assert row["grom_E_l1"] > 1e-2 and row["grom_E_l6"] < 1e-10
     assert row["grom_l10_used"] == 6 and row["grom_E_l10"] == row["grom_E_l6"]
@@ -189,6 +189,29 @@ def test_a_variant_whose_newton_fails_is_a_fails_row_naming_the_load():
 
     cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
     cfg = {**cfg, "newton": {**cfg["newton"], "max_iterations": 1, "max_bisections": 0}}
-    row = torn_spheroid_case(cfg, "one iteration", ["mu1", "mu2"], [25.0, 50.0], 2.0, [1])
+    row, rom = torn_spheroid_case(
+        cfg, "one iteration", ["mu1", "mu2"], [25.0, 50.0], 2.0, [1], 1e-3
+    )
     assert row["verdict"] == "fails" and "25" in row["note"]
     assert "grom_E_l1" not in row
+    assert rom["verdict"] == "fails" and "no snapshots" in rom["note"]
+
+
+def test_stiff_variant_galerkin_rom_reproduces_its_own_path_and_predicts_another_set():
+    """The nonlinear POD-Galerkin row of a variant. On one set (reconstructive) a basis of
+    its three snapshots spans them, so the ROM, unreduced and with ECSW, returns them to
+    the Newton tolerance; with a second set it predicts the first from the second's
+    snapshots, every path converged, and the reduced tangent's condition is >= 1."""
+    from rombench.config import load_and_validate
+    from rombench.stages.stiff_cases import torn_spheroid_case
+
+    cfg = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
+    p = [2.5, 5.0, 7.5]
+    _, own = torn_spheroid_case(cfg, "baseline", ["mu1"], p, 2.0, [3], 1e-6)
+    assert own["verdict"] == "stable" and "reconstructs" in own["note"]
+    assert own["galerkin_unreduced_l3_E"] < 1e-7 and own["galerkin_ecsw_l3_E"] < 1e-5
+    _, other = torn_spheroid_case(cfg, "baseline", ["mu1", "mu2"], p, 2.0, [1, 3], 1e-3)
+    assert "predicts" in other["note"] and other["verdict"] in ("stable", "degraded")
+    for key in ("unreduced_l1", "ecsw_l1", "unreduced_l3", "ecsw_l3"):
+        assert other[f"galerkin_{key}_status"] == "converged"
+        assert np.isfinite(other[f"galerkin_{key}_E"]) and other[f"galerkin_{key}_condition"] >= 1

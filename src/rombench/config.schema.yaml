@@ -110,6 +110,15 @@ properties:
             minItems: 1
             items: {type: integer, minimum: 1}
             default: [3, 11, 100]
+          galerkin_tau:
+            description: >-
+              The ECSW tolerance of the nonlinear POD-Galerkin ROM on each variant (beside
+              it unreduced, at every basis_sizes size): parameter_set held out, the basis
+              and weights from the other snapshot sets.
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 1.0e-3
           variants:
             description: "Which variants to run (rombench.stages.stability.VARIANTS); null: all."
             type: [array, "null"]
@@ -840,6 +849,50 @@ $defs:
         type: integer
         minimum: 1
         default: 3
+      galerkin:
+        description: >-
+          The nonlinear POD-Galerkin ROM (rombench.stages.galerkin), unreduced and with
+          ECSW hyper-reduction, on the splits named here; one job per fold. Every held-out
+          load path is solved from zero with the set's own material: predictive.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          splits:
+            description: >-
+              The comparison splits the ROM runs on. kfold is cluster work at paper size:
+              each fold solves every parameter set's path (measured cost: docs/results.md).
+            type: array
+            uniqueItems: true
+            items: {enum: [kfold, leave_one_set_out, pressure_extrapolation]}
+            default: [leave_one_set_out, pressure_extrapolation]
+          basis_sizes:
+            description: POD basis sizes (at most the training rows of a fold).
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+            default: [5, 11, 20, 50, 100]
+          unreduced:
+            description: >-
+              Also solve without hyper-reduction (every Newton iteration assembles the
+              full residual and tangent: the online cost of the mesh).
+            type: boolean
+            default: true
+          taus:
+            description: ECSW training tolerances, ||G xi - b|| <= tau ||b|| (rombench.rom.ecsw).
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            default: [1.0e-2, 1.0e-3, 1.0e-4]
+          sampling:
+            description: >-
+              What ECSW samples: cells (Farhat et al.'s elements) and/or quadrature points
+              (rombench.rom.galerkin.PointHyperReducedSystem), each at every tau.
+            type: array
+            uniqueItems: true
+            items: {enum: [cells, points]}
+            default: [cells, points]
 
   static_ml:
     description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
@@ -983,7 +1036,14 @@ $defs:
         default: {}
       comparison:
         $ref: "#/$defs/static_comparison"
-        default: {basis_sizes: [1, 2, 4], train_max: 2.5, ml_architectures: [[16, 2]]}
+        default:
+          basis_sizes: [1, 2, 4]
+          train_max: 2.5
+          ml_architectures: [[16, 2]]
+          galerkin:
+            splits: [kfold, leave_one_set_out, pressure_extrapolation]
+            basis_sizes: [1, 2, 4]
+            sampling: [cells]
 
   torn_spheroid:
     description: >-

@@ -39,7 +39,12 @@ class NonPhysicalStateError(RombenchError, ValueError):
 
 
 class ConvergenceError(RombenchError, RuntimeError):
-    """Newton did not reach a load level even after all bisections."""
+    """Newton did not reach a load level even after all bisections; ``states`` and
+    ``records`` are those of the levels reached before it."""
+
+    def __init__(self, message: str, states=(), records=()) -> None:
+        super().__init__(message)
+        self.states, self.records = list(states), list(records)
 
 
 class FlowStateError(RombenchError, FloatingPointError):

@@ -40,8 +40,8 @@ def comparison_metrics(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/comparison/metrics.csv"
 
 
-#: The methods that write metrics.csv rows (the last two in a static scene's comparison).
-METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom", "pod_rbf", "pod_gpr")
+#: The methods that write metrics.csv rows (the last three in a static scene's comparison).
+METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom", "pod_rbf", "pod_gpr", "galerkin")
 
 
 def metrics_files(results: str, config: dict) -> list[str]:

@@ -12,12 +12,14 @@ thread, the held-out set's whole load path (its 30 pressures, from zero) is solv
 - the FOM (Newton with continuation, as the study's FOM runs),
 - the unreduced POD-Galerkin ROM for each basis size (every iteration assembles the
   full residual and tangent),
-- the ECSW ROM for each basis size and tolerance,
+- the ECSW ROM for each basis size and tolerance, sampling cells (the study's) and, with
+  ``--sampling cells points``, quadrature points (rombench.rom.galerkin.PointHyperReducedSystem),
 
 and each is scored against the stored FOM snapshots of that set: E over its 30
 snapshots (eq. 19, **predictive**: the set was in no basis and no weight), Newton
 iterations, CPU seconds of the path, and for ECSW the sampled cells and faces and the
-milliseconds of one reduced residual-and-tangent evaluation (median of 20).
+milliseconds of one reduced residual-and-tangent evaluation (median of 20); for point
+sampling the ``cells`` column counts sampled quadrature points (``n_cells`` of them).
 
 Writes results/benchmarks/galerkin.csv (merged by held-out set, method, size and tau).
 """
@@ -35,10 +37,9 @@ import pandas as pd
 from rombench import io
 from rombench.config import load_and_validate
 from rombench.fom.scenes import torn_spheroid as ts
-from rombench.rom import ecsw, metrics
-from rombench.rom.galerkin import HyperReducedSystem
+from rombench.rom import metrics
 from rombench.rom.pod import pod
-from rombench.stages.galerkin import solve_reduced
+from rombench.stages import galerkin as gal
 from rombench.stages.grom import read_fom
 from rombench.util.timing import fixed_threads
 
@@ -46,25 +47,18 @@ OUT = Path("results/benchmarks/galerkin.csv")
 SNAPSHOTS = Path("results/paper/torn_spheroid/fom/snapshots.h5")
 
 
-def contributions(problem, basis, U, loads):
-    """Per snapshot: cells' Psi_e^T f_e and faces' Psi_f^T f_p,f, (s, n, l) each."""
-    full = np.zeros((problem.n_dofs, basis.shape[1]))
-    full[problem.free] = basis
-    cells = np.arange(problem.disc.cells.shape[0])
-    faces = np.arange(problem.disc.pressure_cells.size)
-    cc, fc = [], []
-    for u, p in zip(U, loads):
-        fe, _, fp, _ = problem.element_parts(u, p, cells, faces)
-        cc.append(np.einsum("eal,ea->el", full[problem.cell_dofs], fe))
-        fc.append(np.einsum("fal,fa->fl", full[problem.face_dofs], fp))
-    return np.array(cc), np.array(fc)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--held-out", type=int, default=0)
     parser.add_argument("--sizes", type=int, nargs="+", default=[5, 11, 20])
     parser.add_argument("--tau", type=float, nargs="+", default=[1e-2, 1e-3])
+    parser.add_argument(
+        "--sampling",
+        nargs="+",
+        choices=["cells", "points"],
+        default=["cells"],
+        help="ECSW on cells (the study's) and/or on quadrature points",
+    )
     args = parser.parse_args()
     cfg = load_and_validate("config/config.yaml")["scenes"]["torn_spheroid"]
     snaps = read_fom(SNAPSHOTS, cfg)
@@ -99,45 +93,43 @@ def main() -> None:
         )
         basis_all = pod(U[train], "nomean", cfg["pod"]["method"], max_modes=max(args.sizes))
         training = {
-            k: ts.build_from_config(cfg, names[k], mesh=problem.mesh)
+            int(k): ts.build_from_config(cfg, names[k], mesh=problem.mesh)
             for k in np.unique(snaps.run[train])
         }
         for l in args.sizes:
             basis = np.ascontiguousarray(basis_all.modes[problem.free, :l])
             start = time.process_time()
-            path = solve_reduced(problem, basis, loads, settings)
+            path = gal.solve_reduced(problem, basis, loads, settings)
             row("galerkin", l, 0.0, path, time.process_time() - start)
-            # ECSW: each training snapshot's element contributions under its own fibres
-            start = time.process_time()
-            parts = [
-                contributions(training[k], basis, U[idx], snaps.params[idx, -1])
-                for k in training
-                for idx in [train[snaps.run[train] == k]]
-            ]
-            cc = np.concatenate([c for c, _ in parts])
-            fc = np.concatenate([f for _, f in parts])
-            offline = time.process_time() - start
-            for tau in args.tau:
+            for sampling in args.sampling:
+                points = sampling == "points"
+                # ECSW: each training snapshot's contributions under its own fibres
                 start = time.process_time()
-                cells = ecsw.nnls_to_tolerance(*ecsw.training_system(cc), tau)
-                faces = ecsw.nnls_to_tolerance(*ecsw.training_system(fc), tau)
-                nnls_cpu = time.process_time() - start
-                hr = HyperReducedSystem(
-                    problem, basis, cells.elements, cells.weights, faces.elements, faces.weights
+                cc, fc = gal.training_contributions(
+                    training, basis, U[train], snaps.run[train], snaps.params[train, -1], points
                 )
-                q = basis.T @ U[test[-1]][problem.free]
-                times = []
-                for _ in range(21):
-                    t0 = time.process_time()
-                    hr.residual_and_tangent(q, loads[-1])
-                    times.append(time.process_time() - t0)
-                start = time.process_time()
-                path = solve_reduced(problem, basis, loads, settings, system=hr)
-                extra = {"cells": cells.elements.size, "faces": faces.elements.size}
-                extra |= {"n_cells": cells.n_elements, "n_faces": faces.n_elements}
-                extra |= {"evaluation_ms": 1e3 * float(np.median(times[1:]))}
-                extra |= {"offline_contributions_cpu_s": offline, "offline_nnls_cpu_s": nnls_cpu}
-                row("galerkin_ecsw", l, tau, path, time.process_time() - start, extra)
+                offline = time.process_time() - start
+                for tau in args.tau:
+                    start = time.process_time()
+                    weights = gal.ecsw_weights(cc, fc, l, tau)
+                    nnls_cpu = time.process_time() - start
+                    hr = gal.hyper_reduced(problem, basis, weights, points)
+                    q = basis.T @ U[test[-1]][problem.free]
+                    times = []
+                    for _ in range(21):
+                        t0 = time.process_time()
+                        hr.residual_and_tangent(q, loads[-1])
+                        times.append(time.process_time() - t0)
+                    start = time.process_time()
+                    path = gal.solve_reduced(problem, basis, loads, settings, system=hr)
+                    cells, faces = weights
+                    extra = {"cells": cells.elements.size, "faces": faces.elements.size}
+                    extra |= {"n_cells": cells.n_elements, "n_faces": faces.n_elements}
+                    extra |= {"evaluation_ms": 1e3 * float(np.median(times[1:]))}
+                    extra |= {"offline_contributions_cpu_s": offline}
+                    extra |= {"offline_nnls_cpu_s": nnls_cpu}
+                    method = "galerkin_ecsw_points" if points else "galerkin_ecsw"
+                    row(method, l, tau, path, time.process_time() - start, extra)
     frame = pd.DataFrame(rows).assign(
         threads=1,
         machine=f"{platform.node()} {platform.processor() or platform.machine()}",

@@ -122,6 +122,12 @@ def podml_fold_files(wc=None, scene=None):
     return [f"{RESULTS}/{scene}/podml/fold{k}.h5" for k in range(scene_cfg(scene)["ml"]["folds"])]
 
 
+def split_folds(cfg):
+    """The number of folds of each comparison split (rombench.rom.splits)."""
+    return {"kfold": cfg["ml"]["folds"], "leave_one_set_out": len(cfg["parameter_sets"]),
+            "pressure_extrapolation": 1}
+
+
 def split_network_files(scene, split):
     """The network files the comparison reads on ``split``, per method and recipe:
     {"folds_ml_<split>_<recipe>": [...], "folds_podml_<split>_<recipe>": [...]} of fold files
@@ -131,8 +137,7 @@ def split_network_files(scene, split):
     (split, recipe) has its own jobs, which ``comparison.networks: false`` turns off."""
     cfg = scene_cfg(scene)
     c, methods = cfg["comparison"], cfg["methods"]
-    n = {"kfold": cfg["ml"]["folds"], "leave_one_set_out": len(cfg["parameter_sets"]),
-         "pressure_extrapolation": 1}[split]
+    n = split_folds(cfg)[split]
     out = {}
     for recipe in c["recipes"]:
         if split == "kfold" and recipe == "paper":  # the Table 2 jobs, gathered
@@ -151,6 +156,20 @@ def split_network_files(scene, split):
         out |= {k: v for k, v in ((f"folds_ml_{split}_{recipe}", ml),
                                   (f"folds_podml_{split}_{recipe}", podml)) if v}
     return out
+
+
+def galerkin_files(scene):
+    """The nonlinear POD-Galerkin ROM's fold files the comparison reads: one errors and
+    one costs CSV per fold of each ``comparison.galerkin.splits`` split, where the scene
+    has that split."""
+    cfg = scene_cfg(scene)
+    c = cfg["comparison"]
+    n = split_folds(cfg)
+    base = f"{RESULTS}/{scene}/comparison"
+    files = [f"{base}/{s}/galerkin/fold{k}" for s in c["splits"] if s in c["galerkin"]["splits"]
+             for k in range(n[s])]
+    return {"galerkin_errors": [f"{f}_errors.csv" for f in files],
+            "galerkin_costs": [f"{f}_costs.csv" for f in files]} if files else {}
 
 
 def nodal_error_cfg():

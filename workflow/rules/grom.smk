@@ -154,6 +154,28 @@ rule comparison_baselines:
         "../scripts/comparison_baselines.py"
 
 
+rule comparison_galerkin:
+    input:
+        paths.snapshots(RESULTS, "{scene}"),
+    output:
+        errors=f"{RESULTS}/{{scene}}/comparison/{{split}}/galerkin/fold{{fold}}_errors.csv",
+        costs=f"{RESULTS}/{{scene}}/comparison/{{split}}/galerkin/fold{{fold}}_costs.csv",
+    wildcard_constraints:
+        split="kfold|leave_one_set_out|pressure_extrapolation",
+        fold=r"[0-9]+",
+    params:
+        scene=static_params("pod", "ml", "comparison"),
+    threads: 1
+    log:
+        f"{RESULTS}/logs/comparison_galerkin_{{scene}}/{{split}}_fold{{fold}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/comparison_galerkin_{{scene}}/{{split}}_fold{{fold}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
+    script:
+        "../scripts/comparison_galerkin.py"
+
+
 # The comparison's networks: every recipe on every split, except the paper recipe on
 # kfold, which is the Table 2 jobs above (split_network_files asks for no such file).
 rule ml_split_fold:
@@ -213,11 +235,14 @@ for _scene in STATIC:
                **({"grom_errors": f"{_base}/grom/errors.csv"}
                   if "grom" in _cfg["methods"] else {}),
                "snapshots": paths.snapshots(RESULTS, _scene),
+               **galerkin_files(_scene),
                **{k: v for s in _splits for k, v in split_network_files(_scene, s).items()}},
         output={"table": f"{_base}/tables/comparison.csv",
                 "metrics": paths.comparison_metrics(RESULTS, _scene),
                 "full": f"{_base}/tables/comparison_full.csv",
                 "by_load": f"{_base}/tables/comparison_by_load.csv",
+                **({"galerkin": f"{_base}/tables/comparison_galerkin.csv"}
+                   if galerkin_files(_scene) else {}),
                 **({"by_set": f"{_base}/tables/comparison_by_set.csv"}
                    if "leave_one_set_out" in _splits else {}),
                 **{f"fig_{s}": f"{_base}/figures/comparison_{s}.png" for s in _splits},

@@ -34,6 +34,7 @@ LABELS = {
     ("pod_gpr", "per_coefficient"): "POD-GPR, one GP per coefficient",
     ("pod_gpr", "shared"): "POD-GPR, one kernel",
     ("grom", "consistent"): "G-ROM (reconstructs: needs the FOM solution)",
+    ("galerkin", "unreduced"): "POD-Galerkin, nonlinear, unreduced",
 }
 
 
@@ -54,6 +55,10 @@ def label(method: str, variant: str) -> str:
         width, depth, recipe = network_parts(variant)
         kind = "ML" if method == "ml" else "POD-ML"
         return f"{kind} {width}x{depth} ({recipe} recipe)"
+    if method == "galerkin" and variant.startswith("ecsw"):
+        kind, tau = variant.split(" ")
+        on = "quadrature points" if kind == "ecsw-points" else "cells"
+        return f"POD-Galerkin + ECSW on {on}, {tau.replace('=', ' = ')}"
     return LABELS.get((method, variant), f"{method} {variant}".strip())
 
 
@@ -68,6 +73,9 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
         e, c = kfold_networks(inputs, basis_sizes, paper_epochs)
         errors += e
         costs.append(c)
+    for e_csv, c_csv in zip(inputs.get("galerkin_errors", []), inputs.get("galerkin_costs", [])):
+        errors.append(pd.read_csv(e_csv))
+        costs.append(pd.read_csv(c_csv))
     networks = [k for k in inputs if k.startswith(FOLD_FILES)]
     snaps = io.read_snapshots(inputs["snapshots"]) if networks else None
     for key in networks:
@@ -75,7 +83,7 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
         errors.append(e)
         costs.append(c)
     cols_e = KEY + ["fold", "held_out", "snapshot", "load", "e"]
-    cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"] + TRAINING
+    cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"] + TRAINING + GALERKIN
     errors = pd.concat([f.reindex(columns=cols_e) for f in errors], ignore_index=True)
     costs = pd.concat([f.reindex(columns=cols_c) for f in costs], ignore_index=True)
     errors["variant"] = errors.variant.fillna("")
@@ -90,6 +98,11 @@ FOLD_FILES = "folds_"
 #: epoch whose weights were kept (the last without early stopping) and the final training
 #: loss (scaled units; POD-ML: summed over its batched basis sizes).
 TRAINING = ["epochs", "epoch_kept", "final_loss"]
+
+#: What the cost table records of a POD-Galerkin fold (rombench.stages.galerkin): its load
+#: paths, those that failed, their Newton iterations, the largest condition number of the
+#: reduced tangent at a path's last load, and ECSW's sampled cells and faces.
+GALERKIN = ["paths", "failed_paths", "iterations", "condition", "cells", "faces"]
 
 
 def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
@@ -170,11 +183,12 @@ def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
     """One row per (split, method, variant, basis size): the measures of the module."""
     rows = []
     for key, g in errors.groupby(KEY, sort=False):
-        m = _measures(g.e.to_numpy())
+        m = _measures(g.e.to_numpy())  # NaN where a row was not reached (failed)
         per_fold = g.groupby("fold").e.apply(lambda e: metrics.total_error(e.to_numpy()))
         rows.append(
             dict(zip(KEY, key))
             | {
+                "failed_rows": int(g.e.isna().sum()),
                 "E_cv": m["E_total"],
                 "E_fold_mean": per_fold.mean(),
                 "E_fold_min": per_fold.min(),
@@ -186,14 +200,48 @@ def summarise(errors: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
             }
         )
     table = pd.DataFrame(rows)
+    costs = costs.reindex(columns=KEY + ["offline_cpu_s", "online_cpu_s"] + TRAINING + GALERKIN)
     cost = costs.groupby(KEY, sort=False).agg(
         offline_cpu_s=("offline_cpu_s", "mean"),
         online_cpu_s=("online_cpu_s", "median"),
         epochs=("epochs", "mean"),
         epoch_kept=("epoch_kept", "mean"),
         final_loss=("final_loss", "median"),
+        paths=("paths", "sum"),
+        failed_paths=("failed_paths", "sum"),
+        iterations=("iterations", "sum"),
+        condition=("condition", "max"),
+        cells=("cells", "mean"),
+        faces=("faces", "mean"),
     )
     return table.join(cost, on=KEY)
+
+
+def galerkin_table(table: pd.DataFrame) -> pd.DataFrame:
+    """The POD-Galerkin rows: per split, variant and basis size the error, the online and
+    offline CPU, ECSW's sampled cells and faces (fold mean, of the mesh's), Newton
+    iterations per load path, failed paths and the largest tangent condition number."""
+    t = table[table.method == "galerkin"]
+    return pd.DataFrame(
+        {
+            "split": t.split,
+            "variant": t.variant,
+            "basis size": t.basis_size.astype(int),
+            "E_cv": [
+                f"failed ({n} rows unreached)" if n else _g(e)
+                for e, n in zip(t.E_cv, t.failed_rows)
+            ],
+            "online CPU ms per snapshot": [_g(v, 1e3) for v in t.online_cpu_s],
+            "offline CPU s per fold": t.offline_cpu_s.map(_g),
+            "cells or points / faces sampled (fold mean)": [
+                "all" if not np.isfinite(c) else f"{c:.0f} / {f:.0f}"
+                for c, f in zip(t.cells, t.faces)
+            ],
+            "Newton iterations per path": [_g(i / p) for i, p in zip(t.iterations, t.paths)],
+            "failed paths": [f"{int(f)} of {int(p)}" for f, p in zip(t.failed_paths, t.paths)],
+            "cond(k) at the last load (max)": t.condition.map(_g),
+        }
+    )
 
 
 def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[MetricRow]:
@@ -208,6 +256,8 @@ def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[M
     rows = []
     for key, g in errors[errors.method != "projection"].groupby(KEY, sort=False):
         split, method, variant, l = key
+        if g.e.isna().any():  # a failed POD-Galerkin path: no measure (tables/comparison*)
+            continue
         width, depth, _ = network_parts(variant) if method in ("ml", "podml") else (0, 0, "")
         model = {"scene": scene, "method": method, "variant": variant, "basis_size": int(l)}
         model |= {"width": width, "depth": depth, "online_kind": "per_snapshot"}
@@ -239,8 +289,8 @@ def best(table: pd.DataFrame) -> pd.DataFrame:
     """Per (split, method, variant) the basis size of smallest ``E_cv``; per (split, ML,
     recipe) the architecture of smallest ``E_cv``."""
     recipe = [network_parts(v)[2] if m == "ml" else v for m, v in zip(table.method, table.variant)]
-    t = table.assign(group=recipe)
-    idx = t.groupby(["split", "method", "group"], sort=False).E_cv.idxmin()
+    t = table.assign(group=recipe, E=table.E_cv.fillna(np.inf))  # failed: never the best
+    idx = t.groupby(["split", "method", "group"], sort=False).E.idxmin()
     return table.loc[idx.to_numpy()].sort_values(["split", "E_cv"]).reset_index(drop=True)
 
 
@@ -382,6 +432,8 @@ def report(scene: str, scene_cfg: dict, inputs: dict, outputs: dict) -> None:
     write_metrics(outputs["metrics"], metric_rows(scene, errors, costs))
     chosen = best(table)
     write_table(table.round(6), outputs["full"])
+    if "galerkin" in outputs:
+        write_table(galerkin_table(table), outputs["galerkin"])
     write_table(by_group(errors, chosen, "load").round(6), outputs["by_load"])
     if "leave_one_set_out" in c["splits"]:
         sets = chosen[chosen.split == "leave_one_set_out"]

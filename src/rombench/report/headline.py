@@ -34,6 +34,7 @@ MEASURE = {
     "podml": "rel_l2_median",
     "pod_rbf": "rel_l2_median",
     "pod_gpr": "rel_l2_median",
+    "galerkin": "rel_l2_median",
     "nirom": "E_total_pressure",
 }
 LABEL = {
@@ -42,6 +43,7 @@ LABEL = {
     "podml": "POD-ML",
     "pod_rbf": "POD-RBF",
     "pod_gpr": "POD-GPR",
+    "galerkin": "POD-Galerkin",
     "nirom": "NIROM",
 }
 #: What a comparison split asks of a model.
@@ -88,7 +90,7 @@ def _models(m: pd.DataFrame) -> pd.DataFrame:
     m = m[m.error_kind == m.method.map(MEASURE)]
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
     # the comparison's rows (a variant naming kernel, sharing or recipe): its cv rows only
-    comparison = m.method.isin(["pod_rbf", "pod_gpr"]) | (
+    comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin"]) | (
         m.method.isin(["ml", "podml"]) & (m.variant != "")
     )
     m = m[~comparison | (m.split == "cv")]

@@ -38,6 +38,56 @@ def check_basis(full, basis: np.ndarray) -> None:
         raise ValueError("basis contains NaN or inf")
 
 
+#: What a scene's problem gives for ECSW (:class:`HyperReducedSystem`): the dofs of each
+#: cell and load face, the dead part of the load per unit load and the element pieces of
+#: the residual and tangent.
+ELEMENT_INTERFACE = ("cell_dofs", "face_dofs", "dead_load_per_unit_load", "element_parts")
+
+
+def check_element_interface(full, where: str = "") -> None:
+    """ValueError naming what ``full`` lacks of :data:`ELEMENT_INTERFACE`."""
+    missing = [a for a in ELEMENT_INTERFACE if not hasattr(full, a)]
+    if missing:
+        raise ValueError(
+            f"{where}{type(full).__name__} cannot give element residuals for ECSW "
+            f"(no {', '.join(missing)})"
+        )
+
+
+def _on_all_dofs(full, basis: np.ndarray) -> np.ndarray:
+    """The basis (n_free, l) on all dofs, zero rows at the fixed ones."""
+    out = np.zeros((full.n_dofs, basis.shape[1]))
+    out[full.free] = basis
+    return out
+
+
+def element_contributions(full, basis: np.ndarray, u: np.ndarray, load: float):
+    """ECSW's training columns at one state (rombench.rom.ecsw): ``Psi_e^T f_e(u)`` per
+    cell and ``Psi_f^T f_p,f(u)`` per load face, (n_cells, l) and (n_faces, l). The
+    dead load is not an element sum; it is projected whole (:class:`HyperReducedSystem`)."""
+    check_element_interface(full)
+    fe, _, fp, _ = full.element_parts(u, load, with_tangent=False)
+    on_all = _on_all_dofs(full, basis)
+    return (
+        np.einsum("eal,ea->el", on_all[full.cell_dofs], fe),
+        np.einsum("fal,fa->fl", on_all[full.face_dofs], fp),
+    )
+
+
+def _check_weights(**samples) -> None:
+    """One non-negative weight per sampled element: ValueError naming the weights."""
+    for name, (sample, w) in samples.items():
+        if w.shape != sample.shape or np.any(w < 0):
+            raise ValueError(f"{name}: one non-negative weight per sampled element")
+
+
+def _weighted_projection(P, f, K, weights):
+    """``sum_e w_e P_e^T f_e`` and ``sum_e w_e P_e^T K_e P_e`` over sampled elements
+    (``P`` (n, n_edof, l) the basis rows of their dofs)."""
+    r = np.einsum("eal,ea,e->l", P, f, weights)
+    return r, np.einsum("eal,eab,ebm,e->lm", P, K, P, weights, optimize=True)
+
+
 @dataclass
 class ReducedSystem:
     """``r(q) = Psi^T R(u(q))`` and ``k(q) = Psi^T K(u(q)) Psi`` (module docstring);
@@ -75,7 +125,7 @@ class HyperReducedSystem:
     with ``u = Psi q`` evaluated at the sampled elements' dofs only, ``Psi_e`` the basis
     rows of element ``e``'s dofs (zero at fixed dofs), and the dead load (the end cap,
     linear in ``p``) projected once. ``full`` gives ``free``, ``n_dofs``, ``cell_dofs``,
-    ``face_dofs``, ``dead_load_per_kpa`` and ``element_parts(u, load, cells, faces) ->
+    ``face_dofs``, ``dead_load_per_unit_load`` and ``element_parts(u, load, cells, faces) ->
     (f_e, K_e, f_p, K_p)``. Unit weights on every element give ``Psi^T R`` and
     ``Psi^T K Psi`` (tested). The convergence reference is ``||Psi^T f_ext||`` of the same
     sample."""
@@ -89,14 +139,10 @@ class HyperReducedSystem:
 
     def __post_init__(self) -> None:
         check_basis(self.full, self.basis)
-        for name, sample, w in (
-            ("cell_weights", self.cells, self.cell_weights),
-            ("face_weights", self.faces, self.face_weights),
-        ):
-            if w.shape != sample.shape or np.any(w < 0):
-                raise ValueError(f"{name}: one non-negative weight per sampled element")
-        full = np.zeros((self.full.n_dofs, self.basis.shape[1]))
-        full[self.full.free] = self.basis
+        check_element_interface(self.full)
+        _check_weights(cell_weights=(self.cells, self.cell_weights))
+        _check_weights(face_weights=(self.faces, self.face_weights))
+        full = _on_all_dofs(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
         self._cell_basis = full[self.full.cell_dofs[self.cells]]  # (n_c, n_edof, l)
         self._face_basis = full[self.full.face_dofs[self.faces]]
@@ -106,18 +152,98 @@ class HyperReducedSystem:
             )
         )
         self._basis_at_dofs = full[self._dofs]
-        self._dead = full.T @ self.full.dead_load_per_kpa
+        self._dead = full.T @ self.full.dead_load_per_unit_load
 
     def residual_and_tangent(self, q: np.ndarray, load: float):
         u = np.zeros(self.full.n_dofs)
         u[self._dofs] = self._basis_at_dofs @ q
         fe, Ke, fp, Kp = self.full.element_parts(u, load, self.cells, self.faces)
-        Pc, Pf = self._cell_basis, self._face_basis
-        r_int = np.einsum("eal,ea,e->l", Pc, fe, self.cell_weights)
-        r_ext = np.einsum("fal,fa,f->l", Pf, fp, self.face_weights) + load * self._dead
-        k = np.einsum("eal,eab,ebm,e->lm", Pc, Ke, Pc, self.cell_weights, optimize=True)
-        k -= np.einsum("fal,fab,fbm,f->lm", Pf, Kp, Pf, self.face_weights, optimize=True)
-        return r_int - r_ext, sp.csr_matrix(k), float(np.linalg.norm(r_ext))
+        r_int, k_int = _weighted_projection(self._cell_basis, fe, Ke, self.cell_weights)
+        r_p, k_p = _weighted_projection(self._face_basis, fp, Kp, self.face_weights)
+        r_ext = r_p + load * self._dead
+        return r_int - r_ext, sp.csr_matrix(k_int - k_p), float(np.linalg.norm(r_ext))
+
+
+#: What a scene's problem gives for ECSW on quadrature points (:class:`PointHyperReducedSystem`).
+POINT_INTERFACE = ("point_volumes", "point_gradients", "point_stress", "face_parts")
+
+
+def point_contributions(full, basis: np.ndarray, u: np.ndarray, load: float):
+    """ECSW's training columns on quadrature points: ``w_g G_g : P_g(u)`` per point
+    (n_points, l), ``G_g = dF_g/dq`` (:class:`PointHyperReducedSystem`), and the faces'
+    ``Psi_f^T f_p,f(u)`` (n_faces, l) as :func:`element_contributions`."""
+    check_element_interface(full)
+    check_point_interface(full)
+    on_all = _on_all_dofs(full, basis)
+    F = np.eye(3) + full.point_gradients(u[:, None])[:, 0]  # grad u: u as a one-mode basis
+    P, _ = full.point_stress(F, with_tangent=False)
+    G = full.point_gradients(on_all)
+    fp, _ = full.face_parts(u, load, with_tangent=False)
+    return (
+        np.einsum("g,gliJ,giJ->gl", full.point_volumes, G, P, optimize=True),
+        np.einsum("fal,fa->fl", on_all[full.face_dofs], fp),
+    )
+
+
+def check_point_interface(full, where: str = "") -> None:
+    """ValueError naming what ``full`` lacks of :data:`POINT_INTERFACE`."""
+    missing = [a for a in POINT_INTERFACE if not hasattr(full, a)]
+    if missing:
+        raise ValueError(
+            f"{where}{type(full).__name__} cannot give quadrature-point residuals for ECSW "
+            f"(no {', '.join(missing)})"
+        )
+
+
+@dataclass
+class PointHyperReducedSystem:
+    """ECSW on quadrature points instead of cells (the same NNLS, rombench.rom.ecsw, with
+    one column per quadrature point; the empirical cubature of Hernandez, Caicedo and
+    Ferrer, CMAME 313 (2017), in ECSW's training form). With ``G_g = dF_g/dq`` (l, 3, 3)
+    precomputed at the sampled points ``g`` (weights ``xi_g``, volumes ``w_g``):
+
+        F_g = I + G_g q,
+        r~(q) = sum_g xi_g w_g G_g : P(F_g) - sum_f eta_f Psi_f^T f_p,f(u) - p Psi^T f_dead,
+        k~(q) = sum_g xi_g w_g G_g : AA(F_g) : G_g - sum_f eta_f Psi_f^T K_p,f(u) Psi_f,
+
+    so an evaluation costs the material law at the sampled points and no element matrix;
+    unit weights on every point are the unreduced ROM (tested). The pressure faces are
+    sampled as in :class:`HyperReducedSystem`."""
+
+    full: object
+    basis: np.ndarray  # (n_free, l)
+    points: np.ndarray  # sampled quadrature points (flat indices)
+    point_weights: np.ndarray
+    faces: np.ndarray
+    face_weights: np.ndarray
+
+    def __post_init__(self) -> None:
+        check_basis(self.full, self.basis)
+        check_element_interface(self.full)
+        check_point_interface(self.full)
+        _check_weights(point_weights=(self.points, self.point_weights))
+        _check_weights(face_weights=(self.faces, self.face_weights))
+        on_all = _on_all_dofs(self.full, self.basis)
+        self.free = np.arange(self.basis.shape[1])
+        self._G = self.full.point_gradients(on_all, self.points)  # (n_p, l, 3, 3)
+        scale = self.point_weights * self.full.point_volumes[self.points]
+        self._wG = self._G * scale[:, None, None, None]
+        self._face_basis = on_all[self.full.face_dofs[self.faces]]
+        self._face_dofs = np.unique(self.full.face_dofs[self.faces])
+        self._basis_at_faces = on_all[self._face_dofs]
+        self._dead = on_all.T @ self.full.dead_load_per_unit_load
+
+    def residual_and_tangent(self, q: np.ndarray, load: float):
+        F = np.eye(3) + np.einsum("gliJ,l->giJ", self._G, q)
+        P, AA = self.full.point_stress(F, self.points)
+        r_int = np.einsum("gliJ,giJ->l", self._wG, P)
+        k = np.einsum("gliJ,giJkL,gmkL->lm", self._wG, AA, self._G, optimize=True)
+        u = np.zeros(self.full.n_dofs)
+        u[self._face_dofs] = self._basis_at_faces @ q
+        fp, Kp = self.full.face_parts(u, load, self.faces)
+        r_p, k_p = _weighted_projection(self._face_basis, fp, Kp, self.face_weights)
+        r_ext = r_p + load * self._dead
+        return r_int - r_ext, sp.csr_matrix(k - k_p), float(np.linalg.norm(r_ext))
 
 
 @dataclass
@@ -128,6 +254,7 @@ class LoadPath:
     displacement: np.ndarray  # (n_reached, n_dofs)
     coefficients: np.ndarray  # (n_reached, l)
     iterations: np.ndarray  # Newton iterations per load (all sub-increments)
+    substeps: np.ndarray  # sub-increments per load (1: no bisection)
     residual: np.ndarray  # final relative reduced residual per load
     status: str  # "converged" or "failed"
     message: str = ""

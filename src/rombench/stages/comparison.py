@@ -90,16 +90,24 @@ def fit_fold(
     baseline fitted to their coefficients; reads ``U[fold.train]`` (and ``sets``, each
     snapshot's parameter set, at the training rows) only."""
     with Stopwatch(threads=1) as sw:
-        basis = pod(U[fold.train], "nomean", scene_cfg["pod"]["method"], max_modes=sizes[-1])
-    if basis.size < sizes[-1]:
-        raise ConfigError(
-            f"{where}comparison.basis_sizes asks for {sizes[-1]} modes, the training rows "
-            f"have {basis.size} above rounding"
+        basis = training_basis(
+            scene_cfg, U[fold.train], sizes[-1], f"{where}comparison.basis_sizes"
         )
     zeta = basis.project(U[fold.train])
     groups = None if sets is None else sets[fold.train]
     fits = _fits(scene_cfg, x[fold.train], zeta, sizes, where, groups, fold.split)
     return basis, sw.cpu_s, fits
+
+
+def training_basis(scene_cfg: dict, U_train: np.ndarray, n_modes: int, key: str):
+    """The POD of a fold's training rows (uncentred, as [GROM]) to ``n_modes``; refused,
+    naming ``key``, when the rows have fewer modes above rounding."""
+    basis = pod(U_train, "nomean", scene_cfg["pod"]["method"], max_modes=n_modes)
+    if basis.size < n_modes:
+        raise ConfigError(
+            f"{key} asks for {n_modes} modes, the training rows have {basis.size} above rounding"
+        )
+    return basis
 
 
 def baselines_stage(

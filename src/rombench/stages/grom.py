@@ -89,7 +89,7 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
 # ----------------------------------------------------------------------------- G-ROM
 
 
-def _problems(scene_cfg: dict, snaps: io.Snapshots) -> dict:
+def problems_per_set(scene_cfg: dict, snaps: io.Snapshots) -> dict:
     """One assembled problem per FOM run (parameter set), sharing one mesh."""
     fom = fom_module(snaps.scene)
     names = list(scene_cfg["parameter_sets"])
@@ -107,7 +107,7 @@ def grom_stage(
     snaps = read_fom(snapshots_path, scene_cfg)
     arrays, _ = io.read_arrays_h5(basis_path)
     U = snaps.fields["displacement"]
-    problems = _problems(scene_cfg, snaps)
+    problems = problems_per_set(scene_cfg, snaps)
     free = problems[0].free
     gc = scene_cfg["grom"]
     L = min(gc["max_basis"], arrays["modes"].shape[1])

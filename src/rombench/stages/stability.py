@@ -177,7 +177,9 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
         rows = []
         with progress(total=len(variants), desc="stiff variants", unit="case") as bar:
             for name, (c, p, h) in variants.items():
-                rows.append(st.torn_spheroid_case(c, name, sets, p, h, t["basis_sizes"]))
+                rows += st.torn_spheroid_case(
+                    c, name, sets, p, h, t["basis_sizes"], t["galerkin_tau"]
+                )
                 bar.update()
         return rows
     if family == "nirom":

@@ -343,11 +343,96 @@ def torn_spheroid_case(
     pressures: list[float],
     h: float,
     basis_sizes: list[int],
-) -> dict:
+    galerkin_tau: float | None = None,
+) -> list[dict]:
     """One stiff variant of the [GROM] FOM: Newton per load step on ``parameter_sets[0]``
     (iterations, sub-increments, the tangent's condition at the last level, the largest
     displacement), then the G-ROM (consistent load, [GROM] eq. 9) at each basis size on the
-    variant's own snapshots: every pressure of every set in ``parameter_sets``."""
+    variant's own snapshots: every pressure of every set in ``parameter_sets``. With
+    ``galerkin_tau``, a second row: the nonlinear POD-Galerkin ROM on the variant
+    (:func:`galerkin_case`)."""
+    fom_row, problems, results = _torn_spheroid_fom_case(
+        cfg, name, parameter_sets, pressures, h, basis_sizes
+    )
+    if galerkin_tau is None:
+        return [fom_row]
+    return [
+        fom_row,
+        galerkin_case(cfg, name, problems, results, pressures, basis_sizes, galerkin_tau),
+    ]
+
+
+def galerkin_case(cfg, name, problems, results, pressures, basis_sizes, tau) -> dict:
+    """The nonlinear POD-Galerkin ROM (rombench.stages.galerkin) on one stiff variant: the
+    first parameter set's load path solved from zero, unreduced and with ECSW at ``tau``,
+    at each basis size, on the POD basis and ECSW weights of the other sets' snapshots
+    (predictive; with one set, its own: reconstructive, said in the note). Per size: Newton
+    iterations, sub-increments, failures, the condition number of the reduced tangent at
+    the last load and E against the FOM path (eq. 19). ``fails`` if any path fails (or the
+    FOM gave no snapshots), ``degraded`` if a path needs a bisection or ECSW's E exceeds
+    twice the unreduced one, else ``stable``."""
+    from rombench.stages import galerkin as gal
+
+    row = {"family": "torn_spheroid_galerkin", "case": name, "ecsw_tau": tau}
+    if not results:
+        return row | {"verdict": "fails", "note": "no snapshots: the FOM fails (row above)"}
+    n, task = len(pressures), "predicts" if len(results) > 1 else "reconstructs"
+    U = np.concatenate([r.displacement for r in results])
+    runs = np.repeat(np.arange(len(results)), n)
+    loads = np.tile(np.asarray(pressures, float), len(results))
+    train = runs != 0 if len(results) > 1 else np.ones(runs.size, bool)
+    modes = pod(U[train], "nomean").modes
+    free = problems[0].free
+    used = sorted({min(l, modes.shape[1]) for l in basis_sizes})
+    basis = np.ascontiguousarray(modes[free, : used[-1]])
+    cells, faces = gal.training_contributions(problems, basis, U[train], runs[train], loads[train])
+    settings = gal.newton_settings(cfg, "torn_spheroid")
+    truth, notes, worst, failed, bisected = U[runs == 0], [], 1.0, False, False
+    for l in used:
+        Psi = np.ascontiguousarray(basis[:, :l])
+        E = {}
+        for variant, system in (
+            ("unreduced", None),
+            ("ecsw", gal.hyper_reduced(problems[0], Psi, gal.ecsw_weights(cells, faces, l, tau))),
+        ):
+            path = gal.solve_reduced(problems[0], Psi, pressures, settings, system)
+            key = f"galerkin_{variant}_l{l}"
+            row[f"{key}_status"] = path.status
+            row[f"{key}_iterations"] = int(path.iterations.sum())
+            row[f"{key}_max_substeps"] = int(path.substeps.max(initial=0))
+            if path.status != "converged":
+                failed = True
+                notes.append(f"{variant} l = {l} fails: {path.message}")
+                continue
+            bisected |= bool(path.substeps.max() > 1)
+            e = metrics.relative_squared_errors(path.displacement, truth)
+            E[variant] = row[f"{key}_E"] = metrics.total_error(e)
+            reduced = system or gal.ReducedSystem(problems[0], Psi)
+            row[f"{key}_condition"] = gal.tangent_condition(reduced, path)
+        if len(E) == 2:
+            worst = max(worst, E["ecsw"] / max(E["unreduced"], 1e-300))
+            s = row
+            notes.append(
+                f"l = {l}: E {E['unreduced']:.2e} ({s[f'galerkin_unreduced_l{l}_iterations']} "
+                f"iterations, cond {s[f'galerkin_unreduced_l{l}_condition']:.1e}), ECSW "
+                f"{E['ecsw']:.2e} ({s[f'galerkin_ecsw_l{l}_iterations']} iterations, cond "
+                f"{s[f'galerkin_ecsw_l{l}_condition']:.1e})"
+            )
+    verdict = "fails" if failed else "degraded" if bisected or worst > 2.0 else "stable"
+    row["verdict"] = verdict
+    row["note"] = (
+        f"nonlinear POD-Galerkin {task} the first set's path ({n} loads), unreduced and ECSW "
+        f"tau = {tau:g}: "
+        + "; ".join(notes)
+        + ("; a path needed a bisection" if bisected else "")
+        + (f"; ECSW up to {worst:.1f} times the unreduced E" if worst > 2.0 else "")
+    )
+    return row
+
+
+def _torn_spheroid_fom_case(cfg, name, parameter_sets, pressures, h, basis_sizes):
+    """The FOM and G-ROM row of :func:`torn_spheroid_case`, its problems and results
+    (empty if the FOM fails)."""
     from rombench.fom.scenes import torn_spheroid as ts
     from rombench.fom.solid.newton import ConvergenceError
     from rombench.rom import grom
@@ -367,11 +452,8 @@ def torn_spheroid_case(
         try:
             result = ts.solve(problem, pressures, ts.newton_from_config(cfg))
         except ConvergenceError as exc:
-            return {
-                **row,
-                "verdict": "fails",
-                "note": str(exc) if k == 0 else f"parameter set {pset}: {exc}",
-            }
+            note = str(exc) if k == 0 else f"parameter set {pset}: {exc}"
+            return {**row, "verdict": "fails", "note": note}, [], []
         problems.append(problem)
         results.append(result)
     first = results[0]
@@ -418,4 +500,4 @@ def torn_spheroid_case(
         f"G-ROM on {row['n_snapshots']} snapshots: {grom_note} "
         f"(figure newton_iterations)"
     )
-    return row
+    return row, problems, results

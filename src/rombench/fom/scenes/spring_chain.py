@@ -58,6 +58,38 @@ class SpringChain:
         K, f = self.tangent_and_load(u, load)
         return K @ u[self.free] - f, K, float(np.linalg.norm(f))
 
+    # The element interface of the nonlinear POD-Galerkin ROM and its ECSW
+    # (rombench.rom.galerkin): the springs are the cells, there are no load faces and the
+    # load is dead, ``f = P e_n``.
+
+    @property
+    def cell_dofs(self) -> np.ndarray:
+        return self.mesh.cells
+
+    @property
+    def face_dofs(self) -> np.ndarray:
+        return np.zeros((0, 2), dtype=int)
+
+    @property
+    def dead_load_per_unit_load(self) -> np.ndarray:
+        f = np.zeros(self.n_dofs)
+        f[-1] = 1.0
+        return f
+
+    def element_parts(self, u, load, cells=None, faces=None, with_tangent=True):
+        """Spring forces ``f_e = k_j (u_a - u_b, u_b - u_a)`` and tangents
+        ``K_e = k_j [[1, -1], [-1, 1]]`` of ``cells`` (all springs when None); the load
+        faces are none, so their parts are empty. ``R = sum_e f_e - P e_n``."""
+        if faces is not None and len(faces):
+            raise ValueError("spring_chain has no load faces")
+        cells = np.arange(self.stiffness.size) if cells is None else np.asarray(cells)
+        k = self.stiffness[cells]
+        ua, ub = u[self.mesh.cells[cells]].T
+        fe = np.column_stack([k * (ua - ub), k * (ub - ua)])
+        Ke = k[:, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]]) if with_tangent else None
+        empty = np.zeros((0, 2))
+        return fe, Ke, empty, np.zeros((0, 2, 2)) if with_tangent else None
+
     def tangent_and_load(self, u: np.ndarray, load: float):
         """``K`` and ``f`` on the free dofs (linear: the tangent is ``K`` at every ``u``)."""
         f = np.zeros(self.n_dofs)

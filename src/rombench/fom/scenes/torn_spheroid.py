@@ -170,7 +170,7 @@ class TornSpheroid:
         return self.disc.n_dofs
 
     @property
-    def dead_load_per_kpa(self) -> np.ndarray:
+    def dead_load_per_unit_load(self) -> np.ndarray:
         """The end cap's nodal forces per kPa (all dofs): the part of ``f_ext`` that is
         not a face integral over the current configuration."""
         return self.endcap_per_mpa * KPA_TO_MPA
@@ -216,11 +216,45 @@ class TornSpheroid:
         else:
             P, Ke = F @ second_piola_kirchhoff(F, fibres, self.material), None
         fe = solid.internal_force_elements(sub, P)
+        return (fe, Ke, *self.face_parts(u, pressure_kpa, faces, with_tangent))
+
+    def face_parts(self, u, pressure_kpa: float, faces=None, with_tangent: bool = True):
+        """The follower-pressure forces (n, 60) and their stiffness (n, 60, 60) of the
+        pressure faces ``faces`` (indices into ``disc.pressure_cells``; all when None)."""
+        d = self.disc
         face_disc = d if faces is None else replace(d, pressure_cells=d.pressure_cells[faces])
-        fp, Kp = solid.follower_pressure_elements(
+        return solid.follower_pressure_elements(
             face_disc, u, pressure_kpa * KPA_TO_MPA, with_tangent
         )
-        return fe, Ke, fp, Kp
+
+    # The quadrature-point interface (rombench.rom.galerkin.PointHyperReducedSystem): the
+    # internal virtual work is a sum over the mesh's quadrature points g (cell e, point
+    # q, flattened g = e nq + q), each with its volume weight w_g = wdetJ and its fibres.
+
+    @property
+    def point_volumes(self) -> np.ndarray:
+        """``w_g`` of every quadrature point (n_cells nq,)."""
+        return self.disc.wdetJ.ravel()
+
+    def point_gradients(self, basis_all: np.ndarray, points=None) -> np.ndarray:
+        """``dF/dq`` at quadrature points: ``G[g, l, i, J] = sum_a Psi[dof (a, i) of the
+        cell of g, l] dN_a/dX_J(g)``, so ``F_g = I + G_g q`` for ``u = Psi q``;
+        ``basis_all`` (n_dofs, l), ``points`` flat indices (all when None)."""
+        d = self.disc
+        ne, nq, nn, _ = d.dNdX.shape
+        points = np.arange(ne * nq) if points is None else np.asarray(points)
+        e, q = np.divmod(points, nq)
+        Pe = basis_all[d.edofs[e]].reshape(points.size, nn, 3, basis_all.shape[1])
+        return np.einsum("gaJ,gail->gliJ", d.dNdX[e, q], Pe, optimize=True)
+
+    def point_stress(self, F: np.ndarray, points=None, with_tangent: bool = True):
+        """First Piola stress ``P`` (n, 3, 3) and, with the tangent, ``AA = dP/dF``
+        (n, 3, 3, 3, 3) at deformation gradients ``F`` (n, 3, 3) of ``points``."""
+        fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])
+        fibres = fibres if points is None else fibres[np.asarray(points)]
+        if with_tangent:
+            return first_elasticity(F, fibres, self.material)
+        return F @ second_piola_kirchhoff(F, fibres, self.material), None
 
     def _parts(self, u: np.ndarray, pressure_kpa: float, with_tangent: bool):
         """Assembled ``f_int``, ``f_ext`` (all dofs) and the element tangents of ``R``."""

@@ -225,7 +225,9 @@ def solve_load_path(
                             f"Newton failed to reach load {target:g} from {lam:g} after "
                             f"{settings.max_bisections} bisections (last increment {step:.3e}, "
                             f"relative residuals of the last attempt: "
-                            f"{', '.join(f'{r:.2e}' for r in rec.residuals[-5:])})"
+                            f"{', '.join(f'{r:.2e}' for r in rec.residuals[-5:])})",
+                            states=us,
+                            records=records,
                         )
                     step *= 0.5
                     continue
