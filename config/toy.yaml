@@ -13,6 +13,5 @@ scenes:
          epochs: 400, learning_rate: 0.01, folds: 3,
          converged: {epochs: 3000, patience: 300}}
     comparison: {basis_sizes: [1, 2, 4], train_max: 2.5, ml_architectures: [[16, 2]],
-                 galerkin: {splits: [kfold, leave_one_set_out, pressure_extrapolation],
-                           basis_sizes: [1, 2, 4], taus: [1.0e-2, 1.0e-4], sampling: [cells]}}
+                 galerkin: {basis_sizes: [1, 2, 4], taus: [1.0e-2, 1.0e-4], sampling: [cells]}}
 stability: {enabled: false}

@@ -163,12 +163,14 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     c = pd.read_csv(out / "spring_chain/tables/comparison_full.csv")
     assert set(c.split) == {"kfold", "leave_one_set_out", "pressure_extrapolation"}
     for split in set(c.split):
-        networks = {"ml", "podml"} if split == "kfold" else set()
-        methods = {"projection", "pod_rbf", "pod_gpr", "galerkin", *networks}
+        networks = {"ml", "podml"} if split == "kfold" else {"galerkin"}
+        methods = {"projection", "pod_rbf", "pod_gpr", *networks}
         assert set(c[c.split == split].method) == methods
     assert "G-ROM" in (out / "spring_chain/tables/comparison.md").read_text()
-    # the nonlinear POD-Galerkin on every split, unreduced and with ECSW, none failed
+    # the nonlinear POD-Galerkin on the predictive splits, unreduced and with ECSW, none
+    # failed (kfold too: tests/test_galerkin.py)
     g = pd.read_csv(out / "spring_chain/tables/comparison_galerkin.csv")
-    assert set(g.split) == set(c.split) and (g["failed paths"].str.startswith("0 of")).all()
+    assert set(g.split) == {"leave_one_set_out", "pressure_extrapolation"}
+    assert (g["failed paths"].str.startswith("0 of")).all()
     for split in set(c.split):
         assert (out / f"spring_chain/figures/comparison_{split}.png").stat().st_size > 0

@@ -893,6 +893,14 @@ $defs:
             uniqueItems: true
             items: {enum: [cells, points]}
             default: [cells, points]
+          points_max_basis:
+            description: >-
+              Point sampling at the basis sizes up to this only: its NNLS has one column
+              per quadrature point (13284 at paper size) and its cost grows fast with l
+              (measured at tau = 1e-3: 7 s at l = 20, 59 s at l = 50; docs/results.md).
+            type: integer
+            minimum: 1
+            default: 20
 
   static_ml:
     description: Dense networks ([GROM] sec. 2.3-2.4) and their k-fold cross validation.
@@ -1040,10 +1048,7 @@ $defs:
           basis_sizes: [1, 2, 4]
           train_max: 2.5
           ml_architectures: [[16, 2]]
-          galerkin:
-            splits: [kfold, leave_one_set_out, pressure_extrapolation]
-            basis_sizes: [1, 2, 4]
-            sampling: [cells]
+          galerkin: {basis_sizes: [1, 2, 4], sampling: [cells]}
 
   torn_spheroid:
     description: >-

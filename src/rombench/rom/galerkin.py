@@ -44,14 +44,18 @@ def check_basis(full, basis: np.ndarray) -> None:
 ELEMENT_INTERFACE = ("cell_dofs", "face_dofs", "dead_load_per_unit_load", "element_parts")
 
 
-def check_element_interface(full, where: str = "") -> None:
-    """ValueError naming what ``full`` lacks of :data:`ELEMENT_INTERFACE`."""
-    missing = [a for a in ELEMENT_INTERFACE if not hasattr(full, a)]
+def _check_interface(full, attributes, what: str, where: str) -> None:
+    missing = [a for a in attributes if not hasattr(full, a)]
     if missing:
         raise ValueError(
-            f"{where}{type(full).__name__} cannot give element residuals for ECSW "
+            f"{where}{type(full).__name__} cannot give {what} residuals for ECSW "
             f"(no {', '.join(missing)})"
         )
+
+
+def check_element_interface(full, where: str = "") -> None:
+    """ValueError naming what ``full`` lacks of :data:`ELEMENT_INTERFACE`."""
+    _check_interface(full, ELEMENT_INTERFACE, "element", where)
 
 
 def _on_all_dofs(full, basis: np.ndarray) -> np.ndarray:
@@ -187,12 +191,7 @@ def point_contributions(full, basis: np.ndarray, u: np.ndarray, load: float):
 
 def check_point_interface(full, where: str = "") -> None:
     """ValueError naming what ``full`` lacks of :data:`POINT_INTERFACE`."""
-    missing = [a for a in POINT_INTERFACE if not hasattr(full, a)]
-    if missing:
-        raise ValueError(
-            f"{where}{type(full).__name__} cannot give quadrature-point residuals for ECSW "
-            f"(no {', '.join(missing)})"
-        )
+    _check_interface(full, POINT_INTERFACE, "quadrature-point", where)
 
 
 @dataclass

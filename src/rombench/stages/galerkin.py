@@ -91,11 +91,14 @@ def check_galerkin_sizes(g: dict, fold, where: str) -> list[int]:
     return sizes
 
 
-def _variants(g: dict) -> list[tuple[str, float | None, bool]]:
-    """(variant name, ECSW tolerance or None for the unreduced ROM, sampling points)."""
+def _variants(g: dict, l: int) -> list[tuple[str, float | None, bool]]:
+    """(variant name, ECSW tolerance or None for the unreduced ROM, sampling points) at
+    basis size ``l``."""
     out = [("unreduced", None, False)] if g["unreduced"] else []
     taus = sorted(g["taus"], reverse=True)
     for sampling in g["sampling"]:
+        if sampling == "points" and l > g["points_max_basis"]:
+            continue
         name = "ecsw" if sampling == "cells" else "ecsw-points"
         out += [(f"{name} tau={tau:g}", float(tau), sampling == "points") for tau in taus]
     return out
@@ -131,6 +134,29 @@ def hyper_reduced(problem, basis_free: np.ndarray, weights, points: bool = False
     cw, fw = weights
     system = PointHyperReducedSystem if points else HyperReducedSystem
     return system(problem, basis_free, cw.elements, cw.weights, fw.elements, fw.weights)
+
+
+def _held_out_paths(fold, runs: np.ndarray, x: np.ndarray) -> dict[int, np.ndarray]:
+    """Per parameter set with test rows in ``fold``: its loads from zero up to its
+    largest test load (the path the ROM must walk to reach them)."""
+    paths = {}
+    for run in np.unique(runs[fold.test]):
+        rows = np.flatnonzero(runs == run)
+        top = x[fold.test[runs[fold.test] == run], -1].max()
+        paths[int(run)] = np.unique(x[rows[x[rows, -1] <= top], -1])
+    return paths
+
+
+def _scores(path: LoadPath, test: np.ndarray, x: np.ndarray, U: np.ndarray) -> dict:
+    """The test rows ``test`` of one path's set: their relative squared errors, empty (and
+    status failed) where the path stopped before the row's load."""
+    reached = np.searchsorted(path.loads, x[test, -1])
+    ok = reached < len(path.loads)
+    e = np.full(test.size, np.nan)
+    if ok.any():
+        e[ok] = metrics.relative_squared_errors(path.displacement[reached[ok]], U[test[ok]])
+    status = np.where(ok, "converged", "failed")
+    return {"snapshot": test, "load": x[test, -1], "e": e, "status": status}
 
 
 def tangent_condition(system, path: LoadPath) -> float:
@@ -178,22 +204,20 @@ def galerkin_fold_stage(
         pod_cpu = sw.cpu_s
         modes = np.ascontiguousarray(basis.modes[free])
         contributions = {}  # sampling points -> (cells or points, faces, CPU s)
-        for points in sorted({v[2] for v in _variants(g) if v[1] is not None}):
+        for points in sorted({v[2] for l in sizes for v in _variants(g, l) if v[1] is not None}):
+            n = max(l for l in sizes if not points or l <= g["points_max_basis"])
             with Stopwatch(threads=1) as sw:
                 c, fc = training_contributions(
-                    problems, modes, U[f.train], runs[f.train], x[f.train, -1], points
+                    problems, modes[:, :n], U[f.train], runs[f.train], x[f.train, -1], points
                 )
             contributions[points] = (c, fc, sw.cpu_s)
             log.info("%sECSW contributions (points %s) in %.1f s", where, points, sw.cpu_s)
-        # the sets with test rows: each path from zero to its largest test load
-        paths = {}
-        for run in np.unique(runs[f.test]):
-            rows = np.flatnonzero(runs == run)
-            top = x[f.test[runs[f.test] == run], -1].max()
-            paths[int(run)] = np.unique(x[rows[x[rows, -1] <= top], -1])
+        paths = _held_out_paths(f, runs, x)
         for l in sizes:
             Psi = np.ascontiguousarray(modes[:, :l])
-            for variant, tau, points in _variants(g):
+            for variant, tau, points in _variants(g, l):
+                key = {"split": split, "method": "galerkin", "variant": variant, "basis_size": l}
+                key |= {"fold": f.index, "held_out": f.label}
                 offline, sample = pod_cpu, {}
                 systems = {r: None for r in paths}
                 if tau is not None:
@@ -214,51 +238,21 @@ def galerkin_fold_stage(
                     if path.status != "converged":
                         failed += 1
                         log.warning("%s%s l=%d set %d: %s", where, variant, l, run, path.message)
-                    system = systems[run] or ReducedSystem(problems[run], Psi)
                     if len(path.loads):
+                        system = systems[run] or ReducedSystem(problems[run], Psi)
                         condition.append(tangent_condition(system, path))
                     test = f.test[runs[f.test] == run]
-                    reached = np.searchsorted(path.loads, x[test, -1])
-                    ok = reached < len(path.loads)
-                    e = np.full(test.size, np.nan)
-                    if ok.any():
-                        e[ok] = metrics.relative_squared_errors(
-                            path.displacement[reached[ok]], U[test[ok]]
-                        )
-                    errors.append(
-                        pd.DataFrame(
-                            {"split": split, "method": "galerkin", "variant": variant}
-                            | {
-                                "basis_size": l,
-                                "fold": f.index,
-                                "held_out": f.label,
-                                "snapshot": test,
-                            }
-                            | {"run": run, "load": x[test, -1], "e": e}
-                            | {"status": np.where(ok, "converged", "failed")}
-                        )
-                    )
+                    errors.append(pd.DataFrame(key | _scores(path, test, x, U) | {"run": run}))
                 costs.append(
-                    {"split": split, "method": "galerkin", "variant": variant}
-                    | {
-                        "basis_size": l,
-                        "fold": f.index,
-                        "held_out": f.label,
-                        "offline_cpu_s": offline,
-                    }
-                    | {"online_cpu_s": online / f.test.size, "paths": len(paths)}
-                    | {"failed_paths": failed, "iterations": iterations}
+                    key
+                    | {"offline_cpu_s": offline, "online_cpu_s": online / f.test.size}
+                    | {"paths": len(paths), "failed_paths": failed, "iterations": iterations}
                     | {"condition": max(condition) if condition else np.nan}
                     | sample
                 )
                 log.info(
                     "%s%s l=%d: %d paths in %.1f s CPU, %d failed",
-                    where,
-                    variant,
-                    l,
-                    len(paths),
-                    online,
-                    failed,
+                    *(where, variant, l, len(paths), online, failed),
                 )
     errors_frame = pd.concat(errors, ignore_index=True)
     costs_frame = pd.DataFrame(costs)

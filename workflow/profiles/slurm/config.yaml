@@ -94,6 +94,10 @@ set-resources:
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
+  comparison_galerkin:        # threads 1; measured (paper size, 2026-12-18): one set out
+    runtime: 120              # about 7 min and 1 GB per fold; pressure extrapolation and a
+    mem_mb: 6000              # kfold fold solve all 8 sets' paths: about 35 min
+    cpus_per_task: 1
   ml_split_fold:              # threads 1; measured 73 s, 817 MB (paper recipe), 643 s
     runtime: 240              # (converged, 128x2; its 5.5 GB was a leak, fixed: docs/results.md);
                               # converged 2048x2: about 1.9 h estimated
