@@ -370,7 +370,8 @@ def galerkin_case(cfg, name, problems, results, pressures, basis_sizes, tau) -> 
     iterations, sub-increments, failures, the condition number of the reduced tangent at
     the last load and E against the FOM path (eq. 19). ``fails`` if any path fails (or the
     FOM gave no snapshots), ``degraded`` if a path needs a bisection or ECSW's E exceeds
-    twice the unreduced one, else ``stable``."""
+    both twice the unreduced one and ``10 tau`` (the error its tolerance allows), else
+    ``stable``."""
     from rombench.stages import galerkin as gal
 
     row = {"family": "torn_spheroid_galerkin", "case": name, "ecsw_tau": tau}
@@ -409,7 +410,7 @@ def galerkin_case(cfg, name, problems, results, pressures, basis_sizes, tau) -> 
             E[variant] = row[f"{key}_E"] = metrics.total_error(e)
             reduced = system or gal.ReducedSystem(problems[0], Psi)
             row[f"{key}_condition"] = gal.tangent_condition(reduced, path)
-        if len(E) == 2:
+        if len(E) == 2 and E["ecsw"] > 10 * tau:  # below 10 tau: the tolerance's own error
             worst = max(worst, E["ecsw"] / max(E["unreduced"], 1e-300))
             s = row
             notes.append(
