@@ -58,7 +58,7 @@ def check_element_interface(full, where: str = "") -> None:
     _check_interface(full, ELEMENT_INTERFACE, "element", where)
 
 
-def _on_all_dofs(full, basis: np.ndarray) -> np.ndarray:
+def on_all_dofs(full, basis: np.ndarray) -> np.ndarray:
     """The basis (n_free, l) on all dofs, zero rows at the fixed ones."""
     out = np.zeros((full.n_dofs, basis.shape[1]))
     out[full.free] = basis
@@ -71,7 +71,7 @@ def element_contributions(full, basis: np.ndarray, u: np.ndarray, load: float):
     dead load is not an element sum; it is projected whole (:class:`HyperReducedSystem`)."""
     check_element_interface(full)
     fe, _, fp, _ = full.element_parts(u, load, with_tangent=False)
-    on_all = _on_all_dofs(full, basis)
+    on_all = on_all_dofs(full, basis)
     return (
         np.einsum("eal,ea->el", on_all[full.cell_dofs], fe),
         np.einsum("fal,fa->fl", on_all[full.face_dofs], fp),
@@ -146,7 +146,7 @@ class HyperReducedSystem:
         check_element_interface(self.full)
         _check_weights(cell_weights=(self.cells, self.cell_weights))
         _check_weights(face_weights=(self.faces, self.face_weights))
-        full = _on_all_dofs(self.full, self.basis)
+        full = on_all_dofs(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
         self._cell_basis = full[self.full.cell_dofs[self.cells]]  # (n_c, n_edof, l)
         self._face_basis = full[self.full.face_dofs[self.faces]]
@@ -172,16 +172,20 @@ class HyperReducedSystem:
 POINT_INTERFACE = ("point_volumes", "point_gradients", "point_stress", "face_parts")
 
 
-def point_contributions(full, basis: np.ndarray, u: np.ndarray, load: float):
+def point_contributions(
+    full, basis: np.ndarray, u: np.ndarray, load: float, gradients: np.ndarray | None = None
+):
     """ECSW's training columns on quadrature points: ``w_g G_g : P_g(u)`` per point
     (n_points, l), ``G_g = dF_g/dq`` (:class:`PointHyperReducedSystem`), and the faces'
-    ``Psi_f^T f_p,f(u)`` (n_faces, l) as :func:`element_contributions`."""
+    ``Psi_f^T f_p,f(u)`` (n_faces, l) as :func:`element_contributions`. ``gradients``:
+    ``full.point_gradients`` of the basis at every point, if the caller has them (they
+    depend on the basis only, not on ``u``)."""
     check_element_interface(full)
     check_point_interface(full)
-    on_all = _on_all_dofs(full, basis)
+    on_all = on_all_dofs(full, basis)
     F = np.eye(3) + full.point_gradients(u[:, None])[:, 0]  # grad u: u as a one-mode basis
     P, _ = full.point_stress(F, with_tangent=False)
-    G = full.point_gradients(on_all)
+    G = full.point_gradients(on_all) if gradients is None else gradients
     fp, _ = full.face_parts(u, load, with_tangent=False)
     return (
         np.einsum("g,gliJ,giJ->gl", full.point_volumes, G, P, optimize=True),
@@ -222,7 +226,7 @@ class PointHyperReducedSystem:
         check_point_interface(self.full)
         _check_weights(point_weights=(self.points, self.point_weights))
         _check_weights(face_weights=(self.faces, self.face_weights))
-        on_all = _on_all_dofs(self.full, self.basis)
+        on_all = on_all_dofs(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
         self._G = self.full.point_gradients(on_all, self.points)  # (n_p, l, 3, 3)
         scale = self.point_weights * self.full.point_volumes[self.points]

@@ -34,6 +34,7 @@ from rombench.rom.galerkin import (
     check_element_interface,
     check_point_interface,
     element_contributions,
+    on_all_dofs,
     point_contributions,
 )
 from rombench.stages.comparison import training_basis
@@ -110,10 +111,16 @@ def training_contributions(problems, basis_free, U, runs, loads, points: bool = 
     quadrature point instead of per cell (rombench.rom.galerkin.point_contributions). A
     POD basis is nested, so the contributions for the first ``l`` modes are ``[..., :l]``
     of these."""
-    contribute = point_contributions if points else element_contributions
+    gradients = {}  # per problem: dF/dq at every point, the same for all its snapshots
     cells, faces = [], []
     for u, run, p in zip(U, runs, loads):
-        c, f = contribute(problems[int(run)], basis_free, u, float(p))
+        problem = problems[int(run)]
+        if not points:
+            c, f = element_contributions(problem, basis_free, u, float(p))
+        else:
+            if int(run) not in gradients:
+                gradients[int(run)] = problem.point_gradients(on_all_dofs(problem, basis_free))
+            c, f = point_contributions(problem, basis_free, u, float(p), gradients[int(run)])
         cells.append(c)
         faces.append(f)
     return np.array(cells), np.array(faces)
@@ -222,11 +229,13 @@ def galerkin_fold_stage(
                 systems = {r: None for r in paths}
                 if tau is not None:
                     cc, fc, contributions_cpu = contributions[points]
-                    with Stopwatch(threads=1) as sw:
+                    with Stopwatch(threads=1) as sw:  # weights and the sampled operators
                         cw, fw = weights = ecsw_weights(cc, fc, l, tau)
+                        # the same weights on every path, each set with its own material
+                        systems = {
+                            r: hyper_reduced(problems[r], Psi, weights, points) for r in paths
+                        }
                     offline += contributions_cpu + sw.cpu_s
-                    # the same weights on every path, each set with its own material
-                    systems = {r: hyper_reduced(problems[r], Psi, weights, points) for r in paths}
                     sample = {"cells": cw.elements.size, "n_cells": cw.n_elements}
                     sample |= {"faces": fw.elements.size, "n_faces": fw.n_elements}
                 online, iterations, failed, condition = 0.0, 0, 0, []

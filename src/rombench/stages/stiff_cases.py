@@ -410,8 +410,9 @@ def galerkin_case(cfg, name, problems, results, pressures, basis_sizes, tau) -> 
             E[variant] = row[f"{key}_E"] = metrics.total_error(e)
             reduced = system or gal.ReducedSystem(problems[0], Psi)
             row[f"{key}_condition"] = gal.tangent_condition(reduced, path)
-        if len(E) == 2 and E["ecsw"] > 10 * tau:  # below 10 tau: the tolerance's own error
-            worst = max(worst, E["ecsw"] / max(E["unreduced"], 1e-300))
+        if len(E) == 2:
+            if E["ecsw"] > 10 * tau:  # below 10 tau: the error its tolerance allows
+                worst = max(worst, E["ecsw"] / max(E["unreduced"], 1e-300))
             s = row
             notes.append(
                 f"l = {l}: E {E['unreduced']:.2e} ({s[f'galerkin_unreduced_l{l}_iterations']} "
