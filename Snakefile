@@ -45,6 +45,7 @@ if STATIC:
 
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/nirom.smk"
+include: "workflow/rules/prediction.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/report.smk"
 

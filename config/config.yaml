@@ -107,7 +107,7 @@ scenes:
       ml_architecture: [128, 2]           # paper: ML with LS = 128, ND = 2
 
   immersed_wall:                          # [NIROM] case 1 (non-dimensional; docs/study.md)
-    methods: [pod, nirom]                 # paper: POD per variable, POD-RBF NIROM
+    methods: [pod, nirom, prediction]     # paper: POD per variable, POD-RBF NIROM; ours: prediction
     domain: {width: 4.0, height: 1.0}     # docs/study.md: our reading of the scan (4 x 1)
     grid: {nx: 172, ny: 43}               # ours: 7396 cells, dx = dy = 1/43 (paper: 7500 nodes)
     gas: {gamma: 1.4, gas_constant: 1.0, viscosity: 0.0, prandtl: 0.72}  # paper: gamma 1.4, inviscid
@@ -133,13 +133,13 @@ scenes:
         friction_angle_deg: 30.0
         fracture_energy: 1.0
         softening: calibrated
-    coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell
+    coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell; solid_safety 0.1 (schema)
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
     figure_times: [0.3, 0.8]              # paper Figs. 4-5
 
   blasting:                               # [NIROM] case 2: rock blasting (SI units)
-    methods: [pod, nirom]
+    methods: [pod, nirom, prediction]
     domain: {width: 3.0, height: 3.0}     # docs/study.md: our reading (a 2 m block in a 3 m box)
     grid: {nx: 66, ny: 66}                # ours, reduced: 4356 cells (paper: 48600 nodes; 220 x 220
                                           # is the paper-size grid, hours per run: docs/results.md)

@@ -235,7 +235,7 @@ def test_non_finite_rollout_raises_with_the_level():
     assert info.value.level == 1 and info.value.variable == "pressure"
 
     class TurnsNaNAtLevel4(nr.NIROM):
-        def interpolate_step(self, x):
+        def interpolate_step(self, x, mu=None):
             self.calls.append(1)
             y = super().interpolate_step(x)
             return y * np.nan if len(self.calls) == 4 else y

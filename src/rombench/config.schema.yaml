@@ -279,6 +279,110 @@ $defs:
           type: number
           minimum: 0
 
+  fluid_prediction:
+    description: >-
+      Prediction on a fluid scene (rombench.stages.prediction): the [NIROM] map and its
+      parametric formulations on splits over the scene's runs and in time, each scored
+      beside the nearest training run, the linear interpolation of the FOM fields in the
+      parameter and the projection floor of its basis.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      splits:
+        description: >-
+          leave_one_run_out: one fold per run, trained on the others (the folds at the two
+          ends of the parameter range extrapolate and are reported apart);
+          time_extrapolation: each of time_runs trained on the first time_fraction of its
+          window and predicted to its end.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [leave_one_run_out, time_extrapolation]
+        default: [leave_one_run_out, time_extrapolation]
+      formulations:
+        description: >-
+          map_paper: x^n = f(x^{n-1}) as [NIROM] (the nirom section's sigma rule, no tail,
+          its range check); map: the same map with sigma chosen by Rippa's leave-one-out
+          error, the ridge and a degree-1 polynomial tail; map_parametric:
+          x^n = f(x^{n-1}, mu), as map; pod_i_linear and pod_i_gpr: the POD coefficients of
+          each time level interpolated in mu, linearly or by a Gaussian process
+          (leave_one_run_out only: they need the predicted level in the training runs).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [map_paper, map, map_parametric, pod_i_linear, pod_i_gpr]
+        default: [map_paper, map, map_parametric, pod_i_linear, pod_i_gpr]
+      transforms:
+        description: >-
+          Pointwise transform of pressure and density before the POD: none, or log (both
+          are positive; the reconstruction is exponentiated back).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [none, log]
+        default: [none, log]
+      basis_sizes:
+        description: Modes per variable (a variable with fewer non-zero modes keeps those).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: integer
+          minimum: 1
+        default: [6, 12, 24, 50]
+      centering:
+        description: Snapshot centering of every POD basis (rombench.rom.pod).
+        enum: [mean, nomean, meanlast]
+        default: mean
+      time_fraction:
+        description: The share of a time_runs window that time_extrapolation trains on.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.5
+      time_runs:
+        description: The runs time_extrapolation predicts (each on its own).
+        type: array
+        minItems: 1
+        items:
+          type: string
+        default: [base]
+      sigma_factors:
+        description: >-
+          Candidate shape parameters of map and map_parametric, as factors of the mean
+          pairwise distance of the training states; the one with the least leave-one-out
+          error (Rippa's closed form) is used.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
+      ridge:
+        description: Ridge term lambda of map and map_parametric ((A + lambda I) on the kernel block).
+        type: number
+        minimum: 0
+        default: 1.0e-8
+      mu_weight:
+        description: >-
+          map_parametric: the parameter's input coordinate is its standardised value times
+          mu_weight times the standard deviation of the state coordinates.
+        $ref: "#/$defs/positive_number"
+        default: 1.0
+      gpr_restarts:
+        description: Optimiser restarts of each time level's Gaussian process (pod_i_gpr).
+        type: integer
+        minimum: 0
+        default: 2
+      timing_repeats:
+        description: Repeats of each timed online call (the least CPU time is kept).
+        type: integer
+        minimum: 1
+        default: 5
+
   nirom_section:
     description: >-
       The POD-RBF NIROM of [NIROM] (Algorithms 2-4; rombench.rom.nirom): its cases, the RBF
@@ -422,8 +526,8 @@ $defs:
         uniqueItems: true
         minItems: 1
         items:
-          enum: [pod, nirom]
-        default: [pod, nirom]
+          enum: [pod, nirom, prediction]
+        default: [pod, nirom, prediction]
       domain:
         type: object
         additionalProperties: false
@@ -605,10 +709,17 @@ $defs:
           solid_safety:
             description: >-
               Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step).
+              At 0.3 the left pressures 150 to 200 of the family broke the energy budget
+              (1.19 to over 1.5 of the initial energy): the gas steps shortened to land on
+              each output time change the solid sub-step in a pattern repeating every output
+              interval, and the central-difference kick with the current step pumps the
+              solid's modes near omega dt_out = pi (a parametric resonance; 116.5 takes two
+              equal gas steps per output and was immune). 0.1 closes every family run to
+              2e-5; 0.15 still fails at 200.
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            default: 0.3
+            default: 0.1
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -635,6 +746,22 @@ $defs:
             1a: {centering: mean, modes: [12, 18, 30]}
             1b: {centering: nomean, modes: [12, 18, 30]}
             1c: {centering: meanlast, modes: [12, 18, 30]}
+      family:
+        description: >-
+          The parametric immersed_wall family of the prediction study: run name -> the left
+          state's pressure (initial.high.pressure; every other setting as the scene's), one
+          FOM job per run, gathered into family/snapshots.h5. The paper's case-1 run (116.5)
+          is among them.
+        type: object
+        propertyNames:
+          pattern: "^[a-z][a-z0-9_]*$"
+        additionalProperties:
+          $ref: "#/$defs/positive_number"
+        default: {p050: 50.0, p075: 75.0, p100: 100.0, p116: 116.5, p150: 150.0, p175: 175.0,
+                  p200: 200.0}
+      prediction:
+        $ref: "#/$defs/fluid_prediction"
+        default: {time_runs: [p116]}
       figure_times:
         description: Times of the field figure (paper Figs. 4-5 at 0.3 and 0.8).
         type: array
@@ -1278,8 +1405,8 @@ $defs:
         uniqueItems: true
         minItems: 1
         items:
-          enum: [pod, nirom]
-        default: [pod, nirom]
+          enum: [pod, nirom, prediction]
+        default: [pod, nirom, prediction]
       domain:
         description: The gas box (m); the rock block is centred in it.
         type: object
@@ -1529,6 +1656,9 @@ $defs:
                  predict: test_465, figure_times: [0.12]}
           probe: [1.5, 1.6333]
           pod_cost: {modes: [6, 12, 50]}
+      prediction:
+        $ref: "#/$defs/fluid_prediction"
+        default: {}
       figure_times:
         type: array
         minItems: 1

@@ -19,6 +19,21 @@ def snapshots(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/fom/snapshots.h5"
 
 
+def family_snapshots(results: str) -> str:
+    """The parametric immersed_wall family's runs gathered (the prediction study's input)."""
+    return f"{results}/immersed_wall/family/snapshots.h5"
+
+
+def prediction_snapshots(results: str, scene_name: str) -> str:
+    """The runs a fluid scene's prediction study splits: immersed_wall's family, blasting's
+    own runs."""
+    return (
+        family_snapshots(results)
+        if scene_name == "immersed_wall"
+        else snapshots(results, scene_name)
+    )
+
+
 def displacement_basis(results: str, scene_name: str) -> str:
     """The POD basis of a static scene's displacement snapshots (uncentred, as [GROM])."""
     return f"{results}/{scene_name}/pod/displacement_nomean.h5"

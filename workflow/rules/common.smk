@@ -57,6 +57,8 @@ def all_outputs():
         out += [paths.snapshots(RESULTS, scene), f"{base}/figures/fom_fields.png"]
         if "nirom" in scene_cfg(scene)["methods"]:
             out += [paths.summary_part(RESULTS, scene), paths.summary(RESULTS)]
+        if "prediction" in scene_cfg(scene)["methods"]:
+            out.append(prediction_outputs(scene)["table"])
     if config["stability"]["enabled"]:
         out.append(f"{RESULTS}/stability/table.csv")
     if headline_metrics():
@@ -87,6 +89,19 @@ def immersed_wall_fom_params(wc=None):
     from rombench.stages.fluid import fluid_fom_config
 
     return fluid_fom_config(scene_cfg("immersed_wall"))
+
+
+def immersed_wall_family_params(wc=None):
+    """The FOM part of immersed_wall's config and its family (what a family run reads)."""
+    from rombench.stages.fluid import family_config
+
+    return family_config(scene_cfg("immersed_wall"))
+
+
+def family_runs():
+    from rombench.stages.fluid import family_names
+
+    return family_names(scene_cfg("immersed_wall")) if has_scene("immersed_wall") else []
 
 
 def blasting_runs():
@@ -204,6 +219,35 @@ def nirom_params(scene, case=None):
         return {**fluid_fom_config(cfg), **keep, "nirom": nirom}
 
     return params
+
+
+def prediction_params(scene):
+    """What a prediction fold reads: the FOM config its snapshot file was made with (and
+    immersed_wall's family), the nirom section (stride, the paper's sigma) and prediction."""
+    from rombench.stages.prediction import snapshot_config
+
+    cfg = scene_cfg(scene)
+    return {**snapshot_config(scene, cfg), "nirom": cfg["nirom"], "prediction": cfg["prediction"]}
+
+
+def prediction_files(scene):
+    """(split, fold) -> the fold's CSV, every fold of prediction.splits."""
+    from rombench.stages.prediction import fold_counts
+
+    if "prediction" not in scene_cfg(scene)["methods"]:
+        return {}
+    counts = fold_counts(scene, scene_cfg(scene))
+    return {(s, k): f"{RESULTS}/{scene}/prediction/{s}/fold{k}.csv"
+            for s, n in counts.items() for k in range(n)}
+
+
+def prediction_outputs(scene):
+    base = f"{RESULTS}/{scene}"
+    return {"table": f"{base}/tables/comparison.csv",
+            "fig_time": f"{base}/figures/prediction_error_time.png",
+            "fig_modes": f"{base}/figures/prediction_error_modes.png",
+            "fig_pareto": f"{base}/figures/prediction_pareto.png",
+            "fig_nearest": f"{base}/figures/prediction_nearest_centre.png"}
 
 
 def nirom_cases(scene):

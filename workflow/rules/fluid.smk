@@ -78,3 +78,36 @@ if has_scene("blasting"):
                           ": FOM fields (SI units)"),
                 "budget_title": "blasting ([NIROM] case 2): FOM energy budget per run"},
         report_files={"png": ("fom_fields.rst", "blasting", "FOM")})
+
+
+# The parametric immersed_wall family of the prediction study: one FOM job per run.
+rule fom_immersed_wall_family_run:
+    output:
+        f"{IW}/family/runs/{{run}}.h5",
+    params:
+        scene=immersed_wall_family_params,
+        run=lambda wc: wc.run,
+    threads: 1
+    log:
+        f"{RESULTS}/logs/fom_immersed_wall_family_run_{{run}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fom_immersed_wall_family_run_{{run}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
+    script:
+        "../scripts/fom_immersed_wall_family_run.py"
+
+
+rule gather_immersed_wall_family:
+    input:
+        unpack(lambda wc: {r: f"{IW}/family/runs/{r}.h5" for r in family_runs()}),
+    output:
+        paths.family_snapshots(RESULTS),
+    params:
+        scene=immersed_wall_family_params,
+    log:
+        f"{RESULTS}/logs/gather_immersed_wall_family.log",
+    conda:
+        "../envs/rombench.yaml"
+    script:
+        "../scripts/gather_immersed_wall_family.py"

@@ -50,6 +50,13 @@ def comparison_report(inputs: dict, outputs: dict, params: dict) -> None:
     report(params["name"], params["scene"], inputs, outputs)
 
 
+def prediction_report(inputs: dict, outputs: dict, params: dict) -> None:
+    """A fluid scene's prediction tables and figures (rombench.report.prediction)."""
+    from rombench.report.prediction import report
+
+    report(params["name"], inputs, outputs)
+
+
 def mesh_convergence(inputs: dict, outputs: dict, params: dict) -> None:
     """[GROM] Fig. 2 and its table from the stored mesh-convergence runs."""
     from rombench.report.grom import mesh_convergence
@@ -144,6 +151,7 @@ DRAW = {
         nirom_report,
         grom_report,
         comparison_report,
+        prediction_report,
         mesh_convergence,
         nodal_error,
         stability,

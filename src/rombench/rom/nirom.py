@@ -77,6 +77,8 @@ VARIABLES = ("velocity", "pressure", "density", "solid_fraction")
 MAY_BE_NAN = ("corr_pressure",)
 SCALINGS = ("none", "std", "minmax")
 SIGMA_RULES = ("fixed", "mean_distance", "max_min_distance")
+#: A rule of fit_nirom only (it needs the outputs): Rippa's leave-one-out choice.
+LOOCV_RULE = "loocv"
 SOLVERS = ("cholesky", "lu")
 #: Largest accepted 2-norm condition number of ``A + lambda I``: 1 / (1e3 eps) ~ 4.5e12.
 CONDITION_LIMIT = 1.0 / (1e3 * np.finfo(float).eps)
@@ -180,16 +182,17 @@ def per_variable_pod(
                     f"variable {v!r}: {l} modes asked, the snapshots have only "
                     f"{basis.size} non-zero modes"
                 )
-            l = min(l, basis.size)
-            basis = PODBasis(
-                basis.modes[:, :l],
-                basis.singular_values[:l],
-                basis.shift,
-                basis.centering,
-                basis.energies,
-            )
+            basis = truncate({v: basis}, l)[v]
         bases[v] = basis
     return bases
+
+
+def truncate(bases: Mapping[str, PODBasis], modes: int) -> dict[str, PODBasis]:
+    """The first ``modes`` modes of every basis (all of a basis that has fewer)."""
+    return {
+        v: PODBasis(b.modes[:, :modes], b.singular_values[:modes], b.shift, b.centering, b.energies)
+        for v, b in bases.items()
+    }
 
 
 def _mode_counts(modes: int | Mapping[str, int] | None, names: list[str]) -> dict:
@@ -309,25 +312,40 @@ def condition_number(A: np.ndarray) -> float:
 
 @dataclass(frozen=True)
 class Hypersurfaces:
-    """The Gaussian RBF interpolants ``f_j`` of all output coordinates (eq. 16)."""
+    """The Gaussian RBF interpolants ``f_j`` of all output coordinates (eq. 16), with an
+    optional degree-1 polynomial tail: ``f(x) = sum_i w_i phi(||x - x_i||) + b_0 + B^T x``."""
 
     centres: np.ndarray  # (N, d) training inputs x_i
     weights: np.ndarray  # (N, d_out), column j = the weights of f_j
     sigma: float
     ridge: float
     solver: str
-    condition_number: float  # of A + ridge I
+    condition_number: float  # of A + ridge I (2-norm), or of the saddle system (1-norm)
+    tail: np.ndarray | None = None  # (d + 1, d_out): b_0 and B of the degree-1 tail
 
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        """``f(x)`` for one point (d,) -> (d_out,) or several (n, d) -> (n, d_out)."""
+    def _check_input(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         if x.shape[-1:] != self.centres.shape[1:] or x.ndim > 2:
             raise ValueError(
                 f"hypersurface input: expected shape ({self.centres.shape[1]},) "
                 f"or (n, {self.centres.shape[1]}), got {x.shape}"
             )
-        y = gaussian_kernel(np.atleast_2d(x), self.centres, self.sigma) @ self.weights
+        return x
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        """``f(x)`` for one point (d,) -> (d_out,) or several (n, d) -> (n, d_out)."""
+        x = self._check_input(x)
+        X = np.atleast_2d(x)
+        y = gaussian_kernel(X, self.centres, self.sigma) @ self.weights
+        if self.tail is not None:
+            y = y + self.tail[0] + X @ self.tail[1:]
         return y.reshape(*x.shape[:-1], self.weights.shape[1])
+
+    def nearest_centre(self, x: np.ndarray) -> np.ndarray:
+        """Distance of each input to its nearest centre, in units of ``sigma``: the largest
+        kernel weight of the input is ``exp(-d^2)`` (a lookup table shows as d >> 1)."""
+        X = np.atleast_2d(self._check_input(x))
+        return np.sqrt(cdist(X, self.centres, "sqeuclidean").min(axis=1)) / self.sigma
 
 
 def fit_hypersurfaces(
@@ -337,10 +355,16 @@ def fit_hypersurfaces(
     ridge: float = 0.0,
     solver: str = "cholesky",
     condition_limit: float = CONDITION_LIMIT,
+    tail: bool = False,
 ) -> Hypersurfaces:
     """Weights of eq. (15), ``(A + ridge I) W = Y``, for all outputs at once ([NIROM]
     Algorithm 3). Raises :class:`RBFConditioningError` when ``cond(A + ridge I)`` exceeds
-    ``condition_limit`` or the Cholesky factorisation fails."""
+    ``condition_limit`` or the Cholesky factorisation fails.
+
+    ``tail``: add a degree-1 polynomial, solving the saddle system
+    ``[[A + ridge I, P], [P^T, 0]] [W; B] = [Y; 0]`` with ``P = [1, X]`` by LU (Fasshauer,
+    *Meshfree Approximation Methods with MATLAB*, 2007, ch. 6); a state far from every
+    centre then maps to the tail's affine fit instead of to 0."""
     X = _check_2d_points(X, "training inputs")
     Y = _check_2d_points(Y, "training outputs")
     if Y.shape[0] != X.shape[0]:
@@ -353,6 +377,12 @@ def fit_hypersurfaces(
         raise ValueError(f"ridge must be a finite number >= 0, got {ridge}")
     if not condition_limit > 1:
         raise ValueError(f"condition_limit must be > 1, got {condition_limit}")
+    if tail:
+        inverse, cond = _saddle_inverse(X, sigma, ridge, condition_limit)
+        C = inverse[:, : X.shape[0]] @ Y
+        return Hypersurfaces(
+            X, C[: X.shape[0]], float(sigma), float(ridge), "lu", cond, C[X.shape[0] :]
+        )
     A = gaussian_kernel(X, X, sigma) + ridge * np.eye(X.shape[0])
     cond = condition_number(A)
     where = (
@@ -379,6 +409,102 @@ def fit_hypersurfaces(
     else:
         W = sla.lu_solve(sla.lu_factor(A), Y)
     return Hypersurfaces(X, W, float(sigma), float(ridge), solver, cond)
+
+
+def _saddle_inverse(
+    X: np.ndarray, sigma: float, ridge: float, condition_limit: float
+) -> tuple[np.ndarray, float]:
+    """Inverse of the saddle matrix ``M = [[A + ridge I, P], [P^T, 0]]``, ``P = [1, X]``,
+    and its 1-norm condition number; :class:`RBFConditioningError` above the limit."""
+    N, d = X.shape
+    if N < d + 2:
+        raise RBFConditioningError(
+            f"a degree-1 tail in {d} dimensions needs at least {d + 2} training inputs, got {N}",
+            float("inf"),
+            sigma,
+        )
+    P = np.hstack([np.ones((N, 1)), X])
+    M = np.block(
+        [[gaussian_kernel(X, X, sigma) + ridge * np.eye(N), P], [P.T, np.zeros((d + 1, d + 1))]]
+    )
+    try:
+        inverse = sla.lu_solve(sla.lu_factor(M, check_finite=False), np.eye(N + d + 1))
+    except (np.linalg.LinAlgError, sla.LinAlgWarning) as err:  # pragma: no cover
+        raise RBFConditioningError(f"saddle system singular ({err})", float("inf"), sigma)
+    cond = float(np.abs(M).sum(axis=0).max() * np.abs(inverse).sum(axis=0).max())
+    if not (np.isfinite(cond) and cond <= condition_limit):
+        raise RBFConditioningError(
+            f"RBF saddle system too ill-conditioned (1-norm condition {cond:.3e}, sigma = "
+            f"{sigma:.6g}, ridge = {ridge:g}, N = {N}; limit {condition_limit:.3e}): {REMEDY}",
+            cond,
+            sigma,
+        )
+    return inverse, cond
+
+
+def leave_one_out_error(
+    X: np.ndarray,
+    Y: np.ndarray,
+    sigma: float,
+    ridge: float = 0.0,
+    tail: bool = False,
+    condition_limit: float = CONDITION_LIMIT,
+) -> float:
+    """RMS leave-one-out error of the interpolant over all training pairs and outputs, by
+    Rippa's closed form (Rippa, Adv. Comput. Math. 11, 1999, eq. 2.7):
+    ``e_i = c_i / (M^-1)_ii`` with ``c = M^-1 [Y; 0]``, no refit; it holds with the ridge
+    and the polynomial tail (Fasshauer and Zhang, Numer. Algorithms 45, 2007)."""
+    X = _check_2d_points(X, "training inputs")
+    Y = _check_2d_points(Y, "training outputs")
+    N = X.shape[0]
+    if tail:
+        inverse, _ = _saddle_inverse(X, sigma, ridge, condition_limit)
+        inverse = inverse[:N, :N]
+    else:
+        A = gaussian_kernel(X, X, sigma) + ridge * np.eye(N)
+        cond = condition_number(A)
+        if cond > condition_limit:
+            raise RBFConditioningError(
+                f"RBF kernel matrix too ill-conditioned (cond {cond:.3e}, sigma = {sigma:.6g})",
+                cond,
+                sigma,
+            )
+        inverse = sla.inv(A)
+    E = (inverse @ Y) / np.diag(inverse)[:, None]
+    return float(np.sqrt(np.mean(E**2)))
+
+
+def loocv_shape_parameter(
+    X: np.ndarray,
+    Y: np.ndarray,
+    factors: Sequence[float],
+    ridge: float = 0.0,
+    tail: bool = False,
+    condition_limit: float = CONDITION_LIMIT,
+) -> tuple[float, list[dict]]:
+    """``sigma`` with the least leave-one-out error (:func:`leave_one_out_error`) among
+    ``factors`` times the mean pairwise distance of ``X``, and the sweep (one row per
+    candidate: factor, sigma, loo_error, NaN where the system is too ill-conditioned).
+    Raises :class:`RBFConditioningError` when every candidate is."""
+    if not factors or any(not (np.isfinite(f) and f > 0) for f in factors):
+        raise ValueError(f"sigma factors must be finite numbers > 0, got {list(factors)}")
+    base = shape_parameter(X, {"rule": "mean_distance", "factor": 1.0})
+    sweep = []
+    for f in sorted(factors):
+        try:
+            e = leave_one_out_error(X, Y, f * base, ridge, tail, condition_limit)
+        except RBFConditioningError:
+            e = float("nan")
+        sweep.append({"factor": float(f), "sigma": f * base, "loo_error": e})
+    ok = [r for r in sweep if np.isfinite(r["loo_error"])]
+    if not ok:
+        raise RBFConditioningError(
+            f"every candidate sigma ({[r['sigma'] for r in sweep]}) gives a system above the "
+            f"condition limit {condition_limit:.3e}: {REMEDY}",
+            float("inf"),
+            base,
+        )
+    return min(ok, key=lambda r: r["loo_error"])["sigma"], sweep
 
 
 def training_pairs(states: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -415,6 +541,12 @@ class NIROM:
     lower: np.ndarray  # (d,) accepted range of a state fed to f (scaled coordinates)
     upper: np.ndarray
     range_tol: float | None
+    #: The parametric map ``x^n = f(x^{n-1}, mu)``: mu's input coordinates are
+    #: ``(mu - param_offset) / param_scale``; None for the paper's ``f(x^{n-1})``.
+    param_offset: np.ndarray | None = None
+    param_scale: np.ndarray | None = None
+    #: The leave-one-out sweep that chose sigma (rule ``loocv``), else empty.
+    sigma_sweep: tuple = ()
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -453,9 +585,24 @@ class NIROM:
             parts.append(b.project(u))
         return self.scaling.apply(np.concatenate(parts, axis=-1))
 
-    def interpolate_step(self, x: np.ndarray) -> np.ndarray:
-        """One time level: ``x^n = f(x^{n-1})`` ([NIROM] Algorithm 4, step 2)."""
-        return self.hypersurfaces(x)
+    def map_input(self, x: np.ndarray, mu=None) -> np.ndarray:
+        """The input of ``f``: the state, and the scaled parameter of a parametric map."""
+        if self.param_offset is None:
+            if mu is not None:
+                raise ValueError("this NIROM's map takes no parameter (trained without params)")
+            return x
+        if mu is None:
+            raise ValueError("this NIROM's map is parametric: give the run's parameter mu")
+        m = (np.atleast_1d(np.asarray(mu, dtype=float)) - self.param_offset) / self.param_scale
+        if m.shape != self.param_offset.shape or not np.all(np.isfinite(m)):
+            raise ValueError(f"mu: expected {self.param_offset.size} finite value(s), got {mu!r}")
+        x = np.asarray(x, dtype=float)
+        return np.concatenate([x, np.broadcast_to(m, (*x.shape[:-1], m.size))], axis=-1)
+
+    def interpolate_step(self, x: np.ndarray, mu=None) -> np.ndarray:
+        """One time level: ``x^n = f(x^{n-1})`` ([NIROM] Algorithm 4, step 2), or
+        ``f(x^{n-1}, mu)`` for a parametric map."""
+        return self.hypersurfaces(self.map_input(x, mu))
 
     def coefficients(self, x: np.ndarray) -> dict[str, np.ndarray]:
         """Unscaled POD coefficients per variable of state(s) ``x``."""
@@ -497,9 +644,12 @@ class NIROM:
     def _variable_of(self, j: int) -> str:
         return next(v for v, s in self.slices.items() if s.start <= j < s.stop)
 
-    def rollout(self, initial_fields: Mapping[str, np.ndarray], n_levels: int) -> np.ndarray:
+    def rollout(
+        self, initial_fields: Mapping[str, np.ndarray], n_levels: int, mu=None
+    ) -> np.ndarray:
         """Scaled states ``x^0 .. x^N`` (N + 1, d): project the initial condition, march
-        ([NIROM] Algorithm 4). Raises :class:`RolloutError` at the first bad level."""
+        ([NIROM] Algorithm 4; ``mu``: the run's parameter, for a parametric map). Raises
+        :class:`RolloutError` at the first bad level."""
         if (
             isinstance(n_levels, bool)
             or not isinstance(n_levels, (int, np.integer))
@@ -518,7 +668,7 @@ class NIROM:
             self.check_state(x, 0, fed_to_f=n_levels > 0)
             states[0] = x
             for n in range(1, n_levels + 1):
-                x = self.interpolate_step(x)
+                x = self.interpolate_step(x, mu)
                 self.check_state(x, n, fed_to_f=n < n_levels)
                 states[n] = x
         except RolloutError as exc:
@@ -530,11 +680,11 @@ class NIROM:
         return states
 
     def predict(
-        self, initial_fields: Mapping[str, np.ndarray], n_levels: int
+        self, initial_fields: Mapping[str, np.ndarray], n_levels: int, mu=None
     ) -> dict[str, np.ndarray]:
         """Fields ``{variable: (N + 1, n_values)}`` of the roll-out (level 0 included: the
         projected and reconstructed initial condition)."""
-        return self.reconstruct(self.rollout(initial_fields, n_levels))
+        return self.reconstruct(self.rollout(initial_fields, n_levels, mu))
 
 
 def _training_range(X: np.ndarray, tol: float | None) -> tuple[np.ndarray, np.ndarray]:
@@ -558,9 +708,22 @@ def fit_nirom(
     condition_limit: float = CONDITION_LIMIT,
     pod_method: str = "svd",
     cap_modes: bool = False,
+    tail: bool = False,
+    params: Sequence | None = None,
+    mu_weight: float = 1.0,
+    bases: Mapping[str, PODBasis] | None = None,
 ) -> NIROM:
     """Offline stage ([NIROM] Algorithms 2-3) on one trajectory ``{variable: (n_levels,
-    n_values)}`` or several (case 2c). ``sigma`` is a rule of :func:`shape_parameter`."""
+    n_values)}`` or several (case 2c). ``sigma`` is a rule of :func:`shape_parameter`, or
+    ``{"rule": "loocv", "factors": [...]}`` (:func:`loocv_shape_parameter`).
+
+    ``tail``: a degree-1 polynomial tail (:func:`fit_hypersurfaces`). ``params``: one
+    parameter vector per trajectory makes the map parametric, ``x^n = f(x^{n-1}, mu)``;
+    mu's input coordinates are standardised over the trajectories and multiplied by
+    ``mu_weight`` times the standard deviation of all state coordinates, so that the
+    parameter weighs in the distances like ``mu_weight`` state coordinates. ``bases``:
+    POD bases computed before (e.g. once for several basis sizes, :func:`truncate`); then
+    ``centering``, ``modes`` and ``pod_method`` are not used."""
     if scaling not in SCALINGS:
         raise ValueError(f"scaling must be one of {SCALINGS}, got {scaling!r}")
     if range_tol is not None and not (np.isfinite(range_tol) and range_tol >= 0):
@@ -572,15 +735,57 @@ def fit_nirom(
             raise ValueError(
                 f"trajectory {k} has {n} level(s): at least 2 are needed to train the hypersurfaces"
             )
-    bases = per_variable_pod(trajs, centering, modes, pod_method, cap_modes)
+    if bases is None:
+        bases = per_variable_pod(trajs, centering, modes, pod_method, cap_modes)
+    elif set(bases) != set(trajs[0]):
+        raise ValueError(f"bases for {sorted(bases)}, trajectories hold {sorted(trajs[0])}")
+    bases = dict(bases)
     coeffs = [{v: b.project(t[v]) for v, b in bases.items()} for t in trajs]
     scaler = fit_scaling({v: np.vstack([c[v] for c in coeffs]) for v in bases}, scaling)
     states = [scaler.apply(np.hstack([c[v] for v in bases])) for c in coeffs]
     X, Y = training_pairs(states)
-    s = shape_parameter(X, sigma)
-    surfaces = fit_hypersurfaces(X, Y, s, ridge, solver, condition_limit)
     lower, upper = _training_range(X, range_tol)
-    return NIROM(bases, scaler, surfaces, dict(sigma), lower, upper, range_tol)
+    offset = scale = None
+    if params is not None:
+        offset, scale = _param_scaling(params, len(trajs), X, mu_weight)
+        mus = np.atleast_2d(np.asarray(params, dtype=float)).reshape(len(trajs), -1) - offset
+        X = np.hstack(
+            [X, np.vstack([np.tile(m / scale, (s.shape[0] - 1, 1)) for m, s in zip(mus, states)])]
+        )
+    sweep: tuple = ()
+    if isinstance(sigma, Mapping) and sigma.get("rule") == "loocv":
+        if set(sigma) != {"rule", "factors"}:
+            raise ValueError(
+                f"sigma rule 'loocv' takes exactly the key 'factors', got {dict(sigma)}"
+            )
+        s, rows = loocv_shape_parameter(X, Y, sigma["factors"], ridge, tail, condition_limit)
+        sweep = tuple(rows)
+    else:
+        s = shape_parameter(X, sigma)
+    surfaces = fit_hypersurfaces(X, Y, s, ridge, solver, condition_limit, tail)
+    return NIROM(
+        bases, scaler, surfaces, dict(sigma), lower, upper, range_tol, offset, scale, sweep
+    )
+
+
+def _param_scaling(params, n_runs: int, X: np.ndarray, weight: float):
+    """Offset and scale of a parametric map's mu coordinates (:func:`fit_nirom`)."""
+    mus = np.asarray(params, dtype=float)
+    mus = mus.reshape(n_runs, -1) if mus.size % max(n_runs, 1) == 0 else mus
+    if mus.ndim != 2 or mus.shape[0] != n_runs or not np.all(np.isfinite(mus)):
+        raise ValueError(
+            f"params: expected one finite parameter vector per trajectory ({n_runs}), "
+            f"got {np.shape(params)}"
+        )
+    if n_runs < 2:
+        raise ValueError("a parametric map needs at least 2 trajectories with their params")
+    if not (np.isfinite(weight) and weight > 0):
+        raise ValueError(f"mu_weight must be a finite number > 0, got {weight}")
+    spread = mus.std(axis=0)
+    if np.any(spread == 0):
+        raise ValueError("params: a parameter is the same in every trajectory")
+    offset = mus.mean(axis=0)
+    return offset, spread / (weight * float(X.std()))
 
 
 # ------------------------------------------------------------------------------- errors

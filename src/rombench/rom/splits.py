@@ -89,3 +89,71 @@ def folds(
                 f"{'training' if f.train.size == 0 else 'test'} set is empty"
             )
     return out
+
+
+# ------------------------------------------------------------------ runs of a fluid scene
+
+RUN_SPLITS = ("leave_one_run_out", "time_extrapolation")
+
+
+@dataclass(frozen=True)
+class RunFold:
+    """A fold over the runs of a time-dependent scene: train on ``train`` (runs, each up to
+    level ``train_levels``; None: every level), predict run ``test`` to its last level."""
+
+    split: str
+    index: int
+    train: tuple[str, ...]
+    test: str
+    label: str
+    kind: str  # "interpolation" (inside the training parameters, or time) or "extrapolation"
+    train_levels: int | None = None
+
+
+def leave_one_run_out(names: list[str], params: np.ndarray) -> list[RunFold]:
+    """One fold per run, trained on all others; the runs at the two ends of the (scalar)
+    parameter range are extrapolation folds, the others interpolation."""
+    params = np.asarray(params, dtype=float).reshape(len(names), -1)
+    if params.shape[1] != 1:
+        raise ConfigError(
+            f"leave_one_run_out needs one scalar parameter per run, got {params.shape}"
+        )
+    if len(names) < 3:
+        raise ConfigError(
+            f"leave_one_run_out: {len(names)} runs ({names}) leave fewer than two training "
+            "runs per fold; give at least 3"
+        )
+    mu = params[:, 0]
+    lo, hi = mu.min(), mu.max()
+    return [
+        RunFold(
+            "leave_one_run_out",
+            k,
+            tuple(n for n in names if n != name),
+            name,
+            f"{name} (mu = {m:g})",
+            "extrapolation" if m in (lo, hi) else "interpolation",
+        )
+        for k, (name, m) in enumerate(zip(names, mu))
+    ]
+
+
+def time_extrapolation(
+    names: list[str], runs: list[str], n_levels: int, fraction: float
+) -> list[RunFold]:
+    """One fold per run of ``runs``: trained on its first ``fraction`` of the levels."""
+    missing = [r for r in runs if r not in names]
+    if missing:
+        raise ConfigError(f"prediction.time_runs: no run(s) {missing}; runs are {names}")
+    k = int(np.floor(fraction * n_levels))
+    if k < 2 or k >= n_levels:
+        raise ConfigError(
+            f"time_extrapolation: time_fraction {fraction:g} of {n_levels} levels trains on "
+            f"{k}; at least 2 and fewer than all are needed"
+        )
+    return [
+        RunFold(
+            "time_extrapolation", i, (r,), r, f"{r}, t beyond level {k - 1}", "extrapolation", k
+        )
+        for i, r in enumerate(runs)
+    ]

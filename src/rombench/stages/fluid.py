@@ -7,6 +7,7 @@ exploded node positions and broken joints per snapshot under ``/extra``.
 
 from __future__ import annotations
 
+import copy
 import logging
 from pathlib import Path
 
@@ -32,7 +33,16 @@ UNITS_NONDIMENSIONAL = {
 
 
 #: Keys of a fluid scene's config that no FOM run depends on.
-NOT_FOM_KEYS = ("methods", "figure_times", "figure_run", "training_runs", "test_runs", "nirom")
+NOT_FOM_KEYS = (
+    "methods",
+    "figure_times",
+    "figure_run",
+    "training_runs",
+    "test_runs",
+    "nirom",
+    "family",
+    "prediction",
+)
 
 UNITS_SI = {
     "time": "s",
@@ -167,19 +177,17 @@ def run_names(scene_cfg: dict) -> list[str]:
     return sorted(scene_cfg["runs"])
 
 
-def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str | Path) -> Path:
-    """All blasting runs in one snapshots.h5: ``/run`` numbers them as :func:`run_names`,
-    ``/params`` holds their explosive pressure (MPa). Each run file must come from this
-    config's run (its stored hash)."""
-    names = run_names(scene_cfg)
-    if sorted(run_files) != sorted(names):
-        raise ConfigError(
-            f"blasting gather: run files for {sorted(run_files)}, config has {sorted(names)}"
-        )
+def gather_runs(
+    scene: str, config: dict, run_files: dict[str, str | Path], run_configs: dict, out: str | Path
+) -> Path:
+    """Runs of one scene in one snapshots.h5 (stored with ``config``, its hash): ``/run``
+    numbers them in sorted name order, ``/params`` holds each run's parameter. Each run
+    file must come from its config in ``run_configs`` (its stored hash)."""
+    names = sorted(run_configs)
+    if sorted(run_files) != names:
+        raise ConfigError(f"{scene} gather: run files for {sorted(run_files)}, config has {names}")
     parts = [
-        io.read_snapshots(
-            run_files[r], expect_config_hash=config_hash(blasting_run_config(scene_cfg, r))
-        )
+        io.read_snapshots(run_files[r], expect_config_hash=config_hash(run_configs[r]))
         for r in names
     ]
     first = parts[0]
@@ -211,13 +219,61 @@ def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str 
             mesh_points=first.mesh_points,
             mesh_cells=first.mesh_cells,
             cell_type=first.cell_type,
-            scene="blasting",
-            config=fluid_fom_config(scene_cfg),
+            scene=scene,
+            config=config,
             units=first.units,
             time=np.concatenate([p.time for p in parts]),
             extra=extra,
         ),
     )
+
+
+def gather_blasting(scene_cfg: dict, run_files: dict[str, str | Path], out: str | Path) -> Path:
+    """All blasting runs in one snapshots.h5, ``/params`` their explosive pressure (MPa)."""
+    configs = {r: blasting_run_config(scene_cfg, r) for r in run_names(scene_cfg)}
+    return gather_runs("blasting", fluid_fom_config(scene_cfg), run_files, configs, out)
+
+
+# ------------------------------------------------------ the parametric immersed_wall family
+
+
+def family_names(scene_cfg: dict) -> list[str]:
+    """The immersed_wall family's runs in the order of their ``/run`` numbers (by name)."""
+    return sorted(scene_cfg.get("family") or {})
+
+
+def family_run_config(scene_cfg: dict, run: str) -> dict:
+    """The FOM config of one run of the immersed_wall family: the scene's, with the left
+    state's pressure ``initial.high.pressure`` set to the run's value (issue 18)."""
+    family = scene_cfg.get("family") or {}
+    if run not in family:
+        raise ConfigError(f"immersed_wall.family: no run {run!r}; runs are {sorted(family)}")
+    cfg = copy.deepcopy(fluid_fom_config(scene_cfg))
+    cfg["initial"]["high"]["pressure"] = float(family[run])
+    return cfg
+
+
+def family_config(scene_cfg: dict) -> dict:
+    """What the gathered family file depends on: the scene's FOM config and the family."""
+    return {**fluid_fom_config(scene_cfg), "family": dict(scene_cfg["family"])}
+
+
+def fom_immersed_wall_family_run(scene_cfg: dict, run: str, out: str | Path) -> Path:
+    """One run of the immersed_wall family (a [NIROM] case-1 run at its own left pressure)."""
+    return fom_immersed_wall_run(family_run_config(scene_cfg, run), out)
+
+
+def gather_immersed_wall_family(
+    scene_cfg: dict, run_files: dict[str, str | Path], out: str | Path
+) -> Path:
+    """The family's runs in one snapshots.h5, ``/params`` their left pressure."""
+    names = family_names(scene_cfg)
+    if len(names) < 2:
+        raise ConfigError(
+            f"immersed_wall.family: at least 2 runs are needed for a family, got {names}"
+        )
+    configs = {r: family_run_config(scene_cfg, r) for r in names}
+    return gather_runs("immersed_wall", family_config(scene_cfg), run_files, configs, out)
 
 
 def read_fluid_snapshots(path: str | Path, scene_cfg: dict) -> io.Snapshots:

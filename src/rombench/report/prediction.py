@@ -1,0 +1,261 @@
+"""The prediction study of a fluid scene: tables and figures from its fold results.
+
+Reads every fold's rows (``prediction/{split}/fold{k}.csv``, :mod:`rombench.stages.
+prediction`) and per-level errors (the ``.h5`` beside it), and writes:
+
+- ``tables/comparison.{csv,md}``: per split, fold kind (interpolation, extrapolation),
+  method, transform and basis size, the fold-averaged errors (final-time and time-mean
+  pressure error, time-mean velocity error), how many folds completed, and the online and
+  offline CPU; the Markdown keeps each method's best configuration;
+- ``figures/prediction_error_time.png``: the pressure error against time of each method's
+  best configuration, median over the folds of a kind;
+- ``figures/prediction_error_modes.png``: final pressure error against basis size;
+- ``figures/prediction_pareto.png``: final pressure error against online CPU per level,
+  every configuration, with the FOM's CPU per level;
+- ``figures/prediction_nearest_centre.png``: the maps' nearest-centre distance of each
+  state fed to ``f``, in units of sigma (a lookup table shows as many sigma).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.report.plots import plt, save_figure
+from rombench.stages.prediction import NAN_SERIES
+
+GROUP = ["split", "kind", "method", "transform", "basis_size"]
+LABELS = {
+    "map_paper": "[NIROM] map, paper sigma",
+    "map": "map, Rippa sigma + linear tail",
+    "map_parametric": "parametric map f(x, mu)",
+    "pod_i_linear": "POD-I, linear in mu",
+    "pod_i_gpr": "POD-I, GPR in mu",
+    "nearest_run": "nearest training run",
+    "field_interpolation": "FOM fields, linear in mu",
+    "persistence": "last training level held",
+    "projection_floor": "projection floor (bound)",
+}
+#: Methods that are not predictors: never picked as the best of a split.
+BOUNDS = ("projection_floor",)
+
+
+def read_folds(paths: list[str | Path]) -> pd.DataFrame:
+    tables = [pd.read_csv(p) for p in paths]
+    if not tables:
+        raise ValueError("prediction report: no fold results given")
+    return pd.concat(tables, ignore_index=True)
+
+
+def summarise(rows: pd.DataFrame) -> pd.DataFrame:
+    """Fold-averaged measures per configuration; ``completed`` counts folds whose
+    prediction reached the last level (status ok or extrapolates)."""
+    rows = rows.copy()
+    for column in ("nearest_median", "online_s", "offline_s"):  # absent without maps
+        if column not in rows:
+            rows[column] = np.nan
+    rows["completed"] = rows["status"].isin(["ok", "extrapolates"])
+    out = (
+        rows.groupby(GROUP, dropna=False)
+        .agg(
+            folds=("fold", "size"),
+            completed=("completed", "sum"),
+            error_final_pressure=("error_final_pressure", "mean"),
+            error_final_pressure_max=("error_final_pressure", "max"),
+            error_mean_pressure=("error_mean_pressure", "mean"),
+            error_mean_velocity=("error_mean_velocity", "mean"),
+            online_s=("online_s", "median"),
+            offline_s=("offline_s", "median"),
+            fom_cpu_s_per_level=("fom_cpu_s_per_level", "median"),
+            nearest_median=("nearest_median", "median"),
+            statuses=("status", lambda s: ", ".join(sorted(set(s)))),
+        )
+        .reset_index()
+    )
+    # a configuration that did not complete every fold has no fold-averaged final error
+    out.loc[
+        out["completed"] < out["folds"], ["error_final_pressure", "error_final_pressure_max"]
+    ] = np.nan
+    return out
+
+
+def best(table: pd.DataFrame) -> pd.DataFrame:
+    """Each method's configuration with the least fold-averaged final pressure error per
+    split and kind (a method none of whose configurations completed keeps its least
+    time-mean error, flagged by its statuses)."""
+    t = table.copy()
+    t["_key"] = t["error_final_pressure"].fillna(np.inf)
+    t["_key2"] = t["error_mean_pressure"].fillna(np.inf)
+    t = t.sort_values(["_key", "_key2"])
+    return (
+        t.groupby(["split", "kind", "method"], sort=False)
+        .head(1)
+        .drop(columns=["_key", "_key2"])
+        .sort_values(["split", "kind", "error_final_pressure"])
+    )
+
+
+def _g(x) -> str:
+    return "-" if pd.isna(x) else f"{x:.3g}"
+
+
+def markdown(chosen: pd.DataFrame, scene: str) -> str:
+    lines = [f"# {scene}: prediction on held-out runs and times", ""]
+    for (split, kind), part in chosen.groupby(["split", "kind"], sort=False):
+        lines += [
+            f"## {split}, {kind} folds",
+            "",
+            "| method | transform | l | folds completed | final e_p (mean, max) | mean e_p "
+            + "| mean e_u | online CPU per level (s) | statuses |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in part.itertuples():
+            lines.append(
+                f"| {LABELS.get(r.method, r.method)} | {r.transform} | {r.basis_size or '-'} | "
+                f"{r.completed}/{r.folds} | {_g(r.error_final_pressure)}, "
+                f"{_g(r.error_final_pressure_max)} | {_g(r.error_mean_pressure)} | "
+                f"{_g(r.error_mean_velocity)} | {_g(r.online_s)} | {r.statuses} |"
+            )
+        fom = part["fom_cpu_s_per_level"].median()
+        lines += ["", f"FOM: {_g(fom)} s CPU per level (median over the folds' runs).", ""]
+    lines += [
+        (
+            "e_p, e_u: relative 2-norm error of pressure and velocity at a level; final: the "
+            "last level (a configuration that did not reach it on every fold has none); mean: "
+            "over the predicted levels. The projection floor needs the answer: a bound, not a "
+            "predictor."
+        ),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _curves(h5s: dict, rows: pd.DataFrame, config: pd.Series, what: str) -> np.ndarray | None:
+    """Median over the folds of ``config``'s split and kind of one per-level series."""
+    key = f"{config.method}/{config.transform}/{int(config.basis_size)}/{what}"
+    sel = rows[(rows.split == config.split) & (rows.kind == config.kind)]
+    series = []
+    for fold in sorted(set(sel.fold)):
+        data = h5s.get((config.split, fold))
+        if data is not None and key in data:
+            series.append(data[key])
+    if not series:
+        return None
+    n = max(s.size for s in series)
+    padded = np.full((len(series), n), np.nan)
+    for i, s in enumerate(series):
+        padded[i, : s.size] = s
+    with np.errstate(all="ignore"):
+        return np.nanmedian(padded, axis=0)
+
+
+def figures(rows, table, chosen, h5s, outputs) -> None:
+    groups = list(chosen.groupby(["split", "kind"], sort=False))
+    n = len(groups)
+    time = next(iter(h5s.values()))["time"]
+    # error against time
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
+    for ax, ((split, kind), part) in zip(axes[0], groups):
+        for r in part.itertuples():
+            c = _curves(h5s, rows, pd.Series(r._asdict()), "error_pressure")
+            if c is not None:
+                ax.semilogy(
+                    time[: c.size],
+                    c,
+                    label=f"{LABELS.get(r.method, r.method)} ({r.transform}, l={r.basis_size})",
+                    ls="--" if r.method in BOUNDS else "-",
+                )
+        ax.set(
+            title=f"{split}, {kind}", xlabel="t", ylabel="pressure error e_p (median over folds)"
+        )
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    save_figure(fig, outputs["fig_time"])
+    # error against basis size
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
+    for ax, ((split, kind), _) in zip(axes[0], groups):
+        sub = table[(table.split == split) & (table.kind == kind)]
+        for (method, tf), g in sub[sub.basis_size > 0].groupby(["method", "transform"]):
+            g = g.sort_values("basis_size")
+            y = g["error_final_pressure"].where(g["completed"] == g["folds"])
+            ax.semilogy(
+                g.basis_size,
+                y,
+                marker="o",
+                ls="-" if tf == "none" else ":",
+                label=f"{LABELS.get(method, method)} ({tf})",
+            )
+        for method, g in sub[sub.basis_size == 0].groupby("method"):
+            ax.axhline(
+                g["error_final_pressure"].iloc[0],
+                color="k",
+                lw=0.8,
+                ls="--" if method == "nearest_run" else "-.",
+                label=LABELS.get(method, method),
+            )
+        ax.set(
+            title=f"{split}, {kind}",
+            xlabel="modes per variable l",
+            ylabel="final pressure error (mean over folds)",
+        )
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    save_figure(fig, outputs["fig_modes"])
+    # Pareto
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
+    for ax, ((split, kind), _) in zip(axes[0], groups):
+        sub = table[(table.split == split) & (table.kind == kind) & ~table.method.isin(BOUNDS)]
+        for method, g in sub.groupby("method"):
+            ax.loglog(
+                g.online_s, g.error_final_pressure, "o", ms=4, label=LABELS.get(method, method)
+            )
+        ax.axvline(sub.fom_cpu_s_per_level.median(), color="k", lw=0.8, ls="--", label="FOM")
+        ax.set(
+            title=f"{split}, {kind}",
+            xlabel="online CPU per level (s)",
+            ylabel="final pressure error",
+        )
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    save_figure(fig, outputs["fig_pareto"])
+    # nearest-centre distance of the maps
+    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
+    maps = table[table.method.str.startswith("map")]
+    for ax, ((split, kind), _) in zip(axes[0], groups):
+        sub = maps[(maps.split == split) & (maps.kind == kind)]
+        for r in sub.itertuples():
+            c = _curves(h5s, rows, pd.Series(r._asdict()), "nearest_centre")
+            if c is not None and r.transform == "none":
+                ax.semilogy(
+                    time[: c.size],
+                    np.maximum(c, 1e-3),
+                    label=f"{LABELS[r.method]}, l={r.basis_size}",
+                )
+        ax.axhline(3.0, color="k", lw=0.8, ls="--", label="3 sigma: weight 1e-4")
+        ax.set(
+            title=f"{split}, {kind}",
+            xlabel="t (state fed to f)",
+            ylabel="nearest-centre distance / sigma",
+        )
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    save_figure(fig, outputs["fig_nearest"])
+
+
+def report(scene: str, inputs: dict, outputs: dict) -> None:
+    """Tables and figures of a scene's prediction study (module doc) from ``inputs``
+    (``fold_*``: the fold CSVs; their HDF5 files beside them)."""
+    paths = [Path(p) for k, p in sorted(inputs.items()) if k.startswith("fold_")]
+    rows = read_folds(paths)
+    h5s = {}
+    for p in paths:
+        data, attrs = io.read_arrays_h5(p.with_suffix(".h5"), NAN_SERIES)
+        h5s[(attrs["split"], int(attrs["fold"]))] = data
+    table = summarise(rows)
+    chosen = best(table)
+    io.atomic_write_text(outputs["table"], table.to_csv(index=False))
+    io.atomic_write_text(Path(outputs["table"]).with_suffix(".md"), markdown(chosen, scene))
+    figures(rows, table, chosen, h5s, outputs)

@@ -1,0 +1,154 @@
+"""POD-I: the POD coefficients of each time level interpolated in the parameter.
+
+The parametric NIROM of Xiao, Fang, Pain et al. ("A parameterized non-intrusive reduced
+order model and error analysis for general time-dependent nonlinear partial differential
+equations and its applications", CMAME 317, 2017; their P-NIROM): one POD basis per
+variable from the snapshots of all training runs, then, at every time level ``n``, the
+coefficient vector ``alpha^n(mu)`` of an unseen parameter ``mu`` interpolated from the
+training runs' ``alpha^n(mu_k)``:
+
+- ``linear``: piecewise linear in a scalar ``mu`` (``numpy.interp`` per coefficient),
+  continued linearly from the two nearest runs outside the training range (flagged by
+  :meth:`PodI.extrapolates`);
+- ``gpr``: a Gaussian process per time level (scikit-learn's GaussianProcessRegressor, one
+  anisotropic-free RBF kernel with a white-noise term, shared by the level's coefficients,
+  hyperparameters by maximum likelihood), whose mean is the prediction.
+
+Unlike the map ``x^n = f(x^{n-1})`` of [NIROM] nothing is marched: a level's error does
+not feed the next, but a level can only be predicted where every training run has it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from rombench.rom.nirom import VARIABLES, Trajectory, per_variable_pod
+from rombench.rom.pod import PODBasis
+
+KINDS = ("linear", "gpr")
+
+
+@dataclass
+class PodI:
+    """Per-variable POD bases and the training runs' coefficients at every level."""
+
+    bases: dict[str, PODBasis]
+    params: np.ndarray  # (R,) training parameters, ascending
+    coefficients: np.ndarray  # (R, L, d) concatenated coefficients per run and level
+    kind: str
+    models: list | None = None  # gpr: one fitted GaussianProcessRegressor per level
+
+    @property
+    def n_levels(self) -> int:
+        return self.coefficients.shape[1]
+
+    def extrapolates(self, mu: float) -> bool:
+        return not self.params[0] <= mu <= self.params[-1]
+
+    def coefficients_at(self, mu: float, level: int) -> np.ndarray:
+        """``alpha^level(mu)``, concatenated over the variables: (d,)."""
+        mu = float(mu)
+        if not np.isfinite(mu):
+            raise ValueError(f"mu must be finite, got {mu}")
+        if not 0 <= level < self.n_levels:
+            raise ValueError(f"level {level} outside the training runs' 0..{self.n_levels - 1}")
+        if self.kind == "gpr":
+            return self.models[level].predict(np.array([[mu]]))[0]
+        return _linear(self.params, self.coefficients[:, level], mu)
+
+    def reconstruct(self, a: np.ndarray) -> dict[str, np.ndarray]:
+        """Fields ``shift_v + Psi_v alpha_v`` of concatenated coefficients (…, d)."""
+        out, start = {}, 0
+        for v, b in self.bases.items():
+            out[v] = b.reconstruct(a[..., start : start + b.size])
+            start += b.size
+        return out
+
+    def predict_level(self, mu: float, level: int) -> dict[str, np.ndarray]:
+        """Fields ``{variable: (n_values,)}`` of one level at ``mu`` (the online step)."""
+        return self.reconstruct(self.coefficients_at(mu, level))
+
+    def predict(self, mu: float, n_levels: int | None = None) -> dict[str, np.ndarray]:
+        """Fields ``{variable: (L, n_values)}`` of every level at ``mu``."""
+        n = self.n_levels if n_levels is None else n_levels
+        return self.reconstruct(np.stack([self.coefficients_at(mu, k) for k in range(n)]))
+
+
+def _linear(x: np.ndarray, Y: np.ndarray, mu: float) -> np.ndarray:
+    """Piecewise-linear interpolation of rows ``Y`` (R, d) at ``mu``, linear beyond the
+    ends from the two nearest rows."""
+    if mu <= x[0]:
+        i = 0
+    elif mu >= x[-1]:
+        i = x.size - 2
+    else:
+        i = int(np.searchsorted(x, mu)) - 1
+    t = (mu - x[i]) / (x[i + 1] - x[i])
+    return (1 - t) * Y[i] + t * Y[i + 1]
+
+
+def fit_pod_i(
+    trajectories: Sequence[Trajectory],
+    params: Sequence[float],
+    centering: str,
+    modes: int,
+    kind: str,
+    restarts: int = 2,
+    seed: int = 0,
+    pod_method: str = "snapshots",
+    bases: dict[str, PODBasis] | None = None,
+) -> PodI:
+    """POD-I on training runs ``trajectories`` with scalar parameters ``params``: the same
+    number of levels in every run; at least 2 runs (linear) or 3 (gpr). ``bases``: POD
+    bases computed before (then ``centering``, ``modes`` and ``pod_method`` are unused)."""
+    if kind not in KINDS:
+        raise ValueError(f"POD-I kind must be one of {KINDS}, got {kind!r}")
+    mu = np.asarray(params, dtype=float)
+    if mu.ndim != 1 or mu.size != len(trajectories) or not np.all(np.isfinite(mu)):
+        raise ValueError(
+            f"params: expected one finite scalar per run ({len(trajectories)}), got {params!r}"
+        )
+    if mu.size < (3 if kind == "gpr" else 2) or np.unique(mu).size != mu.size:
+        raise ValueError(
+            f"POD-I {kind} needs at least {3 if kind == 'gpr' else 2} runs with distinct "
+            f"parameters, got {mu.tolist()}"
+        )
+    levels = {next(iter(t.values())).shape[0] for t in trajectories}
+    if len(levels) != 1:
+        raise ValueError(f"POD-I needs the same time levels in every run, got {sorted(levels)}")
+    order = np.argsort(mu)
+    trajs = [trajectories[k] for k in order]
+    if bases is None:
+        bases = per_variable_pod(trajs, centering, modes, pod_method, cap=True)
+    names = [v for v in VARIABLES if v in bases] + [v for v in bases if v not in VARIABLES]
+    bases = {v: bases[v] for v in names}
+    C = np.stack([np.hstack([bases[v].project(t[v]) for v in names]) for t in trajs])
+    model = PodI(bases, mu[order], C, kind)
+    if kind == "gpr":
+        model.models = [_gp(mu[order], C[:, n], restarts, seed) for n in range(C.shape[1])]
+    return model
+
+
+def _gp(mu: np.ndarray, Y: np.ndarray, restarts: int, seed: int):
+    """One level's Gaussian process in mu: ``c RBF(l) + white``, outputs normalised."""
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
+    span = float(mu[-1] - mu[0])
+    kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(span, (span / 20, span * 20)) + WhiteKernel(
+        1e-6, (1e-10, 1e-1)
+    )
+    gp = GaussianProcessRegressor(
+        kernel, normalize_y=True, n_restarts_optimizer=restarts, random_state=seed
+    )
+    with np.errstate(all="ignore"):
+        import warnings
+
+        from sklearn.exceptions import ConvergenceWarning
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            return gp.fit(mu[:, None], Y)

@@ -1,0 +1,389 @@
+"""Prediction on a fluid scene: the NIROM formulations on splits over runs and in time.
+
+Every fold (:mod:`rombench.rom.splits`, ``leave_one_run_out`` or ``time_extrapolation``)
+fits each formulation of ``prediction.formulations`` on its training runs only, for each
+transform (``none``, ``log`` of pressure and density) and basis size, predicts the held-out
+run's whole trajectory and scores it level by level against the FOM:
+
+- ``map_paper``: [NIROM]'s ``x^n = f(x^{n-1})``, the nirom section's sigma rule, no tail,
+  its range check (:mod:`rombench.rom.nirom`);
+- ``map``: the same map, sigma by Rippa's leave-one-out error, a ridge, a degree-1 tail, no
+  range check (a state away from the centres maps to the tail's affine fit, not to 0);
+- ``map_parametric``: ``x^n = f(x^{n-1}, mu)``, as ``map``;
+- ``pod_i_linear``, ``pod_i_gpr``: the coefficients of each level interpolated in ``mu``
+  (:mod:`rombench.rom.pod_i`).
+
+``time_extrapolation`` trains on one run, so only ``map_paper`` and ``map`` apply there.
+
+The maps start from the held-out run's own initial state (projected), as [NIROM]; POD-I
+and the baselines do not use it. Baselines on every fold: ``nearest_run`` (the training run
+nearest in ``mu``, level by level), ``field_interpolation`` (the FOM fields interpolated
+linearly in ``mu`` between the two bracketing runs, continued linearly from the two nearest
+beyond the ends), ``persistence`` (time_extrapolation: the last training level held) and
+``projection_floor`` (the held-out run projected onto the formulation's basis: the least
+error any method on that basis can reach; it needs the answer, so it is a bound).
+
+Errors per level ``n``: ``e_p(n) = ||p_rom - p_fom|| / ||p_fom||`` and the same for the
+velocity (NaN where the FOM velocity is zero), over the levels the fold predicts (levels
+``1..N`` for leave_one_run_out, ``train_levels..N`` for time_extrapolation).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rombench import io
+from rombench.errors import ConfigError, RBFConditioningError, RolloutError
+from rombench.rom import nirom as nr
+from rombench.rom import pod_i, splits
+from rombench.stages.fluid import family_config, family_names, fluid_fom_config, run_names
+from rombench.util.progress import progress
+from rombench.util.timing import Stopwatch, time_call
+
+log = logging.getLogger(__name__)
+
+MAPS = ("map_paper", "map", "map_parametric")
+POD_I = {"pod_i_linear": "linear", "pod_i_gpr": "gpr"}
+BASELINES = ("nearest_run", "field_interpolation", "persistence", "projection_floor")
+#: Per-level series that may hold NaN (the velocity error where the FOM is at rest).
+NAN_SERIES = ("error_pressure", "error_velocity")
+#: A relative error above this ends a roll-out's record: status ``diverges``.
+DIVERGED = 1e3
+#: Variables a ``log`` transform acts on (positive everywhere in a gas).
+LOG_VARIABLES = ("pressure", "density")
+
+
+# ----------------------------------------------------------------------------- data
+
+
+def scene_runs(scene: str, scene_cfg: dict) -> list[str]:
+    """The runs the prediction splits, in the order of the snapshot file's ``/run``."""
+    if scene == "immersed_wall":
+        return family_names(scene_cfg)
+    if scene == "blasting":
+        return run_names(scene_cfg)
+    raise ConfigError(f"prediction: no runs for scene {scene!r} (immersed_wall, blasting)")
+
+
+def snapshot_config(scene: str, scene_cfg: dict) -> dict:
+    """The config whose hash the prediction's snapshot file carries."""
+    return family_config(scene_cfg) if scene == "immersed_wall" else fluid_fom_config(scene_cfg)
+
+
+def read_runs(scene: str, scene_cfg: dict, path: str | Path):
+    """The runs' trajectories (every ``nirom.stride``-th snapshot), scalar parameters,
+    level times and FOM CPU per level; refuses a file of another config."""
+    from rombench.config import config_hash
+
+    snaps = io.read_snapshots(
+        path, expect_config_hash=config_hash(snapshot_config(scene, scene_cfg))
+    )
+    names = scene_runs(scene, scene_cfg)
+    if snaps.params.shape[1] != 1:
+        raise ConfigError(
+            f"{path}: /params has {snaps.params.shape[1]} columns; the prediction splits "
+            "need one scalar parameter per run"
+        )
+    stride = scene_cfg["nirom"]["stride"]
+    runs, mu, fom_s = {}, {}, {}
+    for k, name in enumerate(names):
+        rows = np.flatnonzero(snaps.run == k)
+        if rows.size == 0:
+            raise ConfigError(f"{path}: no snapshots of run {name!r} (run number {k})")
+        rows = rows[::stride]
+        runs[name] = {v: snaps.fields[v][rows] for v in nr.VARIABLES}
+        mu[name] = float(snaps.params[rows[0], 0])
+        n_out = int(np.count_nonzero(snaps.run == k)) - 1
+        fom_s[name] = float(snaps.extra["cpu_s"][k]) / n_out * stride
+    times = snaps.time[np.flatnonzero(snaps.run == 0)[::stride]]
+    levels = {t["pressure"].shape[0] for t in runs.values()}
+    if len(levels) != 1:
+        raise ConfigError(f"{path}: the runs have different level counts {sorted(levels)}")
+    return runs, mu, times, fom_s
+
+
+def folds(scene_cfg: dict, split: str, names: list[str], mu: dict, n_levels: int):
+    c = scene_cfg["prediction"]
+    if split == "leave_one_run_out":
+        return splits.leave_one_run_out(names, np.array([mu[n] for n in names]))
+    if split == "time_extrapolation":
+        return splits.time_extrapolation(names, c["time_runs"], n_levels, c["time_fraction"])
+    raise ConfigError(f"prediction.splits: unknown split {split!r}; splits are {splits.RUN_SPLITS}")
+
+
+def transform(fields: dict, kind: str) -> dict:
+    """Fields with ``log`` applied to pressure and density (``kind`` ``log``), else as they
+    are; a non-positive value is refused, naming the variable."""
+    if kind == "none":
+        return fields
+    out = dict(fields)
+    for v in LOG_VARIABLES:
+        if np.any(fields[v] <= 0):
+            raise ValueError(f"log transform: {v} has values <= 0 (min {fields[v].min():.3g})")
+        out[v] = np.log(fields[v])
+    return out
+
+
+def untransform(fields: dict, kind: str) -> dict:
+    if kind == "none":
+        return fields
+    with np.errstate(over="ignore"):  # a diverged roll-out: cut by finite_levels
+        return {v: np.exp(a) if v in LOG_VARIABLES else a for v, a in fields.items()}
+
+
+# --------------------------------------------------------------------------- scoring
+
+
+def level_errors(pred: dict, truth: dict) -> tuple[np.ndarray, np.ndarray]:
+    """``e_p(n)`` and ``e_u(n)`` over the levels of ``pred`` (module doc); inf at a level
+    whose prediction is not finite (a diverged roll-out)."""
+    n = pred["pressure"].shape[0]
+    out = []
+    for v in ("pressure", "velocity"):
+        a, b = pred[v], truth[v][:n]
+        ref = np.linalg.norm(b, axis=1)
+        with np.errstate(all="ignore"):
+            e = np.where(ref > 0, np.linalg.norm(a - b, axis=1) / ref, np.nan)
+        out.append(np.where(np.isfinite(a).all(axis=1), e, np.inf))
+    return out[0], out[1]
+
+
+def _summary(e_p, e_u, first: int, n_levels: int) -> dict:
+    """Measures over the scored levels ``first..N`` (NaN final error if not reached)."""
+    reached = e_p.size - 1
+    ep, eu = e_p[first:], e_u[first:]
+    mean = lambda a: float(np.nanmean(a)) if np.isfinite(a).any() else np.nan
+    return {
+        "level_reached": reached,
+        "error_final_pressure": float(e_p[-1]) if reached == n_levels else np.nan,
+        "error_final_velocity": float(e_u[-1]) if reached == n_levels else np.nan,
+        "error_mean_pressure": mean(ep),
+        "error_mean_velocity": mean(eu),
+    }
+
+
+# --------------------------------------------------------------------- one fold's methods
+
+
+def _baselines(fold, runs, mu, n_levels, repeats):
+    """Nearest run, field interpolation (leave_one_run_out) or persistence (time split):
+    (name, fields, online CPU per level)."""
+    test = fold.test
+    if fold.split == "time_extrapolation":
+        k = fold.train_levels - 1
+        held = {v: runs[test][v].copy() for v in nr.VARIABLES}
+        for a in held.values():
+            a[k + 1 :] = a[k]
+        return [("persistence", held, 0.0)]
+    train = sorted(fold.train, key=lambda r: mu[r])
+    m = np.array([mu[r] for r in train])
+    target = mu[test]
+    near = train[int(np.argmin(np.abs(m - target)))]
+    if target <= m[0]:
+        i = 0
+    elif target >= m[-1]:
+        i = len(train) - 2
+    else:
+        i = int(np.searchsorted(m, target)) - 1
+    t = (target - m[i]) / (m[i + 1] - m[i])
+    a, b = runs[train[i]], runs[train[i + 1]]
+    interp = {v: (1 - t) * a[v] + t * b[v] for v in nr.VARIABLES}
+    one = lambda: {v: (1 - t) * a[v][1] + t * b[v][1] for v in nr.VARIABLES}
+    _, cost = time_call(one, repeats=repeats, threads=1)
+    copy = lambda: {v: runs[near][v][1].copy() for v in nr.VARIABLES}
+    _, cost_near = time_call(copy, repeats=repeats, threads=1)
+    return [
+        ("nearest_run", {v: runs[near][v] for v in nr.VARIABLES}, cost_near.cpu_s),
+        ("field_interpolation", interp, cost.cpu_s),
+    ]
+
+
+def _fit_map(name, scene_cfg, train, params, bases):
+    c, s = scene_cfg["prediction"], scene_cfg["nirom"]
+    if name == "map_paper":
+        kw = {
+            "sigma": s["sigma"],
+            "ridge": s["ridge"],
+            "solver": s["solver"],
+            "range_tol": s["range_tol"],
+        }
+    else:
+        kw = {
+            "sigma": {"rule": "loocv", "factors": c["sigma_factors"]},
+            "ridge": c["ridge"],
+            "range_tol": None,
+            "tail": True,
+        }
+        if name == "map_parametric":
+            kw.update(params=params, mu_weight=c["mu_weight"])
+    return nr.fit_nirom(train, c["centering"], None, scaling=s["scaling"], bases=bases, **kw)
+
+
+def _roll_map(model, initial, n_levels, mu, repeats):
+    """Roll a map out: fields, status, the nearest-centre distances of the states fed to f
+    (sigma units) and the online CPU per level (one step + reconstruction)."""
+    status = "ok"
+    try:
+        states = model.rollout(initial, n_levels, mu)
+    except RolloutError as exc:
+        states, status = exc.states, "leaves range"
+    fed = model.map_input(states[:n_levels], mu)
+    nearest = model.hypersurfaces.nearest_centre(fed) if fed.size else np.zeros(0)
+    x0 = states[0]
+    step = time_call(model.interpolate_step, x0, mu, repeats=repeats, threads=1)[1].cpu_s
+    rec = time_call(model.reconstruct, x0, repeats=repeats, threads=1)[1].cpu_s
+    return model.reconstruct(states), status, nearest, step + rec
+
+
+def fold_stage(
+    scene: str, scene_cfg: dict, snapshots_path, split: str, fold: int, out: str | Path
+) -> Path:
+    """Every formulation and baseline on fold ``fold`` of ``split``. Writes ``out`` (HDF5:
+    per variant the errors per level and the map's nearest-centre distances) and the
+    summary rows beside it (``.csv``, one per variant)."""
+    c = scene_cfg["prediction"]
+    runs, mu, times, fom_s = read_runs(scene, scene_cfg, snapshots_path)
+    names = scene_runs(scene, scene_cfg)
+    n_levels = times.size - 1
+    all_folds = folds(scene_cfg, split, names, mu, times.size)
+    if not 0 <= fold < len(all_folds):
+        raise ConfigError(
+            f"prediction: split {split} has folds 0..{len(all_folds) - 1}, got {fold}"
+        )
+    f = all_folds[fold]
+    k = f.train_levels or times.size
+    train = [{v: runs[r][v][:k] for v in nr.VARIABLES} for r in f.train]
+    truth = runs[f.test]
+    first = f.train_levels or 1
+    reps = c["timing_repeats"]
+    base = {
+        "scene": scene,
+        "split": split,
+        "fold": fold,
+        "label": f.label,
+        "kind": f.kind,
+        "test_run": f.test,
+        "mu": mu[f.test],
+        "fom_cpu_s_per_level": fom_s[f.test],
+    }
+    rows, data = [], {"time": times}
+
+    def record(method, tf, size, pred, status="ok", **extra):
+        e_p, e_u = level_errors(pred, truth)
+        bad = ~np.isfinite(e_p) | (e_p > DIVERGED)
+        if bad.any():
+            e_p, e_u, status = e_p[: np.argmax(bad)], e_u[: np.argmax(bad)], "diverges"
+        key = f"{method}/{tf}/{size}"
+        data[f"{key}/error_pressure"], data[f"{key}/error_velocity"] = e_p, e_u
+        rows.append(
+            {
+                **base,
+                "method": method,
+                "transform": tf,
+                "basis_size": size,
+                "status": status,
+                **_summary(e_p, e_u, first, n_levels),
+                **extra,
+            }
+        )
+
+    for name, fields, cost in _baselines(f, runs, mu, n_levels, reps):
+        record(name, "none", 0, fields, online_s=cost, offline_s=0.0)
+    # one training run in time: no parameter to interpolate (POD-I, the parametric map)
+    parametric = split == "leave_one_run_out"
+    wanted = [m for m in c["formulations"] if parametric or m in ("map_paper", "map")]
+    sizes = sorted(c["basis_sizes"])
+    bar = progress(total=len(c["transforms"]) * len(sizes), desc=f"{scene} {split} fold {fold}")
+    for tf in c["transforms"]:
+        tr = [transform(t, tf) for t in train]
+        with Stopwatch(threads=1) as sw:
+            full = nr.per_variable_pod(tr, c["centering"], sizes[-1], "snapshots", cap=True)
+        pod_s = sw.cpu_s
+        initial = transform({v: truth[v][0] for v in nr.VARIABLES}, tf)
+        for size in sizes:
+            bar.update(1)
+            bases = nr.truncate(full, size)
+            exact = transform(truth, tf)
+            floor = {v: bases[v].reconstruct(bases[v].project(exact[v])) for v in nr.VARIABLES}
+            record(
+                "projection_floor",
+                tf,
+                size,
+                untransform(floor, tf),
+                online_s=np.nan,
+                offline_s=pod_s,
+            )
+            for method in wanted:
+                extra = {"offline_s": np.nan, "online_s": np.nan}
+                try:
+                    with Stopwatch(threads=1) as sw:
+                        if method in MAPS:
+                            model = _fit_map(method, scene_cfg, tr, [mu[r] for r in f.train], bases)
+                        else:
+                            model = pod_i.fit_pod_i(
+                                tr,
+                                [mu[r] for r in f.train],
+                                c["centering"],
+                                size,
+                                POD_I[method],
+                                c["gpr_restarts"],
+                                bases=bases,
+                            )
+                    extra["offline_s"] = sw.cpu_s + pod_s
+                except RBFConditioningError as exc:
+                    log.warning("%s, %s, %s, l = %d: %s", f.label, method, tf, size, exc)
+                    rows.append(
+                        {
+                            **base,
+                            "method": method,
+                            "transform": tf,
+                            "basis_size": size,
+                            "status": "fails",
+                            "level_reached": -1,
+                            **extra,
+                        }
+                    )
+                    continue
+                if method in MAPS:
+                    m_arg = mu[f.test] if method == "map_parametric" else None
+                    pred, status, nearest, online = _roll_map(model, initial, n_levels, m_arg, reps)
+                    data[f"{method}/{tf}/{size}/nearest_centre"] = nearest
+                    extra.update(
+                        online_s=online,
+                        sigma=model.hypersurfaces.sigma,
+                        condition=model.condition_number,
+                        nearest_median=float(np.median(nearest)) if nearest.size else np.nan,
+                        nearest_max=float(nearest.max()) if nearest.size else np.nan,
+                    )
+                else:
+                    pred = model.predict(mu[f.test])
+                    status = "extrapolates" if model.extrapolates(mu[f.test]) else "ok"
+                    extra["online_s"] = time_call(
+                        model.predict_level, mu[f.test], 1, repeats=reps, threads=1
+                    )[1].cpu_s
+                record(method, tf, size, untransform(pred, tf), status, **extra)
+    bar.close()
+    table = pd.DataFrame(rows)
+    numeric = table.select_dtypes("number")
+    if not np.isfinite(numeric.fillna(0.0).to_numpy()).all():
+        raise ValueError(f"prediction fold {split}/{fold}: a summary value is infinite")
+    out = Path(out)
+    io.write_arrays_h5(
+        out,
+        data,
+        {"scene": scene, "split": split, "fold": fold},
+        may_be_nan=NAN_SERIES,
+    )
+    io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
+    return out
+
+
+def fold_counts(scene: str, scene_cfg: dict) -> dict[str, int]:
+    """Folds per split, from the config alone (the workflow's job list)."""
+    c = scene_cfg["prediction"]
+    n = len(scene_runs(scene, scene_cfg))
+    return {s: (n if s == "leave_one_run_out" else len(c["time_runs"])) for s in c["splits"]}

@@ -1,0 +1,257 @@
+"""Prediction on the fluid scenes: the map's shape parameter from the data (Rippa's
+leave-one-out against refits), the polynomial tail, the parametric map, POD-I, the run
+splits, and one fold of the stage on a tiny immersed_wall family (the projection floor
+bounds every method on its basis)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rombench.config import validate_config
+from rombench.errors import ConfigError
+from rombench.rom import nirom as nr
+from rombench.rom import pod_i, splits
+from rombench.stages import fluid
+from rombench.stages import prediction as pr
+
+rng = np.random.default_rng(3)
+
+
+# ------------------------------------------------------------------- RBF leave-one-out
+
+
+@pytest.mark.parametrize("tail", [False, True])
+@pytest.mark.parametrize("ridge", [0.0, 1e-3])
+def test_rippa_leave_one_out_equals_refitting_without_each_point(tail, ridge):
+    X = rng.uniform(-1, 1, (25, 2))
+    Y = np.stack([np.sin(3 * X[:, 0]) + X[:, 1] ** 2, np.cos(2 * X.sum(axis=1))], axis=1)
+    sigma = 0.7
+    errors = []
+    for i in range(X.shape[0]):
+        keep = np.arange(X.shape[0]) != i
+        hs = nr.fit_hypersurfaces(X[keep], Y[keep], sigma, ridge, "lu", tail=tail)
+        errors.append(Y[i] - hs(X[i]))
+    brute = float(np.sqrt(np.mean(np.square(errors))))
+    closed = nr.leave_one_out_error(X, Y, sigma, ridge, tail)
+    assert closed == pytest.approx(brute, rel=1e-6)
+
+
+def test_tail_reproduces_an_affine_map_and_does_not_collapse_far_away():
+    X = rng.uniform(-1, 1, (30, 3))
+    B = rng.normal(size=(3, 2))
+    Y = 0.5 + X @ B
+    hs = nr.fit_hypersurfaces(X, Y, 0.5, tail=True)
+    far = np.array([10.0, -7.0, 4.0])
+    np.testing.assert_allclose(hs(far), 0.5 + far @ B, rtol=1e-8)
+    plain = nr.fit_hypersurfaces(X, Y, 0.5)
+    assert np.abs(plain(far)).max() < 1e-12  # the paper's Gaussian: 0 far from the centres
+    assert hs.nearest_centre(far)[0] > 10
+
+
+def test_loocv_sigma_picks_the_least_error_of_its_sweep():
+    X = rng.uniform(-1, 1, (40, 2))
+    Y = np.sin(2 * X[:, :1]) * X[:, 1:]
+    sigma, sweep = nr.loocv_shape_parameter(X, Y, [0.01, 0.3, 1.0, 3.0], 1e-10, True)
+    finite = [r for r in sweep if np.isfinite(r["loo_error"])]
+    assert sigma == min(finite, key=lambda r: r["loo_error"])["sigma"]
+    with pytest.raises(ValueError, match="factors"):
+        nr.loocv_shape_parameter(X, Y, [0.0])
+
+
+def _trajectories(mus, n=12, m=30):
+    """Runs whose fields are affine in mu at every level (POD-I linear is then exact)."""
+    x = np.linspace(0, 1, m)
+    t = np.linspace(0, 1, n)[:, None]
+    runs = []
+    for mu in mus:
+        p = 1.0 + mu * (1 + np.sin(2 * np.pi * (x - 0.3 * t))) + t
+        runs.append(
+            {
+                "velocity": np.repeat(mu * np.cos(np.pi * (x + t)), 2, axis=1),
+                "pressure": p,
+                "density": 2.0 + 0.1 * mu * np.exp(-x * (1 + t)),
+                "solid_fraction": np.zeros((n, m)),
+            }
+        )
+    return runs
+
+
+def test_parametric_map_needs_its_parameter():
+    runs = _trajectories([1.0, 2.0, 3.0])
+    model = nr.fit_nirom(
+        runs,
+        "mean",
+        2,
+        {"rule": "mean_distance", "factor": 1.0},
+        "std",
+        1e-8,
+        params=[1, 2, 3],
+        cap_modes=True,
+    )
+    x0 = model.project({v: runs[1][v][0] for v in nr.VARIABLES})
+    assert model.hypersurfaces.centres.shape[1] == x0.size + 1
+    with pytest.raises(ValueError, match="parametric"):
+        model.interpolate_step(x0)
+    states = model.rollout({v: runs[1][v][0] for v in nr.VARIABLES}, 11, mu=2.0)
+    assert states.shape == (12, x0.size)
+    with pytest.raises(ValueError, match="one finite parameter vector"):
+        nr.fit_nirom(
+            runs, "mean", 2, {"rule": "fixed", "value": 1.0}, params=[1, 2], cap_modes=True
+        )
+
+
+# ------------------------------------------------------------------------------ POD-I
+
+
+def test_pod_i_linear_is_exact_for_fields_affine_in_mu():
+    runs = _trajectories([4.0, 1.0, 2.0])  # in any order
+    truth = _trajectories([3.0])[0]
+    model = pod_i.fit_pod_i(runs, [4.0, 1.0, 2.0], "mean", 6, "linear")
+    pred = model.predict(3.0)
+    for v in ("pressure", "density", "velocity"):
+        np.testing.assert_allclose(pred[v], truth[v], atol=1e-9)
+    assert not model.extrapolates(3.0) and model.extrapolates(5.0)
+    gp = pod_i.fit_pod_i(runs, [4.0, 1.0, 2.0], "mean", 6, "gpr", restarts=1)
+    err = np.linalg.norm(gp.predict(3.0)["pressure"] - truth["pressure"])
+    assert err / np.linalg.norm(truth["pressure"]) < 2e-2
+
+
+def test_pod_i_refuses_too_few_runs_and_unequal_levels():
+    runs = _trajectories([1.0, 2.0])
+    with pytest.raises(ValueError, match="at least 3 runs"):
+        pod_i.fit_pod_i(runs, [1.0, 2.0], "mean", 2, "gpr")
+    short = [runs[0], {v: a[:5] for v, a in runs[1].items()}]
+    with pytest.raises(ValueError, match="same time levels"):
+        pod_i.fit_pod_i(short, [1.0, 2.0], "mean", 2, "linear")
+
+
+# ----------------------------------------------------------------------------- splits
+
+
+def test_leave_one_run_out_marks_the_ends_as_extrapolation():
+    folds = splits.leave_one_run_out(["a", "b", "c", "d"], np.array([3.0, 1.0, 2.0, 4.0]))
+    assert [f.kind for f in folds] == [
+        "interpolation",
+        "extrapolation",
+        "interpolation",
+        "extrapolation",
+    ]
+    assert folds[0].train == ("b", "c", "d") and folds[0].test == "a"
+    with pytest.raises(ConfigError, match="fewer than two training runs"):
+        splits.leave_one_run_out(["a", "b"], np.array([1.0, 2.0]))
+
+
+def test_time_extrapolation_refuses_a_split_without_two_levels():
+    (f,) = splits.time_extrapolation(["a", "b"], ["b"], 10, 0.5)
+    assert f.train_levels == 5 and f.train == ("b",)
+    with pytest.raises(ConfigError, match="at least 2"):
+        splits.time_extrapolation(["a"], ["a"], 3, 0.5)
+    with pytest.raises(ConfigError, match="no run"):
+        splits.time_extrapolation(["a"], ["z"], 10, 0.5)
+
+
+def test_log_transform_refuses_non_positive_values():
+    f = {"pressure": np.array([[1.0, -1.0]]), "density": np.ones((1, 2))}
+    with pytest.raises(ValueError, match="pressure has values <= 0"):
+        pr.transform(f, "log")
+
+
+# ---------------------------------------------------------------- the stage on a family
+
+
+@pytest.fixture(scope="module")
+def family(tmp_path_factory):
+    cfg = {
+        "methods": ["pod", "prediction"],
+        "grid": {"nx": 40, "ny": 10},
+        "solid": {"nx": 2, "ny": 6},
+        "time": {"t_end": 0.1, "output_interval": 0.005},
+        "figure_times": [0.1],
+        "nirom": {"cases": {"a": {"centering": "mean", "modes": [2]}}},
+        "family": {"p080": 80.0, "p100": 100.0, "p116": 116.5, "p150": 150.0},
+        "prediction": {
+            "basis_sizes": [2, 4],
+            "time_runs": ["p116"],
+            "gpr_restarts": 0,
+            "timing_repeats": 1,
+            "sigma_factors": [0.3, 1.0],
+        },
+    }
+    scene = validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"][
+        "immersed_wall"
+    ]
+    d = tmp_path_factory.mktemp("family")
+    files = {
+        r: fluid.fom_immersed_wall_family_run(scene, r, d / f"{r}.h5")
+        for r in fluid.family_names(scene)
+    }
+    path = fluid.gather_immersed_wall_family(scene, files, d / "snapshots.h5")
+    return scene, path, d
+
+
+def test_family_runs_differ_only_in_their_left_pressure(family):
+    scene, path, _ = family
+    runs, mu, _, _ = pr.read_runs("immersed_wall", scene, path)
+    assert mu == {"p080": 80.0, "p100": 100.0, "p116": 116.5, "p150": 150.0}
+    p0 = {r: runs[r]["pressure"][0] for r in runs}
+    assert p0["p150"].max() == pytest.approx(150.0) and p0["p080"].min() == pytest.approx(1.0)
+    np.testing.assert_array_equal(runs["p080"]["density"][0], runs["p150"]["density"][0])
+
+
+def test_a_fold_scores_every_method_above_its_projection_floor(family):
+    scene, path, d = family
+    out = pr.fold_stage("immersed_wall", scene, path, "leave_one_run_out", 1, d / "f1.h5")
+    rows = pd.read_csv(out.with_suffix(".csv"))
+    methods = set(rows.method)
+    assert {
+        "nearest_run",
+        "field_interpolation",
+        "projection_floor",
+        *pr.MAPS,
+        *pr.POD_I,
+    } <= methods
+    assert (rows.kind == "interpolation").all() and (rows.test_run == "p100").all()
+    floor = rows[rows.method == "projection_floor"].set_index(["transform", "basis_size"])
+    for r in rows[
+        rows.method.isin([*pr.MAPS, *pr.POD_I]) & (rows.transform == "none")
+    ].itertuples():
+        if r.status in ("ok", "extrapolates"):
+            # a prediction in the span of the basis is no closer than the projection
+            assert (
+                r.error_mean_pressure
+                >= floor.loc[("none", r.basis_size), "error_mean_pressure"] - 1e-12
+            )
+    # field interpolation between the bracketing runs, by hand
+    runs = pr.read_runs("immersed_wall", scene, path)[0]
+    t = (100.0 - 80.0) / (116.5 - 80.0)
+    p = (1 - t) * runs["p080"]["pressure"] + t * runs["p116"]["pressure"]
+    e = np.linalg.norm(p - runs["p100"]["pressure"], axis=1) / np.linalg.norm(
+        runs["p100"]["pressure"], axis=1
+    )
+    got = rows[rows.method == "field_interpolation"].iloc[0]
+    assert got.error_final_pressure == pytest.approx(e[-1])
+
+
+def test_the_time_split_scores_only_the_extrapolated_levels(family):
+    scene, path, d = family
+    out = pr.fold_stage("immersed_wall", scene, path, "time_extrapolation", 0, d / "t0.h5")
+    rows = pd.read_csv(out.with_suffix(".csv"))
+    # one run in training: neither POD-I nor the parametric map apply
+    assert not set(rows.method) & {*pr.POD_I, "map_parametric"}
+    assert {"map_paper", "map"} <= set(rows.method)
+    held = rows[rows.method == "persistence"].iloc[0]
+    assert held.error_mean_pressure > 0 and held.kind == "extrapolation"
+    with pytest.raises(ConfigError, match="folds 0..0"):
+        pr.fold_stage("immersed_wall", scene, path, "time_extrapolation", 3, d / "t3.h5")
+
+
+def test_a_family_needs_two_runs_and_the_file_of_its_config(family):
+    scene, path, d = family
+    one = {**scene, "family": {"p100": 100.0}}
+    with pytest.raises(ConfigError, match="at least 2 runs"):
+        fluid.gather_immersed_wall_family(one, {"p100": d / "p100.h5"}, d / "x.h5")
+    other = {**scene, "family": {**scene["family"], "p200": 200.0}}
+    with pytest.raises(Exception, match="config"):
+        pr.read_runs("immersed_wall", other, path)
