@@ -25,7 +25,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.report.plots import plt, save_figure
-from rombench.stages.prediction import NAN_SERIES
+from rombench.stages.prediction import MAPS, NAN_SERIES
 
 GROUP = ["split", "kind", "method", "transform", "basis_size"]
 LABELS = {
@@ -133,7 +133,7 @@ def markdown(chosen: pd.DataFrame, scene: str) -> str:
     return "\n".join(lines)
 
 
-def _curves(h5s: dict, rows: pd.DataFrame, config: pd.Series, what: str) -> np.ndarray | None:
+def _curves(h5s: dict, rows: pd.DataFrame, config, what: str) -> np.ndarray | None:
     """Median over the folds of ``config``'s split and kind of one per-level series."""
     key = f"{config.method}/{config.transform}/{int(config.basis_size)}/{what}"
     sel = rows[(rows.split == config.split) & (rows.kind == config.kind)]
@@ -152,41 +152,44 @@ def _curves(h5s: dict, rows: pd.DataFrame, config: pd.Series, what: str) -> np.n
         return np.nanmedian(padded, axis=0)
 
 
+def _panels(groups: list, draw, path, xlabel: str, ylabel: str) -> None:
+    """One panel per (split, kind) group, ``draw(ax, split, kind, part)`` filling each."""
+    fig, axes = plt.subplots(1, len(groups), figsize=(5 * len(groups), 3.8), squeeze=False)
+    for ax, ((split, kind), part) in zip(axes[0], groups):
+        draw(ax, split, kind, part)
+        ax.set(title=f"{split}, {kind}", xlabel=xlabel, ylabel=ylabel)
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    save_figure(fig, path)
+
+
 def figures(rows, table, chosen, h5s, outputs) -> None:
     groups = list(chosen.groupby(["split", "kind"], sort=False))
-    n = len(groups)
     time = next(iter(h5s.values()))["time"]
-    # error against time
-    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
-    for ax, ((split, kind), part) in zip(axes[0], groups):
+    name = lambda m: LABELS.get(m, m)
+    of = lambda t, split, kind: t[(t.split == split) & (t.kind == kind)]
+
+    def error_time(ax, split, kind, part):
         for r in part.itertuples():
-            c = _curves(h5s, rows, pd.Series(r._asdict()), "error_pressure")
+            c = _curves(h5s, rows, r, "error_pressure")
             if c is not None:
                 ax.semilogy(
                     time[: c.size],
                     c,
-                    label=f"{LABELS.get(r.method, r.method)} ({r.transform}, l={r.basis_size})",
                     ls="--" if r.method in BOUNDS else "-",
+                    label=f"{name(r.method)} ({r.transform}, l={r.basis_size})",
                 )
-        ax.set(
-            title=f"{split}, {kind}", xlabel="t", ylabel="pressure error e_p (median over folds)"
-        )
-        ax.grid(alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="best")
-    save_figure(fig, outputs["fig_time"])
-    # error against basis size
-    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
-    for ax, ((split, kind), _) in zip(axes[0], groups):
-        sub = table[(table.split == split) & (table.kind == kind)]
+
+    def error_modes(ax, split, kind, part):
+        sub = of(table, split, kind)
         for (method, tf), g in sub[sub.basis_size > 0].groupby(["method", "transform"]):
             g = g.sort_values("basis_size")
-            y = g["error_final_pressure"].where(g["completed"] == g["folds"])
             ax.semilogy(
                 g.basis_size,
-                y,
+                g["error_final_pressure"],
                 marker="o",
                 ls="-" if tf == "none" else ":",
-                label=f"{LABELS.get(method, method)} ({tf})",
+                label=f"{name(method)} ({tf})",
             )
         for method, g in sub[sub.basis_size == 0].groupby("method"):
             ax.axhline(
@@ -194,55 +197,49 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
                 color="k",
                 lw=0.8,
                 ls="--" if method == "nearest_run" else "-.",
-                label=LABELS.get(method, method),
+                label=name(method),
             )
-        ax.set(
-            title=f"{split}, {kind}",
-            xlabel="modes per variable l",
-            ylabel="final pressure error (mean over folds)",
-        )
-        ax.grid(alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="best")
-    save_figure(fig, outputs["fig_modes"])
-    # Pareto
-    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
-    for ax, ((split, kind), _) in zip(axes[0], groups):
-        sub = table[(table.split == split) & (table.kind == kind) & ~table.method.isin(BOUNDS)]
-        for method, g in sub.groupby("method"):
-            ax.loglog(
-                g.online_s, g.error_final_pressure, "o", ms=4, label=LABELS.get(method, method)
-            )
+
+    def pareto(ax, split, kind, part):
+        sub = of(table, split, kind)
+        for method, g in sub[~sub.method.isin(BOUNDS)].groupby("method"):
+            ax.loglog(g.online_s, g.error_final_pressure, "o", ms=4, label=name(method))
         ax.axvline(sub.fom_cpu_s_per_level.median(), color="k", lw=0.8, ls="--", label="FOM")
-        ax.set(
-            title=f"{split}, {kind}",
-            xlabel="online CPU per level (s)",
-            ylabel="final pressure error",
-        )
-        ax.grid(alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="best")
-    save_figure(fig, outputs["fig_pareto"])
-    # nearest-centre distance of the maps
-    fig, axes = plt.subplots(1, n, figsize=(5 * n, 3.8), squeeze=False)
-    maps = table[table.method.str.startswith("map")]
-    for ax, ((split, kind), _) in zip(axes[0], groups):
-        sub = maps[(maps.split == split) & (maps.kind == kind)]
-        for r in sub.itertuples():
-            c = _curves(h5s, rows, pd.Series(r._asdict()), "nearest_centre")
-            if c is not None and r.transform == "none":
+
+    def nearest(ax, split, kind, part):
+        sub = of(table, split, kind)
+        for r in sub[sub.method.isin(MAPS) & (sub["transform"] == "none")].itertuples():
+            c = _curves(h5s, rows, r, "nearest_centre")
+            if c is not None:
                 ax.semilogy(
                     time[: c.size],
-                    np.maximum(c, 1e-3),
-                    label=f"{LABELS[r.method]}, l={r.basis_size}",
+                    np.clip(c, 1e-3, 1e3),
+                    label=f"{name(r.method)}, l={r.basis_size}",
                 )
         ax.axhline(3.0, color="k", lw=0.8, ls="--", label="3 sigma: weight 1e-4")
-        ax.set(
-            title=f"{split}, {kind}",
-            xlabel="t (state fed to f)",
-            ylabel="nearest-centre distance / sigma",
-        )
-        ax.grid(alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="best")
-    save_figure(fig, outputs["fig_nearest"])
+
+    _panels(groups, error_time, outputs["fig_time"], "t", "pressure error e_p (median over folds)")
+    _panels(
+        groups,
+        error_modes,
+        outputs["fig_modes"],
+        "modes per variable l",
+        "final pressure error (mean over folds)",
+    )
+    _panels(
+        groups,
+        pareto,
+        outputs["fig_pareto"],
+        "online CPU per level (s)",
+        "final pressure error (mean over folds)",
+    )
+    _panels(
+        groups,
+        nearest,
+        outputs["fig_nearest"],
+        "t (state fed to f)",
+        "nearest-centre distance / sigma (median over folds)",
+    )
 
 
 def report(scene: str, inputs: dict, outputs: dict) -> None:

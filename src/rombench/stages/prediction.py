@@ -232,7 +232,8 @@ def _roll_map(model, initial, n_levels, mu, repeats):
     except RolloutError as exc:
         states, status = exc.states, "leaves range"
     fed = model.map_input(states[:n_levels], mu)
-    nearest = model.hypersurfaces.nearest_centre(fed) if fed.size else np.zeros(0)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverged roll-out: cut by record
+        nearest = model.hypersurfaces.nearest_centre(fed) if fed.size else np.zeros(0)
     x0 = states[0]
     step = time_call(model.interpolate_step, x0, mu, repeats=repeats, threads=1)[1].cpu_s
     rec = time_call(model.reconstruct, x0, repeats=repeats, threads=1)[1].cpu_s
@@ -272,13 +273,22 @@ def fold_stage(
     }
     rows, data = [], {"time": times}
 
-    def record(method, tf, size, pred, status="ok", **extra):
+    def record(method, tf, size, pred, status="ok", nearest=None, **extra):
+        """One configuration's row and series; a diverged roll-out is kept up to the level
+        before it diverged (errors, and the nearest-centre distances of the states fed)."""
         e_p, e_u = level_errors(pred, truth)
         bad = ~np.isfinite(e_p) | (e_p > DIVERGED)
+        if nearest is not None:  # a state fed to f so far off that its distance overflows
+            bad[: nearest.size] |= ~np.isfinite(nearest)
         if bad.any():
             e_p, e_u, status = e_p[: np.argmax(bad)], e_u[: np.argmax(bad)], "diverges"
         key = f"{method}/{tf}/{size}"
         data[f"{key}/error_pressure"], data[f"{key}/error_velocity"] = e_p, e_u
+        if nearest is not None:
+            nearest = nearest[: e_p.size]
+            data[f"{key}/nearest_centre"] = nearest
+            extra["nearest_median"] = float(np.median(nearest)) if nearest.size else np.nan
+            extra["nearest_max"] = float(nearest.max()) if nearest.size else np.nan
         rows.append(
             {
                 **base,
@@ -351,13 +361,11 @@ def fold_stage(
                 if method in MAPS:
                     m_arg = mu[f.test] if method == "map_parametric" else None
                     pred, status, nearest, online = _roll_map(model, initial, n_levels, m_arg, reps)
-                    data[f"{method}/{tf}/{size}/nearest_centre"] = nearest
                     extra.update(
+                        nearest=nearest,
                         online_s=online,
                         sigma=model.hypersurfaces.sigma,
                         condition=model.condition_number,
-                        nearest_median=float(np.median(nearest)) if nearest.size else np.nan,
-                        nearest_max=float(nearest.max()) if nearest.size else np.nan,
                     )
                 else:
                     pred = model.predict(mu[f.test])
