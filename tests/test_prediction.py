@@ -60,6 +60,29 @@ def test_loocv_sigma_picks_the_least_error_of_its_sweep():
         nr.loocv_shape_parameter(X, Y, [0.0])
 
 
+def test_rollout_selection_keeps_the_candidate_whose_rollouts_stay_nearest():
+    # a damped rotation: x^n = A x^{n-1}; every training trajectory from its own start
+    c, s_ = 0.98 * np.cos(0.3), 0.98 * np.sin(0.3)
+    A = np.array([[c, -s_], [s_, c]])
+    states = []
+    for x0 in ([1.0, 0.0], [0.0, 2.0], [-1.5, 0.5]):
+        x = [np.array(x0)]
+        for _ in range(30):
+            x.append(A @ x[-1])
+        states.append(np.array(x))
+    X = np.vstack([s[:-1] for s in states])
+    Y = np.vstack([s[1:] for s in states])
+    mus = [np.zeros(0)] * 3
+    hs, sweep = nr.rollout_selection(X, Y, states, mus, [0.5, 2.0], [1e-8, 1e-2], tail=True)
+    scores = [r["score"] for r in sweep if np.isfinite(r["score"])]
+    assert min(scores) == pytest.approx(nr._rollout_score(hs, states, mus))
+    # the linear tail alone carries this map: far outside the data it is still A x
+    far = np.array([30.0, -40.0])
+    np.testing.assert_allclose(hs(far), A @ far, rtol=1e-3)
+    with pytest.raises(ValueError, match="ridges"):
+        nr.rollout_selection(X, Y, states, mus, [1.0], [-1.0])
+
+
 def _trajectories(mus, n=12, m=30):
     """Runs whose fields are affine in mu at every level (POD-I linear is then exact)."""
     x = np.linspace(0, 1, m)

@@ -305,16 +305,18 @@ $defs:
         description: >-
           map_paper: x^n = f(x^{n-1}) as [NIROM] (the nirom section's sigma rule, no tail,
           its range check); map: the same map with sigma chosen by Rippa's leave-one-out
-          error, the ridge and a degree-1 polynomial tail; map_parametric:
-          x^n = f(x^{n-1}, mu), as map; pod_i_linear and pod_i_gpr: the POD coefficients of
-          each time level interpolated in mu, linearly or by a Gaussian process
-          (leave_one_run_out only: they need the predicted level in the training runs).
+          error, the ridge and a degree-1 polynomial tail; map_rollout: as map, sigma and
+          ridge chosen by the roll-outs of the training runs (rollout_factors x ridges);
+          map_parametric: x^n = f(x^{n-1}, mu), chosen as map_rollout; pod_i_linear and
+          pod_i_gpr: the POD coefficients of each time level interpolated in mu, linearly
+          or by a Gaussian process (leave_one_run_out only, as map_parametric: the time
+          split trains on one run).
         type: array
         minItems: 1
         uniqueItems: true
         items:
-          enum: [map_paper, map, map_parametric, pod_i_linear, pod_i_gpr]
-        default: [map_paper, map, map_parametric, pod_i_linear, pod_i_gpr]
+          enum: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr]
+        default: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr]
       transforms:
         description: >-
           Pointwise transform of pressure and density before the POD: none, or log (both
@@ -362,10 +364,30 @@ $defs:
           $ref: "#/$defs/positive_number"
         default: [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
       ridge:
-        description: Ridge term lambda of map and map_parametric ((A + lambda I) on the kernel block).
+        description: Ridge term lambda of map ((A + lambda I) on the kernel block).
         type: number
         minimum: 0
         default: 1.0e-8
+      rollout_factors:
+        description: >-
+          Candidate shape parameters of map_rollout and map_parametric (factors of the mean
+          pairwise distance), each tried with every one of ridges.
+        type: array
+        minItems: 1
+        items:
+          $ref: "#/$defs/positive_number"
+        default: [0.5, 2.0]
+      ridges:
+        description: >-
+          Candidate ridges of map_rollout and map_parametric (a ridge of 1e-8, near
+          interpolation, made every map with a tail diverge within 8 to 40 levels on
+          immersed_wall; 1e-4 to 1e-1 reached every level).
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+        default: [1.0e-6, 1.0e-4, 1.0e-2]
       mu_weight:
         description: >-
           map_parametric: the parameter's input coordinate is its standardised value times

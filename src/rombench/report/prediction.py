@@ -31,7 +31,8 @@ GROUP = ["split", "kind", "method", "transform", "basis_size"]
 LABELS = {
     "map_paper": "[NIROM] map, paper sigma",
     "map": "map, Rippa sigma + linear tail",
-    "map_parametric": "parametric map f(x, mu)",
+    "map_rollout": "map, sigma and ridge by training roll-outs + linear tail",
+    "map_parametric": "parametric map f(x, mu), as map_rollout",
     "pod_i_linear": "POD-I, linear in mu",
     "pod_i_gpr": "POD-I, GPR in mu",
     "nearest_run": "nearest training run",
@@ -39,6 +40,8 @@ LABELS = {
     "persistence": "last training level held",
     "projection_floor": "projection floor (bound)",
 }
+#: One colour per method in every figure (the line style tells the transform).
+COLOURS = {m: f"C{i}" for i, m in enumerate(LABELS)}
 #: Methods that are not predictors: never picked as the best of a split.
 BOUNDS = ("projection_floor",)
 
@@ -159,7 +162,19 @@ def _panels(groups: list, draw, path, xlabel: str, ylabel: str) -> None:
         draw(ax, split, kind, part)
         ax.set(title=f"{split}, {kind}", xlabel=xlabel, ylabel=ylabel)
         ax.grid(alpha=0.3)
-    axes[0][-1].legend(fontsize=6, loc="best")
+    legend = {}
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(lab, h)
+    fig.legend(
+        legend.values(),
+        legend.keys(),
+        loc="lower center",
+        ncol=3,
+        fontsize=7,
+        bbox_to_anchor=(0.5, -0.02 - 0.035 * ((len(legend) + 2) // 3)),
+    )
+    fig.tight_layout()
     save_figure(fig, path)
 
 
@@ -177,7 +192,8 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
                     time[: c.size],
                     c,
                     ls="--" if r.method in BOUNDS else "-",
-                    label=f"{name(r.method)} ({r.transform}, l={r.basis_size})",
+                    color=COLOURS.get(r.method),
+                    label=name(r.method),
                 )
 
     def error_modes(ax, split, kind, part):
@@ -189,6 +205,7 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
                 g["error_final_pressure"],
                 marker="o",
                 ls="-" if tf == "none" else ":",
+                color=COLOURS.get(method),
                 label=f"{name(method)} ({tf})",
             )
         for method, g in sub[sub.basis_size == 0].groupby("method"):
@@ -203,22 +220,35 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
     def pareto(ax, split, kind, part):
         sub = of(table, split, kind)
         for method, g in sub[~sub.method.isin(BOUNDS)].groupby("method"):
-            ax.loglog(g.online_s, g.error_final_pressure, "o", ms=4, label=name(method))
+            ax.loglog(
+                g.online_s,
+                g.error_final_pressure,
+                "o",
+                ms=4,
+                color=COLOURS.get(method),
+                label=name(method),
+            )
         ax.axvline(sub.fom_cpu_s_per_level.median(), color="k", lw=0.8, ls="--", label="FOM")
 
     def nearest(ax, split, kind, part):
-        sub = of(table, split, kind)
-        for r in sub[sub.method.isin(MAPS) & (sub["transform"] == "none")].itertuples():
+        for r in part[part.method.isin(MAPS)].itertuples():
             c = _curves(h5s, rows, r, "nearest_centre")
             if c is not None:
                 ax.semilogy(
                     time[: c.size],
                     np.clip(c, 1e-3, 1e3),
-                    label=f"{name(r.method)}, l={r.basis_size}",
+                    color=COLOURS.get(r.method),
+                    label=name(r.method),
                 )
         ax.axhline(3.0, color="k", lw=0.8, ls="--", label="3 sigma: weight 1e-4")
 
-    _panels(groups, error_time, outputs["fig_time"], "t", "pressure error e_p (median over folds)")
+    _panels(
+        groups,
+        error_time,
+        outputs["fig_time"],
+        "t",
+        "pressure error e_p (median over folds; best l, table)",
+    )
     _panels(
         groups,
         error_modes,

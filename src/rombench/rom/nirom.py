@@ -29,7 +29,18 @@ The shape parameter ``sigma`` is given by an explicit rule (:func:`shape_paramet
 - ``{"rule": "mean_distance", "factor": c}``: ``c`` times the mean pairwise distance of the
   training inputs;
 - ``{"rule": "max_min_distance", "factor": c}``: ``c`` times the largest nearest-neighbour
-  distance of the training inputs (the "fill distance" of the data set).
+  distance of the training inputs (the "fill distance" of the data set);
+- ``{"rule": "loocv", "factors": [c1, c2, ...]}`` (:func:`fit_nirom` only): the candidate
+  ``c_k`` times the mean pairwise distance with the least leave-one-out error of the
+  interpolant, by Rippa's closed form (:func:`leave_one_out_error`);
+- ``{"rule": "rollout", "factors": [...], "ridges": [...]}`` (:func:`fit_nirom` only):
+  sigma and ridge whose roll-outs of the training trajectories stay nearest them
+  (:func:`rollout_selection`).
+
+Beyond the paper (the prediction study, :mod:`rombench.stages.prediction`): a degree-1
+polynomial tail (``tail``: a state far from every centre maps to the tail's affine fit,
+not to 0) and a parametric map ``x^n = f(x^{n-1}, mu)`` (``params``: one parameter vector
+per training trajectory, appended to the input).
 
 The 2-norm condition number of ``A + lambda I`` (from its eigenvalues: it is symmetric) is
 kept with every model. Above ``CONDITION_LIMIT = 1 / (1e3 eps)`` (~4.5e12: fewer than
@@ -79,6 +90,8 @@ SCALINGS = ("none", "std", "minmax")
 SIGMA_RULES = ("fixed", "mean_distance", "max_min_distance")
 #: A rule of fit_nirom only (it needs the outputs): Rippa's leave-one-out choice.
 LOOCV_RULE = "loocv"
+#: Another: sigma and ridge with the least roll-out error over the training trajectories.
+ROLLOUT_RULE = "rollout"
 SOLVERS = ("cholesky", "lu")
 #: Largest accepted 2-norm condition number of ``A + lambda I``: 1 / (1e3 eps) ~ 4.5e12.
 CONDITION_LIMIT = 1.0 / (1e3 * np.finfo(float).eps)
@@ -507,6 +520,65 @@ def loocv_shape_parameter(
     return min(ok, key=lambda r: r["loo_error"])["sigma"], sweep
 
 
+def rollout_selection(
+    X: np.ndarray,
+    Y: np.ndarray,
+    states: Sequence[np.ndarray],
+    mus: Sequence[np.ndarray],
+    factors: Sequence[float],
+    ridges: Sequence[float],
+    solver: str = "lu",
+    tail: bool = False,
+    condition_limit: float = CONDITION_LIMIT,
+) -> tuple[Hypersurfaces, list[dict]]:
+    """The hypersurfaces, over ``factors`` (times the mean pairwise distance of ``X``) and
+    ``ridges``, whose roll-out from each training trajectory's first state stays nearest
+    that trajectory: the score is the mean over trajectories and levels of
+    ``||x^n - s^n|| / ||s^n||`` (scaled states), inf for a roll-out that diverges. Unlike
+    the one-step leave-one-out error it sees an unstable map (an error that compounds),
+    but it is measured on the training trajectories: a reconstructive choice. ``mus``:
+    each trajectory's scaled parameter coordinates (empty arrays for the paper's map)."""
+    if not factors or not ridges:
+        raise ValueError("rollout selection needs at least one sigma factor and one ridge")
+    if any(not (np.isfinite(r) and r >= 0) for r in ridges):
+        raise ValueError(f"ridges must be finite numbers >= 0, got {list(ridges)}")
+    base = shape_parameter(X, {"rule": "mean_distance", "factor": 1.0})
+    best, rows = None, []
+    for f in sorted(factors):
+        for r in sorted(ridges):
+            try:
+                hs = fit_hypersurfaces(X, Y, f * base, r, solver, condition_limit, tail)
+            except RBFConditioningError:
+                rows.append({"factor": float(f), "sigma": f * base, "ridge": r, "score": np.nan})
+                continue
+            score = _rollout_score(hs, states, mus)
+            rows.append({"factor": float(f), "sigma": f * base, "ridge": r, "score": score})
+            if best is None or score < best[0]:
+                best = (score, hs)
+    if best is None:
+        raise RBFConditioningError(
+            f"every candidate (sigma factors {list(factors)}, ridges {list(ridges)}) is above "
+            f"the condition limit {condition_limit:.3e}: {REMEDY}",
+            float("inf"),
+            base,
+        )
+    return best[1], rows
+
+
+def _rollout_score(hs: Hypersurfaces, states: Sequence[np.ndarray], mus) -> float:
+    errors = []
+    for s, m in zip(states, mus):
+        x = s[0]
+        with np.errstate(all="ignore"):
+            for n in range(1, s.shape[0]):
+                x = hs(np.concatenate([x, m]))
+                e = np.linalg.norm(x - s[n]) / max(np.linalg.norm(s[n]), np.finfo(float).tiny)
+                if not np.isfinite(e) or e > 1e3:
+                    return float("inf")
+                errors.append(e)
+    return float(np.mean(errors))
+
+
 def training_pairs(states: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Inputs ``x^{n-1}`` and outputs ``x^n`` (eq. 14) from consecutive levels of each
     trajectory's states (n_levels, d); no pair spans two trajectories."""
@@ -753,16 +825,31 @@ def fit_nirom(
             [X, np.vstack([np.tile(m / scale, (s.shape[0] - 1, 1)) for m, s in zip(mus, states)])]
         )
     sweep: tuple = ()
-    if isinstance(sigma, Mapping) and sigma.get("rule") == "loocv":
+    rule = sigma.get("rule") if isinstance(sigma, Mapping) else None
+    if rule == LOOCV_RULE:
         if set(sigma) != {"rule", "factors"}:
             raise ValueError(
                 f"sigma rule 'loocv' takes exactly the key 'factors', got {dict(sigma)}"
             )
         s, rows = loocv_shape_parameter(X, Y, sigma["factors"], ridge, tail, condition_limit)
         sweep = tuple(rows)
+        surfaces = fit_hypersurfaces(X, Y, s, ridge, solver, condition_limit, tail)
+    elif rule == ROLLOUT_RULE:
+        if set(sigma) != {"rule", "factors", "ridges"}:
+            raise ValueError(
+                f"sigma rule 'rollout' takes exactly the keys 'factors' and 'ridges', "
+                f"got {dict(sigma)}"
+            )
+        m = X[:, states[0].shape[1] :]  # the scaled parameter of each pair (none: empty)
+        starts = np.cumsum([0] + [st.shape[0] - 1 for st in states])
+        mus = [m[i] for i in starts[:-1]]
+        surfaces, rows = rollout_selection(
+            X, Y, states, mus, sigma["factors"], sigma["ridges"], solver, tail, condition_limit
+        )
+        sweep = tuple(rows)
     else:
         s = shape_parameter(X, sigma)
-    surfaces = fit_hypersurfaces(X, Y, s, ridge, solver, condition_limit, tail)
+        surfaces = fit_hypersurfaces(X, Y, s, ridge, solver, condition_limit, tail)
     return NIROM(
         bases, scaler, surfaces, dict(sigma), lower, upper, range_tol, offset, scale, sweep
     )

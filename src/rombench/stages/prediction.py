@@ -9,11 +9,14 @@ run's whole trajectory and scores it level by level against the FOM:
   its range check (:mod:`rombench.rom.nirom`);
 - ``map``: the same map, sigma by Rippa's leave-one-out error, a ridge, a degree-1 tail, no
   range check (a state away from the centres maps to the tail's affine fit, not to 0);
-- ``map_parametric``: ``x^n = f(x^{n-1}, mu)``, as ``map``;
+- ``map_rollout``: as ``map``, sigma and ridge chosen by how near the roll-outs of the
+  training runs stay to them (a one-step criterion cannot see a map whose errors
+  compound; this one is measured on the training runs);
+- ``map_parametric``: ``x^n = f(x^{n-1}, mu)``, chosen as ``map_rollout``;
 - ``pod_i_linear``, ``pod_i_gpr``: the coefficients of each level interpolated in ``mu``
   (:mod:`rombench.rom.pod_i`).
 
-``time_extrapolation`` trains on one run, so only ``map_paper`` and ``map`` apply there.
+``time_extrapolation`` trains on one run, so neither POD-I nor the parametric map applies.
 
 The maps start from the held-out run's own initial state (projected), as [NIROM]; POD-I
 and the baselines do not use it. Baselines on every fold: ``nearest_run`` (the training run
@@ -46,7 +49,7 @@ from rombench.util.timing import Stopwatch, time_call
 
 log = logging.getLogger(__name__)
 
-MAPS = ("map_paper", "map", "map_parametric")
+MAPS = ("map_paper", "map", "map_rollout", "map_parametric")
 POD_I = {"pod_i_linear": "linear", "pod_i_gpr": "gpr"}
 BASELINES = ("nearest_run", "field_interpolation", "persistence", "projection_floor")
 #: Per-level series that may hold NaN (the velocity error where the FOM is at rest).
@@ -211,13 +214,16 @@ def _fit_map(name, scene_cfg, train, params, bases):
             "solver": s["solver"],
             "range_tol": s["range_tol"],
         }
-    else:
+    elif name == "map":
         kw = {
             "sigma": {"rule": "loocv", "factors": c["sigma_factors"]},
             "ridge": c["ridge"],
             "range_tol": None,
             "tail": True,
         }
+    else:  # map_rollout, map_parametric: sigma and ridge by the training roll-outs
+        rule = {"rule": "rollout", "factors": c["rollout_factors"], "ridges": c["ridges"]}
+        kw = {"sigma": rule, "solver": "lu", "range_tol": None, "tail": True}
         if name == "map_parametric":
             kw.update(params=params, mu_weight=c["mu_weight"])
     return nr.fit_nirom(train, c["centering"], None, scaling=s["scaling"], bases=bases, **kw)
@@ -305,7 +311,7 @@ def fold_stage(
         record(name, "none", 0, fields, online_s=cost, offline_s=0.0)
     # one training run in time: no parameter to interpolate (POD-I, the parametric map)
     parametric = split == "leave_one_run_out"
-    wanted = [m for m in c["formulations"] if parametric or m in ("map_paper", "map")]
+    wanted = [m for m in c["formulations"] if parametric or m in MAPS[:3]]
     sizes = sorted(c["basis_sizes"])
     bar = progress(total=len(c["transforms"]) * len(sizes), desc=f"{scene} {split} fold {fold}")
     for tf in c["transforms"]:
@@ -365,6 +371,7 @@ def fold_stage(
                         nearest=nearest,
                         online_s=online,
                         sigma=model.hypersurfaces.sigma,
+                        ridge=model.hypersurfaces.ridge,
                         condition=model.condition_number,
                     )
                 else:

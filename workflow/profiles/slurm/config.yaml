@@ -132,6 +132,14 @@ set-resources:
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
+  fom_immersed_wall_family_run:  # threads 1; measured 10-16 s, 480 MB (paper size)
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  gather_immersed_wall_family:  # threads (none) = 1; the 7 runs in memory (1.7 GB of fields)
+    runtime: 30
+    mem_mb: 8000
+    cpus_per_task: 1
   fom_blasting_run:           # threads 1; measured 810 s, 457 MB
     runtime: 600
     mem_mb: 6000
@@ -166,6 +174,18 @@ set-resources:
     mem_mb: 2000
     cpus_per_task: 1
   report_nirom_blasting:      # threads (none) = 1; figures and tables
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  prediction_fold:            # threads 1; measured (paper size, immersed_wall, 2026-12-22):
+    runtime: 60               # about 5 min of CPU and 2 GB per fold
+    mem_mb: 6000
+    cpus_per_task: 1
+  prediction_immersed_wall:   # threads (none) = 1; tables and figures
+    runtime: 30
+    mem_mb: 2000
+    cpus_per_task: 1
+  prediction_blasting:        # threads (none) = 1; tables and figures
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
