@@ -79,6 +79,8 @@ def summary_parts():
             parts.append(paths.summary_part(RESULTS, scene))
         if scene in STATIC and "pod" in methods:
             parts.append(f"{RESULTS}/{scene}/comparison/summary_part.md")
+        if scene in FLUID_SCENES and "prediction" in methods:
+            parts.append(f"{RESULTS}/{scene}/tables/comparison.md")
     return parts
 
 

@@ -22,6 +22,10 @@ import pandas as pd
 from rombench.errors import ResultFileError
 from rombench.io.files import atomic_write_text
 
+#: Per-level series of a prediction fold file (stages.prediction) that may hold NaN: the
+#: velocity error where the FOM gas is at rest, and the pressure error beside it.
+PREDICTION_NAN_SERIES = ("error_pressure", "error_velocity")
+
 
 @dataclass(frozen=True)
 class MetricRow:

@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
+from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.report.plots import plt, save_figure
-from rombench.stages.prediction import MAPS, NAN_SERIES
 
 GROUP = ["split", "kind", "method", "transform", "basis_size"]
 LABELS = {
@@ -106,10 +106,10 @@ def _g(x) -> str:
 
 
 def markdown(chosen: pd.DataFrame, scene: str) -> str:
-    lines = [f"# {scene}: prediction on held-out runs and times", ""]
+    lines = [f"## {scene}: prediction on held-out runs and times", ""]
     for (split, kind), part in chosen.groupby(["split", "kind"], sort=False):
         lines += [
-            f"## {split}, {kind} folds",
+            f"### {split}, {kind} folds",
             "",
             "| method | transform | l | folds completed | final e_p (mean, max) | mean e_p "
             + "| mean e_u | online CPU per level (s) | statuses |",
@@ -231,7 +231,7 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
         ax.axvline(sub.fom_cpu_s_per_level.median(), color="k", lw=0.8, ls="--", label="FOM")
 
     def nearest(ax, split, kind, part):
-        for r in part[part.method.isin(MAPS)].itertuples():
+        for r in part.itertuples():  # the maps: the methods that store the series
             c = _curves(h5s, rows, r, "nearest_centre")
             if c is not None:
                 ax.semilogy(
@@ -279,7 +279,7 @@ def report(scene: str, inputs: dict, outputs: dict) -> None:
     rows = read_folds(paths)
     h5s = {}
     for p in paths:
-        data, attrs = io.read_arrays_h5(p.with_suffix(".h5"), NAN_SERIES)
+        data, attrs = io.read_arrays_h5(p.with_suffix(".h5"), PREDICTION_NAN_SERIES)
         h5s[(attrs["split"], int(attrs["fold"]))] = data
     table = summarise(rows)
     chosen = best(table)

@@ -41,6 +41,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.errors import ConfigError, RBFConditioningError, RolloutError
+from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.rom import nirom as nr
 from rombench.rom import pod_i, splits
 from rombench.stages.fluid import family_config, family_names, fluid_fom_config, run_names
@@ -52,8 +53,6 @@ log = logging.getLogger(__name__)
 MAPS = ("map_paper", "map", "map_rollout", "map_parametric")
 POD_I = {"pod_i_linear": "linear", "pod_i_gpr": "gpr"}
 BASELINES = ("nearest_run", "field_interpolation", "persistence", "projection_floor")
-#: Per-level series that may hold NaN (the velocity error where the FOM is at rest).
-NAN_SERIES = ("error_pressure", "error_velocity")
 #: A relative error above this ends a roll-out's record: status ``diverges``.
 DIVERGED = 1e3
 #: Variables a ``log`` transform acts on (positive everywhere in a gas).
@@ -391,7 +390,7 @@ def fold_stage(
         out,
         data,
         {"scene": scene, "split": split, "fold": fold},
-        may_be_nan=NAN_SERIES,
+        may_be_nan=PREDICTION_NAN_SERIES,
     )
     io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
     return out
