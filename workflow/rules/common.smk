@@ -246,6 +246,7 @@ def prediction_files(scene):
 def prediction_outputs(scene):
     base = f"{RESULTS}/{scene}"
     return {"table": f"{base}/tables/comparison.csv",
+            "table_md": f"{base}/tables/comparison.md",
             "fig_time": f"{base}/figures/prediction_error_time.png",
             "fig_modes": f"{base}/figures/prediction_error_modes.png",
             "fig_pareto": f"{base}/figures/prediction_pareto.png",

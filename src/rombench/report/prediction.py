@@ -284,5 +284,5 @@ def report(scene: str, inputs: dict, outputs: dict) -> None:
     table = summarise(rows)
     chosen = best(table)
     io.atomic_write_text(outputs["table"], table.to_csv(index=False))
-    io.atomic_write_text(Path(outputs["table"]).with_suffix(".md"), markdown(chosen, scene))
+    io.atomic_write_text(outputs["table_md"], markdown(chosen, scene))
     figures(rows, table, chosen, h5s, outputs)
