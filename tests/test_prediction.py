@@ -278,3 +278,17 @@ def test_a_family_needs_two_runs_and_the_file_of_its_config(family):
     other = {**scene, "family": {**scene["family"], "p200": 200.0}}
     with pytest.raises(Exception, match="config"):
         pr.read_runs("immersed_wall", other, path)
+
+
+def test_a_tail_with_fewer_pairs_than_its_coefficients_is_refused_naming_why():
+    runs = [{v: a[:4] for v, a in t.items()} for t in _trajectories([1.0, 2.0])]
+    with pytest.raises(nr.RBFConditioningError, match="needs at least .* training pairs"):
+        nr.fit_nirom(
+            runs,
+            "mean",
+            6,
+            {"rule": "loocv", "factors": [1.0]},
+            "std",
+            tail=True,
+            cap_modes=True,
+        )

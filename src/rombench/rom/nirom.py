@@ -824,6 +824,13 @@ def fit_nirom(
         X = np.hstack(
             [X, np.vstack([np.tile(m / scale, (s.shape[0] - 1, 1)) for m, s in zip(mus, states)])]
         )
+    if tail and X.shape[0] < X.shape[1] + 2:
+        raise RBFConditioningError(
+            f"a degree-1 tail on {X.shape[1]} input coordinates needs at least "
+            f"{X.shape[1] + 2} training pairs, got {X.shape[0]}: use fewer modes or more levels",
+            float("inf"),
+            float("nan"),
+        )
     sweep: tuple = ()
     rule = sigma.get("rule") if isinstance(sigma, Mapping) else None
     if rule == LOOCV_RULE:

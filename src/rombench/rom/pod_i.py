@@ -77,16 +77,21 @@ class PodI:
         return self.reconstruct(np.stack([self.coefficients_at(mu, k) for k in range(n)]))
 
 
-def _linear(x: np.ndarray, Y: np.ndarray, mu: float) -> np.ndarray:
-    """Piecewise-linear interpolation of rows ``Y`` (R, d) at ``mu``, linear beyond the
-    ends from the two nearest rows."""
+def bracket(x: np.ndarray, mu: float) -> tuple[int, float]:
+    """``(i, t)`` with ``mu = (1 - t) x[i] + t x[i + 1]`` for ascending ``x``: the two
+    bracketing values inside the range, the two nearest beyond it (``t`` < 0 or > 1)."""
     if mu <= x[0]:
         i = 0
     elif mu >= x[-1]:
         i = x.size - 2
     else:
         i = int(np.searchsorted(x, mu)) - 1
-    t = (mu - x[i]) / (x[i + 1] - x[i])
+    return i, float((mu - x[i]) / (x[i + 1] - x[i]))
+
+
+def _linear(x: np.ndarray, Y: np.ndarray, mu: float) -> np.ndarray:
+    """Piecewise-linear interpolation of rows ``Y`` (R, d) at ``mu`` (:func:`bracket`)."""
+    i, t = bracket(x, mu)
     return (1 - t) * Y[i] + t * Y[i + 1]
 
 

@@ -51,6 +51,8 @@ from rombench.util.timing import Stopwatch, time_call
 log = logging.getLogger(__name__)
 
 MAPS = ("map_paper", "map", "map_rollout", "map_parametric")
+#: The formulations that train on one run (the time split's).
+SINGLE_RUN = ("map_paper", "map", "map_rollout")
 POD_I = {"pod_i_linear": "linear", "pod_i_gpr": "gpr"}
 BASELINES = ("nearest_run", "field_interpolation", "persistence", "projection_floor")
 #: A relative error above this ends a roll-out's record: status ``diverges``.
@@ -133,7 +135,7 @@ def transform(fields: dict, kind: str) -> dict:
 def untransform(fields: dict, kind: str) -> dict:
     if kind == "none":
         return fields
-    with np.errstate(over="ignore"):  # a diverged roll-out: cut by finite_levels
+    with np.errstate(over="ignore"):  # a diverged roll-out: cut by the record
         return {v: np.exp(a) if v in LOG_VARIABLES else a for v, a in fields.items()}
 
 
@@ -185,13 +187,7 @@ def _baselines(fold, runs, mu, n_levels, repeats):
     m = np.array([mu[r] for r in train])
     target = mu[test]
     near = train[int(np.argmin(np.abs(m - target)))]
-    if target <= m[0]:
-        i = 0
-    elif target >= m[-1]:
-        i = len(train) - 2
-    else:
-        i = int(np.searchsorted(m, target)) - 1
-    t = (target - m[i]) / (m[i + 1] - m[i])
+    i, t = pod_i.bracket(m, target)
     a, b = runs[train[i]], runs[train[i + 1]]
     interp = {v: (1 - t) * a[v] + t * b[v] for v in nr.VARIABLES}
     one = lambda: {v: (1 - t) * a[v][1] + t * b[v][1] for v in nr.VARIABLES}
@@ -204,8 +200,14 @@ def _baselines(fold, runs, mu, n_levels, repeats):
     ]
 
 
-def _fit_map(name, scene_cfg, train, params, bases):
+def _fit(name, scene_cfg, train, params, bases):
+    """Formulation ``name`` fitted on the (transformed) training runs and their bases."""
     c, s = scene_cfg["prediction"], scene_cfg["nirom"]
+    if name in POD_I:
+        size = max(b.size for b in bases.values())
+        return pod_i.fit_pod_i(
+            train, params, c["centering"], size, POD_I[name], c["gpr_restarts"], bases=bases
+        )
     if name == "map_paper":
         kw = {
             "sigma": s["sigma"],
@@ -310,7 +312,7 @@ def fold_stage(
         record(name, "none", 0, fields, online_s=cost, offline_s=0.0)
     # one training run in time: no parameter to interpolate (POD-I, the parametric map)
     parametric = split == "leave_one_run_out"
-    wanted = [m for m in c["formulations"] if parametric or m in MAPS[:3]]
+    wanted = [m for m in c["formulations"] if parametric or m in SINGLE_RUN]
     sizes = sorted(c["basis_sizes"])
     bar = progress(total=len(c["transforms"]) * len(sizes), desc=f"{scene} {split} fold {fold}")
     for tf in c["transforms"]:
@@ -319,10 +321,10 @@ def fold_stage(
             full = nr.per_variable_pod(tr, c["centering"], sizes[-1], "snapshots", cap=True)
         pod_s = sw.cpu_s
         initial = transform({v: truth[v][0] for v in nr.VARIABLES}, tf)
+        exact = transform(truth, tf)
         for size in sizes:
             bar.update(1)
             bases = nr.truncate(full, size)
-            exact = transform(truth, tf)
             floor = {v: bases[v].reconstruct(bases[v].project(exact[v])) for v in nr.VARIABLES}
             record(
                 "projection_floor",
@@ -336,18 +338,7 @@ def fold_stage(
                 extra = {"offline_s": np.nan, "online_s": np.nan}
                 try:
                     with Stopwatch(threads=1) as sw:
-                        if method in MAPS:
-                            model = _fit_map(method, scene_cfg, tr, [mu[r] for r in f.train], bases)
-                        else:
-                            model = pod_i.fit_pod_i(
-                                tr,
-                                [mu[r] for r in f.train],
-                                c["centering"],
-                                size,
-                                POD_I[method],
-                                c["gpr_restarts"],
-                                bases=bases,
-                            )
+                        model = _fit(method, scene_cfg, tr, [mu[r] for r in f.train], bases)
                     extra["offline_s"] = sw.cpu_s + pod_s
                 except RBFConditioningError as exc:
                     log.warning("%s, %s, %s, l = %d: %s", f.label, method, tf, size, exc)
