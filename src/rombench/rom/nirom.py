@@ -424,18 +424,26 @@ def fit_hypersurfaces(
     return Hypersurfaces(X, W, float(sigma), float(ridge), solver, cond)
 
 
+def _check_tail_size(X: np.ndarray) -> None:
+    """A degree-1 tail has ``d + 1`` coefficients per output: refuse fewer than ``d + 2``
+    training inputs, naming that (an unsolvable fit, recorded by the stages as a failure)."""
+    N, d = X.shape
+    if N < d + 2:
+        raise RBFConditioningError(
+            f"a degree-1 tail on {d} input coordinates needs at least {d + 2} training "
+            f"pairs, got {N}: use fewer modes or more levels",
+            float("inf"),
+            float("nan"),
+        )
+
+
 def _saddle_inverse(
     X: np.ndarray, sigma: float, ridge: float, condition_limit: float
 ) -> tuple[np.ndarray, float]:
     """Inverse of the saddle matrix ``M = [[A + ridge I, P], [P^T, 0]]``, ``P = [1, X]``,
     and its 1-norm condition number; :class:`RBFConditioningError` above the limit."""
+    _check_tail_size(X)
     N, d = X.shape
-    if N < d + 2:
-        raise RBFConditioningError(
-            f"a degree-1 tail in {d} dimensions needs at least {d + 2} training inputs, got {N}",
-            float("inf"),
-            sigma,
-        )
     P = np.hstack([np.ones((N, 1)), X])
     M = np.block(
         [[gaussian_kernel(X, X, sigma) + ridge * np.eye(N), P], [P.T, np.zeros((d + 1, d + 1))]]
@@ -474,15 +482,15 @@ def leave_one_out_error(
         inverse, _ = _saddle_inverse(X, sigma, ridge, condition_limit)
         inverse = inverse[:N, :N]
     else:
-        A = gaussian_kernel(X, X, sigma) + ridge * np.eye(N)
-        cond = condition_number(A)
+        lam, V = np.linalg.eigh(gaussian_kernel(X, X, sigma) + ridge * np.eye(N))
+        cond = float(np.abs(lam).max() / np.abs(lam).min()) if np.abs(lam).min() > 0 else np.inf
         if cond > condition_limit:
             raise RBFConditioningError(
                 f"RBF kernel matrix too ill-conditioned (cond {cond:.3e}, sigma = {sigma:.6g})",
                 cond,
                 sigma,
             )
-        inverse = sla.inv(A)
+        inverse = (V / lam) @ V.T  # one decomposition gives the condition and the inverse
     E = (inverse @ Y) / np.diag(inverse)[:, None]
     return float(np.sqrt(np.mean(E**2)))
 
@@ -824,13 +832,8 @@ def fit_nirom(
         X = np.hstack(
             [X, np.vstack([np.tile(m / scale, (s.shape[0] - 1, 1)) for m, s in zip(mus, states)])]
         )
-    if tail and X.shape[0] < X.shape[1] + 2:
-        raise RBFConditioningError(
-            f"a degree-1 tail on {X.shape[1]} input coordinates needs at least "
-            f"{X.shape[1] + 2} training pairs, got {X.shape[0]}: use fewer modes or more levels",
-            float("inf"),
-            float("nan"),
-        )
+    if tail:
+        _check_tail_size(X)  # before a selection that would count it as ill-conditioning
     sweep: tuple = ()
     rule = sigma.get("rule") if isinstance(sigma, Mapping) else None
     if rule == LOOCV_RULE:

@@ -99,7 +99,7 @@ def fit_pod_i(
     trajectories: Sequence[Trajectory],
     params: Sequence[float],
     centering: str,
-    modes: int,
+    modes: int | None,
     kind: str,
     restarts: int = 2,
     seed: int = 0,

@@ -40,12 +40,22 @@ def scene_runs(scene_cfg: dict) -> list[str]:
     return run_names(scene_cfg) if "runs" in scene_cfg else ["base"]
 
 
+def level_rows(snaps: io.Snapshots, k: int, stride: int) -> np.ndarray:
+    """Snapshot rows of run number ``k`` that are NIROM time levels (every ``stride``-th)."""
+    return np.flatnonzero(snaps.run == k)[::stride]
+
+
+def fom_cpu_per_level(snaps: io.Snapshots, k: int, stride: int) -> float:
+    """FOM CPU seconds per NIROM time level of run number ``k`` (the FOM job's timing)."""
+    n_out = int(np.count_nonzero(snaps.run == k)) - 1
+    return float(snaps.extra["cpu_s"][k]) / n_out * stride
+
+
 def _level_rows(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
-    """Snapshot rows of ``run`` that are NIROM time levels (every ``stride``-th)."""
     names = scene_runs(scene_cfg)
     if run not in names:
         raise ConfigError(f"no run {run!r}; runs are {names}")
-    return np.flatnonzero(snaps.run == names.index(run))[:: scene_cfg["nirom"]["stride"]]
+    return level_rows(snaps, names.index(run), scene_cfg["nirom"]["stride"])
 
 
 def trajectory(snaps: io.Snapshots, scene_cfg: dict, run: str) -> dict[str, np.ndarray]:
@@ -60,9 +70,7 @@ def level_times(snaps: io.Snapshots, scene_cfg: dict, run: str) -> np.ndarray:
 
 def fom_cost_per_level(snaps: io.Snapshots, scene_cfg: dict, run: str) -> float:
     """FOM CPU seconds per NIROM time level of ``run`` (from the FOM job's own timing)."""
-    k = scene_runs(scene_cfg).index(run)
-    n_out = int(np.count_nonzero(snaps.run == k)) - 1
-    return float(snaps.extra["cpu_s"][k]) / n_out * scene_cfg["nirom"]["stride"]
+    return fom_cpu_per_level(snaps, scene_runs(scene_cfg).index(run), scene_cfg["nirom"]["stride"])
 
 
 # ----------------------------------------------------------------------------- POD stage

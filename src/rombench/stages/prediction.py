@@ -45,6 +45,7 @@ from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.rom import nirom as nr
 from rombench.rom import pod_i, splits
 from rombench.stages.fluid import family_config, family_names, fluid_fom_config, run_names
+from rombench.stages.nirom import fom_cpu_per_level, level_rows
 from rombench.util.progress import progress
 from rombench.util.timing import Stopwatch, time_call
 
@@ -95,15 +96,13 @@ def read_runs(scene: str, scene_cfg: dict, path: str | Path):
     stride = scene_cfg["nirom"]["stride"]
     runs, mu, fom_s = {}, {}, {}
     for k, name in enumerate(names):
-        rows = np.flatnonzero(snaps.run == k)
+        rows = level_rows(snaps, k, stride)
         if rows.size == 0:
             raise ConfigError(f"{path}: no snapshots of run {name!r} (run number {k})")
-        rows = rows[::stride]
         runs[name] = {v: snaps.fields[v][rows] for v in nr.VARIABLES}
         mu[name] = float(snaps.params[rows[0], 0])
-        n_out = int(np.count_nonzero(snaps.run == k)) - 1
-        fom_s[name] = float(snaps.extra["cpu_s"][k]) / n_out * stride
-    times = snaps.time[np.flatnonzero(snaps.run == 0)[::stride]]
+        fom_s[name] = fom_cpu_per_level(snaps, k, stride)
+    times = snaps.time[level_rows(snaps, 0, stride)]
     levels = {t["pressure"].shape[0] for t in runs.values()}
     if len(levels) != 1:
         raise ConfigError(f"{path}: the runs have different level counts {sorted(levels)}")
@@ -204,9 +203,8 @@ def _fit(name, scene_cfg, train, params, bases):
     """Formulation ``name`` fitted on the (transformed) training runs and their bases."""
     c, s = scene_cfg["prediction"], scene_cfg["nirom"]
     if name in POD_I:
-        size = max(b.size for b in bases.values())
         return pod_i.fit_pod_i(
-            train, params, c["centering"], size, POD_I[name], c["gpr_restarts"], bases=bases
+            train, params, c["centering"], None, POD_I[name], c["gpr_restarts"], bases=bases
         )
     if name == "map_paper":
         kw = {
