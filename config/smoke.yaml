@@ -43,8 +43,8 @@ scenes:
       train_max: 50.0                     # pressure_extrapolation: 12 training rows
       basis_sizes: [1, 2, 5, 10]
       ml_architectures: [[32, 2]]
-      galerkin: {splits: [kfold, leave_one_set_out, pressure_extrapolation],
-                 basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3]}
+      galerkin: {basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3]}   # the predictive splits
+                                          # (kfold: tests/test_galerkin.py)
 
     nodal_error:                          # Fig. 9 on the smoke sweep's lowest and a high pressure
       pressures_kpa: [12.5, 50.0]
@@ -64,7 +64,8 @@ scenes:
       pod_cost: {modes: [6, 12], snapshots: [25, 50, 100], base_modes: 6, base_snapshots: 100}
       timing_repeats: 3
     family: {p080: 80.0, p116: 116.5, p150: 150.0, p200: 200.0}   # 4 runs: 2 interpolating folds
-    prediction: {basis_sizes: [3, 6], time_runs: [p116], gpr_restarts: 0, timing_repeats: 2}
+    prediction: {basis_sizes: [3, 6], transforms: [none], time_runs: [p116], gpr_restarts: 0,
+                 timing_repeats: 2}       # log transform: tests/test_prediction.py
   blasting:                               # [NIROM] case 2 on a 44 x 44 grid, first 16 ms
     grid: {nx: 44, ny: 44}
     rock: {n_around: 24, n_radial: 6}
@@ -82,7 +83,7 @@ scenes:
       probe: [1.5, 1.6333]
       pod_cost: {modes: [3, 6], snapshots: [10, 21], base_modes: 6, base_snapshots: 21}
       timing_repeats: 3
-    prediction: {basis_sizes: [3, 6], gpr_restarts: 0, timing_repeats: 2}
+    prediction: {basis_sizes: [3, 6], transforms: [none], gpr_restarts: 0, timing_repeats: 2}
 
 stability:                                # reduced: a few load steps, short training
   torn_spheroid: {pressures_kpa: [25.0, 50.0, 75.0], h_fine_mm: 1.6, snapshot_sets: 1,
@@ -91,3 +92,5 @@ stability:                                # reduced: a few load steps, short tra
   ml: {epochs: 64, seeds: 3, architectures: [[8, 2], [128, 2]]}
   nirom: {factors: [0.01, 0.1, 1.0]}
   fluid: {ratios: [1.0e+2, 1.0e+5], grid: 32, n_around: 16, n_radial: 4}
+  memorisation: {perturbations: [-0.05, 0.01], modes: 2, blasting_run: train_328,
+                 blasting: {grid: 24, n_around: 16, n_radial: 4, t_end: 0.008}}

@@ -25,6 +25,7 @@ def smoke_blasting(boundary: str, contact: bool, t_end: float) -> dict:
     return cfg
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "boundary, contact", [("wall", True), ("wall", False), ("open", True)], ids=str
 )
@@ -99,6 +100,7 @@ def test_a_run_whose_energy_grows_stops_naming_the_time_and_the_largest_term(cap
         fs._check_budget(problem, state)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("boundary, t_end", [("wall", 0.02), ("open", 0.04)])
 def test_sealed_intact_rock_keeps_the_borehole_gas_in(boundary, t_end):
     """Fracture off, 1 GPa, the scene's seal: the gap between block and wall stays below

@@ -472,6 +472,7 @@ def blast_in_box(width: float, n: int, boundary, t_end: list[float]) -> list[np.
     return [eu.primitive(U, gas) for U in out]
 
 
+@pytest.mark.slow
 def test_blast_box_boundaries_against_a_three_times_larger_box():
     """The 3 m box of the blasting scene against a 9 m box at the same spacing, inside
     the 3 m region (docs/study.md, boundaries): the transmissive (``open``) box follows

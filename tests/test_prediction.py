@@ -292,3 +292,59 @@ def test_a_tail_with_fewer_pairs_than_its_coefficients_is_refused_naming_why():
             tail=True,
             cap_modes=True,
         )
+
+
+# ------------------------------------------------------------------------ memorisation
+
+
+def _linear_system(x0, n=30, m=25):
+    """Fields driven by ``x^n = A x^{n-1}`` (A block diagonal, one 3-block per variable,
+    rotations shrunk by 0.97): the exact one-step map of their POD coefficients is affine."""
+    blocks = []
+    for k, theta in enumerate((0.2, 0.35, 0.5)):
+        c, s = np.cos(theta), np.sin(theta)
+        blocks.append(0.97 * np.array([[c, -s, 0], [s, c, 0], [0, 0, 0.9 - 0.1 * k]]))
+    A = np.zeros((9, 9))
+    for k, b in enumerate(blocks):
+        A[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = b
+    x = [np.asarray(x0, float)]
+    for _ in range(n - 1):
+        x.append(A @ x[-1])
+    x = np.array(x)
+    modes = np.random.default_rng(7)
+    phi = {
+        v: np.linalg.qr(modes.normal(size=(size, 3)))[0]
+        for v, size in (("velocity", 2 * m), ("pressure", m), ("density", m))
+    }
+    return {
+        "velocity": x[:, 0:3] @ phi["velocity"].T,
+        "pressure": 5.0 + x[:, 3:6] @ phi["pressure"].T,
+        "density": 2.0 + x[:, 6:9] @ phi["density"].T,
+        "solid_fraction": np.zeros((n, m)),
+    }
+
+
+def test_memorisation_separates_a_map_that_follows_its_start_from_a_lookup_table(family):
+    """On a linear system the tailed map is the exact (affine) dynamics: it follows a
+    changed start (error ~0, response 1); the paper's map with sigma at 0.01 x the mean
+    distance is a lookup table and does not."""
+    scene = family[0]
+    lookup = {**scene["nirom"], "sigma": {"rule": "mean_distance", "factor": 0.01}}
+    scene = {**scene, "nirom": lookup}
+    x0 = np.array([1.0, 0.5, 0.2, -0.8, 0.3, 0.6, 0.4, -0.7, 0.5])
+    base = _linear_system(x0)
+    perturbed = {c: _linear_system((1 + c) * x0) for c in (-0.05, 0.01)}
+    rows = pr.memorisation_rows(
+        "immersed_wall", scene, base, perturbed, ["map_paper", "map_rollout"], 9
+    )
+    table = pd.DataFrame(rows).set_index(["formulation", "perturbation"])
+    for c, traj in perturbed.items():
+        p, q = base["pressure"][1:], traj["pressure"][1:]
+        ignoring = np.mean(np.linalg.norm(p - q, axis=1) / np.linalg.norm(q, axis=1))
+        assert table.loc[("map_rollout", c), "error_ignoring"] == pytest.approx(ignoring)
+        follows = table.loc[("map_rollout", c)]
+        assert follows.verdict == "stable" and follows.error_perturbed < 1e-6
+        assert follows.response == pytest.approx(1.0, abs=1e-4)
+        assert table.loc[("map_paper", c), "verdict"] == "degraded"
+    with pytest.raises(ConfigError, match="map_parametric"):
+        pr.memorisation_rows("immersed_wall", scene, base, perturbed, ["map_parametric"], 3)

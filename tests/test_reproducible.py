@@ -13,6 +13,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -47,6 +48,7 @@ def run(seed: int, path) -> dict:
         return dict(f)
 
 
+@pytest.mark.slow
 def test_fom_and_pod_bitwise_and_training_within_tolerance(tmp_path):
     a, b = run(0, tmp_path / "a.npz"), run(0, tmp_path / "b.npz")
     other = run(1, tmp_path / "c.npz")

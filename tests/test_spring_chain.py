@@ -117,12 +117,15 @@ def test_converged_recipe_stops_early_and_the_comparison_reads_its_folds(scene, 
     assert np.median(errors[errors.basis_size == 4].e) < 0.25
 
 
+@pytest.mark.slow
 def test_toy_scene_runs_through_the_workflow(tmp_path):
     """The scene's FOM rule and config section are all a new static scene needs: the
     workflow's method rules and report run on it unchanged."""
     toy = yaml.safe_load(TOY)  # the networks on kfold only: 14 jobs (70 s) fewer; the
     # smoke study and test_toy_scene_runs_through_pod_grom_ml_and_podml train them on splits
     toy["scenes"]["spring_chain"]["comparison"]["networks"] = False
+    # and the Galerkin ROM on one split: 6 jobs fewer (leave_one_set_out: the smoke study)
+    toy["scenes"]["spring_chain"]["comparison"]["galerkin"]["splits"] = ["pressure_extrapolation"]
     (tmp_path / "toy.yaml").write_text(yaml.safe_dump(toy))
     done = subprocess.run(
         [
@@ -159,18 +162,20 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     assert "## spring_chain ([GROM])" in (out / "summary.md").read_text()
     for fig in ("fig6_pod_energy", "fig7a_pareto", "fig7b_grom_error", "fig8_per_snapshot_error"):
         assert (out / f"spring_chain/figures/{fig}.png").stat().st_size > 0
-    # the fair comparison: every baseline on every split, the networks and G-ROM on kfold
+    # the fair comparison: every baseline on every split, the networks on kfold, the
+    # nonlinear Galerkin ROM on pressure_extrapolation
     c = pd.read_csv(out / "spring_chain/tables/comparison_full.csv")
     assert set(c.split) == {"kfold", "leave_one_set_out", "pressure_extrapolation"}
     for split in set(c.split):
-        networks = {"ml", "podml"} if split == "kfold" else {"galerkin"}
+        networks = {"kfold": {"ml", "podml"}, "pressure_extrapolation": {"galerkin"}}
+        networks = networks.get(split, set())
         methods = {"projection", "pod_rbf", "pod_gpr", *networks}
         assert set(c[c.split == split].method) == methods
     assert "G-ROM" in (out / "spring_chain/tables/comparison.md").read_text()
     # the nonlinear POD-Galerkin on the predictive splits, unreduced and with ECSW, none
     # failed (kfold too: tests/test_galerkin.py)
     g = pd.read_csv(out / "spring_chain/tables/comparison_galerkin.csv")
-    assert set(g.split) == {"leave_one_set_out", "pressure_extrapolation"}
+    assert set(g.split) == {"pressure_extrapolation"}
     assert (g["failed paths"].str.startswith("0 of")).all()
     for split in set(c.split):
         assert (out / f"spring_chain/figures/comparison_{split}.png").stat().st_size > 0

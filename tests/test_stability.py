@@ -86,6 +86,7 @@ def test_stage_writes_one_table_per_family_and_the_report_joins_them(tmp_path):
                 }
             },
             "stability": {
+                "memorisation": {"scenes": ["immersed_wall"]},  # not in this config
                 "pod": {"n_values": 200, "n_snapshots": 20},
                 "fluid": {
                     "ratios": [1e2, 1e4],
@@ -197,6 +198,7 @@ def test_a_variant_whose_newton_fails_is_a_fails_row_naming_the_load():
     assert rom["verdict"] == "fails" and "no snapshots" in rom["note"]
 
 
+@pytest.mark.slow
 def test_stiff_variant_galerkin_rom_reproduces_its_own_path_and_predicts_another_set():
     """The nonlinear POD-Galerkin row of a variant. On one set (reconstructive) a basis of
     its three snapshots spans them, so the ROM, unreduced and with ECSW, returns them to
@@ -215,3 +217,43 @@ def test_stiff_variant_galerkin_rom_reproduces_its_own_path_and_predicts_another
     for key in ("unreduced_l1", "ecsw_l1", "unreduced_l3", "ecsw_l3"):
         assert other[f"galerkin_{key}_status"] == "converged"
         assert np.isfinite(other[f"galerkin_{key}_E"]) and other[f"galerkin_{key}_condition"] >= 1
+
+
+def test_memorisation_family_reruns_the_fom_from_the_changed_driver_state(tmp_path):
+    """The family's FOM runs start with the left state's pressure and density times
+    1 + change and nothing else changed; every row has a verdict and its measures."""
+    from rombench.config import validate_config
+    from rombench.stages.stability import (
+        families,
+        family_config,
+        memorisation_runs,
+        stability_stage,
+    )
+
+    iw = {
+        "methods": ["pod"],
+        "grid": {"nx": 40, "ny": 10},
+        "solid": {"nx": 2, "ny": 6},
+        "time": {"t_end": 0.06, "output_interval": 0.003},
+        "figure_times": [0.06],
+        "nirom": {"cases": {"1b": {"centering": "nomean", "modes": [2]}}},
+    }
+    m = {"scenes": ["immersed_wall", "blasting"], "perturbations": [0.05], "modes": 4}
+    cfg = validate_config(
+        {"study": "s", "scenes": {"immersed_wall": iw}, "stability": {"memorisation": m}}
+    )
+    assert "memorisation" in families(cfg)
+    assert set(family_config("memorisation", cfg)["scenes"]) == {"immersed_wall"}
+    scene, m = cfg["scenes"]["immersed_wall"], cfg["stability"]["memorisation"]
+    base, perturbed = memorisation_runs("immersed_wall", scene, m)
+    left = slice(0, 1)  # the first cell centre: inside the left state
+    for v in ("pressure", "density"):
+        np.testing.assert_allclose(perturbed[0.05][v][0, left], 1.05 * base[v][0, left])
+        np.testing.assert_array_equal(perturbed[0.05][v][0, -1], base[v][0, -1])
+    out = tmp_path / "memorisation.csv"
+    stability_stage("memorisation", cfg, {}, str(out))
+    table = pd.read_csv(out)
+    assert list(table.formulation) == ["map_paper", "map_rollout"]
+    assert set(table.verdict) <= {"stable", "degraded", "fails"}
+    ok = table[table.verdict != "fails"]
+    assert (ok.error_ignoring > 0).all() and np.isfinite(ok.error_reconstruction).all()

@@ -94,6 +94,7 @@ def test_a_singular_kernel_is_recorded_with_its_remedy(study):
     assert "increase the ridge term" in status.message.iloc[0]
 
 
+@pytest.mark.slow
 def test_report_writes_tables_figures_and_summary(study, tmp_path):
     cfg, _, snapshots, pod, cases = study
     inputs = {"snapshots": snapshots, "pod": pod, **{f"case_{c}": p for c, p in cases.items()}}

@@ -132,6 +132,7 @@ def test_newton_failure_names_the_load():
         ts.solve(problem, [75.0], NewtonSettings(max_iterations=1, max_bisections=1))
 
 
+@pytest.mark.slow
 def test_27_node_elements_agree_with_20_node_elements():
     """The hexahedron27 option solves the same problem. On the coarse mesh it is softer
     than the 20-node element (measured: max |u| 0.634 vs 0.591 mm at 20 kPa, h = 2): the

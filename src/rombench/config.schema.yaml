@@ -74,6 +74,47 @@ properties:
             minItems: 1
             items: {type: number, minimum: 0}
             default: [0.0, 1.0e-8]
+      memorisation:
+        description: >-
+          Does a map trained on one run follow a change of its initial state (issue 18)? The
+          FOM is run again with the driver's pressure and density times 1 + each
+          perturbation (immersed_wall: the left state; blasting: the borehole of
+          blasting_run, on the grid and window of `blasting`), and each formulation, fitted
+          on the unchanged run with the scene's prediction settings, is rolled out from the
+          changed start (rombench.stages.prediction.memorisation_rows).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          scenes:
+            type: array
+            items: {enum: [immersed_wall, blasting]}
+            default: [immersed_wall, blasting]
+          perturbations:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: -1, not: {const: 0}}
+            default: [-0.05, -0.01, 0.01, 0.05]
+          formulations:
+            type: array
+            minItems: 1
+            items: {enum: [map_paper, map, map_rollout]}
+            default: [map_paper, map_rollout]
+          modes: {type: integer, minimum: 1, default: 12}
+          blasting_run: {type: string, default: train_387}
+          blasting:
+            description: >-
+              The blasting runs' grid (cells a side), rock O-grid and window: the issue's
+              measurement grid (44 x 44), not the scene's, over 48 ms (61 levels: the
+              tailed map of 12 modes per variable needs at least 50 training pairs).
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              grid: {type: integer, minimum: 8, default: 44}
+              n_around: {type: integer, minimum: 4, default: 24}
+              n_radial: {type: integer, minimum: 1, default: 6}
+              t_end: {$ref: "#/$defs/positive_number", default: 0.048}
       torn_spheroid:
         description: >-
           Stiff variants of the [GROM] FOM: k1 x 10, k2 x 2, kappa = 0, D = 0.0005 (with the

@@ -390,3 +390,94 @@ def fold_counts(scene: str, scene_cfg: dict) -> dict[str, int]:
     c = scene_cfg["prediction"]
     n = len(scene_runs(scene, scene_cfg))
     return {s: (n if s == "leave_one_run_out" else len(c["time_runs"])) for s in c["splits"]}
+
+
+# ------------------------------------------------------------------ memorisation (issue 18)
+
+
+def memorisation_rows(
+    scene: str,
+    scene_cfg: dict,
+    base: dict,
+    perturbed: dict[float, dict],
+    formulations: list[str],
+    modes: int,
+) -> list[dict]:
+    """Does a map trained on one run follow a change of its initial state, or does it
+    return (or collapse from) the run it memorised? Each formulation (one of
+    :data:`SINGLE_RUN`) is fitted on ``base`` with ``modes`` modes and rolled out from the
+    initial state of each run of ``perturbed`` (``{relative change: trajectory}``: the FOM
+    started with the driver's pressure and density times ``1 + change``).
+
+    Measured, as the mean over levels 1..N of ``e_p(n)`` (:func:`level_errors`):
+    ``error_reconstruction`` (the roll-out from the base run's own start, against it),
+    ``error_perturbed`` (from the changed start, against the changed FOM) and
+    ``error_ignoring`` (the base FOM against the changed FOM: what a model that ignores the
+    change scores). By the triangle inequality a map that returns its training roll-out
+    whatever its start scores at most ``error_reconstruction + error_ignoring``; verdict
+    ``stable`` if the roll-out reaches every level within that bound, ``degraded`` if it
+    does worse (it memorised and collapsed, or diverged), ``fails`` if it cannot be
+    fitted. ``response``: ``||rom' - rom|| / ||fom' - fom||`` of the pressure over all
+    levels, 1 when the map moves with the change as the FOM does, 0 when it ignores it."""
+    bad = [f for f in formulations if f not in SINGLE_RUN]
+    if bad:
+        raise ConfigError(
+            f"stability.memorisation.formulations: {bad} need more than one run; "
+            f"one of {list(SINGLE_RUN)}"
+        )
+    c = scene_cfg["prediction"]
+    n_levels = base["pressure"].shape[0] - 1
+    bases = nr.per_variable_pod([base], c["centering"], modes, "snapshots", cap=True)
+    start = lambda traj: {v: traj[v][0] for v in nr.VARIABLES}
+
+    def roll(model, traj):
+        pred, status = _roll_map(model, start(traj), n_levels, None, 1)[:2]
+        e_p = level_errors(pred, traj)[0]  # shorter than n_levels + 1 if it left the range
+        off = ~np.isfinite(e_p) | (e_p > DIVERGED)
+        reached = int(np.argmax(off)) - 1 if off.any() else e_p.size - 1
+        stop = "leaves its training range" if status == "leaves range" else "diverges"
+        return pred, e_p, reached, f"{stop} after level {reached} of {n_levels}"
+
+    rows = []
+    for name in formulations:
+        for change, traj in sorted(perturbed.items()):
+            row = {
+                "family": "memorisation",
+                "case": f"{scene}, {name}, initial state x {1 + change:g}",
+                "scene": scene,
+                "formulation": name,
+                "perturbation": change,
+                "modes": modes,
+                "error_ignoring": float(np.mean(level_errors(base, traj)[0][1:])),
+            }
+            try:
+                model = _fit(name, scene_cfg, [base], [0.0], bases)
+            except RBFConditioningError as exc:
+                rows.append({**row, "verdict": "fails", "note": str(exc)})
+                continue
+            own, e_own, own_reached, stop = roll(model, base)
+            if own_reached < n_levels:
+                note = f"its own roll-out {stop}"
+                rows.append(
+                    {**row, "levels_reached": own_reached, "verdict": "degraded", "note": note}
+                )
+                continue
+            pred, e_p, reached, stop = roll(model, traj)
+            row["error_reconstruction"] = float(np.mean(e_own[1:]))
+            row["levels_reached"] = reached
+            row["error_perturbed"] = float(np.mean(e_p[1 : reached + 1])) if reached else np.nan
+            bound = row["error_reconstruction"] + row["error_ignoring"]
+            if reached == n_levels:
+                moved = np.linalg.norm(pred["pressure"] - own["pressure"])
+                row["response"] = float(moved / np.linalg.norm(traj["pressure"] - base["pressure"]))
+            ok = reached == n_levels and row["error_perturbed"] <= bound
+            row["verdict"] = "stable" if ok else "degraded"
+            row["note"] = (
+                f"{'follows' if ok else 'does not follow'} the change: error "
+                f"{row['error_perturbed']:.3g} against {bound:.3g} for a map that returns its "
+                f"training run"
+                if reached == n_levels
+                else stop
+            )
+            rows.append(row)
+    return rows

@@ -103,8 +103,55 @@ def torn_spheroid_variants(ts: dict, s: dict) -> dict[str, tuple[dict, list, flo
     return {every[k][0]: every[k][1:] for k in (s["variants"] or VARIANTS)}
 
 
+def memorisation_runs(scene: str, scene_cfg: dict, m: dict) -> tuple[dict, dict]:
+    """The trajectories (every ``nirom.stride``-th output) of the memorisation family:
+    the base run and, per change in ``m["perturbations"]``, the FOM started with the
+    driver's pressure and density times ``1 + change`` (immersed_wall: the left state;
+    blasting: the borehole's pressure at its temperature, on ``m["blasting"]``'s grid and
+    window). Returns ``(base, {change: trajectory})``."""
+    from rombench.fom.coupling import fluid_solid as fs
+    from rombench.fom.scenes import immersed_wall as iw
+    from rombench.stages.fluid import blasting_run_config, fluid_fom_config, snapshot_fields
+
+    if scene == "immersed_wall":
+        cfg = fluid_fom_config(scene_cfg)
+
+        def build(factor):
+            high = cfg["initial"]["high"]
+            changed = {k: factor * high[k] for k in ("pressure", "density")}
+            return iw.build_from_config(
+                {**cfg, "initial": {**cfg["initial"], "high": {**high, **changed}}}
+            )
+    elif scene == "blasting":
+        run, b = m["blasting_run"], m["blasting"]
+        cfg = blasting_run_config(scene_cfg, run)
+        cfg["grid"] = {**cfg["grid"], "nx": b["grid"], "ny": b["grid"]}
+        cfg["rock"] = {**cfg["rock"], "n_around": b["n_around"], "n_radial": b["n_radial"]}
+        cfg["time"] = {**cfg["time"], "t_end": b["t_end"]}
+
+        def build(factor):
+            return bl.build_from_config({**cfg, "runs": {run: factor * cfg["runs"][run]}}, run)
+    else:
+        raise ConfigError(f"stability.memorisation.scenes: no memorisation for {scene!r}")
+    stride = scene_cfg["nirom"]["stride"]
+
+    def solve(factor):
+        fields = snapshot_fields(fs.simulate(build(factor)))[0]
+        return {v: a[::stride] for v, a in fields.items()}
+
+    changes = sorted(m["perturbations"])
+    with progress(total=len(changes) + 1, desc=f"memorisation {scene}", unit="run") as bar:
+        base = solve(1.0)
+        bar.update()
+        perturbed = {}
+        for change in changes:
+            perturbed[change] = solve(1.0 + change)
+            bar.update()
+    return base, perturbed
+
+
 #: The families of the stage, each its own job.
-FAMILIES = ("pod", "ml", "podml", "torn_spheroid", "nirom", "fluid")
+FAMILIES = ("pod", "ml", "podml", "torn_spheroid", "nirom", "fluid", "memorisation")
 #: The scene each family needs (its snapshots or its FOM); the others need none.
 FAMILY_SCENE = {
     "ml": "torn_spheroid",
@@ -119,7 +166,13 @@ READS_SNAPSHOTS = ("ml", "podml", "nirom")
 def families(cfg: dict) -> list[str]:
     """The families the config can run: ml, podml and torn_spheroid need that scene, nirom
     the immersed_wall scene."""
-    return [f for f in FAMILIES if FAMILY_SCENE.get(f, None) in (None, *cfg["scenes"])]
+    out = [f for f in FAMILIES if FAMILY_SCENE.get(f, None) in (None, *cfg["scenes"])]
+    return [f for f in out if f != "memorisation" or memorisation_scenes(cfg)]
+
+
+def memorisation_scenes(cfg: dict) -> list[str]:
+    """The scenes of ``stability.memorisation.scenes`` that the config has."""
+    return [s for s in cfg["stability"]["memorisation"]["scenes"] if s in cfg["scenes"]]
 
 
 def family_config(family: str, cfg: dict) -> dict:
@@ -138,6 +191,13 @@ def family_config(family: str, cfg: dict) -> dict:
         ts = cfg["scenes"][scene]
         keep = {"ml": {k: ts["ml"][k] for k in ("folds", "seed")}} if section == "ml" else {}
         out["scenes"][scene] = {**fom_config(ts), **keep}
+    elif family == "memorisation":
+        from rombench.stages.fluid import fluid_fom_config
+
+        for name in memorisation_scenes(cfg):
+            sc = cfg["scenes"][name]
+            keep = {k: sc[k] for k in ("nirom", "prediction")}
+            out["scenes"][name] = {**fluid_fom_config(sc), **keep}
     elif scene == "immersed_wall":
         from rombench.stages.fluid import fluid_fom_config
 
@@ -203,6 +263,15 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
                 scene["nirom"]["scaling"],
             )
         ]
+    if family == "memorisation":
+        from rombench.stages.prediction import memorisation_rows
+
+        m, rows = s["memorisation"], []
+        for name in memorisation_scenes(cfg):
+            scene = cfg["scenes"][name]
+            base, perturbed = memorisation_runs(name, scene, m)
+            rows += memorisation_rows(name, scene, base, perturbed, m["formulations"], m["modes"])
+        return rows
     if family == "fluid":
         return st.pressure_ratios(
             blasting_closed_box(s["fluid"]), s["fluid"]["ratios"], s["fluid"]["t_end"]
