@@ -200,6 +200,7 @@ def family(tmp_path_factory):
             "gpr_restarts": 0,
             "timing_repeats": 1,
             "sigma_factors": [0.3, 1.0],
+            "podml": {"architecture": [16, 2], "epochs": 300, "patience": 50},
         },
     }
     scene = validate_config({"study": "t", "scenes": {"immersed_wall": cfg}})["scenes"][
@@ -348,3 +349,33 @@ def test_memorisation_separates_a_map_that_follows_its_start_from_a_lookup_table
         assert table.loc[("map_paper", c), "verdict"] == "degraded"
     with pytest.raises(ConfigError, match="map_parametric"):
         pr.memorisation_rows("immersed_wall", scene, base, perturbed, ["map_parametric"], 3)
+
+
+def test_pod_ml_in_time_and_parameter_learns_fields_smooth_in_both():
+    """POD-ML in (t, mu) on runs affine in mu and smooth in t: the unseen mu = 2.5 is
+    predicted within 5 % at every level, where the nearest run is 12 to 16 % off; one
+    level alone equals that level of the whole prediction."""
+    from rombench.rom.ml import TrainSettings
+
+    runs, truth = _trajectories([1.0, 2.0, 3.0, 4.0]), _trajectories([2.5])[0]
+    bases = nr.per_variable_pod(runs, "mean", 4, "snapshots", cap=True)
+    settings = TrainSettings(
+        epochs=1000,
+        learning_rate=1e-2,
+        final_learning_rate=1e-4,
+        validation_fraction=0.1,
+        patience=300,
+        output_scaling="per_output",
+    )
+    times = np.linspace(0, 1, 12)
+    model = pod_i.fit_pod_ml(runs, [1, 2, 3, 4], times, bases, [32, 2], settings)
+    pred = model.predict(2.5)
+    rel = lambda a: (
+        np.linalg.norm(a - truth["pressure"], axis=1) / np.linalg.norm(truth["pressure"], axis=1)
+    )
+    assert rel(pred["pressure"]).max() < 0.05 and rel(runs[1]["pressure"]).min() > 0.1
+    one = model.predict_level(2.5, 5)["pressure"]
+    np.testing.assert_allclose(one, pred["pressure"][5], rtol=1e-5)
+    assert model.extrapolates(4.5) and not model.extrapolates(2.5)
+    with pytest.raises(ValueError, match="12 finite level times"):
+        pod_i.fit_pod_ml(runs, [1, 2, 3, 4], times[:5], bases, [32, 2], settings)

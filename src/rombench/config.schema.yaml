@@ -350,14 +350,15 @@ $defs:
           ridge chosen by the roll-outs of the training runs (rollout_factors x ridges);
           map_parametric: x^n = f(x^{n-1}, mu), chosen as map_rollout; pod_i_linear and
           pod_i_gpr: the POD coefficients of each time level interpolated in mu, linearly
-          or by a Gaussian process (leave_one_run_out only, as map_parametric: the time
-          split trains on one run).
+          or by a Gaussian process; pod_ml: the coefficients as one network of (t, mu)
+          (the [GROM] POD-ML with the converged recipe, podml) (leave_one_run_out only, as
+          map_parametric: the time split trains on one run).
         type: array
         minItems: 1
         uniqueItems: true
         items:
-          enum: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr]
-        default: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr]
+          enum: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr, pod_ml]
+        default: [map_paper, map, map_rollout, map_parametric, pod_i_linear, pod_i_gpr, pod_ml]
       transforms:
         description: >-
           Pointwise transform of pressure and density before the POD: none, or log (both
@@ -435,6 +436,34 @@ $defs:
           mu_weight times the standard deviation of the state coordinates.
         $ref: "#/$defs/positive_number"
         default: 1.0
+      podml:
+        description: >-
+          pod_ml's network and recipe: the [GROM] sigmoid network (rombench.rom.ml) of the
+          inputs (t, mu), trained as the converged recipe of the static comparison (Adam
+          from learning_rate decaying to final_learning_rate over at most epochs,
+          validation_fraction of the training levels held back, the weights of the least
+          validation loss kept, stopping after patience epochs without a new least), each
+          coefficient standardised on its own.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          architecture:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: integer, minimum: 1}
+            default: [128, 2]
+          epochs: {type: integer, minimum: 1, default: 8000}
+          learning_rate: {$ref: "#/$defs/positive_number", default: 1.0e-3}
+          final_learning_rate: {$ref: "#/$defs/positive_number", default: 1.0e-5}
+          validation_fraction:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.1
+          patience: {type: integer, minimum: 1, default: 400}
+          seed: {type: integer, minimum: 0, default: 0}
       gpr_restarts:
         description: Optimiser restarts of each time level's Gaussian process (pod_i_gpr).
         type: integer

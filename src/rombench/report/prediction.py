@@ -35,13 +35,14 @@ LABELS = {
     "map_parametric": "parametric map f(x, mu), as map_rollout",
     "pod_i_linear": "POD-I, linear in mu",
     "pod_i_gpr": "POD-I, GPR in mu",
+    "pod_ml": "POD-ML in (t, mu)",
     "nearest_run": "nearest training run",
     "field_interpolation": "FOM fields, linear in mu",
     "persistence": "last training level held",
     "projection_floor": "projection floor (bound)",
 }
 #: One colour per method in every figure (the line style tells the transform).
-COLOURS = {m: f"C{i}" for i, m in enumerate(LABELS)}
+COLOURS = {m: f"C{i}" for i, m in enumerate(LABELS)} | {"projection_floor": "black"}
 #: Methods that are not predictors: never picked as the best of a split.
 BOUNDS = ("projection_floor",)
 

@@ -14,6 +14,10 @@ training runs' ``alpha^n(mu_k)``:
   anisotropic-free RBF kernel with a white-noise term, shared by the level's coefficients,
   hyperparameters by maximum likelihood), whose mean is the prediction.
 
+- ``ml`` (:func:`fit_pod_ml`): POD-ML in ``(t, mu)``, the [GROM] network (sec. 2.4, its
+  POD-ML: a sigmoid network from the inputs to the POD coefficients) with the time as a
+  second input, one network for every level and run (:class:`PodML`).
+
 Unlike the map ``x^n = f(x^{n-1})`` of [NIROM] nothing is marched: a level's error does
 not feed the next, but a level can only be predicted where every training run has it.
 """
@@ -157,3 +161,56 @@ def _gp(mu: np.ndarray, Y: np.ndarray, restarts: int, seed: int):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
             return gp.fit(mu[:, None], Y)
+
+
+@dataclass
+class PodML(PodI):
+    """POD-ML in ``(t, mu)``: ``alpha^n(mu) = N(t_n, mu)``, one network for all levels."""
+
+    times: np.ndarray | None = None  # (L,) the levels' times
+    network: object = None  # rombench.rom.ml.TrainedModel
+
+    def coefficients_at(self, mu: float, level: int) -> np.ndarray:
+        return self.coefficients_all(mu, level + 1)[level]
+
+    def coefficients_all(self, mu: float, n_levels: int) -> np.ndarray:
+        """``alpha^n(mu)`` of levels ``0..n_levels - 1`` in one forward pass: (n, d)."""
+        mu = float(mu)
+        if not np.isfinite(mu):
+            raise ValueError(f"mu must be finite, got {mu}")
+        if not 1 <= n_levels <= self.n_levels:
+            raise ValueError(f"{n_levels} levels asked, the training runs have {self.n_levels}")
+        x = np.column_stack([self.times[:n_levels], np.full(n_levels, mu)])
+        return self.network.predict(x)
+
+    def predict_level(self, mu: float, level: int) -> dict[str, np.ndarray]:
+        x = np.array([[self.times[level], float(mu)]])
+        return self.reconstruct(self.network.predict(x)[0])
+
+    def predict(self, mu: float, n_levels: int | None = None) -> dict[str, np.ndarray]:
+        n = self.n_levels if n_levels is None else n_levels
+        return self.reconstruct(self.coefficients_all(mu, n))
+
+
+def fit_pod_ml(
+    trajectories: Sequence[Trajectory],
+    params: Sequence[float],
+    times: np.ndarray,
+    bases: dict[str, PODBasis],
+    architecture: Sequence[int],
+    settings,
+) -> PodML:
+    """POD-ML in ``(t, mu)`` on the training runs: the inputs ``(t_n, mu_k)`` of every
+    level of every run, the targets their coefficients on ``bases`` (concatenated over
+    the variables); ``settings``: a :class:`rombench.rom.ml.TrainSettings`."""
+    from rombench.rom import ml
+
+    pod_i = fit_pod_i(trajectories, params, "mean", None, "linear", bases=bases)
+    R, L, _ = pod_i.coefficients.shape
+    times = np.asarray(times, dtype=float)
+    if times.shape != (L,) or not np.all(np.isfinite(times)):
+        raise ValueError(f"times: expected {L} finite level times, got shape {times.shape}")
+    x = np.column_stack([np.tile(times, R), np.repeat(pod_i.params, L)])
+    y = pod_i.coefficients.reshape(R * L, -1)
+    network = ml.train(x, [y], ml.Architecture(*architecture), settings)
+    return PodML(pod_i.bases, pod_i.params, pod_i.coefficients, "ml", times=times, network=network)

@@ -14,9 +14,12 @@ run's whole trajectory and scores it level by level against the FOM:
   compound; this one is measured on the training runs);
 - ``map_parametric``: ``x^n = f(x^{n-1}, mu)``, chosen as ``map_rollout``;
 - ``pod_i_linear``, ``pod_i_gpr``: the coefficients of each level interpolated in ``mu``
-  (:mod:`rombench.rom.pod_i`).
+  (:mod:`rombench.rom.pod_i`);
+- ``pod_ml``: the coefficients as one network of ``(t, mu)`` ([GROM]'s POD-ML, trained as
+  the converged recipe of the static comparison: ``prediction.podml``).
 
-``time_extrapolation`` trains on one run, so neither POD-I nor the parametric map applies.
+``time_extrapolation`` trains on one run, so neither POD-I, POD-ML nor the parametric map
+applies.
 
 The maps start from the held-out run's own initial state (projected), as [NIROM]; POD-I
 and the baselines do not use it. Baselines on every fold: ``nearest_run`` (the training run
@@ -199,9 +202,23 @@ def _baselines(fold, runs, mu, n_levels, repeats):
     ]
 
 
-def _fit(name, scene_cfg, train, params, bases):
+def _fit(name, scene_cfg, train, params, bases, times):
     """Formulation ``name`` fitted on the (transformed) training runs and their bases."""
     c, s = scene_cfg["prediction"], scene_cfg["nirom"]
+    if name == "pod_ml":
+        from rombench.rom.ml import TrainSettings
+
+        n = c["podml"]
+        settings = TrainSettings(
+            epochs=n["epochs"],
+            learning_rate=n["learning_rate"],
+            final_learning_rate=n["final_learning_rate"],
+            validation_fraction=n["validation_fraction"],
+            patience=n["patience"],
+            seed=n["seed"],
+            output_scaling="per_output",
+        )
+        return pod_i.fit_pod_ml(train, params, times, bases, n["architecture"], settings)
     if name in POD_I:
         return pod_i.fit_pod_i(
             train, params, c["centering"], None, POD_I[name], c["gpr_restarts"], bases=bases
@@ -336,7 +353,7 @@ def fold_stage(
                 extra = {"offline_s": np.nan, "online_s": np.nan}
                 try:
                     with Stopwatch(threads=1) as sw:
-                        model = _fit(method, scene_cfg, tr, [mu[r] for r in f.train], bases)
+                        model = _fit(method, scene_cfg, tr, [mu[r] for r in f.train], bases, times)
                     extra["offline_s"] = sw.cpu_s + pod_s
                 except RBFConditioningError as exc:
                     log.warning("%s, %s, %s, l = %d: %s", f.label, method, tf, size, exc)
@@ -451,7 +468,7 @@ def memorisation_rows(
                 "error_ignoring": float(np.mean(level_errors(base, traj)[0][1:])),
             }
             try:
-                model = _fit(name, scene_cfg, [base], [0.0], bases)
+                model = _fit(name, scene_cfg, [base], [0.0], bases, None)
             except RBFConditioningError as exc:
                 rows.append({**row, "verdict": "fails", "note": str(exc)})
                 continue
