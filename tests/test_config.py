@@ -350,3 +350,13 @@ def test_the_grom_methods_run_together():
     raises_at(config, f"{SCENE}.methods: ['grom'] is part of the [GROM] comparison")
     scene(config)["methods"] = ["pod"]
     validate_config(config)
+
+
+def test_the_schema_is_a_valid_json_schema():
+    """Checked here once, not at every load (each Snakemake job parses the workflow)."""
+    import jsonschema
+
+    from rombench.config import load_schema
+
+    schema = load_schema()
+    jsonschema.validators.validator_for(schema).check_schema(schema)

@@ -235,6 +235,7 @@ def test_a_fold_scores_every_method_above_its_projection_floor(family):
         "projection_floor",
         *pr.MAPS,
         *pr.POD_I,
+        "pod_ml",
     } <= methods
     assert (rows.kind == "interpolation").all() and (rows.test_run == "p100").all()
     floor = rows[rows.method == "projection_floor"].set_index(["transform", "basis_size"])
@@ -256,6 +257,20 @@ def test_a_fold_scores_every_method_above_its_projection_floor(family):
     )
     got = rows[rows.method == "field_interpolation"].iloc[0]
     assert got.error_final_pressure == pytest.approx(e[-1])
+    # the fields at the figure times: the FOM's and each variant's, drawn by the report
+    from rombench import io
+    from rombench.io.tables import PREDICTION_NAN_SERIES
+    from rombench.report.prediction import report
+
+    data, attrs = io.read_arrays_h5(out, PREDICTION_NAN_SERIES)
+    lev = data["figure_levels"]
+    assert list(attrs["grid_shape"]) == [10, 40]
+    np.testing.assert_array_equal(data["fom/pressure_figures"], runs["p100"]["pressure"][lev])
+    np.testing.assert_allclose(data["field_interpolation/none/0/pressure_figures"], p[lev])
+    names = ("fig_time", "fig_modes", "fig_pareto", "fig_nearest", "fig_fields")
+    outputs = {k: d / f"{k}.png" for k in names} | {"table": d / "c.csv", "table_md": d / "c.md"}
+    report("immersed_wall", {"fold_0": str(out.with_suffix(".csv"))}, outputs, "p100")
+    assert all(outputs[k].stat().st_size > 0 for k in names)
 
 
 def test_the_time_split_scores_only_the_extrapolated_levels(family):

@@ -436,6 +436,13 @@ $defs:
           mu_weight times the standard deviation of the state coordinates.
         $ref: "#/$defs/positive_number"
         default: 1.0
+      figure_run:
+        description: >-
+          The held-out run of leave_one_run_out whose pressure fields the figure
+          prediction_fields draws (FOM, the paper's map, the best formulation); null: the
+          interpolating fold of the median parameter.
+        type: [string, "null"]
+        default: null
       podml:
         description: >-
           pod_ml's network and recipe: the [GROM] sigmoid network (rombench.rom.ml) of the

@@ -24,5 +24,6 @@ dependencies:
       - torch==2.13.0
       - snakemake==9.27.1
       - pytest==9.0.3
+      - pytest-xdist==3.8.0
       - ruff==0.17.7
       - -e ../..

@@ -226,7 +226,7 @@ def nirom_params(scene, case=None):
 def prediction_params(scene):
     """What a prediction fold reads: the FOM config its snapshot file was made with (and
     immersed_wall's family), the nirom section (stride, the paper's sigma) and prediction."""
-    from rombench.stages.prediction import snapshot_config
+    from rombench.stages.fluid import snapshot_config
 
     cfg = scene_cfg(scene)
     return {**snapshot_config(scene, cfg), "nirom": cfg["nirom"], "prediction": cfg["prediction"]}
@@ -234,7 +234,7 @@ def prediction_params(scene):
 
 def prediction_files(scene):
     """(split, fold) -> the fold's CSV, every fold of prediction.splits."""
-    from rombench.stages.prediction import fold_counts
+    from rombench.stages.fluid import fold_counts
 
     if "prediction" not in scene_cfg(scene)["methods"]:
         return {}
@@ -250,7 +250,8 @@ def prediction_outputs(scene):
             "fig_time": f"{base}/figures/prediction_error_time.png",
             "fig_modes": f"{base}/figures/prediction_error_modes.png",
             "fig_pareto": f"{base}/figures/prediction_pareto.png",
-            "fig_nearest": f"{base}/figures/prediction_nearest_centre.png"}
+            "fig_nearest": f"{base}/figures/prediction_nearest_centre.png",
+            "fig_fields": f"{base}/figures/prediction_fields.png"}
 
 
 def nirom_cases(scene):

@@ -32,5 +32,6 @@ for _scene in FLUID_SCENES:
                **{f"h5_{s}_{k}": f.replace(".csv", ".h5")
                   for (s, k), f in prediction_files(_scene).items()}},
         output=prediction_outputs(_scene),
-        params={"name": _scene},
+        params={"name": _scene,
+                "figure_run": scene_cfg(_scene)["prediction"]["figure_run"]},
         when="prediction" in scene_cfg(_scene)["methods"])

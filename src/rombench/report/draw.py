@@ -54,7 +54,7 @@ def prediction_report(inputs: dict, outputs: dict, params: dict) -> None:
     """A fluid scene's prediction tables and figures (rombench.report.prediction)."""
     from rombench.report.prediction import report
 
-    report(params["name"], inputs, outputs)
+    report(params["name"], inputs, outputs, params.get("figure_run"))
 
 
 def mesh_convergence(inputs: dict, outputs: dict, params: dict) -> None:

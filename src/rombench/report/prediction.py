@@ -273,17 +273,96 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
     )
 
 
-def report(scene: str, inputs: dict, outputs: dict) -> None:
+#: The baselines a user tries first (never "the formulation that predicts best").
+BASELINES = ("nearest_run", "field_interpolation", "persistence")
+
+
+def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
+    """The held-out run ``figure_run`` (default: the interpolating fold's median
+    parameter) of leave_one_run_out at the scene's figure times: its FOM pressure, the
+    paper's map and the formulation with the least fold-averaged final error (each at its
+    chosen transform and basis size), and that formulation's error (the case 2c figure
+    of [NIROM], Figs. 19-23, with a formulation that predicts)."""
+    loro = rows[rows.split == "leave_one_run_out"]
+    fig, axes = None, None
+    if loro.empty:
+        return _no_fields(path, "no leave_one_run_out fold")
+    runs = loro.drop_duplicates("fold").sort_values("mu")
+    if figure_run is not None and figure_run in set(runs.test_run):
+        pick = runs[runs.test_run == figure_run].iloc[0]
+    else:
+        inner = runs[runs.kind == "interpolation"]
+        pick = (inner if len(inner) else runs).iloc[len(inner if len(inner) else runs) // 2]
+    data = h5s.get(("leave_one_run_out", int(pick.fold)), {})
+    if "fom/pressure_figures" not in data:
+        return _no_fields(path, f"fold {pick.fold}: no fields stored (rerun its fold job)")
+    options = chosen[(chosen.split == "leave_one_run_out") & (chosen.kind == pick.kind)]
+    best_row = options[~options.method.isin(BOUNDS + BASELINES + ("map_paper",))]
+    shown = [options[options.method == "map_paper"].head(1), best_row.head(1)]
+    shown = [r.iloc[0] for r in shown if len(r)]
+    ny, nx = (int(v) for v in grid[("leave_one_run_out", int(pick.fold))])
+    levels, fom = data["figure_levels"], data["fom/pressure_figures"]
+    panels = [("FOM", fom)]
+    for r in shown:
+        key = f"{r.method}/{r.transform}/{int(r.basis_size)}/pressure_figures"
+        label = f"{LABELS.get(r.method, r.method)}, {r.transform}, l = {int(r.basis_size)}"
+        panels.append((label, data.get(key, np.full_like(fom, np.nan))))
+    if len(panels) > 2:
+        panels.append(
+            (f"error of {LABELS.get(shown[-1].method, shown[-1].method)}", panels[-1][1] - fom)
+        )
+    fig, axes = plt.subplots(
+        len(panels),
+        levels.size,
+        squeeze=False,
+        layout="constrained",
+        figsize=(3.6 * levels.size, 0.8 + 3.2 * len(panels) * ny / nx + 0.4 * len(panels)),
+    )
+    for k, lev in enumerate(levels):
+        lo, hi = fom[k].min(), fom[k].max()
+        for j, (label, values) in enumerate(panels):
+            ax = axes[j, k]
+            error = label.startswith("error")
+            a = float(np.nanmax(np.abs(values[k]))) if error and np.isfinite(values[k]).any() else 1
+            im = ax.imshow(
+                values[k].reshape(ny, nx),
+                origin="lower",
+                cmap="RdBu_r" if error else "viridis",
+                vmin=-a if error else lo,
+                vmax=a if error else hi,
+            )
+            ax.set(
+                xticks=[],
+                yticks=[],
+                title=f"{label}\nt = {data['time'][lev]:.3g}" if j == 0 or k == 0 else "",
+            )
+            if k == 0:
+                ax.set_ylabel(label, fontsize=7)
+            fig.colorbar(im, ax=ax, shrink=0.8)
+    fig.suptitle(f"held-out run {pick.test_run} (mu = {pick.mu:g}, {pick.kind}): pressure")
+    save_figure(fig, path)
+
+
+def _no_fields(path, why: str) -> None:
+    fig, ax = plt.subplots(figsize=(5, 2))
+    ax.text(0.5, 0.5, why, ha="center", va="center")
+    ax.axis("off")
+    save_figure(fig, path)
+
+
+def report(scene: str, inputs: dict, outputs: dict, figure_run: str | None = None) -> None:
     """Tables and figures of a scene's prediction study (module doc) from ``inputs``
     (``fold_*``: the fold CSVs; their HDF5 files beside them)."""
     paths = [Path(p) for k, p in sorted(inputs.items()) if k.startswith("fold_")]
     rows = read_folds(paths)
-    h5s = {}
+    h5s, grid = {}, {}
     for p in paths:
         data, attrs = io.read_arrays_h5(p.with_suffix(".h5"), PREDICTION_NAN_SERIES)
         h5s[(attrs["split"], int(attrs["fold"]))] = data
+        grid[(attrs["split"], int(attrs["fold"]))] = attrs.get("grid_shape")
     table = summarise(rows)
     chosen = best(table)
     io.atomic_write_text(outputs["table"], table.to_csv(index=False))
     io.atomic_write_text(outputs["table_md"], markdown(chosen, scene))
     figures(rows, table, chosen, h5s, outputs)
+    fields_figure(rows, chosen, h5s, grid, outputs["fig_fields"], figure_run)

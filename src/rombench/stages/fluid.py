@@ -10,15 +10,16 @@ from __future__ import annotations
 import copy
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rombench import io
 from rombench.config import config_hash
 from rombench.errors import ConfigError
-from rombench.fom.coupling import fluid_solid as fs
-from rombench.fom.scenes import blasting as bl
-from rombench.fom.scenes import immersed_wall as iw
+
+if TYPE_CHECKING:  # the FOM modules load when a run is made: the workflow imports this file
+    from rombench.fom.coupling import fluid_solid as fs
 
 log = logging.getLogger(__name__)
 
@@ -130,6 +131,9 @@ def _write_run(
 
 def fom_immersed_wall_run(scene_cfg: dict, out: str | Path) -> Path:
     """Run [NIROM] case 1 and write its snapshots."""
+    from rombench.fom.coupling import fluid_solid as fs
+    from rombench.fom.scenes import immersed_wall as iw
+
     problem = iw.build_from_config(scene_cfg)
     return _write_run(
         out,
@@ -151,6 +155,9 @@ def fom_blasting_run(
     The run saves its state to ``<out>.ckpt`` every ``checkpoint_every_s`` of wall time
     and a rerun (after a kill, a cluster's time limit) continues from there; the file
     goes once the snapshots are written."""
+    from rombench.fom.coupling import fluid_solid as fs
+    from rombench.fom.scenes import blasting as bl
+
     config = blasting_run_config(scene_cfg, run)
     checkpoint = fs.Checkpoint(Path(f"{out}.ckpt"), fs.checkpoint_key(config), checkpoint_every_s)
     problem = bl.build_from_config(scene_cfg, run)
@@ -278,3 +285,27 @@ def gather_immersed_wall_family(
 
 def read_fluid_snapshots(path: str | Path, scene_cfg: dict) -> io.Snapshots:
     return io.read_snapshots(path, expect_config_hash=config_hash(fluid_fom_config(scene_cfg)))
+
+
+# ------------------------------------------- the prediction study's runs (issue 18)
+
+
+def scene_runs(scene: str, scene_cfg: dict) -> list[str]:
+    """The runs the prediction splits, in the order of the snapshot file's ``/run``."""
+    if scene == "immersed_wall":
+        return family_names(scene_cfg)
+    if scene == "blasting":
+        return run_names(scene_cfg)
+    raise ConfigError(f"prediction: no runs for scene {scene!r} (immersed_wall, blasting)")
+
+
+def snapshot_config(scene: str, scene_cfg: dict) -> dict:
+    """The config whose hash the prediction's snapshot file carries."""
+    return family_config(scene_cfg) if scene == "immersed_wall" else fluid_fom_config(scene_cfg)
+
+
+def fold_counts(scene: str, scene_cfg: dict) -> dict[str, int]:
+    """Folds per split, from the config alone (the workflow's job list)."""
+    c = scene_cfg["prediction"]
+    n = len(scene_runs(scene, scene_cfg))
+    return {s: (n if s == "leave_one_run_out" else len(c["time_runs"])) for s in c["splits"]}

@@ -47,7 +47,7 @@ from rombench.errors import ConfigError, RBFConditioningError, RolloutError
 from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.rom import nirom as nr
 from rombench.rom import pod_i, splits
-from rombench.stages.fluid import family_config, family_names, fluid_fom_config, run_names
+from rombench.stages.fluid import fold_counts, scene_runs, snapshot_config  # noqa: F401 (re-exported)
 from rombench.stages.nirom import fom_cpu_per_level, level_rows
 from rombench.util.progress import progress
 from rombench.util.timing import Stopwatch, time_call
@@ -68,23 +68,10 @@ LOG_VARIABLES = ("pressure", "density")
 # ----------------------------------------------------------------------------- data
 
 
-def scene_runs(scene: str, scene_cfg: dict) -> list[str]:
-    """The runs the prediction splits, in the order of the snapshot file's ``/run``."""
-    if scene == "immersed_wall":
-        return family_names(scene_cfg)
-    if scene == "blasting":
-        return run_names(scene_cfg)
-    raise ConfigError(f"prediction: no runs for scene {scene!r} (immersed_wall, blasting)")
-
-
-def snapshot_config(scene: str, scene_cfg: dict) -> dict:
-    """The config whose hash the prediction's snapshot file carries."""
-    return family_config(scene_cfg) if scene == "immersed_wall" else fluid_fom_config(scene_cfg)
-
-
-def read_runs(scene: str, scene_cfg: dict, path: str | Path):
+def read_runs(scene: str, scene_cfg: dict, path: str | Path, grid: bool = False):
     """The runs' trajectories (every ``nirom.stride``-th snapshot), scalar parameters,
-    level times and FOM CPU per level; refuses a file of another config."""
+    level times and FOM CPU per level (and, if ``grid``, the gas grid's ``(ny, nx)``);
+    refuses a file of another config."""
     from rombench.config import config_hash
 
     snaps = io.read_snapshots(
@@ -109,6 +96,8 @@ def read_runs(scene: str, scene_cfg: dict, path: str | Path):
     levels = {t["pressure"].shape[0] for t in runs.values()}
     if len(levels) != 1:
         raise ConfigError(f"{path}: the runs have different level counts {sorted(levels)}")
+    if grid:
+        return runs, mu, times, fom_s, snaps.extra["grid_shape"]
     return runs, mu, times, fom_s
 
 
@@ -267,9 +256,11 @@ def fold_stage(
 ) -> Path:
     """Every formulation and baseline on fold ``fold`` of ``split``. Writes ``out`` (HDF5:
     per variant the errors per level and the map's nearest-centre distances) and the
-    summary rows beside it (``.csv``, one per variant)."""
+    summary rows beside it (``.csv``, one per variant). On ``leave_one_run_out`` it also
+    stores the pressure at the levels nearest the scene's ``figure_times`` (the FOM's and
+    every variant's that reaches them), for the figure of the held-out run's fields."""
     c = scene_cfg["prediction"]
-    runs, mu, times, fom_s = read_runs(scene, scene_cfg, snapshots_path)
+    runs, mu, times, fom_s, grid = read_runs(scene, scene_cfg, snapshots_path, grid=True)
     names = scene_runs(scene, scene_cfg)
     n_levels = times.size - 1
     all_folds = folds(scene_cfg, split, names, mu, times.size)
@@ -294,6 +285,13 @@ def fold_stage(
         "fom_cpu_s_per_level": fom_s[f.test],
     }
     rows, data = [], {"time": times}
+    fig_levels = np.zeros(0, int)
+    if split == "leave_one_run_out":
+        fig_levels = np.array(
+            [int(np.argmin(np.abs(times - t))) for t in scene_cfg["figure_times"]]
+        )
+        data["figure_levels"] = fig_levels
+        data["fom/pressure_figures"] = truth["pressure"][fig_levels]
 
     def record(method, tf, size, pred, status="ok", nearest=None, **extra):
         """One configuration's row and series; a diverged roll-out is kept up to the level
@@ -306,6 +304,8 @@ def fold_stage(
             e_p, e_u, status = e_p[: np.argmax(bad)], e_u[: np.argmax(bad)], "diverges"
         key = f"{method}/{tf}/{size}"
         data[f"{key}/error_pressure"], data[f"{key}/error_velocity"] = e_p, e_u
+        if fig_levels.size and e_p.size > fig_levels.max():
+            data[f"{key}/pressure_figures"] = pred["pressure"][fig_levels]
         if nearest is not None:
             nearest = nearest[: e_p.size]
             data[f"{key}/nearest_centre"] = nearest
@@ -395,18 +395,11 @@ def fold_stage(
     io.write_arrays_h5(
         out,
         data,
-        {"scene": scene, "split": split, "fold": fold},
+        {"scene": scene, "split": split, "fold": fold, "grid_shape": grid},
         may_be_nan=PREDICTION_NAN_SERIES,
     )
     io.atomic_write_text(out.with_suffix(".csv"), table.to_csv(index=False))
     return out
-
-
-def fold_counts(scene: str, scene_cfg: dict) -> dict[str, int]:
-    """Folds per split, from the config alone (the workflow's job list)."""
-    c = scene_cfg["prediction"]
-    n = len(scene_runs(scene, scene_cfg))
-    return {s: (n if s == "leave_one_run_out" else len(c["time_runs"])) for s in c["splits"]}
 
 
 # ------------------------------------------------------------------ memorisation (issue 18)

@@ -12,17 +12,14 @@ import pandas as pd
 from rombench import io
 from rombench.config import validate_config
 from rombench.errors import ConfigError
-from rombench.fom.scenes import blasting as bl
 from rombench.io.tables import VERDICT_COLUMNS
-from rombench.rom import splits
-from rombench.stages import stiff_cases as st
 from rombench.stages.fluid import read_fluid_snapshots
-from rombench.stages.nirom import trajectory
 from rombench.util.progress import progress
 
 
 def blasting_closed_box(fluid_cfg: dict):
     """``ratio -> problem``: the blasting geometry, walls all round, on a small grid."""
+    from rombench.fom.scenes import blasting as bl
 
     def build(ratio: float):
         scene = {
@@ -110,6 +107,7 @@ def memorisation_runs(scene: str, scene_cfg: dict, m: dict) -> tuple[dict, dict]
     blasting: the borehole's pressure at its temperature, on ``m["blasting"]``'s grid and
     window). Returns ``(base, {change: trajectory})``."""
     from rombench.fom.coupling import fluid_solid as fs
+    from rombench.fom.scenes import blasting as bl
     from rombench.fom.scenes import immersed_wall as iw
     from rombench.stages.fluid import blasting_run_config, fluid_fom_config, snapshot_fields
 
@@ -210,6 +208,10 @@ def measure(family: str, cfg: dict, inputs: dict) -> list[dict]:
     """The rows of one family; ``inputs``: the snapshot files it reads
     (``torn_spheroid`` for ml and podml, ``immersed_wall`` for nirom). ml and podml share
     the config section ``stability.ml``."""
+    from rombench.rom import splits
+    from rombench.stages import stiff_cases as st
+    from rombench.stages.nirom import trajectory
+
     s = cfg["stability"]
     if family == "pod":
         return st.pod_spectrum(s["pod"]["n_values"], s["pod"]["n_snapshots"], s["pod"]["decades"])
