@@ -225,11 +225,13 @@ def nirom_params(scene, case=None):
 
 def prediction_params(scene):
     """What a prediction fold reads: the FOM config its snapshot file was made with (and
-    immersed_wall's family), the nirom section (stride, the paper's sigma) and prediction."""
+    immersed_wall's family), the nirom section (stride, the paper's sigma), prediction and
+    the figure times (the fields a fold stores)."""
     from rombench.stages.fluid import snapshot_config
 
     cfg = scene_cfg(scene)
-    return {**snapshot_config(scene, cfg), "nirom": cfg["nirom"], "prediction": cfg["prediction"]}
+    return {**snapshot_config(scene, cfg), "nirom": cfg["nirom"], "prediction": cfg["prediction"],
+            "figure_times": cfg["figure_times"]}
 
 
 def prediction_files(scene):
