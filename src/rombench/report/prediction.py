@@ -304,8 +304,9 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
     levels, fom = data["figure_levels"], data["fom/pressure_figures"]
     panels = [("FOM", fom)]
     for r in shown:
-        key = f"{r.method}/{r.transform}/{int(r.basis_size)}/pressure_figures"
-        label = f"{LABELS.get(r.method, r.method)}, {r.transform}, l = {int(r.basis_size)}"
+        tf, size = r["transform"], int(r["basis_size"])  # r.transform: Series.transform
+        key = f"{r['method']}/{tf}/{size}/pressure_figures"
+        label = f"{LABELS.get(r['method'], r['method'])}, {tf}, l = {size}"
         panels.append((label, data.get(key, np.full_like(fom, np.nan))))
     if len(panels) > 2:
         panels.append(
@@ -334,7 +335,7 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
             ax.set(
                 xticks=[],
                 yticks=[],
-                title=f"{label}\nt = {data['time'][lev]:.3g}" if j == 0 or k == 0 else "",
+                title=f"t = {data['time'][lev]:.3g}" if j == 0 else "",
             )
             if k == 0:
                 ax.set_ylabel(label, fontsize=7)
