@@ -284,7 +284,6 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
     chosen transform and basis size), and that formulation's error (the case 2c figure
     of [NIROM], Figs. 19-23, with a formulation that predicts)."""
     loro = rows[rows.split == "leave_one_run_out"]
-    fig, axes = None, None
     if loro.empty:
         return _no_fields(path, "no leave_one_run_out fold")
     runs = loro.drop_duplicates("fold").sort_values("mu")
@@ -292,7 +291,8 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
         pick = runs[runs.test_run == figure_run].iloc[0]
     else:
         inner = runs[runs.kind == "interpolation"]
-        pick = (inner if len(inner) else runs).iloc[len(inner if len(inner) else runs) // 2]
+        inner = inner if len(inner) else runs
+        pick = inner.iloc[len(inner) // 2]
     data = h5s.get(("leave_one_run_out", int(pick.fold)), {})
     if "fom/pressure_figures" not in data:
         return _no_fields(path, f"fold {pick.fold}: no fields stored (rerun its fold job)")
