@@ -178,7 +178,8 @@ set-resources:
     mem_mb: 2000
     cpus_per_task: 1
   prediction_fold:            # threads 1; measured (paper size, immersed_wall, 2026-12-22):
-    runtime: 60               # about 5 min of CPU and 2 GB per fold
+    runtime: 120              # 21 min of CPU and 2.5 GB per fold with pod_ml (its 8 networks
+                              # 112 to 158 s each), 5 min without
     mem_mb: 6000
     cpus_per_task: 1
   prediction_immersed_wall:   # threads (none) = 1; tables and figures
