@@ -163,7 +163,7 @@ READS_SNAPSHOTS = ("ml", "podml", "nirom")
 
 def families(cfg: dict) -> list[str]:
     """The families the config can run: ml, podml and torn_spheroid need that scene, nirom
-    the immersed_wall scene."""
+    the immersed_wall scene, memorisation one of its ``scenes``."""
     out = [f for f in FAMILIES if FAMILY_SCENE.get(f, None) in (None, *cfg["scenes"])]
     return [f for f in out if f != "memorisation" or memorisation_scenes(cfg)]
 
