@@ -450,6 +450,12 @@ def memorisation_rows(
 
     rows = []
     for name in formulations:
+        # the fit and the roll-out from the run's own start do not depend on the change
+        try:
+            model, failed = _fit(name, scene_cfg, [base], [0.0], bases, None), None
+            own, e_own, own_reached, own_stop = roll(model, base)
+        except RBFConditioningError as exc:
+            failed = str(exc)
         for change, traj in sorted(perturbed.items()):
             row = {
                 "family": "memorisation",
@@ -460,14 +466,11 @@ def memorisation_rows(
                 "modes": modes,
                 "error_ignoring": float(np.mean(level_errors(base, traj)[0][1:])),
             }
-            try:
-                model = _fit(name, scene_cfg, [base], [0.0], bases, None)
-            except RBFConditioningError as exc:
-                rows.append({**row, "verdict": "fails", "note": str(exc)})
+            if failed is not None:
+                rows.append({**row, "verdict": "fails", "note": failed})
                 continue
-            own, e_own, own_reached, stop = roll(model, base)
             if own_reached < n_levels:
-                note = f"its own roll-out {stop}"
+                note = f"its own roll-out {own_stop}"
                 rows.append(
                     {**row, "levels_reached": own_reached, "verdict": "degraded", "note": note}
                 )
