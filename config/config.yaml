@@ -181,4 +181,6 @@ scenes:
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.2, output_interval: 0.0008}   # paper: 250 snapshots every 8e-4 s
     figure_times: [0.04, 0.16]                    # paper Figs. 9-10
-    prediction: {figure_run: test_465}            # ours: case 2c's run in prediction_fields
+    prediction:                                   # ours: the splits and case 2c's figure
+      splits: [leave_one_run_out, time_extrapolation, nirom_case]   # nirom_case: 2c's runs
+      figure_run: test_465

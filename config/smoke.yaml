@@ -43,6 +43,8 @@ scenes:
       train_max: 50.0                     # pressure_extrapolation: 12 training rows
       basis_sizes: [1, 2, 5, 10]
       ml_architectures: [[32, 2]]
+      recipes: [converged]                # paper recipe: kfold only (the Table 2 jobs; on the
+                                          # splits: tests/test_spring_chain.py), 8 jobs fewer
       galerkin: {basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3]}   # the predictive splits
                                           # (kfold: tests/test_galerkin.py)
 
@@ -85,6 +87,7 @@ scenes:
       pod_cost: {modes: [3, 6], snapshots: [10, 21], base_modes: 6, base_snapshots: 21}
       timing_repeats: 3
     prediction: {basis_sizes: [3, 6], transforms: [none], gpr_restarts: 0, timing_repeats: 2,
+                 splits: [leave_one_run_out, time_extrapolation, nirom_case],
                  podml: {architecture: [32, 2], epochs: 500, patience: 100}}
 
 stability:                                # reduced: a few load steps, short training

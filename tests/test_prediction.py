@@ -166,6 +166,27 @@ def test_leave_one_run_out_marks_the_ends_as_extrapolation():
         splits.leave_one_run_out(["a", "b"], np.array([1.0, 2.0]))
 
 
+def test_nirom_case_folds_train_on_the_cases_runs_and_refuse_a_bad_case():
+    names, mu = ["base", "lo", "mid", "hi"], np.array([1000.0, 328.0, 465.0, 723.0])
+    case = {"train": ["lo", "hi"], "predict": "mid"}
+    (f,) = splits.nirom_case(names, mu, {"2c": case})
+    assert (f.train, f.test, f.kind, f.split) == (
+        ("lo", "hi"),
+        "mid",
+        "interpolation",
+        "nirom_case",
+    )
+    (g,) = splits.nirom_case(names, mu, {"x": {"train": ["lo", "mid"], "predict": "base"}})
+    assert g.kind == "extrapolation"
+    with pytest.raises(ConfigError, match=r"nirom.cases.2c: no run\(s\) \['zz'\]"):
+        splits.nirom_case(names, mu, {"2c": {**case, "predict": "zz"}})
+    with pytest.raises(ConfigError, match="at least two training runs"):
+        splits.nirom_case(names, mu, {"2c": {"train": ["lo"], "predict": "mid"}})
+    iw = {"nirom": {"cases": {"1a": {"train": ["base"], "predict": "base"}}}}
+    with pytest.raises(ConfigError, match="nirom_case needs a nirom.cases entry"):
+        fluid.nirom_cases(iw)
+
+
 def test_time_extrapolation_refuses_a_split_without_two_levels():
     (f,) = splits.time_extrapolation(["a", "b"], ["b"], 10, 0.5)
     assert f.train_levels == 5 and f.train == ("b",)
@@ -284,6 +305,43 @@ def test_the_time_split_scores_only_the_extrapolated_levels(family):
     assert held.error_mean_pressure > 0 and held.kind == "extrapolation"
     with pytest.raises(ConfigError, match="folds 0..0"):
         pr.fold_stage("immersed_wall", scene, path, "time_extrapolation", 3, d / "t3.h5")
+
+
+def test_the_nirom_case_split_scores_the_cases_run_from_its_training_runs(family, monkeypatch):
+    """Case 2c's setting on the family: trained on the two ends, the middle run predicted by
+    the parametric formulations too; its fields are the ones the figure draws."""
+    scene, path, d = family
+    case = {"centering": "nomean", "modes": [2], "train": ["p080", "p150"], "predict": "p116"}
+    prediction = {**scene["prediction"], "formulations": ["map", "pod_i_linear"]}
+    cfg = {**scene, "nirom": {**scene["nirom"], "cases": {"2c": case}}, "prediction": prediction}
+    out = pr.fold_stage("immersed_wall", cfg, path, "nirom_case", 0, d / "c0.h5")
+    rows = pd.read_csv(out.with_suffix(".csv"))
+    assert set(rows.test_run) == {"p116"} and set(rows.kind) == {"interpolation"}
+    assert {"map", "pod_i_linear", "field_interpolation", "nearest_run"} <= set(rows.method)
+    # field interpolation between the case's two runs, not the family's nearer p100
+    runs = pr.read_runs("immersed_wall", scene, path)[0]
+    t = (116.5 - 80.0) / (150.0 - 80.0)
+    p = (1 - t) * runs["p080"]["pressure"][-1] + t * runs["p150"]["pressure"][-1]
+    got = rows[rows.method == "field_interpolation"].iloc[0].error_final_pressure
+    truth = runs["p116"]["pressure"][-1]
+    assert got == pytest.approx(np.linalg.norm(p - truth) / np.linalg.norm(truth))
+    from rombench import io
+    from rombench.io.tables import PREDICTION_NAN_SERIES
+    from rombench.report import prediction as rp
+
+    data, attrs = io.read_arrays_h5(out, PREDICTION_NAN_SERIES)
+    assert "map/none/4/pressure_figures" in data
+    folds = rp.read_folds([out.with_suffix(".csv")])
+    key = ("nirom_case", 0)
+    monkeypatch.setattr(rp, "_no_fields", lambda path, why: pytest.fail(why))
+    rp.fields_figure(
+        folds,
+        rp.best(rp.summarise(folds)),
+        {key: data},
+        {key: attrs["grid_shape"]},
+        d / "fields_case.png",
+    )
+    assert (d / "fields_case.png").stat().st_size > 0
 
 
 def test_a_family_needs_two_runs_and_the_file_of_its_config(family):

@@ -335,12 +335,14 @@ $defs:
           leave_one_run_out: one fold per run, trained on the others (the folds at the two
           ends of the parameter range extrapolate and are reported apart);
           time_extrapolation: each of time_runs trained on the first time_fraction of its
-          window and predicted to its end.
+          window and predicted to its end; nirom_case: each nirom case with training runs
+          of its own and another run to predict (blasting's 2c, the paper's predictive
+          case), every formulation on the case's training runs.
         type: array
         minItems: 1
         uniqueItems: true
         items:
-          enum: [leave_one_run_out, time_extrapolation]
+          enum: [leave_one_run_out, time_extrapolation, nirom_case]
         default: [leave_one_run_out, time_extrapolation]
       formulations:
         description: >-
@@ -351,7 +353,7 @@ $defs:
           map_parametric: x^n = f(x^{n-1}, mu), chosen as map_rollout; pod_i_linear and
           pod_i_gpr: the POD coefficients of each time level interpolated in mu, linearly
           or by a Gaussian process; pod_ml: the coefficients as one network of (t, mu)
-          (the [GROM] POD-ML with the converged recipe, podml) (leave_one_run_out only, as
+          (the [GROM] POD-ML with the converged recipe, podml) (the run splits only, as
           map_parametric: the time split trains on one run).
         type: array
         minItems: 1
@@ -438,9 +440,9 @@ $defs:
         default: 1.0
       figure_run:
         description: >-
-          The held-out run of leave_one_run_out whose pressure fields the figure
-          prediction_fields draws (FOM, the paper's map, the best formulation); null: the
-          interpolating fold of the median parameter.
+          The held-out run whose pressure fields the figure prediction_fields draws (FOM,
+          the paper's map, the best formulation): of nirom_case where that is a split, else
+          of leave_one_run_out; null: the interpolating fold of the median parameter.
         type: [string, "null"]
         default: null
       podml:

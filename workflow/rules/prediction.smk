@@ -10,7 +10,7 @@ rule prediction_fold:
         csv=f"{RESULTS}/{{scene}}/prediction/{{split}}/fold{{fold}}.csv",
     wildcard_constraints:
         scene="immersed_wall|blasting",
-        split="leave_one_run_out|time_extrapolation",
+        split="leave_one_run_out|time_extrapolation|nirom_case",
         fold=r"[0-9]+",
     params:
         scene=lambda wc: prediction_params(wc.scene),

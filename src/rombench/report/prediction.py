@@ -278,29 +278,31 @@ BASELINES = ("nearest_run", "field_interpolation", "persistence")
 
 
 def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
-    """The held-out run ``figure_run`` (default: the interpolating fold's median
-    parameter) of leave_one_run_out at the scene's figure times: its FOM pressure, the
-    paper's map and the formulation with the least fold-averaged final error (each at its
-    chosen transform and basis size), and that formulation's error (the case 2c figure
-    of [NIROM], Figs. 19-23, with a formulation that predicts)."""
-    loro = rows[rows.split == "leave_one_run_out"]
-    if loro.empty:
-        return _no_fields(path, "no leave_one_run_out fold")
-    runs = loro.drop_duplicates("fold").sort_values("mu")
+    """The case 2c figure of [NIROM] (Figs. 19-23) with a formulation that predicts: the
+    fold of split nirom_case (case 2c's own training runs) where there is one, else the
+    held-out run ``figure_run`` (default: the interpolating fold's median parameter) of
+    leave_one_run_out, at the scene's figure times: its FOM pressure, the paper's map and
+    the formulation with the least final error on that split and kind (each at its chosen
+    transform and basis size), and that formulation's error."""
+    split = "nirom_case" if (rows.split == "nirom_case").any() else "leave_one_run_out"
+    part = rows[rows.split == split]
+    if part.empty:
+        return _no_fields(path, f"no {split} fold")
+    runs = part.drop_duplicates("fold").sort_values("mu")
     if figure_run is not None and figure_run in set(runs.test_run):
         pick = runs[runs.test_run == figure_run].iloc[0]
     else:
         inner = runs[runs.kind == "interpolation"]
         inner = inner if len(inner) else runs
         pick = inner.iloc[len(inner) // 2]
-    data = h5s.get(("leave_one_run_out", int(pick.fold)), {})
+    data = h5s.get((split, int(pick.fold)), {})
     if "fom/pressure_figures" not in data:
         return _no_fields(path, f"fold {pick.fold}: no fields stored (rerun its fold job)")
-    options = chosen[(chosen.split == "leave_one_run_out") & (chosen.kind == pick.kind)]
+    options = chosen[(chosen.split == split) & (chosen.kind == pick.kind)]
     best_row = options[~options.method.isin(BOUNDS + BASELINES + ("map_paper",))]
     shown = [options[options.method == "map_paper"].head(1), best_row.head(1)]
     shown = [r.iloc[0] for r in shown if len(r)]
-    ny, nx = (int(v) for v in grid[("leave_one_run_out", int(pick.fold))])
+    ny, nx = (int(v) for v in grid[(split, int(pick.fold))])
     levels, fom = data["figure_levels"], data["fom/pressure_figures"]
     panels = [("FOM", fom)]
     for r in shown:
@@ -340,7 +342,7 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
             if k == 0:
                 ax.set_ylabel(label, fontsize=7)
             fig.colorbar(im, ax=ax, shrink=0.8)
-    fig.suptitle(f"held-out run {pick.test_run} (mu = {pick.mu:g}, {pick.kind}): pressure")
+    fig.suptitle(f"{split}, held-out run {pick.test_run} (mu = {pick.mu:g}, {pick.kind}): pressure")
     save_figure(fig, path)
 
 

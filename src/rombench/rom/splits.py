@@ -93,7 +93,7 @@ def folds(
 
 # ------------------------------------------------------------------ runs of a fluid scene
 
-RUN_SPLITS = ("leave_one_run_out", "time_extrapolation")
+RUN_SPLITS = ("leave_one_run_out", "time_extrapolation", "nirom_case")
 
 
 @dataclass(frozen=True)
@@ -157,3 +157,30 @@ def time_extrapolation(
         )
         for i, r in enumerate(runs)
     ]
+
+
+def nirom_case(names: list[str], params: np.ndarray, cases: dict[str, dict]) -> list[RunFold]:
+    """One fold per [NIROM] case with its own training runs and a run to predict (case 2c:
+    trained on four explosive pressures, 464.95 MPa predicted): the paper's predictive
+    setting, for every formulation. Inside the training runs' parameter range an
+    interpolation fold, else extrapolation."""
+    mu = dict(zip(names, np.asarray(params, dtype=float).reshape(len(names), -1)[:, 0]))
+    out = []
+    for k, (case, c) in enumerate(cases.items()):
+        train, test = tuple(c["train"]), c["predict"]
+        missing = [r for r in (*train, test) if r not in mu]
+        if missing:
+            raise ConfigError(f"nirom.cases.{case}: no run(s) {missing}; runs are {names}")
+        if test in train or len(train) < 2:
+            raise ConfigError(
+                f"nirom.cases.{case}: nirom_case needs at least two training runs other than "
+                f"the predicted {test!r}, got {list(train)}"
+            )
+        inside = min(mu[r] for r in train) < mu[test] < max(mu[r] for r in train)
+        label = f"case {case}: {test} (mu = {mu[test]:g}) from {', '.join(train)}"
+        out.append(
+            RunFold(
+                "nirom_case", k, train, test, label, "interpolation" if inside else "extrapolation"
+            )
+        )
+    return out

@@ -304,8 +304,28 @@ def snapshot_config(scene: str, scene_cfg: dict) -> dict:
     return family_config(scene_cfg) if scene == "immersed_wall" else fluid_fom_config(scene_cfg)
 
 
+def nirom_cases(scene_cfg: dict) -> dict[str, dict]:
+    """The [NIROM] cases that train on runs of their own and predict another (case 2c): the
+    folds of the prediction split ``nirom_case``; none is an error naming the key."""
+    cases = {
+        k: c
+        for k, c in scene_cfg["nirom"]["cases"].items()
+        if c.get("train") and c.get("predict") not in (None, *c["train"])
+    }
+    if not cases:
+        raise ConfigError(
+            "prediction.splits: nirom_case needs a nirom.cases entry whose train runs do not "
+            "include its predict run (as blasting's 2c); this scene has none"
+        )
+    return cases
+
+
 def fold_counts(scene: str, scene_cfg: dict) -> dict[str, int]:
     """Folds per split, from the config alone (the workflow's job list)."""
     c = scene_cfg["prediction"]
-    n = len(scene_runs(scene, scene_cfg))
-    return {s: (n if s == "leave_one_run_out" else len(c["time_runs"])) for s in c["splits"]}
+    n = {
+        "leave_one_run_out": lambda: len(scene_runs(scene, scene_cfg)),
+        "time_extrapolation": lambda: len(c["time_runs"]),
+        "nirom_case": lambda: len(nirom_cases(scene_cfg)),
+    }
+    return {s: n[s]() for s in c["splits"]}

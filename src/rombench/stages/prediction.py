@@ -1,7 +1,7 @@
 """Prediction on a fluid scene: the NIROM formulations on splits over runs and in time.
 
-Every fold (:mod:`rombench.rom.splits`, ``leave_one_run_out`` or ``time_extrapolation``)
-fits each formulation of ``prediction.formulations`` on its training runs only, for each
+Every fold (:mod:`rombench.rom.splits`: ``leave_one_run_out``, ``time_extrapolation`` or
+``nirom_case``, the [NIROM] case 2c's training runs and predicted run) fits each formulation of ``prediction.formulations`` on its training runs only, for each
 transform (``none``, ``log`` of pressure and density) and basis size, predicts the held-out
 run's whole trajectory and scores it level by level against the FOM:
 
@@ -31,7 +31,7 @@ error any method on that basis can reach; it needs the answer, so it is a bound)
 
 Errors per level ``n``: ``e_p(n) = ||p_rom - p_fom|| / ||p_fom||`` and the same for the
 velocity (NaN where the FOM velocity is zero), over the levels the fold predicts (levels
-``1..N`` for leave_one_run_out, ``train_levels..N`` for time_extrapolation).
+``1..N`` on the run splits, ``train_levels..N`` for time_extrapolation).
 """
 
 from __future__ import annotations
@@ -47,7 +47,12 @@ from rombench.errors import ConfigError, RBFConditioningError, RolloutError
 from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.rom import nirom as nr
 from rombench.rom import pod_i, splits
-from rombench.stages.fluid import fold_counts, scene_runs, snapshot_config  # noqa: F401 (re-exported)
+from rombench.stages.fluid import (  # noqa: F401 (fold_counts, snapshot_config: re-exported)
+    fold_counts,
+    nirom_cases,
+    scene_runs,
+    snapshot_config,
+)
 from rombench.stages.nirom import fom_cpu_per_level, level_rows
 from rombench.util.progress import progress
 from rombench.util.timing import Stopwatch, time_call
@@ -57,6 +62,8 @@ log = logging.getLogger(__name__)
 MAPS = ("map_paper", "map", "map_rollout", "map_parametric")
 #: The formulations that train on one run (the time split's).
 SINGLE_RUN = ("map_paper", "map", "map_rollout")
+#: Splits whose folds store the held-out run's pressure at the figure times.
+FIELD_SPLITS = ("leave_one_run_out", "nirom_case")
 POD_I = {"pod_i_linear": "linear", "pod_i_gpr": "gpr"}
 BASELINES = ("nearest_run", "field_interpolation", "persistence", "projection_floor")
 #: A relative error above this ends a roll-out's record: status ``diverges``.
@@ -107,6 +114,8 @@ def folds(scene_cfg: dict, split: str, names: list[str], mu: dict, n_levels: int
         return splits.leave_one_run_out(names, np.array([mu[n] for n in names]))
     if split == "time_extrapolation":
         return splits.time_extrapolation(names, c["time_runs"], n_levels, c["time_fraction"])
+    if split == "nirom_case":
+        return splits.nirom_case(names, np.array([mu[n] for n in names]), nirom_cases(scene_cfg))
     raise ConfigError(f"prediction.splits: unknown split {split!r}; splits are {splits.RUN_SPLITS}")
 
 
@@ -256,8 +265,8 @@ def fold_stage(
 ) -> Path:
     """Every formulation and baseline on fold ``fold`` of ``split``. Writes ``out`` (HDF5:
     per variant the errors per level and the map's nearest-centre distances) and the
-    summary rows beside it (``.csv``, one per variant). On ``leave_one_run_out`` it also
-    stores the pressure at the levels nearest the scene's ``figure_times`` (the FOM's and
+    summary rows beside it (``.csv``, one per variant). On the run splits (FIELD_SPLITS)
+    it also stores the pressure at the levels nearest the scene's ``figure_times`` (the FOM's and
     every variant's that reaches them), for the figure of the held-out run's fields."""
     c = scene_cfg["prediction"]
     runs, mu, times, fom_s, grid = read_runs(scene, scene_cfg, snapshots_path, grid=True)
@@ -286,7 +295,7 @@ def fold_stage(
     }
     rows, data = [], {"time": times}
     fig_levels = np.zeros(0, int)
-    if split == "leave_one_run_out":
+    if split in FIELD_SPLITS:
         fig_levels = np.array(
             [int(np.argmin(np.abs(times - t))) for t in scene_cfg["figure_times"]]
         )
@@ -326,7 +335,7 @@ def fold_stage(
     for name, fields, cost in _baselines(f, runs, mu, n_levels, reps):
         record(name, "none", 0, fields, online_s=cost, offline_s=0.0)
     # one training run in time: no parameter to interpolate (POD-I, the parametric map)
-    parametric = split == "leave_one_run_out"
+    parametric = split != "time_extrapolation"
     wanted = [m for m in c["formulations"] if parametric or m in SINGLE_RUN]
     sizes = sorted(c["basis_sizes"])
     bar = progress(total=len(c["transforms"]) * len(sizes), desc=f"{scene} {split} fold {fold}")
