@@ -36,7 +36,7 @@ scenes:
       architectures: [[8, 2], [32, 2]]
       podml_max_basis: 12
       epochs: 100
-      folds: 3
+      folds: 2                            # 2 x 9 rows: every kfold job of the pipeline, fewest
       converged: {epochs: 400, patience: 50}   # the converged recipe of the comparison, short
 
     comparison:
@@ -45,8 +45,9 @@ scenes:
       ml_architectures: [[32, 2]]
       recipes: [converged]                # paper recipe: kfold only (the Table 2 jobs; on the
                                           # splits: tests/test_spring_chain.py), 8 jobs fewer
-      galerkin: {basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3]}   # the predictive splits
-                                          # (kfold: tests/test_galerkin.py)
+      galerkin: {basis_sizes: [2, 5, 10], taus: [1.0e-2, 1.0e-3],
+                 splits: [pressure_extrapolation]}   # one job (kfold: tests/test_galerkin.py;
+                                          # leave_one_set_out: the paper study)
 
     nodal_error:                          # Fig. 9 on the smoke sweep's lowest and a high pressure
       pressures_kpa: [12.5, 50.0]
