@@ -41,7 +41,7 @@ scenes:
 
     comparison:
       train_max: 50.0                     # pressure_extrapolation: 12 training rows
-      basis_sizes: [1, 2, 5, 10]
+      basis_sizes: [1, 2, 5, 8]           # kfold trains on 9 rows (2 folds of 18)
       ml_architectures: [[32, 2]]
       recipes: [converged]                # paper recipe: kfold only (the Table 2 jobs; on the
                                           # splits: tests/test_spring_chain.py), 8 jobs fewer
