@@ -312,12 +312,14 @@ def test_the_nirom_case_split_scores_the_cases_run_from_its_training_runs(family
     the parametric formulations too; its fields are the ones the figure draws."""
     scene, path, d = family
     case = {"centering": "nomean", "modes": [2], "train": ["p080", "p150"], "predict": "p116"}
-    prediction = {**scene["prediction"], "formulations": ["map", "pod_i_linear"]}
+    prediction = {**scene["prediction"], "formulations": ["map", "pod_i_linear", "pod_i_gpr"]}
     cfg = {**scene, "nirom": {**scene["nirom"], "cases": {"2c": case}}, "prediction": prediction}
     out = pr.fold_stage("immersed_wall", cfg, path, "nirom_case", 0, d / "c0.h5")
     rows = pd.read_csv(out.with_suffix(".csv"))
     assert set(rows.test_run) == {"p116"} and set(rows.kind) == {"interpolation"}
     assert {"map", "pod_i_linear", "field_interpolation", "nearest_run"} <= set(rows.method)
+    # a Gaussian process in mu needs three runs: a row that says it fails, the rest go on
+    assert set(rows[rows.method == "pod_i_gpr"].status) == {"fails"}
     # field interpolation between the case's two runs, not the family's nearer p100
     runs = pr.read_runs("immersed_wall", scene, path)[0]
     t = (116.5 - 80.0) / (150.0 - 80.0)

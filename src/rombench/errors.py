@@ -71,6 +71,10 @@ class RBFConditioningError(RombenchError, ValueError):
         self.sigma = sigma
 
 
+class TooFewRunsError(RombenchError, ValueError):
+    """A parametric model needs more training runs (distinct parameters) than it was given."""
+
+
 class RolloutError(RombenchError, RuntimeError):
     """The online roll-out became non-finite or left the training range at ``level``."""
 

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rombench.errors import TooFewRunsError
 from rombench.rom.nirom import VARIABLES, Trajectory, per_variable_pod
 from rombench.rom.pod import PODBasis
 
@@ -121,7 +122,7 @@ def fit_pod_i(
             f"params: expected one finite scalar per run ({len(trajectories)}), got {params!r}"
         )
     if mu.size < (3 if kind == "gpr" else 2) or np.unique(mu).size != mu.size:
-        raise ValueError(
+        raise TooFewRunsError(
             f"POD-I {kind} needs at least {3 if kind == 'gpr' else 2} runs with distinct "
             f"parameters, got {mu.tolist()}"
         )

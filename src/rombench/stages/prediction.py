@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
-from rombench.errors import ConfigError, RBFConditioningError, RolloutError
+from rombench.errors import ConfigError, RBFConditioningError, RolloutError, TooFewRunsError
 from rombench.io.tables import PREDICTION_NAN_SERIES
 from rombench.rom import nirom as nr
 from rombench.rom import pod_i, splits
@@ -364,7 +364,7 @@ def fold_stage(
                     with Stopwatch(threads=1) as sw:
                         model = _fit(method, scene_cfg, tr, [mu[r] for r in f.train], bases, times)
                     extra["offline_s"] = sw.cpu_s + pod_s
-                except RBFConditioningError as exc:
+                except (RBFConditioningError, TooFewRunsError) as exc:
                     log.warning("%s, %s, %s, l = %d: %s", f.label, method, tf, size, exc)
                     rows.append(
                         {
