@@ -69,7 +69,7 @@ scenes:
     family: {p080: 80.0, p116: 116.5, p150: 150.0, p200: 200.0}   # 4 runs: 2 interpolating folds
     prediction: {basis_sizes: [3, 6], transforms: [none], time_runs: [p116], gpr_restarts: 0,
                  timing_repeats: 2,       # log transform: tests/test_prediction.py
-                 podml: {architecture: [32, 2], epochs: 500, patience: 100}}
+                 podml: {architecture: [32, 2], epochs: 200, patience: 50}}
   blasting:                               # [NIROM] case 2 on a 44 x 44 grid, first 16 ms
     grid: {nx: 44, ny: 44}
     rock: {n_around: 24, n_radial: 6}
@@ -89,7 +89,7 @@ scenes:
       timing_repeats: 3
     prediction: {basis_sizes: [3, 6], transforms: [none], gpr_restarts: 0, timing_repeats: 2,
                  splits: [leave_one_run_out, time_extrapolation, nirom_case],
-                 podml: {architecture: [32, 2], epochs: 500, patience: 100}}
+                 podml: {architecture: [32, 2], epochs: 200, patience: 50}}
 
 stability:                                # reduced: a few load steps, short training
   torn_spheroid: {pressures_kpa: [25.0, 50.0, 75.0], h_fine_mm: 1.6, snapshot_sets: 1,
