@@ -1,9 +1,10 @@
 """Prediction on a fluid scene: the NIROM formulations on splits over runs and in time.
 
 Every fold (:mod:`rombench.rom.splits`: ``leave_one_run_out``, ``time_extrapolation`` or
-``nirom_case``, the [NIROM] case 2c's training runs and predicted run) fits each formulation of ``prediction.formulations`` on its training runs only, for each
-transform (``none``, ``log`` of pressure and density) and basis size, predicts the held-out
-run's whole trajectory and scores it level by level against the FOM:
+``nirom_case``, the [NIROM] case 2c's training runs and predicted run) fits each
+formulation of ``prediction.formulations`` on its training runs only, for each transform
+(``none``, ``log`` of pressure and density) and basis size, predicts the held-out run's
+whole trajectory and scores it level by level against the FOM:
 
 - ``map_paper``: [NIROM]'s ``x^n = f(x^{n-1})``, the nirom section's sigma rule, no tail,
   its range check (:mod:`rombench.rom.nirom`);
