@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rombench.rom.pod import centered_matrix, pod
+from rombench.rom.pod import centered_matrix, pod, ric, size_for_ric
 
 
 def snapshot_set(n=30, m=200, decay=0.5, seed=0):
@@ -57,6 +57,28 @@ def test_ric_and_size_for_ric():
     lam = 0.25 ** np.arange(30)
     assert np.allclose(b.ric(), np.cumsum(lam) / lam.sum())
     assert b.size_for_ric(0.9999) == int(np.argmax(np.cumsum(lam) / lam.sum() >= 0.9999)) + 1
+
+
+def test_ric_both_readings_on_a_fixed_spectrum():
+    """sigma = 8, 4, 2, 1: RIC = 8/15, 12/15, 14/15, 1 from sigma and 64/85, 80/85, 84/85, 1
+    from sigma^2 (eq. 5 by hand)."""
+    energies = np.array([64.0, 16.0, 4.0, 1.0])
+    assert np.allclose(ric(energies, "sigma"), np.array([8, 12, 14, 15]) / 15)
+    assert np.allclose(ric(energies, "sigma2"), np.array([64, 80, 84, 85]) / 85)
+    assert np.allclose(ric(energies), ric(energies, "sigma2"))  # eq. 4 is the default
+    assert size_for_ric(energies, 0.9, "sigma") == 3
+    assert size_for_ric(energies, 0.9, "sigma2") == 2
+    assert size_for_ric(energies, 0.95, "sigma") == 4
+    assert size_for_ric(energies, 0.95, "sigma2") == 3
+    b = pod(snapshot_set(decay=0.5).T, "nomean", "svd")
+    assert b.size_for_ric(0.9999, "sigma") > b.size_for_ric(0.9999, "sigma2")
+    for bad in (0.0, -0.1, 1.5):
+        with pytest.raises(ValueError, match="tolerance must lie in"):
+            size_for_ric(energies, bad)
+    with pytest.raises(ValueError, match="reading"):
+        ric(energies, "lambda")
+    with pytest.raises(ValueError, match="finite"):
+        ric(np.array([1.0, np.nan]))
 
 
 def test_bad_input_is_refused():

@@ -138,28 +138,40 @@ def table2(
     return t
 
 
+#: Legend of each reading of lambda_i in [GROM] eq. (5) (rom.pod.RIC_READINGS).
+READING_LABEL = {"sigma2": r"$\lambda_i = \sigma_i^2$ (eq. 4)", "sigma": r"$\lambda_i = \sigma_i$"}
+
+
 def fig6(
     energies: np.ndarray, ric_level: float, path, unit: str = "mm", paper_l: int | None = None
 ) -> None:
+    """[GROM] Fig. 6: (a) ``1 - RIC(l)`` (eq. 5) under both readings of ``lambda_i``, each
+    with the l that reaches ``ric_level`` and the paper's; (b) ``sigma_i^2`` and ``sigma_i``."""
     lam = energies[energies > 0]
-    ric = pod.ric(lam)
     l = np.arange(1, lam.size + 1)
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
-    a.semilogy(l, np.maximum(1 - ric, 1e-16), "o-", ms=3)
     a.axhline(1 - ric_level, color="k", ls=":", label=f"RIC = {ric_level}")
-    l_ric = pod.size_for_ric(lam, ric_level)
-    if l_ric is not None:
-        paper = f" (paper: {paper_l})" if paper_l else ""
-        a.axvline(l_ric, color="C1", ls="--", label=f"l = {l_ric}{paper}")
+    for k, reading in enumerate(pod.RIC_READINGS):
+        ric = pod.ric(lam, reading)
+        a.semilogy(l, np.maximum(1 - ric, 1e-16), "o-", ms=3, color=f"C{k}")
+        l_ric = pod.size_for_ric(lam, ric_level, reading)
+        reached = f": l = {l_ric}" if l_ric is not None else ": not reached"
+        a.plot([], [], "o-", ms=3, color=f"C{k}", label=READING_LABEL[reading] + reached)
+        if l_ric is not None:
+            a.axvline(l_ric, color=f"C{k}", ls="--")
+    if paper_l:
+        a.axvline(paper_l, color="gray", ls="-.", label=f"paper: l = {paper_l}")
     a.set_xlabel("basis size l")
-    a.set_ylabel("1 - RIC (unexplained energy)")
-    a.legend()
-    b.semilogy(l, lam, "o-", ms=3)
+    a.set_ylabel("1 - RIC (unexplained fraction)")
+    a.legend(fontsize=8)
+    b.semilogy(l, lam, "o-", ms=3, label=rf"$\sigma_i^2$ ({unit}$^2$)")
+    b.semilogy(l, np.sqrt(lam), "s-", ms=3, label=rf"$\sigma_i$ ({unit})")
     b.set_xlabel("index i")
-    b.set_ylabel(rf"eigenvalue $\lambda_i = \sigma_i^2$ ({unit}$^2$)")
+    b.set_ylabel(r"eigenvalue $\lambda_i$")
+    b.legend(fontsize=8)
     for ax in (a, b):
         ax.grid(alpha=0.3)
-    fig.suptitle("POD of the displacement snapshots ([GROM] Fig. 6)")
+    fig.suptitle("POD of the displacement snapshots ([GROM] Fig. 6), both readings of eq. (5)")
     save_figure(fig, path)
 
 
@@ -290,13 +302,18 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
         outputs["fig8"],
         LOAD_LABEL.get(load_name, f"{load_name} ({snaps.units.get(load_name, '')})"),
     )
-    l_ric = pod.size_for_ric(basis["energies"], scene_cfg["pod"]["ric_level"])
+    l_ric = {
+        r: pod.size_for_ric(basis["energies"], scene_cfg["pod"]["ric_level"], r)
+        for r in pod.RIC_READINGS
+    }
     paper_l = f" (paper: {published['ric_basis_size']})" if "ric_basis_size" in published else ""
     summary = (
         f"## {snaps.scene} ([GROM])\n\n"
         f"{snaps.n_snapshots} FOM snapshots, {snaps.fields['displacement'].shape[1]} dofs; "
         f"FOM CPU time {fom_cpu:.4g} s (1 thread per run). POD: RIC "
-        f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric}{paper_l}.\n\n"
+        f"{scene_cfg['pod']['ric_level']} reached at l = {l_ric['sigma2']} with "
+        f"lambda_i = sigma_i^2 (eq. 4) and at l = {l_ric['sigma']} with lambda_i = sigma_i"
+        f"{paper_l}.\n\n"
         f"### Table 1: parameter sets\n\n{md1}\n"
         f"### Table 2: offline / online CPU time and error (G-ROM with the {grom_load} load; "
         f"ML and POD-ML: mean over {scene_cfg['ml']['folds']} folds, error on all snapshots "

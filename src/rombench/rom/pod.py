@@ -15,8 +15,12 @@ modes with ``lambda_i < eigenvalue_rtol * lambda_1`` carry only rounding and are
 and the rest are re-orthogonalised (QR with signs kept), so it never returns
 non-orthonormal modes on a decaying spectrum.
 
-The relative information content (RIC, [GROM] sec. 3.2) of l modes is
-``sum_{i<=l} lambda_i / sum_i lambda_i`` with ``lambda_i = sigma_i^2``.
+The relative information content (RIC, [GROM] eq. 5) of l modes is
+``sum_{i<=l} lambda_i / sum_i lambda_i``. Eq. (4) makes ``lambda_i = sigma_i^2`` (reading
+``sigma2``, the default); the paper's l = 42 at RIC 0.9999 and its eigenvalue range "O(1e3)
+to O(1e-3)" fit ``lambda_i = sigma_i`` (reading ``sigma``) on our snapshots, and its own
+Table 2 rules the squared reading out (docs/results.md, "Fig. 6: two readings"), so both
+are computed.
 """
 
 from __future__ import annotations
@@ -26,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 CENTERINGS = ("nomean", "mean", "meanlast")
+#: What ``lambda_i`` of [GROM] eq. (5) is: the squared singular value (eq. 4) or the value.
+RIC_READINGS = ("sigma2", "sigma")
 METHODS = ("svd", "snapshots")
 
 
@@ -47,16 +53,17 @@ class PODBasis:
     def size(self) -> int:
         return self.modes.shape[1]
 
-    def ric(self) -> np.ndarray:
-        """RIC of l = 1 .. size modes (cumulative energy fraction)."""
-        return ric(self.energies)[: self.size]
+    def ric(self, reading: str = "sigma2") -> np.ndarray:
+        """RIC of l = 1 .. size modes (cumulative fraction of all columns' eigenvalues)."""
+        return ric(self.energies, reading)[: self.size]
 
-    def size_for_ric(self, level: float) -> int:
-        """Smallest l whose RIC reaches ``level`` (e.g. 0.9999)."""
-        l = size_for_ric(self.energies[: self.size], level, self.energies.sum())
-        if l is None:
+    def size_for_ric(self, level: float, reading: str = "sigma2") -> int:
+        """Smallest l <= size whose RIC reaches ``level`` (e.g. 0.9999)."""
+        l = size_for_ric(self.energies, level, reading)
+        if l is None or l > self.size:
             raise ValueError(
-                f"RIC {level} not reached by the {self.size} modes (max {self.ric()[-1]:.6g})"
+                f"RIC {level} ({reading}) not reached by the {self.size} modes "
+                f"(max {self.ric(reading)[-1]:.6g})"
             )
         return l
 
@@ -69,17 +76,27 @@ class PODBasis:
         return coefficients @ self.modes.T + self.shift
 
 
-def ric(energies: np.ndarray, total: float | None = None) -> np.ndarray:
-    """[GROM] eq. (5): ``RIC(l) = sum_{i<=l} lambda_i / sum_i lambda_i`` for every l, with
-    ``lambda_i = sigma_i^2`` (eq. 4) the energies and ``total`` their sum (default: of
-    ``energies``)."""
+def ric(energies: np.ndarray, reading: str = "sigma2") -> np.ndarray:
+    """[GROM] eq. (5): ``RIC(l) = sum_{i<=l} lambda_i / sum_i lambda_i`` for every l, from
+    the energies ``sigma_i^2`` of all columns, with ``lambda_i = sigma_i^2`` (``sigma2``,
+    eq. 4) or ``lambda_i = sigma_i`` (``sigma``)."""
+    if reading not in RIC_READINGS:
+        raise ValueError(f"RIC reading must be one of {RIC_READINGS}, got {reading!r}")
     energies = np.asarray(energies, dtype=float)
-    return np.cumsum(energies) / (energies.sum() if total is None else total)
+    if energies.ndim != 1 or energies.size == 0 or np.any(~np.isfinite(energies)):
+        raise ValueError(f"energies must be a non-empty finite 1-D array, got {energies!r}")
+    if np.any(energies < 0) or energies.sum() <= 0:
+        raise ValueError("energies (squared singular values) must be >= 0, not all 0")
+    lam = energies if reading == "sigma2" else np.sqrt(energies)
+    return np.cumsum(lam) / lam.sum()
 
 
-def size_for_ric(energies: np.ndarray, level: float, total: float | None = None) -> int | None:
-    """The smallest l whose :func:`ric` reaches ``level`` (e.g. 0.9999), None if none does."""
-    hit = np.flatnonzero(ric(energies, total) >= level)
+def size_for_ric(energies: np.ndarray, level: float, reading: str = "sigma2") -> int | None:
+    """The smallest l whose :func:`ric` reaches ``level`` in (0, 1], None if none does
+    (only rounding can keep a full spectrum's RIC below 1)."""
+    if not 0 < level <= 1:
+        raise ValueError(f"RIC tolerance must lie in (0, 1], got {level!r}")
+    hit = np.flatnonzero(ric(energies, reading) >= level)
     return int(hit[0]) + 1 if hit.size else None
 
 

@@ -24,7 +24,7 @@ from rombench.errors import ConfigError, ResultFileError
 from rombench.fom import fom_module
 from rombench.io.tables import MetricRow, metric_rows, metrics_frame, write_metrics
 from rombench.rom import grom, metrics, splits
-from rombench.rom.pod import pod
+from rombench.rom.pod import RIC_READINGS, pod, size_for_ric
 from rombench.util.timing import Stopwatch, fixed_threads, time_call
 
 log = logging.getLogger(__name__)
@@ -58,13 +58,13 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
     pc = scene_cfg["pod"]
     with Stopwatch(threads=1) as sw:
         basis = pod(U, "nomean", pc["method"], max_modes=pc["max_modes"])
-    ric = basis.ric()
-    reached = np.flatnonzero(ric >= pc["ric_level"])
+    reached = {r: size_for_ric(basis.energies, pc["ric_level"], r) for r in RIC_READINGS}
     log.info(
-        "POD: %d modes kept; RIC %.4g reached at l = %s",
+        "POD: %d modes kept; RIC %.4g reached at l = %s from sigma^2 (eq. 4), %s from sigma",
         basis.size,
         pc["ric_level"],
-        reached[0] + 1 if reached.size else "(not reached)",
+        reached["sigma2"],
+        reached["sigma"],
     )
     return io.write_arrays_h5(
         out,
@@ -73,7 +73,8 @@ def pod_stage(scene_cfg: dict, snapshots_path: str | Path, out: str | Path) -> P
             "singular_values": basis.singular_values,
             "shift": basis.shift,
             "energies": basis.energies,
-            "ric": ric,
+            "ric": basis.ric("sigma2"),
+            "ric_sigma": basis.ric("sigma"),
             "cpu_s": np.array(sw.cpu_s),
             "wall_s": np.array(sw.wall_s),
         },
