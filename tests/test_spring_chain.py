@@ -160,8 +160,18 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     t2 = pd.read_csv(out / "spring_chain/tables/table2_cost_and_error.csv")
     assert not any(c.startswith("paper_") for c in t2)  # the paper's numbers: torn_spheroid only
     assert "## spring_chain ([GROM])" in (out / "summary.md").read_text()
-    for fig in ("fig6_pod_energy", "fig7a_pareto", "fig7b_grom_error", "fig8_per_snapshot_error"):
+    figures = ("fig6_pod_energy", "fig7a_pareto", "fig7b_grom_error", "fig8_per_snapshot_error")
+    for fig in (*figures, "grom_projections"):
         assert (out / f"spring_chain/figures/{fig}.png").stat().st_size > 0
+    # a linear chain: K is symmetric and f = K u, so eq. (8) is the K-orthogonal projection
+    # (to the rounding floor of errors from l x l products: E ~ 1e-7 at the full rank, 6)
+    p = pd.read_csv(out / "spring_chain/tables/grom_projections.csv")
+    p = p.set_index(["solution", "variant", "basis_size"])
+    galerkin, k_orth = p.loc[("galerkin", "consistent")], p.loc[("k_orthogonal", "-")]
+    assert np.allclose(galerkin.E_energy, k_orth.E_energy, rtol=1e-6, atol=1e-6)
+    assert np.all(p.loc[("orthogonal", "-")].E_euclidean <= galerkin.E_euclidean + 1e-6)
+    assert galerkin.E_euclidean.iloc[0] > 0.1  # not trivially exact
+
     # the fair comparison: every baseline on every split, the networks on kfold, the
     # nonlinear Galerkin ROM on pressure_extrapolation
     c = pd.read_csv(out / "spring_chain/tables/comparison_full.csv")

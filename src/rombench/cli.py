@@ -95,7 +95,12 @@ def _grom(a) -> None:
     from rombench.stages import grom
 
     grom.grom_stage(
-        _config_scene(a.config, a.scene), a.snapshots, a.basis, a.errors_csv, a.metrics_csv
+        _config_scene(a.config, a.scene),
+        a.snapshots,
+        a.basis,
+        a.errors_csv,
+        a.metrics_csv,
+        a.projections,
     )
 
 
@@ -253,7 +258,14 @@ STAGES = [
     Stage(
         "grom",
         "static scene: linearized G-ROM for l = 1..max_basis",
-        ("snapshots", "basis", "errors_csv", "metrics_csv", STATIC_SCENE),
+        (
+            "snapshots",
+            "basis",
+            "errors_csv",
+            "metrics_csv",
+            ("--projections", {"help": "also the Petrov-Galerkin and projection errors, here"}),
+            STATIC_SCENE,
+        ),
         _grom,
     ),
     Stage(

@@ -908,6 +908,14 @@ $defs:
         items:
           enum: [consistent, external]
         default: [consistent, external]
+      petrov_galerkin_max_condition:
+        description: >-
+          Largest condition number of the Petrov-Galerkin normal equations
+          (K Psi)^T K Psi q = (K Psi)^T f (grom/projections.csv) whose rows are "ok"; a
+          row above it keeps its number and names the condition in its status.
+        type: number
+        exclusiveMinimum: 1
+        default: 1.0e+14
       timing_snapshots:
         description: Snapshots on which the online time of every basis size is measured.
         type: integer

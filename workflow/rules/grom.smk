@@ -32,6 +32,7 @@ rule grom:
     output:
         errors=f"{RESULTS}/{{scene}}/grom/errors.csv",
         metrics=f"{RESULTS}/{{scene}}/grom/metrics.csv",
+        projections=f"{RESULTS}/{{scene}}/grom/projections.csv",
     params:
         scene=static_params("pod", "grom"),
     threads: 1
@@ -113,6 +114,7 @@ for _scene in STATIC:
         input={"snapshots": paths.snapshots(RESULTS, _scene),
                "basis": paths.displacement_basis(RESULTS, _scene),
                "grom": f"{_base}/grom/metrics.csv", "grom_errors": f"{_base}/grom/errors.csv",
+               "grom_projections": f"{_base}/grom/projections.csv",
                "ml": f"{_base}/ml/metrics.csv", "ml_errors": f"{_base}/ml/errors.csv",
                "podml_errors": f"{_base}/podml/errors.csv"},
         output={"metrics": paths.metrics(RESULTS, _scene),
@@ -122,6 +124,8 @@ for _scene in STATIC:
                 "fig7a": f"{_base}/figures/fig7a_pareto.png",
                 "fig7b": f"{_base}/figures/fig7b_grom_error.png",
                 "fig8": f"{_base}/figures/fig8_per_snapshot_error.png",
+                "projections": f"{_base}/tables/grom_projections.csv",
+                "fig_projections": f"{_base}/figures/grom_projections.png",
                 "summary": paths.summary_part(RESULTS, _scene)},
         params={"scene": scene_cfg(_scene), "study": STUDY},
         report_files={"table1": ("grom_table1.rst", _scene, "tables"),
@@ -129,7 +133,8 @@ for _scene in STATIC:
                       "fig6": ("grom_fig6.rst", _scene, "POD"),
                       "fig7a": ("grom_fig7a.rst", _scene, "G-ROM, ML, POD-ML"),
                       "fig7b": ("grom_fig7b.rst", _scene, "G-ROM, ML, POD-ML"),
-                      "fig8": ("grom_fig8.rst", _scene, "G-ROM, ML, POD-ML")},
+                      "fig8": ("grom_fig8.rst", _scene, "G-ROM, ML, POD-ML"),
+                      "fig_projections": ("grom_projections.rst", _scene, "G-ROM")},
         when=set(scene_cfg(_scene)["methods"]) & {"grom", "ml", "podml"})
 
 

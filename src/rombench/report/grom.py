@@ -19,7 +19,7 @@ from rombench.errors import ResultFileError
 from rombench.io.tables import read_metrics, write_metrics
 from rombench.report import paper
 from rombench.report.plots import plt, save_figure
-from rombench.report.tables import write_table
+from rombench.report.tables import markdown, write_table
 from rombench.rom import pod
 
 #: What the paper reports, by scene: Table 2 and the basis size at which RIC 0.9999 is reached.
@@ -175,6 +175,63 @@ def fig6(
     save_figure(fig, path)
 
 
+#: Labels of the solutions of grom/projections.csv (rombench.rom.grom.projection_errors).
+SOLUTION_LABEL = {
+    "galerkin": "G-ROM, Galerkin (eq. 8)",
+    "petrov_galerkin": "Petrov-Galerkin, least residual",
+    "orthogonal": "orthogonal projection (needs u)",
+    "k_orthogonal": "K-orthogonal projection (needs u)",
+}
+
+
+def projections_table(p: pd.DataFrame, paper_table2: dict | None = None) -> pd.DataFrame:
+    """Per solution, load variant and l, over all snapshots: ``E = sqrt(sum_i e_i)`` ([GROM]
+    eq. 19) in the Euclidean norm and in the energy norm of ``S = (K + K^T) / 2``, the
+    largest condition number and the statuses; the paper's G-ROM error where it has one."""
+    rows = []
+    for (solution, variant, l), g in p.groupby(["solution", "variant", "basis_size"]):
+        energy = g["e_energy"].dropna().to_numpy()
+        rows.append(
+            {
+                "solution": solution,
+                "variant": variant,
+                "basis_size": l,
+                "E_euclidean": np.sqrt(g["e_euclidean"].sum()),
+                "E_energy": np.sqrt(energy.sum()) if energy.size == len(g) else np.nan,
+                "max_condition": g["condition"].max(),
+                "statuses": ", ".join(sorted(set(g["status"]))),
+            }
+        )
+    t = pd.DataFrame(rows)
+    if paper_table2:
+        paper_grom = {int(c[2:]): v[2] for (m, c), v in paper_table2.items() if m == "G-ROM"}
+        t["paper_grom_E"] = t["basis_size"].map(paper_grom)
+    return t
+
+
+def projections_figure(t: pd.DataFrame, path, paper_table2: dict | None = None) -> None:
+    """E against l of every solution of :func:`projections_table`, in the Euclidean norm
+    (left) and the energy norm (right); the paper's G-ROM errors (Table 2) on the left."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), layout="constrained", sharex=True)
+    styles = dict(zip(SOLUTION_LABEL, ("o-", "s-", "k--", "k:")))
+    for (solution, variant), g in t.groupby(["solution", "variant"], sort=False):
+        label = SOLUTION_LABEL[solution] + (f", {variant} load" if variant != "-" else "")
+        for ax, column in zip(axes, ("E_euclidean", "E_energy")):
+            ax.semilogy(g["basis_size"], g[column], styles[solution], ms=2, label=label)
+    if paper_table2:
+        for (method, conf), (_, _, err) in paper_table2.items():
+            if method == "G-ROM":
+                axes[0].plot(int(conf[2:]), err, "x", color="C3", ms=8)
+        axes[0].plot([], [], "x", color="C3", ms=8, label="paper G-ROM (Table 2)")
+    for ax, norm in zip(axes, ("Euclidean norm", "energy norm of (K + K^T) / 2")):
+        ax.set_xlabel("basis size l")
+        ax.set_ylabel(rf"$\mathcal{{E}}$, {norm}")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("The G-ROM against the best its basis can do (all snapshots)")
+    save_figure(fig, path)
+
+
 def fig7(
     m: pd.DataFrame, grom_loads: list[str], path_a, path_b, paper_table2: dict | None = None
 ) -> None:
@@ -292,6 +349,14 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
         published.get("ric_basis_size"),
     )
     fig7(m, loads, outputs["fig7a"], outputs["fig7b"], published.get("table2"))
+    tp = projections_table(pd.read_csv(inputs["grom_projections"]), published.get("table2"))
+    io.atomic_write_text(outputs["projections"], tp.to_csv(index=False))
+    projections_figure(tp, outputs["fig_projections"], published.get("table2"))
+    grom_sizes = table2_configurations(scene_cfg)[0]
+    md_p = markdown(
+        tp[tp["basis_size"].isin(grom_sizes)].sort_values(["basis_size", "E_euclidean"])
+    )
+    io.atomic_write_text(Path(outputs["projections"]).with_suffix(".md"), md_p)
     names = list(scene_cfg["parameter_sets"])
     fig8(
         pd.read_csv(inputs["grom_errors"]),
@@ -318,7 +383,9 @@ def report(scene_cfg: dict, study: str, inputs: dict, outputs: dict) -> None:
         f"### Table 2: offline / online CPU time and error (G-ROM with the {grom_load} load; "
         f"ML and POD-ML: mean over {scene_cfg['ml']['folds']} folds, error on all snapshots "
         f"as the paper, and on the held-out fold alone)\n\n{md2}\n"
-        f"Figures: `{snaps.scene}/figures/` (fig6, fig7a, fig7b, fig8"
+        f"### The G-ROM beside the best its basis can do (`tables/grom_projections.csv`, "
+        f"every l; figure `grom_projections.png`)\n\n{md_p}\n"
+        f"Figures: `{snaps.scene}/figures/` (fig6, fig7a, fig7b, fig8, grom_projections"
         f"{', mesh_convergence' if snaps.scene == 'torn_spheroid' else ''}).\n"
     )
     io.atomic_write_text(outputs["summary"], summary)

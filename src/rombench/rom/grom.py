@@ -84,6 +84,65 @@ def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
     return reduced_system(modes, K, f).solve()
 
 
+#: The reduced solutions of :func:`projection_errors`: two reduced-order models, which
+#: need only ``K`` and ``f``, and two projections, which need the answer ``u`` (bounds).
+SOLUTIONS = ("galerkin", "petrov_galerkin", "orthogonal", "k_orthogonal")
+
+
+def projection_errors(
+    modes: np.ndarray,
+    free: np.ndarray,
+    u: np.ndarray,
+    K: sp.spmatrix,
+    loads: dict[str, np.ndarray],
+    basis_sizes,
+    max_condition: float = np.inf,
+) -> list[tuple]:
+    """How far eq. (8) is from the best its basis can do, for one snapshot ``u`` (all dofs)
+    with tangent ``K`` and the loads ``{variant: f}`` (free dofs). For each l:
+
+    - ``galerkin``: ``Psi^T K Psi q = Psi^T f`` ([GROM] eq. 8);
+    - ``petrov_galerkin``: ``(K Psi)^T K Psi q = (K Psi)^T f``, the q of least residual
+      ``|K Psi q - f|`` (normal equations: their condition number is the square of
+      ``K Psi``'s; above ``max_condition`` the row's status says so);
+    - ``orthogonal``: ``q = Psi^T u``, the least Euclidean error of the basis;
+    - ``k_orthogonal``: ``Psi^T S Psi q = Psi^T S u`` with ``S = (K + K^T) / 2``, the least
+      error in the energy norm of ``S`` (eq. 8 itself when ``K`` is symmetric and f = K u).
+
+    Errors, from l x l products (``Psi`` orthonormal): the squared relative Euclidean error
+    ``|Psi q - u|^2 / |u|^2`` (all dofs, as :func:`snapshot_errors`) and the energy one
+    ``(Psi q - u)^T S (Psi q - u) / u^T S u`` (free dofs; NaN, status ``indefinite``, where
+    ``u^T S u <= 0``); as differences of O(1) terms, their rounding floor is about 1e-15
+    (E about 3e-8 over a few snapshots). Returns rows ``(solution, variant, l, e_euclidean, e_energy,
+    condition, status)``; the projections' variant is ``""``."""
+    P = np.ascontiguousarray(modes[free])
+    uf = u[free]
+    KP = sparse_times_dense(K, P)
+    A, B = P.T @ KP, KP.T @ KP  # Psi^T K Psi, (K Psi)^T K Psi
+    Ku = K @ uf
+    PtKu, PtKtu = P.T @ Ku, KP.T @ uf  # Psi^T K u, Psi^T K^T u
+    uKu, uu, Ptu = float(uf @ Ku), float(u @ u), modes.T @ u
+    systems = {}
+    for variant, f in loads.items():
+        systems[("galerkin", variant)] = (A, P.T @ f)
+        systems[("petrov_galerkin", variant)] = (B, KP.T @ f)
+    systems[("k_orthogonal", "-")] = ((A + A.T) / 2, (PtKu + PtKtu) / 2)
+    rows = []
+    for l in basis_sizes:
+        solutions = [("orthogonal", "-", Ptu[:l], 1.0)]
+        for (name, variant), (M, b) in systems.items():
+            Ml = M[:l, :l]
+            solutions.append((name, variant, np.linalg.solve(Ml, b[:l]), np.linalg.cond(Ml)))
+        for name, variant, q, cond in solutions:
+            e_eu = (q @ q - 2 * q @ Ptu[:l] + uu) / uu
+            e_en = (q @ A[:l, :l] @ q - q @ (PtKu[:l] + PtKtu[:l]) + uKu) / uKu
+            status = "ok" if cond <= max_condition else f"condition {cond:.3g} > {max_condition:g}"
+            if uKu <= 0:
+                e_en, status = np.nan, "indefinite"
+            rows.append((name, variant, l, max(e_eu, 0.0), e_en, float(cond), status))
+    return rows
+
+
 def snapshot_errors(
     modes: np.ndarray,
     free: np.ndarray,
@@ -92,21 +151,26 @@ def snapshot_errors(
     loads,
     basis_sizes,
     keep: int = 0,
-) -> tuple[list[tuple], list[tuple]]:
+    max_condition: float | None = None,
+) -> tuple[list[tuple], list[tuple], list[tuple]]:
     """Eq. (8) on every snapshot ``u_i`` (rows of ``snapshots``, all dofs; ``system(i)``
     gives its tangent and external load on the ``free`` dofs): for each load variant and
     basis size ``l`` (at most ``modes.shape[1]``), the squared relative error ``e_i`` of
     ``Psi_l zeta_i`` against ``u_i`` and the condition number of the reduced matrix. One
     tangent and one projection per snapshot and variant: the leading blocks give every l.
 
-    Returns rows ``(variant, l, i, e_i, cond)`` and the first ``keep`` ``(variant, K, f)``
-    (for timing the online stage)."""
+    Returns rows ``(variant, l, i, e_i, cond)``, the first ``keep`` ``(variant, K, f)``
+    (for timing the online stage) and, unless ``max_condition`` is None, the rows of
+    :func:`projection_errors` with the snapshot ``i`` after ``l`` (from the same tangents)."""
     modes_free = np.ascontiguousarray(modes[free])
-    rows, kept = [], []
+    rows, kept, projections = [], [], []
     for i, u in enumerate(snapshots):
         K, f_ext = system(i)
-        for load in loads:
-            f = load_vector(load, K, f_ext, u[free])
+        f_by_load = {load: load_vector(load, K, f_ext, u[free]) for load in loads}
+        if max_condition is not None:
+            for r in projection_errors(modes, free, u, K, f_by_load, basis_sizes, max_condition):
+                projections.append(r[:3] + (i,) + r[3:])
+        for load, f in f_by_load.items():
             big = reduced_system(modes_free, K, f)
             for l in basis_sizes:
                 red = big.leading(l)
@@ -114,7 +178,7 @@ def snapshot_errors(
                 rows.append((load, l, i, e, red.condition_number()))
             if len(kept) < keep:
                 kept.append((load, K, f))
-    return rows, kept
+    return rows, kept, projections
 
 
 def load_vector(kind: str, K: sp.spmatrix, f_external: np.ndarray, u: np.ndarray) -> np.ndarray:

@@ -101,10 +101,26 @@ def problems_per_set(scene_cfg: dict, snaps: io.Snapshots) -> dict:
     return out
 
 
+#: Columns of ``grom/projections.csv`` (rombench.rom.grom.projection_errors, per snapshot).
+PROJECTION_COLUMNS = [
+    "solution",
+    "variant",
+    "basis_size",
+    "snapshot",
+    "e_euclidean",
+    "e_energy",
+    "condition",
+    "status",
+]
+
+
 def grom_stage(
-    scene_cfg: dict, snapshots_path, basis_path, errors_csv, metrics_csv
+    scene_cfg: dict, snapshots_path, basis_path, errors_csv, metrics_csv, projections_csv=None
 ) -> pd.DataFrame:
-    """Eq. (8) for every snapshot, basis size and load variant; errors, conditioning, time."""
+    """Eq. (8) for every snapshot, basis size and load variant; errors, conditioning, time.
+    With ``projections_csv``, also what :func:`rombench.rom.grom.projection_errors` compares
+    eq. (8) with (Petrov-Galerkin, the orthogonal and the K-orthogonal projections), per
+    snapshot, from the same tangents."""
     snaps = read_fom(snapshots_path, scene_cfg)
     arrays, _ = io.read_arrays_h5(basis_path)
     U = snaps.fields["displacement"]
@@ -114,7 +130,7 @@ def grom_stage(
     L = min(gc["max_basis"], arrays["modes"].shape[1])
     Psi = arrays["modes"][:, :L]
     pressures = snaps.params[:, -1]  # the load is the last parameter
-    rows, timing_inputs = grom.snapshot_errors(
+    rows, timing_inputs, projections = grom.snapshot_errors(
         Psi,
         free,
         U,
@@ -122,6 +138,7 @@ def grom_stage(
         gc["loads"],
         range(1, L + 1),
         keep=gc["timing_snapshots"] * len(gc["loads"]),
+        max_condition=None if projections_csv is None else gc["petrov_galerkin_max_condition"],
     )
     errors = pd.DataFrame(
         rows, columns=["variant", "basis_size", "snapshot", "e", "condition_number"]
@@ -156,6 +173,14 @@ def grom_stage(
         }
         mrows += metric_rows(model, _error_measures(g["e"].to_numpy()), "all", len(g))
     io.atomic_write_text(errors_csv, errors.to_csv(index=False))
+    if projections_csv is not None:
+        p = pd.DataFrame(projections, columns=PROJECTION_COLUMNS)
+        p.insert(4, "run", snaps.run[p["snapshot"]].astype(int))
+        p.insert(5, "pressure_kpa", pressures[p["snapshot"]])
+        ok = p["status"] != "indefinite"
+        if not np.all(np.isfinite(p.loc[ok, ["e_euclidean", "e_energy", "condition"]])):
+            raise ResultFileError(f"{projections_csv}: a non-finite projection error")
+        io.atomic_write_text(projections_csv, p.to_csv(index=False))
     write_metrics(metrics_csv, mrows)
     return metrics_frame(mrows)
 

@@ -474,7 +474,7 @@ def _torn_spheroid_fom_case(cfg, name, parameter_sets, pressures, h, basis_sizes
     modes = pod(U, "nomean").modes
     used = {l: min(l, modes.shape[1]) for l in basis_sizes}
     n = len(pressures)
-    rows, _ = grom.snapshot_errors(
+    rows, _, _ = grom.snapshot_errors(
         modes[:, : max(used.values())],
         problems[0].free,
         U,
