@@ -7,7 +7,8 @@ import pytest
 from scipy.interpolate import RBFInterpolator
 
 from rombench.errors import ConfigError
-from rombench.rom import pod_gpr, pod_rbf, splits
+from rombench.rom import pod_gpr, pod_load, pod_rbf, splits
+from rombench.rom.pod import pod
 
 
 @pytest.mark.parametrize("kernel", pod_rbf.KERNELS)
@@ -85,6 +86,59 @@ def grid(n_sets=4, loads=(1.0, 2.0, 3.0, 4.0, 5.0)):
     return params, groups
 
 
+def _linear_fom(seed=0, m=30, n=40):
+    """u = A^-1 f(x) with f affine in two inputs: the snapshots span 3 directions."""
+    rng = np.random.default_rng(seed)
+    F = rng.standard_normal((3, m))
+    A = np.eye(m) * 3 + 0.1 * rng.standard_normal((m, m))
+
+    def solve(x):
+        f = F[0] + x[:, :1] * F[1] + x[:, 1:] * F[2]
+        return np.linalg.solve(A, f.T).T, f
+
+    x = rng.uniform(0, 1, (n, 2))
+    return x, *solve(x), solve
+
+
+def test_pod_load_is_exact_on_a_linear_fom_with_an_affine_load():
+    """Remark 2.2 on u = A^-1 f(x), f affine: with the 3 modes of the snapshots, zeta is
+    affine in g = Psi^T f, which the cubic RBF's tail reproduces, and f~ is the linear
+    RBF's affine reproduction: exact at unseen inputs, inside the hull and beyond it."""
+    x, U, f, solve = _linear_fom()
+    b = pod(U, "nomean")
+    fit = pod_load.PodLoad.fit(x, b.project(U), f, b.modes, [1, 3])
+    xq = np.vstack([np.random.default_rng(1).uniform(0.1, 0.9, (5, 2)), [[1.5, 0.5]]])
+    uq, _ = solve(xq)
+    pred = fit.predict(xq, 3) @ b.modes[:, :3].T
+    assert np.linalg.norm(pred - uq) < 1e-10 * np.linalg.norm(uq)
+    one = fit.predict(xq, 1) @ b.modes[:, :1].T
+    assert np.linalg.norm(one - uq) > 1e-3 * np.linalg.norm(uq)  # one mode is not enough
+    assert fit.outside(xq) == 1
+
+
+def test_pod_load_fails_by_size_where_zeta_is_no_function_of_the_projected_load():
+    """Two snapshots with one load and different coefficients: a singular interpolation,
+    recorded per size with the reason; NaN predictions there, finite ones with smoothing."""
+    x, U, f, _ = _linear_fom()
+    f[1] = f[0]
+    b = pod(U, "nomean")
+    fit = pod_load.PodLoad.fit(x, b.project(U), f, b.modes, [1, 3])
+    assert set(fit.failed) == {1, 3} and "no function" in fit.failed[1]
+    assert np.all(np.isnan(fit.predict(x[:2], 3)))
+    smooth = pod_load.PodLoad.fit(x, b.project(U), f, b.modes, [1, 3], smoothing=1e-6)
+    assert not smooth.failed and np.all(np.isfinite(smooth.predict(x[:2], 3)))
+
+
+def test_pod_load_refuses_mismatched_shapes_and_nan():
+    x, U, f, _ = _linear_fom()
+    b = pod(U, "nomean")
+    with pytest.raises(ValueError, match="shapes disagree"):
+        pod_load.PodLoad.fit(x, b.project(U), f[:, :-1], b.modes, [1])
+    f[3, 2] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        pod_load.PodLoad.fit(x, b.project(U), f, b.modes, [1])
+
+
 def test_leave_one_set_out_holds_each_set_out_with_all_its_loads():
     params, groups = grid()
     folds = splits.folds("leave_one_set_out", params, groups, group_names=list("abcd"))
@@ -152,12 +206,15 @@ def test_no_fitted_baseline_sees_a_held_out_row(toy, split):
     x, U = snaps.params, snaps.fields["displacement"]
     folds = cmp.scene_folds(cfg, snaps, split)
     sizes = cmp.check_sizes(cfg, folds)
+    free, loads = cmp.external_loads(cfg, snaps)
     for f in folds:
-        poisoned = U.copy()
-        poisoned[f.test] = np.nan
-        basis, _, fits = cmp.fit_fold(cfg, x, poisoned, f, sizes, sets=snaps.run)
+        poisoned, poisoned_loads = U.copy(), loads.copy()
+        poisoned[f.test] = poisoned_loads[f.test] = np.nan
+        basis, _, fits = cmp.fit_fold(
+            cfg, x, poisoned, f, sizes, sets=snaps.run, loads=(free, poisoned_loads)
+        )
         assert np.all(np.isfinite(basis.modes))
-        assert {m for m, _ in fits} == {"pod_rbf", "pod_gpr"}
+        assert {m for m, _ in fits} == {"pod_rbf", "pod_gpr", "pod_load"}
         # the hyperparameters by the split's own test: a row on kfold, a set elsewhere
         by = {"kfold": "leave_one_out"}.get(split, "leave_one_group_out")
         assert {fits["pod_rbf", k][0].selection for k in pod_rbf.KERNELS} == {by}
@@ -180,7 +237,7 @@ def test_toy_scene_runs_every_baseline_on_every_split(toy, split, tmp_path):
     e, c = pd.read_csv(tmp_path / "e.csv"), pd.read_csv(tmp_path / "c.csv")
     e["variant"] = e.variant.fillna("")
     methods = {("projection", ""), ("pod_rbf", "thin_plate_spline"), ("pod_rbf", "gaussian")}
-    methods |= {("pod_gpr", "per_coefficient"), ("pod_gpr", "shared")}
+    methods |= {("pod_gpr", "per_coefficient"), ("pod_gpr", "shared"), ("pod_load", "cubic")}
     assert set(zip(c.method, c.variant.fillna(""))) == methods
     assert np.isfinite(e.e).all() and (c.offline_cpu_s > 0).all()
     n_test = sum(f.test.size for f in cmp.scene_folds(cfg, io.read_snapshots(path), split))

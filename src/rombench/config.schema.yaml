@@ -985,10 +985,29 @@ $defs:
         items: {type: integer, minimum: 1}
         default: [1, 2, 5, 11, 20, 50, 100]
       methods:
+        description: >-
+          The interpolation baselines: pod_rbf and pod_gpr (the coefficients in the
+          inputs), pod_load ([GROM] Remark 2.2: the coefficients as a cubic RBF of the
+          projected load, the unseen load interpolated linearly in the inputs;
+          rombench.rom.pod_load).
         type: array
         uniqueItems: true
-        items: {enum: [pod_rbf, pod_gpr]}
-        default: [pod_rbf, pod_gpr]
+        items: {enum: [pod_rbf, pod_gpr, pod_load]}
+        default: [pod_rbf, pod_gpr, pod_load]
+      pod_load:
+        description: POD-load ([GROM] Remark 2.2; rombench.rom.pod_load).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          smoothing:
+            description: >-
+              Smoothing of the cubic RBF of the coefficients in the projected load (0:
+              the interpolant of the remark; a basis size whose interpolation matrix is
+              singular is then a failed row).
+            type: number
+            minimum: 0
+            default: 0.0
       networks:
         description: >-
           Train the networks on the predictive splits too (ML: ml_architectures; POD-ML

@@ -34,6 +34,7 @@ LABELS = {
     ("pod_gpr", "per_coefficient"): "POD-GPR, one GP per coefficient",
     ("pod_gpr", "shared"): "POD-GPR, one kernel",
     ("grom", "consistent"): "G-ROM (reconstructs: needs the FOM solution)",
+    ("pod_load", "cubic"): "G-ROM by POD interpolation in the load ([GROM] Remark 2.2)",
     ("galerkin", "unreduced"): "POD-Galerkin, nonlinear, unreduced",
 }
 

@@ -25,9 +25,9 @@ import pandas as pd
 
 from rombench import io
 from rombench.errors import ConfigError
-from rombench.rom import metrics, pod_gpr, pod_rbf, splits
+from rombench.rom import metrics, pod_gpr, pod_load, pod_rbf, splits
 from rombench.rom.pod import pod
-from rombench.stages.grom import read_fom, scene_folds
+from rombench.stages.grom import problems_per_set, read_fom, scene_folds
 from rombench.util.timing import Stopwatch, time_call
 
 log = logging.getLogger(__name__)
@@ -45,12 +45,29 @@ def check_sizes(scene_cfg: dict, folds: list[splits.Fold]) -> list[int]:
     return sizes
 
 
-def _fits(scene_cfg: dict, x, zeta, sizes, where: str, sets: np.ndarray | None, split: str):
+def _fits(
+    scene_cfg: dict,
+    x,
+    zeta,
+    sizes,
+    where: str,
+    sets: np.ndarray | None,
+    split: str,
+    loads: np.ndarray | None = None,
+    modes_free: np.ndarray | None = None,
+):
     """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time;
     ``sets``: the parameter set of each training row (POD-RBF's choice by set, where
-    ``comparison.rbf.selection`` says so for ``split``)."""
+    ``comparison.rbf.selection`` says so for ``split``); ``loads`` (the training rows'
+    external loads on the free dofs) and ``modes_free`` (the basis there): for POD-load."""
     c = scene_cfg["comparison"]
     out = {}
+    if "pod_load" in c["methods"]:
+        with Stopwatch(threads=1) as sw:
+            fit = pod_load.PodLoad.fit(
+                x, zeta, loads, modes_free, sizes, where, c["pod_load"]["smoothing"]
+            )
+        out[("pod_load", "cubic")] = (fit, sw.cpu_s)
     if "pod_rbf" in c["methods"]:
         r = c["rbf"]
         groups = sets if r["selection"][split] == "leave_one_set_out" else None
@@ -85,18 +102,40 @@ def fit_fold(
     sizes,
     where="",
     sets: np.ndarray | None = None,
+    loads: tuple[np.ndarray, np.ndarray] | None = None,
 ):
     """The POD basis of the fold's training rows (uncentred, as [GROM]) and every
     baseline fitted to their coefficients; reads ``U[fold.train]`` (and ``sets``, each
-    snapshot's parameter set, at the training rows) only."""
+    snapshot's parameter set, and ``loads``, the free dofs and every snapshot's external
+    load there, at the training rows) only."""
     with Stopwatch(threads=1) as sw:
         basis = training_basis(
             scene_cfg, U[fold.train], sizes[-1], f"{where}comparison.basis_sizes"
         )
     zeta = basis.project(U[fold.train])
     groups = None if sets is None else sets[fold.train]
-    fits = _fits(scene_cfg, x[fold.train], zeta, sizes, where, groups, fold.split)
+    free, f = loads if loads is not None else (None, None)
+    fits = _fits(
+        scene_cfg,
+        x[fold.train],
+        zeta,
+        sizes,
+        where,
+        groups,
+        fold.split,
+        None if f is None else f[fold.train],
+        None if free is None else basis.modes[free],
+    )
     return basis, sw.cpu_s, fits
+
+
+def external_loads(scene_cfg: dict, snaps) -> tuple[np.ndarray, np.ndarray]:
+    """The free dofs and each snapshot's external load there (n_snapshots, n_free), at its
+    FOM displacement and load (the last parameter): what POD-load interpolates."""
+    problems = problems_per_set(scene_cfg, snaps)
+    U, load = snaps.fields["displacement"], snaps.params[:, -1]
+    f = [problems[int(r)].tangent_and_load(U[i], load[i])[1] for i, r in enumerate(snaps.run)]
+    return problems[0].free, np.stack(f)
 
 
 def training_basis(scene_cfg: dict, U_train: np.ndarray, n_modes: int, key: str):
@@ -121,14 +160,25 @@ def baselines_stage(
     folds = scene_folds(scene_cfg, snaps, split)
     sizes = check_sizes(scene_cfg, folds)
     repeats = scene_cfg["comparison"]["timing_repeats"]
+    loads, loads_cpu = None, 0.0
+    if "pod_load" in scene_cfg["comparison"]["methods"]:
+        with Stopwatch(threads=1) as sw:
+            loads = external_loads(scene_cfg, snaps)
+        loads_cpu = sw.cpu_s / snaps.n_snapshots  # per snapshot, charged to POD-load offline
     errors, costs = [], []
     for f in folds:
         where = f"split {split} fold {f.index} ({f.label}): "
-        basis, pod_cpu, fits = fit_fold(scene_cfg, x, U, f, sizes, where, snaps.run)
+        basis, pod_cpu, fits = fit_fold(scene_cfg, x, U, f, sizes, where, snaps.run, loads)
         truth = U[f.test]
 
         def score(method, variant, l, pred, offline, online, choice="", f=f, truth=truth):
-            e = metrics.relative_squared_errors(pred, truth)
+            # a failed fit (POD-load: fit.failed, named in its choice) scores NaN: no error
+            failed = method == "pod_load" and not np.all(np.isfinite(pred))
+            e = (
+                np.full(len(truth), np.nan)
+                if failed
+                else metrics.relative_squared_errors(pred, truth)
+            )
             key = {"method": method, "variant": variant, "basis_size": l, "fold": f.index}
             key["held_out"] = f.label
             errors.append(
@@ -150,8 +200,17 @@ def baselines_stage(
                     return fit.predict(xq, l) @ modes.T
 
                 _, t = time_call(online, x[f.test[:1]], repeats=repeats, threads=1)
-                choice = f"{fit.chosen[l].name}, by {fit.selection}" if method == "pod_rbf" else ""
-                score(method, variant, l, online(x[f.test]), pod_cpu + fit_cpu, t.cpu_s, choice)
+                choice = ""
+                if method == "pod_rbf":
+                    choice = f"{fit.chosen[l].name}, by {fit.selection}"
+                if method == "pod_load":
+                    choice = fit.failed.get(l, "") or (
+                        f"{fit.outside(x[f.test])} of {f.test.size} test inputs extrapolated"
+                    )
+                offline = pod_cpu + fit_cpu
+                if method == "pod_load":  # assembling the training rows' loads
+                    offline += loads_cpu * f.train.size
+                score(method, variant, l, online(x[f.test]), offline, t.cpu_s, choice)
         log.info("%sdone (%d training rows, %d test rows)", where, f.train.size, f.test.size)
     errors_frame = pd.concat(errors, ignore_index=True)
     costs_frame = pd.DataFrame(costs)
