@@ -135,3 +135,30 @@ def test_projection_errors_condition_limit_is_a_status():
     pg = next(r for r in rows if r[0] == "petrov_galerkin")
     assert pg[6].startswith("condition") and np.isfinite(pg[3])
     assert next(r for r in rows if r[0] == "orthogonal")[6] == "ok"
+
+
+def test_projection_totals_sum_squares_and_keep_indefinite_energy_out():
+    """E = sqrt(sum_i e_i) ([GROM] eq. 19) per solution, variant and l; a snapshot whose
+    energy norm is undefined makes that total NaN rather than a partial sum."""
+    import pandas as pd
+
+    from rombench.errors import ResultFileError
+    from rombench.stages.grom import PROJECTION_COLUMNS, projection_totals
+
+    rows = [
+        ("orthogonal", "-", 2, 0, 9.0, 4.0, 1.0, "ok"),
+        ("orthogonal", "-", 2, 1, 16.0, 5.0, 1.0, "ok"),
+        ("galerkin", "consistent", 2, 0, 1.0, 2.0, 30.0, "ok"),
+        ("galerkin", "consistent", 2, 1, 3.0, np.nan, 70.0, "indefinite"),
+    ]
+    t = projection_totals(pd.DataFrame(rows, columns=PROJECTION_COLUMNS)).set_index("solution")
+    assert t.loc["orthogonal", "E_euclidean"] == pytest.approx(5.0)
+    assert t.loc["orthogonal", "E_energy"] == pytest.approx(3.0)
+    assert t.loc["galerkin", "E_euclidean"] == pytest.approx(2.0)
+    assert np.isnan(t.loc["galerkin", "E_energy"])
+    assert t.loc["galerkin", "max_condition"] == 70.0
+    assert t.loc["galerkin", "statuses"] == "indefinite, ok"
+    assert (t["snapshots"] == 2).all()
+    rows[0] = ("orthogonal", "-", 2, 0, np.nan, 4.0, 1.0, "ok")
+    with pytest.raises(ResultFileError, match="non-finite"):
+        projection_totals(pd.DataFrame(rows, columns=PROJECTION_COLUMNS))

@@ -185,24 +185,9 @@ SOLUTION_LABEL = {
 
 
 def projections_table(p: pd.DataFrame, paper_table2: dict | None = None) -> pd.DataFrame:
-    """Per solution, load variant and l, over all snapshots: ``E = sqrt(sum_i e_i)`` ([GROM]
-    eq. 19) in the Euclidean norm and in the energy norm of ``S = (K + K^T) / 2``, the
-    largest condition number and the statuses; the paper's G-ROM error where it has one."""
-    rows = []
-    for (solution, variant, l), g in p.groupby(["solution", "variant", "basis_size"]):
-        energy = g["e_energy"].dropna().to_numpy()
-        rows.append(
-            {
-                "solution": solution,
-                "variant": variant,
-                "basis_size": l,
-                "E_euclidean": np.sqrt(g["e_euclidean"].sum()),
-                "E_energy": np.sqrt(energy.sum()) if energy.size == len(g) else np.nan,
-                "max_condition": g["condition"].max(),
-                "statuses": ", ".join(sorted(set(g["status"]))),
-            }
-        )
-    t = pd.DataFrame(rows)
+    """grom/projections.csv (rombench.stages.grom.projection_totals) with the paper's G-ROM
+    error (Table 2) beside the sizes it reports."""
+    t = p.copy()
     if paper_table2:
         paper_grom = {int(c[2:]): v[2] for (m, c), v in paper_table2.items() if m == "G-ROM"}
         t["paper_grom_E"] = t["basis_size"].map(paper_grom)

@@ -35,6 +35,7 @@ MEASURE = {
     "pod_rbf": "rel_l2_median",
     "pod_gpr": "rel_l2_median",
     "galerkin": "rel_l2_median",
+    "pod_load": "rel_l2_median",
     "nirom": "E_total_pressure",
 }
 LABEL = {
@@ -44,6 +45,7 @@ LABEL = {
     "pod_rbf": "POD-RBF",
     "pod_gpr": "POD-GPR",
     "galerkin": "POD-Galerkin",
+    "pod_load": "POD-load",
     "nirom": "NIROM",
 }
 #: What a comparison split asks of a model.
@@ -90,7 +92,7 @@ def _models(m: pd.DataFrame) -> pd.DataFrame:
     m = m[m.error_kind == m.method.map(MEASURE)]
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
     # the comparison's rows (a variant naming kernel, sharing or recipe): its cv rows only
-    comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin"]) | (
+    comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin", "pod_load"]) | (
         m.method.isin(["ml", "podml"]) & (m.variant != "")
     )
     m = m[~comparison | (m.split == "cv")]

@@ -114,13 +114,38 @@ PROJECTION_COLUMNS = [
 ]
 
 
+def projection_totals(p: pd.DataFrame) -> pd.DataFrame:
+    """Per solution, load variant and l, over the snapshots of ``p`` (PROJECTION_COLUMNS):
+    ``E = sqrt(sum_i e_i)`` ([GROM] eq. 19) in the Euclidean norm and in the energy norm
+    (NaN where a snapshot's ``u^T S u <= 0``, its status ``indefinite``), the largest
+    condition number and the statuses."""
+    ok = p["status"] != "indefinite"
+    if not np.all(np.isfinite(p.loc[ok, ["e_euclidean", "e_energy", "condition"]])):
+        raise ResultFileError("grom projections: a non-finite error or condition number")
+    rows = []
+    for (solution, variant, l), g in p.groupby(["solution", "variant", "basis_size"]):
+        rows.append(
+            {
+                "solution": solution,
+                "variant": variant,
+                "basis_size": l,
+                "snapshots": len(g),
+                "E_euclidean": np.sqrt(g["e_euclidean"].sum()),
+                "E_energy": np.sqrt(g["e_energy"].sum(min_count=len(g))),
+                "max_condition": g["condition"].max(),
+                "statuses": ", ".join(sorted(set(g["status"]))),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
 def grom_stage(
     scene_cfg: dict, snapshots_path, basis_path, errors_csv, metrics_csv, projections_csv=None
 ) -> pd.DataFrame:
     """Eq. (8) for every snapshot, basis size and load variant; errors, conditioning, time.
     With ``projections_csv``, also what :func:`rombench.rom.grom.projection_errors` compares
-    eq. (8) with (Petrov-Galerkin, the orthogonal and the K-orthogonal projections), per
-    snapshot, from the same tangents."""
+    eq. (8) with (Petrov-Galerkin, the orthogonal and the K-orthogonal projections), from
+    the same tangents, totalled over the snapshots (:func:`projection_totals`)."""
     snaps = read_fom(snapshots_path, scene_cfg)
     arrays, _ = io.read_arrays_h5(basis_path)
     U = snaps.fields["displacement"]
@@ -174,12 +199,7 @@ def grom_stage(
         mrows += metric_rows(model, _error_measures(g["e"].to_numpy()), "all", len(g))
     io.atomic_write_text(errors_csv, errors.to_csv(index=False))
     if projections_csv is not None:
-        p = pd.DataFrame(projections, columns=PROJECTION_COLUMNS)
-        p.insert(4, "run", snaps.run[p["snapshot"]].astype(int))
-        p.insert(5, "pressure_kpa", pressures[p["snapshot"]])
-        ok = p["status"] != "indefinite"
-        if not np.all(np.isfinite(p.loc[ok, ["e_euclidean", "e_energy", "condition"]])):
-            raise ResultFileError(f"{projections_csv}: a non-finite projection error")
+        p = projection_totals(pd.DataFrame(projections, columns=PROJECTION_COLUMNS))
         io.atomic_write_text(projections_csv, p.to_csv(index=False))
     write_metrics(metrics_csv, mrows)
     return metrics_frame(mrows)
