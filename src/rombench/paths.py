@@ -55,8 +55,17 @@ def comparison_metrics(results: str, scene_name: str) -> str:
     return f"{results}/{scene_name}/comparison/metrics.csv"
 
 
-#: The methods that write metrics.csv rows (the last three in a static scene's comparison).
-METHODS_WITH_METRICS = ("grom", "ml", "podml", "nirom", "pod_rbf", "pod_gpr", "galerkin")
+#: The methods that write metrics.csv rows (the last four in a static scene's comparison).
+METHODS_WITH_METRICS = (
+    "grom",
+    "ml",
+    "podml",
+    "nirom",
+    "pod_rbf",
+    "pod_gpr",
+    "pod_load",
+    "galerkin",
+)
 
 
 def metrics_files(results: str, config: dict) -> list[str]:
