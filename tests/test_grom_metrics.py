@@ -138,7 +138,7 @@ def test_projection_errors_condition_limit_is_a_status():
 
 
 def test_projection_totals_sum_squares_and_keep_indefinite_energy_out():
-    """E = sqrt(sum_i e_i) ([GROM] eq. 19) per solution, variant and l; a snapshot whose
+    """E = sqrt(sum_i e_i) ([GROM] eq. 9) per solution, variant and l; a snapshot whose
     energy norm is undefined makes that total NaN rather than a partial sum."""
     import pandas as pd
 

@@ -21,7 +21,7 @@ made by the study), for each fold asked for: ML 128 x 2 and POD-ML 128 x 2 (basi
   another (ML is not trained again);
 
 and the projection floor of the fold's basis (``Psi Psi^T u`` on the held-out rows, the
-best any model in that basis can do). Columns: held-out E (eq. 19 over the fold's test
+best any model in that basis can do). Columns: held-out E (eqs. 14, 20 over the fold's test
 rows), epochs run, the epoch kept, the final training and least validation loss (scaled
 units), CPU seconds of the training, one thread.
 

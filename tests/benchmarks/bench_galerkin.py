@@ -16,7 +16,7 @@ thread, the held-out set's whole load path (its 30 pressures, from zero) is solv
   ``--sampling cells points``, quadrature points (rombench.rom.galerkin.PointHyperReducedSystem),
 
 and each is scored against the stored FOM snapshots of that set: E over its 30
-snapshots (eq. 19, **predictive**: the set was in no basis and no weight), Newton
+snapshots (eq. 9, **predictive**: the set was in no basis and no weight), Newton
 iterations, CPU seconds of the path, and for ECSW the sampled cells and faces and the
 milliseconds of one reduced residual-and-tangent evaluation (median of 20); for point
 sampling the ``cells`` column counts sampled quadrature points (``n_cells`` of them).

@@ -116,7 +116,7 @@ PROJECTION_COLUMNS = [
 
 def projection_totals(p: pd.DataFrame) -> pd.DataFrame:
     """Per solution, load variant and l, over the snapshots of ``p`` (PROJECTION_COLUMNS):
-    ``E = sqrt(sum_i e_i)`` ([GROM] eq. 19) in the Euclidean norm and in the energy norm
+    ``E = sqrt(sum_i e_i)`` ([GROM] eq. 9) in the Euclidean norm and in the energy norm
     (NaN where a snapshot's ``u^T S u <= 0``, its status ``indefinite``), the largest
     condition number and the statuses."""
     ok = p["status"] != "indefinite"
@@ -265,7 +265,7 @@ def scene_folds(scene_cfg: dict, snaps: io.Snapshots, split: str = "kfold") -> l
 
 
 def _error_measures(e: np.ndarray) -> dict[str, float]:
-    """The metrics.csv error kinds of per-snapshot errors ``e``: eq. (19) and the median."""
+    """The metrics.csv error kinds of per-snapshot errors ``e``: eq. (9) and the median."""
     return {"E_total": metrics.total_error(e), "rel_l2_median": metrics.median_relative_l2(e)}
 
 

@@ -368,7 +368,7 @@ def galerkin_case(cfg, name, problems, results, pressures, basis_sizes, tau) -> 
     at each basis size, on the POD basis and ECSW weights of the other sets' snapshots
     (predictive; with one set, its own: reconstructive, said in the note). Per size: Newton
     iterations, sub-increments, failures, the condition number of the reduced tangent at
-    the last load and E against the FOM path (eq. 19). ``fails`` if any path fails (or the
+    the last load and E against the FOM path (eq. 9). ``fails`` if any path fails (or the
     FOM gave no snapshots), ``degraded`` if a path needs a bisection or ECSW's E exceeds
     both twice the unreduced one and ``10 tau`` (the error its tolerance allows), else
     ``stable``."""
