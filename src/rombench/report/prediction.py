@@ -18,6 +18,7 @@ prediction`) and per-level errors (the ``.h5`` beside it), and writes:
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -334,13 +335,9 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
                 vmin=-a if error else lo,
                 vmax=a if error else hi,
             )
-            ax.set(
-                xticks=[],
-                yticks=[],
-                title=f"t = {data['time'][lev]:.3g}" if j == 0 else "",
-            )
-            if k == 0:
-                ax.set_ylabel(label, fontsize=7)
+            ax.set(xticks=[], yticks=[])  # each panel named in its title: a y-label
+            title = f"{label}, t = {data['time'][lev]:.3g}"  # outgrows a flat panel
+            ax.set_title(textwrap.fill(title, 60), fontsize=7)
             fig.colorbar(im, ax=ax, shrink=0.8)
     fig.suptitle(f"{split}, held-out run {pick.test_run} (mu = {pick.mu:g}, {pick.kind}): pressure")
     save_figure(fig, path)
