@@ -49,14 +49,12 @@ def fold_rows(cfg, snaps, free, loads, fold, sizes) -> list[dict]:
     for l in sizes:
         if l in fit.failed:
             continue
-        shift, span, F = fit.maps[l]
         modes = basis.modes[:, :l]
         g_true, g_int = f_true @ basis.modes[free, :l], f_int @ basis.modes[free, :l]
         g_err = np.linalg.norm(g_int - g_true, axis=1) / np.linalg.norm(g_true, axis=1)
-        g_in = g_true - shift if span is None else (g_true - shift) @ span
         e = {
             "interp": fit.predict(x[fold.test], l) @ modes.T,
-            "oracle": F(g_in) @ modes.T,
+            "oracle": fit.at_load(g_true, l) @ modes.T,
             "floor": truth @ modes @ modes.T,
         }
         e = {k: metrics.relative_squared_errors(v, truth) for k, v in e.items()}

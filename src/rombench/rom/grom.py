@@ -97,6 +97,7 @@ def projection_errors(
     loads: dict[str, np.ndarray],
     basis_sizes,
     max_condition: float = np.inf,
+    KP: np.ndarray | None = None,
 ) -> list[tuple]:
     """How far eq. (8) is from the best its basis can do, for one snapshot ``u`` (all dofs)
     with tangent ``K`` and the loads ``{variant: f}`` (free dofs). For each l:
@@ -114,10 +115,11 @@ def projection_errors(
     ``(Psi q - u)^T S (Psi q - u) / u^T S u`` (free dofs; NaN, status ``indefinite``, where
     ``u^T S u <= 0``); as differences of O(1) terms, their rounding floor is about 1e-15
     (E about 3e-8 over a few snapshots). Returns rows ``(solution, variant, l, e_euclidean, e_energy,
-    condition, status)``; the projections' variant is ``""``."""
+    condition, status)``; the projections' variant is ``""``. ``KP``: ``K Psi`` on the free
+    dofs where the caller has it already."""
     P = np.ascontiguousarray(modes[free])
     uf = u[free]
-    KP = sparse_times_dense(K, P)
+    KP = sparse_times_dense(K, P) if KP is None else KP
     A, B = P.T @ KP, KP.T @ KP  # Psi^T K Psi, (K Psi)^T K Psi
     Ku = K @ uf
     PtKu, PtKtu = P.T @ Ku, KP.T @ uf  # Psi^T K u, Psi^T K^T u
@@ -157,7 +159,8 @@ def snapshot_errors(
     gives its tangent and external load on the ``free`` dofs): for each load variant and
     basis size ``l`` (at most ``modes.shape[1]``), the squared relative error ``e_i`` of
     ``Psi_l zeta_i`` against ``u_i`` and the condition number of the reduced matrix. One
-    tangent and one projection per snapshot and variant: the leading blocks give every l.
+    tangent and one product ``K Psi`` per snapshot, shared by the variants (and the
+    projections); the leading blocks give every l.
 
     Returns rows ``(variant, l, i, e_i, cond)``, the first ``keep`` ``(variant, K, f)``
     (for timing the online stage) and, unless ``max_condition`` is None, the rows of
@@ -166,12 +169,16 @@ def snapshot_errors(
     rows, kept, projections = [], [], []
     for i, u in enumerate(snapshots):
         K, f_ext = system(i)
+        KP = sparse_times_dense(K, modes_free)
+        A = modes_free.T @ KP  # Psi^T K Psi, every variant's
         f_by_load = {load: load_vector(load, K, f_ext, u[free]) for load in loads}
         if max_condition is not None:
-            for r in projection_errors(modes, free, u, K, f_by_load, basis_sizes, max_condition):
+            for r in projection_errors(
+                modes, free, u, K, f_by_load, basis_sizes, max_condition, KP=KP
+            ):
                 projections.append(r[:3] + (i,) + r[3:])
         for load, f in f_by_load.items():
-            big = reduced_system(modes_free, K, f)
+            big = ReducedSystem(A, modes_free.T @ f)
             for l in basis_sizes:
                 red = big.leading(l)
                 e = relative_squared_errors(modes[:, :l] @ red.solve(), u)[0]

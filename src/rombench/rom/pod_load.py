@@ -119,7 +119,9 @@ class PodLoad:
         zeta = F_l(g~); NaN where the size failed (:attr:`failed`)."""
         if size in self.failed:
             return np.full((np.atleast_2d(x).shape[0], size), np.nan)
+        return self.at_load(self.load(self.inputs(x)) @ self.modes_free[:, :size], size)
+
+    def at_load(self, g: np.ndarray, size: int) -> np.ndarray:
+        """``zeta = F_l(g)`` at projected loads ``g = Psi_l^T f`` (n_q, size)."""
         shift, span, F = self.maps[size]
-        f = self.load(self.inputs(x))
-        g = f @ self.modes_free[:, :size]
         return F(_in_span(g - shift, span))
