@@ -84,8 +84,9 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
 def test_converged_recipe_stops_early_and_the_comparison_reads_its_folds(scene, tmp_path):
     """The converged recipe (ml.converged) on a predictive split: each network keeps the
     weights of its least validation loss, the fold file says which epoch, and the
-    comparison's reader finds split, recipe, basis sizes and training record in it."""
-    from rombench.report.comparison import network_folds
+    comparison's gathering stage finds split, recipe, basis sizes and training record in it
+    and writes them as the CSVs the report reads."""
+    from rombench.stages.comparison import networks_stage
 
     snaps_path = snapshots_stage(scene, tmp_path / "snapshots.h5")
     snaps = read_fom(snaps_path, scene)
@@ -105,7 +106,12 @@ def test_converged_recipe_stops_early_and_the_comparison_reads_its_folds(scene, 
         assert epochs == c["epochs"] or np.all(epochs - 1 - a["best_epoch"] >= c["patience"])
         kept = a["validation_loss"][a["best_epoch"], np.arange(members)]
         assert np.allclose(kept, a["validation_loss"].min(axis=0))
-    errors, costs = network_folds([tmp_path / "ml.h5", tmp_path / "podml.h5"], snaps, [1, 2, 4])
+    folds = [tmp_path / "ml.h5", tmp_path / "podml.h5"]
+    scene_cmp = scene | {"comparison": scene["comparison"] | {"basis_sizes": [1, 2, 4]}}
+    networks_stage(scene_cmp, snaps_path, folds, tmp_path / "e.csv", tmp_path / "c.csv")
+    errors, costs = pd.read_csv(tmp_path / "e.csv"), pd.read_csv(tmp_path / "c.csv")
+    assert set(errors.split) == {"leave_one_set_out"}
+    assert np.allclose(errors[errors.method == "ml"].e, ml["e"][ml["heldout"]])
     assert set(errors.variant) == {"16x2 converged"} and set(errors.held_out) == {"s3"}
     assert sorted(costs.basis_size) == [0, 1, 4]  # size 2 was not trained: not read
     assert (costs.epoch_kept <= costs.epochs).all() and np.isfinite(costs.final_loss).all()

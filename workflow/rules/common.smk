@@ -145,33 +145,45 @@ def split_folds(cfg):
             "pressure_extrapolation": 1}
 
 
-def split_network_files(scene, split):
-    """The network files the comparison reads on ``split``, per method and recipe:
-    {"folds_ml_<split>_<recipe>": [...], "folds_podml_<split>_<recipe>": [...]} of fold files
-    (report.comparison.FOLD_FILES). The
-    paper recipe's kfold networks are the Table 2 jobs (every ml.architectures network),
-    read as ml_gather wrote them (ml_errors, ml_metrics, podml_errors); every other
-    (split, recipe) has its own jobs, which ``comparison.networks: false`` turns off."""
+def split_network_folds(scene, split):
+    """The network fold files of ``split`` that the comparison gathers (rule
+    comparison_networks): every ``comparison.recipes`` recipe's ML (each
+    ``comparison.ml_architectures`` network) and POD-ML folds, except the paper recipe on
+    kfold, which is the Table 2 jobs (table2_files). ``comparison.networks: false`` turns
+    them off."""
     cfg = scene_cfg(scene)
     c, methods = cfg["comparison"], cfg["methods"]
+    if not c["networks"]:
+        return []
     n = split_folds(cfg)[split]
-    out = {}
+    out = []
     for recipe in c["recipes"]:
-        if split == "kfold" and recipe == "paper":  # the Table 2 jobs, gathered
-            if {"ml", "podml"} <= set(methods):
-                base = f"{RESULTS}/{scene}"
-                out |= {"ml_errors": f"{base}/ml/errors.csv", "ml_metrics": f"{base}/ml/metrics.csv",
-                        "podml_errors": f"{base}/podml/errors.csv"}
+        if split == "kfold" and recipe == "paper":
             continue
-        if c["networks"]:
-            base = f"{RESULTS}/{scene}/comparison/{split}/{recipe}"
-            ml = ([f"{base}/ml/{w}x{d}/fold{k}.h5" for w, d in c["ml_architectures"]
-                   for k in range(n)] if "ml" in methods else [])
-            podml = [f"{base}/podml/fold{k}.h5" for k in range(n)] if "podml" in methods else []
-        else:
-            continue
-        out |= {k: v for k, v in ((f"folds_ml_{split}_{recipe}", ml),
-                                  (f"folds_podml_{split}_{recipe}", podml)) if v}
+        base = f"{RESULTS}/{scene}/comparison/{split}/{recipe}"
+        if "ml" in methods:
+            out += [f"{base}/ml/{w}x{d}/fold{k}.h5" for w, d in c["ml_architectures"]
+                    for k in range(n)]
+        if "podml" in methods:
+            out += [f"{base}/podml/fold{k}.h5" for k in range(n)]
+    return out
+
+
+def network_files(scene):
+    """The networks' files the comparison report reads: the paper recipe's kfold networks
+    as ml_gather wrote them (the Table 2 jobs: ml_errors, ml_metrics, podml_errors) and,
+    per split with split networks, their gathered errors and costs (network_errors,
+    network_costs)."""
+    cfg = scene_cfg(scene)
+    c, base = cfg["comparison"], f"{RESULTS}/{scene}"
+    out = {}
+    if "kfold" in c["splits"] and "paper" in c["recipes"] and {"ml", "podml"} <= set(cfg["methods"]):
+        out |= {"ml_errors": f"{base}/ml/errors.csv", "ml_metrics": f"{base}/ml/metrics.csv",
+                "podml_errors": f"{base}/podml/errors.csv"}
+    splits = [s for s in c["splits"] if split_network_folds(scene, s)]
+    if splits:
+        out["network_errors"] = [f"{base}/comparison/{s}/networks_errors.csv" for s in splits]
+        out["network_costs"] = [f"{base}/comparison/{s}/networks_costs.csv" for s in splits]
     return out
 
 

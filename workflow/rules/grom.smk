@@ -107,6 +107,28 @@ rule ml_gather:
         "../scripts/ml_gather.py"
 
 
+rule comparison_networks:
+    input:
+        snapshots=paths.snapshots(RESULTS, "{scene}"),
+        folds=lambda wc: split_network_folds(wc.scene, wc.split),
+    output:
+        errors=f"{RESULTS}/{{scene}}/comparison/{{split}}/networks_errors.csv",
+        costs=f"{RESULTS}/{{scene}}/comparison/{{split}}/networks_costs.csv",
+    wildcard_constraints:
+        split="kfold|leave_one_set_out|pressure_extrapolation",
+    params:
+        scene=static_params("pod", "ml", "comparison"),
+    threads: 1
+    log:
+        f"{RESULTS}/logs/comparison_networks_{{scene}}/{{split}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/comparison_networks_{{scene}}/{{split}}.tsv"
+    conda:
+        "../envs/rombench.yaml"
+    script:
+        "../scripts/comparison_networks.py"
+
+
 for _scene in STATIC:
     _base = f"{RESULTS}/{_scene}"
     figure_job(
@@ -182,7 +204,7 @@ rule comparison_galerkin:
 
 
 # The comparison's networks: every recipe on every split, except the paper recipe on
-# kfold, which is the Table 2 jobs above (split_network_files asks for no such file).
+# kfold, which is the Table 2 jobs above (split_network_folds asks for no such file).
 rule ml_split_fold:
     input:
         paths.snapshots(RESULTS, "{scene}"),
@@ -239,9 +261,8 @@ for _scene in STATIC:
                "baseline_costs": [f"{_base}/comparison/{s}/costs.csv" for s in _splits],
                **({"grom_errors": f"{_base}/grom/errors.csv"}
                   if "grom" in _cfg["methods"] else {}),
-               "snapshots": paths.snapshots(RESULTS, _scene),
                **galerkin_files(_scene),
-               **{k: v for s in _splits for k, v in split_network_files(_scene, s).items()}},
+               **network_files(_scene)},
         output={"table": f"{_base}/tables/comparison.csv",
                 "metrics": paths.comparison_metrics(RESULTS, _scene),
                 "full": f"{_base}/tables/comparison_full.csv",

@@ -1,5 +1,6 @@
 """The tables that stages write and the report reads: metrics.csv (:class:`MetricRow`) and
-the stability verdicts (:data:`VERDICT_COLUMNS`).
+the stability verdicts (:data:`VERDICT_COLUMNS`), and the comparison's name of a network
+variant (:func:`network_variant`).
 
 metrics.csv holds one :class:`MetricRow` per (model, error measure, split).
 Every method of every scene reports into the same long table (docs/design.md, "metrics.csv"),
@@ -116,3 +117,15 @@ def read_metrics(path: str | Path) -> pd.DataFrame:
     else:  # written before the column existed, when kfold was the only split
         table["cv_split"] = ["kfold" if fold >= 0 else "" for fold in table["fold"]]
     return check_metrics(table, path)
+
+
+def network_variant(width: int, depth: int, recipe: str) -> str:
+    """The ``variant`` of a network row: its architecture and training recipe."""
+    return f"{width}x{depth} {recipe}"
+
+
+def network_parts(variant: str) -> tuple[int, int, str]:
+    """``(width, depth, recipe)`` of a :func:`network_variant`."""
+    arch, recipe = variant.split(" ")
+    width, depth = arch.split("x")
+    return int(width), int(depth), recipe

@@ -19,7 +19,13 @@ import pandas as pd
 
 from rombench import io
 from rombench.io import tables
-from rombench.io.tables import MetricRow, read_metrics, write_metrics
+from rombench.io.tables import (
+    MetricRow,
+    network_parts,
+    network_variant,
+    read_metrics,
+    write_metrics,
+)
 from rombench.report.plots import plt, save_figure
 from rombench.report.tables import write_table
 from rombench.rom import metrics
@@ -39,18 +45,6 @@ LABELS = {
 }
 
 
-def network_variant(width: int, depth: int, recipe: str) -> str:
-    """The ``variant`` of a network row: its architecture and training recipe."""
-    return f"{width}x{depth} {recipe}"
-
-
-def network_parts(variant: str) -> tuple[int, int, str]:
-    """``(width, depth, recipe)`` of a :func:`network_variant`."""
-    arch, recipe = variant.split(" ")
-    width, depth = arch.split("x")
-    return int(width), int(depth), recipe
-
-
 def label(method: str, variant: str) -> str:
     if method in ("ml", "podml"):
         width, depth, recipe = network_parts(variant)
@@ -64,7 +58,9 @@ def label(method: str, variant: str) -> str:
 
 
 def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs: int):
-    """Per-snapshot test errors and per-fold costs of every method, long format."""
+    """Per-snapshot test errors and per-fold costs of every method, long format, from the
+    stored CSVs: the baselines', the Table 2 networks' (gathered by ml_gather), the
+    POD-Galerkin folds' and the split networks' (rombench.stages.comparison.networks_stage)."""
     errors, costs = [], []
     for split, e_csv, c_csv in zip(splits, inputs["baseline_errors"], inputs["baseline_costs"]):
         e, c = pd.read_csv(e_csv), pd.read_csv(c_csv)
@@ -77,12 +73,9 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
     for e_csv, c_csv in zip(inputs.get("galerkin_errors", []), inputs.get("galerkin_costs", [])):
         errors.append(pd.read_csv(e_csv))
         costs.append(pd.read_csv(c_csv))
-    networks = [k for k in inputs if k.startswith(FOLD_FILES)]
-    snaps = io.read_snapshots(inputs["snapshots"]) if networks else None
-    for key in networks:
-        e, c = network_folds(inputs[key], snaps, basis_sizes)
-        errors.append(e)
-        costs.append(c)
+    for e_csv, c_csv in zip(inputs.get("network_errors", []), inputs.get("network_costs", [])):
+        errors.append(pd.read_csv(e_csv))
+        costs.append(pd.read_csv(c_csv))
     cols_e = KEY + ["fold", "held_out", "snapshot", "load", "e"]
     cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"] + TRAINING + GALERKIN
     errors = pd.concat([f.reindex(columns=cols_e) for f in errors], ignore_index=True)
@@ -91,9 +84,6 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
     costs["variant"] = costs.variant.fillna("")
     return errors, costs
 
-
-#: The prefix of the inputs that list network fold files (``folds_{method}_{split}_{recipe}``).
-FOLD_FILES = "folds_"
 
 #: What the cost table records of a network's training, per fold: the epochs run, the
 #: epoch whose weights were kept (the last without early stopping) and the final training
@@ -133,42 +123,6 @@ def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
     )
     costs = costs.assign(epochs=epochs, epoch_kept=epochs)
     return errors, costs
-
-
-def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
-    """The test rows and costs of network fold files (rombench.stages.grom: ML or POD-ML,
-    any split and recipe; the split and recipe are in the file)."""
-    names = list(snaps.config["parameter_sets"])
-    errors, costs = [], []
-    for path in paths:
-        a, attrs = io.read_arrays_h5(path)
-        split, method = attrs.get("split", "kfold"), "podml" if a["e"].ndim == 2 else "ml"
-        test = a["heldout"]
-        held = names[int(snaps.run[test[0]])] if split == "leave_one_set_out" else ""
-        variant = network_variant(attrs["width"], attrs["depth"], attrs.get("recipe", "paper"))
-        e = a["e"] if method == "podml" else a["e"][None]
-        trained = a.get("basis_sizes", np.arange(1, e.shape[0] + 1)).tolist()
-        sizes = [l for l in basis_sizes if l in trained] if method == "podml" else [0]
-        for l in sizes:
-            member = trained.index(l) if method == "podml" else 0
-            row = {"method": method, "variant": variant, "basis_size": l}
-            row |= {"fold": attrs["fold"], "split": split}
-            errors.append(
-                pd.DataFrame(
-                    row
-                    | {"held_out": held, "snapshot": test}
-                    | {"load": snaps.params[test, -1], "e": e[member, test]}
-                )
-            )
-            kept = a["best_epoch"][member] if "best_epoch" in a else a["loss"].size - 1
-            costs.append(
-                row
-                | {"offline_cpu_s": a["offline_cpu_s"].item()}
-                | {"online_cpu_s": float(a["online_cpu_s"].ravel()[member])}
-                | {"epochs": a["loss"].size, "epoch_kept": int(kept) + 1}
-                | {"final_loss": float(a["loss"][-1])}
-            )
-    return pd.concat(errors, ignore_index=True), pd.DataFrame(costs)
 
 
 def _measures(e: np.ndarray) -> dict[str, float]:

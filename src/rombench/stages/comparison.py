@@ -5,9 +5,11 @@ the POD basis of the training rows and the interpolation baselines of its coeffi
 (:mod:`rombench.rom.pod_rbf`, :mod:`rombench.rom.pod_gpr`), and scores each on the
 fold's test rows, beside the projection floor ``Psi Psi^T u`` of that basis (the error
 no method using the basis can beat; it needs the answer, so it is a bound, not a
-predictor). :func:`comparison_stage` gathers those and the paper-recipe networks
-(ML, POD-ML: their own k-fold jobs) into ``tables/comparison.{csv,md}``, the error per
-held-out parameter set and per load, and a Pareto figure per split.
+predictor). :func:`networks_stage` gathers one split's network folds (ML, POD-ML, each
+recipe: their own jobs) into the same CSV form; the report (rombench.report.comparison)
+reads those, the Table 2 networks and the POD-Galerkin folds into
+``tables/comparison.{csv,md}``, the error per held-out parameter set and per load, and a
+Pareto figure per split.
 
 Measures over a split's test rows (each row predicted by the fold model that held it out):
 the cross-validated ``E = sqrt(sum_i e_i)`` (:mod:`rombench.rom.metrics`), the median and
@@ -25,6 +27,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.errors import ConfigError
+from rombench.io.tables import network_variant
 from rombench.rom import metrics, pod_gpr, pod_load, pod_rbf, splits
 from rombench.rom.pod import pod
 from rombench.stages.grom import problems_per_set, read_fom, scene_folds
@@ -216,4 +219,55 @@ def baselines_stage(
     costs_frame = pd.DataFrame(costs)
     io.atomic_write_text(errors_csv, errors_frame.to_csv(index=False))
     io.atomic_write_text(costs_csv, costs_frame.to_csv(index=False))
+    return Path(errors_csv), Path(costs_csv)
+
+
+def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
+    """The test rows and costs of network fold files (``rombench.stages.grom.ml_fold_stage``,
+    ``podml_fold_stage``: ML or POD-ML, any split and recipe, both read from the file),
+    for the basis sizes of ``basis_sizes`` a POD-ML file trained (ML: size 0)."""
+    names = list(snaps.config["parameter_sets"])
+    errors, costs = [], []
+    for path in paths:
+        a, attrs = io.read_arrays_h5(path)
+        split, method = attrs.get("split", "kfold"), "podml" if a["e"].ndim == 2 else "ml"
+        test = a["heldout"]
+        held = names[int(snaps.run[test[0]])] if split == "leave_one_set_out" else ""
+        variant = network_variant(attrs["width"], attrs["depth"], attrs.get("recipe", "paper"))
+        e = a["e"] if method == "podml" else a["e"][None]
+        trained = a.get("basis_sizes", np.arange(1, e.shape[0] + 1)).tolist()
+        sizes = [l for l in basis_sizes if l in trained] if method == "podml" else [0]
+        for l in sizes:
+            member = trained.index(l) if method == "podml" else 0
+            row = {"method": method, "variant": variant, "basis_size": l}
+            row |= {"fold": attrs["fold"], "split": split}
+            errors.append(
+                pd.DataFrame(
+                    row
+                    | {"held_out": held, "snapshot": test}
+                    | {"load": snaps.params[test, -1], "e": e[member, test]}
+                )
+            )
+            kept = a["best_epoch"][member] if "best_epoch" in a else a["loss"].size - 1
+            costs.append(
+                row
+                | {"offline_cpu_s": a["offline_cpu_s"].item()}
+                | {"online_cpu_s": float(a["online_cpu_s"].ravel()[member])}
+                | {"epochs": a["loss"].size, "epoch_kept": int(kept) + 1}
+                | {"final_loss": float(a["loss"][-1])}
+            )
+    return pd.concat(errors, ignore_index=True), pd.DataFrame(costs)
+
+
+def networks_stage(scene_cfg: dict, snapshots_path, fold_files: list, errors_csv, costs_csv):
+    """The split networks' part of the comparison: :func:`network_folds` of one split's
+    fold files, written as the baselines' are (per-snapshot test errors, per-fold costs
+    with the training record), so that the comparison report reads CSVs only and its
+    table can be redrawn from the stored results without the fold files."""
+    if not fold_files:
+        raise ConfigError("comparison networks: no fold files given (comparison.networks)")
+    snaps = read_fom(snapshots_path, scene_cfg)
+    errors, costs = network_folds(fold_files, snaps, scene_cfg["comparison"]["basis_sizes"])
+    io.atomic_write_text(errors_csv, errors.to_csv(index=False))
+    io.atomic_write_text(costs_csv, costs.to_csv(index=False))
     return Path(errors_csv), Path(costs_csv)

@@ -94,6 +94,10 @@ set-resources:
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
+  comparison_networks:        # threads 1; reads a split's network fold files: seconds
+    runtime: 15
+    mem_mb: 2000
+    cpus_per_task: 1
   comparison_galerkin:        # threads 1; measured (paper size, 2026-12-18): one set out
     runtime: 120              # about 7 min and 1 GB per fold; pressure extrapolation and a
     mem_mb: 6000              # kfold fold solve all 8 sets' paths: about 35 min
