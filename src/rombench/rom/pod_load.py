@@ -114,6 +114,13 @@ class PodLoad:
         lo, hi = xt.min(axis=0) - 1e-12, xt.max(axis=0) + 1e-12
         return int(np.sum(np.any((xq < lo) | (xq > hi), axis=1)))
 
+    def choice(self, x: np.ndarray, size: int) -> str:
+        """What a comparison row says of this fit at ``size`` on queries ``x``: why the size
+        failed, or how many of the queries it extrapolates."""
+        return self.failed.get(size, "") or (
+            f"{self.outside(x)} of {np.atleast_2d(x).shape[0]} test inputs extrapolated"
+        )
+
     def predict(self, x: np.ndarray, size: int) -> np.ndarray:
         """Coefficients (n_q, size) at inputs ``x``: f~ by the linear RBF, g~ = Psi_l^T f~,
         zeta = F_l(g~); NaN where the size failed (:attr:`failed`)."""

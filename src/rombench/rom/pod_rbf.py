@@ -146,6 +146,10 @@ class PodRbf:
     def inputs(self, x: np.ndarray) -> np.ndarray:
         return self._in_span(self.box(np.atleast_2d(x)), self.span)
 
+    def choice(self, x: np.ndarray, size: int) -> str:
+        """What a comparison row says of this fit at ``size``: the candidate kept and how."""
+        return f"{self.chosen[size].name}, by {self.selection}"
+
     @classmethod
     def fit(
         cls,

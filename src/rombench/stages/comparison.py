@@ -58,11 +58,13 @@ def _fits(
     split: str,
     loads: np.ndarray | None = None,
     modes_free: np.ndarray | None = None,
+    loads_cpu: float = 0.0,
 ):
     """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time;
     ``sets``: the parameter set of each training row (POD-RBF's choice by set, where
     ``comparison.rbf.selection`` says so for ``split``); ``loads`` (the training rows'
-    external loads on the free dofs) and ``modes_free`` (the basis there): for POD-load."""
+    external loads on the free dofs), ``modes_free`` (the basis there) and ``loads_cpu``
+    (the CPU time of assembling those loads, charged to its fit): for POD-load."""
     c = scene_cfg["comparison"]
     out = {}
     if "pod_load" in c["methods"]:
@@ -70,7 +72,7 @@ def _fits(
             fit = pod_load.PodLoad.fit(
                 x, zeta, loads, modes_free, sizes, where, c["pod_load"]["smoothing"]
             )
-        out[("pod_load", "cubic")] = (fit, sw.cpu_s)
+        out[("pod_load", "cubic")] = (fit, sw.cpu_s + loads_cpu)
     if "pod_rbf" in c["methods"]:
         r = c["rbf"]
         groups = sets if r["selection"][split] == "leave_one_set_out" else None
@@ -106,11 +108,12 @@ def fit_fold(
     where="",
     sets: np.ndarray | None = None,
     loads: tuple[np.ndarray, np.ndarray] | None = None,
+    loads_cpu: float = 0.0,
 ):
     """The POD basis of the fold's training rows (uncentred, as [GROM]) and every
     baseline fitted to their coefficients; reads ``U[fold.train]`` (and ``sets``, each
     snapshot's parameter set, and ``loads``, the free dofs and every snapshot's external
-    load there, at the training rows) only."""
+    load there, at the training rows, assembled in ``loads_cpu`` per snapshot) only."""
     with Stopwatch(threads=1) as sw:
         basis = training_basis(
             scene_cfg, U[fold.train], sizes[-1], f"{where}comparison.basis_sizes"
@@ -128,6 +131,7 @@ def fit_fold(
         fold.split,
         None if f is None else f[fold.train],
         None if free is None else basis.modes[free],
+        loads_cpu * fold.train.size,
     )
     return basis, sw.cpu_s, fits
 
@@ -171,12 +175,16 @@ def baselines_stage(
     errors, costs = [], []
     for f in folds:
         where = f"split {split} fold {f.index} ({f.label}): "
-        basis, pod_cpu, fits = fit_fold(scene_cfg, x, U, f, sizes, where, snaps.run, loads)
+        basis, pod_cpu, fits = fit_fold(
+            scene_cfg, x, U, f, sizes, where, snaps.run, loads, loads_cpu
+        )
         truth = U[f.test]
 
-        def score(method, variant, l, pred, offline, online, choice="", f=f, truth=truth):
-            # a failed fit (POD-load: fit.failed, named in its choice) scores NaN: no error
-            failed = method == "pod_load" and not np.all(np.isfinite(pred))
+        def score(
+            method, variant, l, pred, offline, online, choice="", failed=False, f=f, truth=truth
+        ):
+            # a size the fit failed at (POD-load: fit.failed, named in its choice) scores
+            # NaN: no error
             e = (
                 np.full(len(truth), np.nan)
                 if failed
@@ -203,17 +211,10 @@ def baselines_stage(
                     return fit.predict(xq, l) @ modes.T
 
                 _, t = time_call(online, x[f.test[:1]], repeats=repeats, threads=1)
-                choice = ""
-                if method == "pod_rbf":
-                    choice = f"{fit.chosen[l].name}, by {fit.selection}"
-                if method == "pod_load":
-                    choice = fit.failed.get(l, "") or (
-                        f"{fit.outside(x[f.test])} of {f.test.size} test inputs extrapolated"
-                    )
-                offline = pod_cpu + fit_cpu
-                if method == "pod_load":  # assembling the training rows' loads
-                    offline += loads_cpu * f.train.size
-                score(method, variant, l, online(x[f.test]), offline, t.cpu_s, choice)
+                choice = fit.choice(x[f.test], l) if hasattr(fit, "choice") else ""
+                failed = l in getattr(fit, "failed", {})
+                pred = online(x[f.test])
+                score(method, variant, l, pred, pod_cpu + fit_cpu, t.cpu_s, choice, failed)
         log.info("%sdone (%d training rows, %d test rows)", where, f.train.size, f.test.size)
     errors_frame = pd.concat(errors, ignore_index=True)
     costs_frame = pd.DataFrame(costs)
