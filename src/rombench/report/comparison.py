@@ -70,12 +70,10 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
         e, c = kfold_networks(inputs, basis_sizes, paper_epochs)
         errors += e
         costs.append(c)
-    for e_csv, c_csv in zip(inputs.get("galerkin_errors", []), inputs.get("galerkin_costs", [])):
-        errors.append(pd.read_csv(e_csv))
-        costs.append(pd.read_csv(c_csv))
-    for e_csv, c_csv in zip(inputs.get("network_errors", []), inputs.get("network_costs", [])):
-        errors.append(pd.read_csv(e_csv))
-        costs.append(pd.read_csv(c_csv))
+    for part in ("galerkin", "network"):  # their CSVs name their split
+        for e_csv, c_csv in zip(inputs.get(f"{part}_errors", []), inputs.get(f"{part}_costs", [])):
+            errors.append(pd.read_csv(e_csv))
+            costs.append(pd.read_csv(c_csv))
     cols_e = KEY + ["fold", "held_out", "snapshot", "load", "e"]
     cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s"] + TRAINING + GALERKIN
     errors = pd.concat([f.reindex(columns=cols_e) for f in errors], ignore_index=True)
