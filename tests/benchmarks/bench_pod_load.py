@@ -43,14 +43,14 @@ def fold_rows(cfg, snaps, free, loads, fold, sizes) -> list[dict]:
     basis, _, fits = fit_fold(cfg, x, U, fold, sizes, "", snaps.run, (free, loads))
     fit = fits[("pod_load", "cubic")][0]
     truth, f_true = U[fold.test], loads[fold.test]
-    f_int = fit.load(fit.inputs(x[fold.test]))
+    f_int = fit.interpolated_load(x[fold.test])
     load_err = np.linalg.norm(f_int - f_true, axis=1) / np.linalg.norm(f_true, axis=1)
     rows = []
     for l in sizes:
         if l in fit.failed:
             continue
         modes = basis.modes[:, :l]
-        g_true, g_int = f_true @ basis.modes[free, :l], f_int @ basis.modes[free, :l]
+        g_true, g_int = f_true @ fit.modes_free[:, :l], f_int @ fit.modes_free[:, :l]
         g_err = np.linalg.norm(g_int - g_true, axis=1) / np.linalg.norm(g_true, axis=1)
         e = {
             "interp": fit.predict(x[fold.test], l) @ modes.T,

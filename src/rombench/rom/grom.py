@@ -89,6 +89,13 @@ def grom_online(modes: np.ndarray, K: sp.spmatrix, f: np.ndarray) -> np.ndarray:
 SOLUTIONS = ("galerkin", "petrov_galerkin", "orthogonal", "k_orthogonal")
 
 
+def galerkin_blocks(K: sp.spmatrix, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``K Psi`` and ``Psi^T K Psi`` (the matrix of [GROM] eq. 8) for the basis ``P`` on the
+    free dofs: the products every solution of one tangent shares."""
+    KP = sparse_times_dense(K, P)
+    return KP, P.T @ KP
+
+
 def projection_errors(
     modes: np.ndarray,
     free: np.ndarray,
@@ -97,7 +104,7 @@ def projection_errors(
     loads: dict[str, np.ndarray],
     basis_sizes,
     max_condition: float = np.inf,
-    KP: np.ndarray | None = None,
+    blocks: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> list[tuple]:
     """How far eq. (8) is from the best its basis can do, for one snapshot ``u`` (all dofs)
     with tangent ``K`` and the loads ``{variant: f}`` (free dofs). For each l:
@@ -115,12 +122,12 @@ def projection_errors(
     ``(Psi q - u)^T S (Psi q - u) / u^T S u`` (free dofs; NaN, status ``indefinite``, where
     ``u^T S u <= 0``); as differences of O(1) terms, their rounding floor is about 1e-15
     (E about 3e-8 over a few snapshots). Returns rows ``(solution, variant, l, e_euclidean, e_energy,
-    condition, status)``; the projections' variant is ``""``. ``KP``: ``K Psi`` on the free
-    dofs where the caller has it already."""
+    condition, status)``; the projections' variant is ``""``. ``blocks``: the
+    :func:`galerkin_blocks` of ``K`` where the caller has them already."""
     P = np.ascontiguousarray(modes[free])
     uf = u[free]
-    KP = sparse_times_dense(K, P) if KP is None else KP
-    A, B = P.T @ KP, KP.T @ KP  # Psi^T K Psi, (K Psi)^T K Psi
+    KP, A = galerkin_blocks(K, P) if blocks is None else blocks
+    B = KP.T @ KP  # (K Psi)^T K Psi
     Ku = K @ uf
     PtKu, PtKtu = P.T @ Ku, KP.T @ uf  # Psi^T K u, Psi^T K^T u
     uKu, uu, Ptu = float(uf @ Ku), float(u @ u), modes.T @ u
@@ -169,16 +176,15 @@ def snapshot_errors(
     rows, kept, projections = [], [], []
     for i, u in enumerate(snapshots):
         K, f_ext = system(i)
-        KP = sparse_times_dense(K, modes_free)
-        A = modes_free.T @ KP  # Psi^T K Psi, every variant's
+        blocks = galerkin_blocks(K, modes_free)
         f_by_load = {load: load_vector(load, K, f_ext, u[free]) for load in loads}
         if max_condition is not None:
             for r in projection_errors(
-                modes, free, u, K, f_by_load, basis_sizes, max_condition, KP=KP
+                modes, free, u, K, f_by_load, basis_sizes, max_condition, blocks
             ):
                 projections.append(r[:3] + (i,) + r[3:])
         for load, f in f_by_load.items():
-            big = ReducedSystem(A, modes_free.T @ f)
+            big = ReducedSystem(blocks[1], modes_free.T @ f)
             for l in basis_sizes:
                 red = big.leading(l)
                 e = relative_squared_errors(modes[:, :l] @ red.solve(), u)[0]

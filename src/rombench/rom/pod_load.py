@@ -126,7 +126,11 @@ class PodLoad:
         zeta = F_l(g~); NaN where the size failed (:attr:`failed`)."""
         if size in self.failed:
             return np.full((np.atleast_2d(x).shape[0], size), np.nan)
-        return self.at_load(self.load(self.inputs(x)) @ self.modes_free[:, :size], size)
+        return self.at_load(self.interpolated_load(x) @ self.modes_free[:, :size], size)
+
+    def interpolated_load(self, x: np.ndarray) -> np.ndarray:
+        """``f~``: the external load on the free dofs interpolated linearly at inputs ``x``."""
+        return self.load(self.inputs(x))
 
     def at_load(self, g: np.ndarray, size: int) -> np.ndarray:
         """``zeta = F_l(g)`` at projected loads ``g = Psi_l^T f`` (n_q, size)."""
