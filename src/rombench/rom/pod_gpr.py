@@ -71,6 +71,11 @@ class PodGpr:
                     processes[l] = _process(x.shape[1], restarts, seed).fit(xs, zeta[:, :l])
         return cls(box, sharing, processes)
 
+    def choice(self, x: np.ndarray, size: int) -> str:
+        """What a comparison row says of this fit: nothing is chosen (the kernel's length
+        scales are fitted, not selected)."""
+        return ""
+
     def predict(self, x: np.ndarray, size: int) -> np.ndarray:
         xs = self.box(np.atleast_2d(x))
         if self.sharing == "shared":

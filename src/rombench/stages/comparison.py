@@ -60,7 +60,8 @@ def _fits(
     modes_free: np.ndarray | None = None,
     loads_cpu: float = 0.0,
 ):
-    """(method, variant) -> fitted object with ``predict(x, size)``, and its fit CPU time;
+    """(method, variant) -> fitted object with ``predict(x, size)`` and ``choice(x, size)``
+    (what its row says it chose), and its fit CPU time;
     ``sets``: the parameter set of each training row (POD-RBF's choice by set, where
     ``comparison.rbf.selection`` says so for ``split``); ``loads`` (the training rows'
     external loads on the free dofs), ``modes_free`` (the basis there) and ``loads_cpu``
@@ -211,9 +212,8 @@ def baselines_stage(
                     return fit.predict(xq, l) @ modes.T
 
                 _, t = time_call(online, x[f.test[:1]], repeats=repeats, threads=1)
-                choice = fit.choice(x[f.test], l) if hasattr(fit, "choice") else ""
-                failed = l in getattr(fit, "failed", {})
-                pred = online(x[f.test])
+                failed = l in getattr(fit, "failed", {})  # only POD-load can fail at a size
+                pred, choice = online(x[f.test]), fit.choice(x[f.test], l)
                 score(method, variant, l, pred, pod_cpu + fit_cpu, t.cpu_s, choice, failed)
         log.info("%sdone (%d training rows, %d test rows)", where, f.train.size, f.test.size)
     errors_frame = pd.concat(errors, ignore_index=True)
