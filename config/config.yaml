@@ -73,7 +73,23 @@ scenes:
       timing_repeats: 3                   # ours: median of 3 repeats after a warm-up
 
     comparison:                           # ours: the fair comparison (docs/study.md, comparison)
+      splits: [kfold, leave_one_set_out, pressure_extrapolation]
       train_max: 50.0                     # pressure_extrapolation: train on p <= 50 kPa, test above
+      basis_sizes: [1, 2, 5, 11, 20, 50, 100]   # candidates of every POD method
+      methods: [pod_rbf, pod_gpr, pod_load]     # the interpolation baselines
+      selection:                          # chosen in each fold on its training rows (rombench.rom.selection)
+        inner_folds: 5                    # kfold: inner 5-fold of the training rows
+        validation_band: 0.3333333333333333   # pressure_extrapolation: the top third of trained loads
+        paper_recipe: {ml_architecture: [128, 2], podml_basis_size: 11}  # no validation rows: the paper's
+      rbf:                                # candidates; smoothing and shape by Rippa's LOO / leave-one-set-out
+        kernels: [thin_plate_spline, gaussian]
+        smoothing: [0.0, 1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2, 1.0, 100.0]
+        epsilon: [0.03125, 0.0625, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0]
+      gpr:                                # candidates; hyperparameters by marginal likelihood
+        sharing: [shared]                 # per_coefficient: 100 processes a fit, cluster work (docs/results.md)
+        normalize_y: [false, true]
+        restarts: 5                       # seeded optimiser restarts
+        noise_bounds: [1.0e-12, 1.0e-4]   # of the scaled variance: the snapshots are noise-free
       recipes: [paper, converged]         # the networks by the paper's recipe and by ml.converged
       ml_architectures: [[128, 2]]        # ML on every split (a cluster: every ml.architectures one)
       galerkin:                           # ours: nonlinear POD-Galerkin, unreduced and ECSW (issue 17)

@@ -74,7 +74,7 @@ def test_rbf_refuses_when_every_candidate_is_ill_conditioned():
 def test_gpr_recovers_a_smooth_function_of_one_input(sharing):
     x = np.linspace(0.0, 1.0, 15)[:, None]
     f = lambda t: np.stack([np.sin(2 * np.pi * t), 0.1 * t**2], axis=1)[:, :, 0]
-    gp = pod_gpr.PodGpr.fit(x, f(x), [1, 2], sharing)
+    gp = pod_gpr.PodGpr.fit(x, f(x), [1, 2], sharing, normalize_y=True)
     xq = np.linspace(0.0, 1.0, 101)[:, None]
     np.testing.assert_allclose(gp.predict(xq, 2), f(xq), atol=2e-3)
     assert gp.predict(xq, 1).shape == (101, 1)
@@ -233,12 +233,20 @@ def test_toy_scene_runs_every_baseline_on_every_split(toy, split, tmp_path):
     from rombench.stages import comparison as cmp
 
     cfg, path = toy
-    cmp.baselines_stage(cfg, path, split, tmp_path / "e.csv", tmp_path / "c.csv")
+    cmp.baselines_stage(
+        cfg, path, split, tmp_path / "e.csv", tmp_path / "c.csv", tmp_path / "s.csv"
+    )
     e, c = pd.read_csv(tmp_path / "e.csv"), pd.read_csv(tmp_path / "c.csv")
     e["variant"] = e.variant.fillna("")
     methods = {("projection", ""), ("pod_rbf", "thin_plate_spline"), ("pod_rbf", "gaussian")}
-    methods |= {("pod_gpr", "per_coefficient"), ("pod_gpr", "shared"), ("pod_load", "cubic")}
+    methods |= {("pod_gpr", "shared"), ("pod_gpr", "shared normalized"), ("pod_load", "cubic")}
     assert set(zip(c.method, c.variant.fillna(""))) == methods
+    # one choice per fold and baseline, among the candidates the fold scored
+    s = pd.read_csv(tmp_path / "s.csv")
+    chosen = s[s.chosen]
+    n_folds = len(cmp.scene_folds(cfg, io.read_snapshots(path), split))
+    assert len(chosen) == 3 * n_folds and set(chosen.unit) == {"pod_rbf", "pod_gpr", "pod_load"}
+    assert (chosen.E_inner == s.groupby(["fold", "unit"]).E_inner.transform("min")[s.chosen]).all()
     assert np.isfinite(e.e).all() and (c.offline_cpu_s > 0).all()
     n_test = sum(f.test.size for f in cmp.scene_folds(cfg, io.read_snapshots(path), split))
     assert len(e) == n_test * len(methods) * len(cfg["comparison"]["basis_sizes"])

@@ -269,7 +269,7 @@ def test_a_path_that_does_not_converge_is_a_failed_row_never_nan():
     load, no displacement; the comparison reports it as failed and never picks it."""
     import pandas as pd
 
-    from rombench.report.comparison import best, galerkin_table, summarise
+    from rombench.report.comparison import galerkin_table, oracle, summarise
 
     toy = load_and_validate("config/toy.yaml")["scenes"]["spring_chain"]
     chain = sc.build_from_config(toy, "s3")
@@ -295,4 +295,6 @@ def test_a_path_that_does_not_converge_is_a_failed_row_never_nan():
     shown = galerkin_table(table).set_index("variant")
     assert shown.loc["unreduced", "E_cv"] == "failed (1 rows unreached)"
     assert shown.loc["unreduced", "failed paths"] == "1 of 1"
-    assert list(best(table).variant) == ["ecsw tau=0.01", "unreduced"]
+    # each variant is its own unit: the failed one has no E, none is made up for it
+    o = oracle(table).set_index("variant")
+    assert np.isnan(o.loc["unreduced", "E_cv"]) and np.isfinite(o.loc["ecsw tau=0.01", "E_cv"])

@@ -108,8 +108,21 @@ def test_converged_recipe_stops_early_and_the_comparison_reads_its_folds(scene, 
         assert np.allclose(kept, a["validation_loss"].min(axis=0))
     folds = [tmp_path / "ml.h5", tmp_path / "podml.h5"]
     scene_cmp = scene | {"comparison": scene["comparison"] | {"basis_sizes": [1, 2, 4]}}
-    networks_stage(scene_cmp, snaps_path, folds, tmp_path / "e.csv", tmp_path / "c.csv")
+    networks_stage(
+        scene_cmp, snaps_path, folds, tmp_path / "e.csv", tmp_path / "c.csv", tmp_path / "s.csv"
+    )
     errors, costs = pd.read_csv(tmp_path / "e.csv"), pd.read_csv(tmp_path / "c.csv")
+    # the validation rows are one training set (leave_one_set_out's inner kind), never a
+    # test row; each candidate is scored there, and the least chosen per method
+    for a in (ml, podml):
+        sets = np.unique(snaps.run[a["validation"]])
+        assert sets.size == 1 and np.intersect1d(a["validation"], a["heldout"]).size == 0
+        assert np.array_equal(a["validation"], np.flatnonzero(snaps.run == sets[0]))
+    s = pd.read_csv(tmp_path / "s.csv")
+    assert set(s.unit) == {"ml converged", "podml converged"}
+    assert np.isclose(s[s.method == "ml"].E_inner.item(), np.sqrt(ml["e"][ml["validation"]].sum()))
+    best = s[s.method == "podml"].sort_values("E_inner").iloc[0]
+    assert bool(best.chosen) and s.chosen.sum() == 2
     assert set(errors.split) == {"leave_one_set_out"}
     assert np.allclose(errors[errors.method == "ml"].e, ml["e"][ml["heldout"]])
     assert set(errors.variant) == {"16x2 converged"} and set(errors.held_out) == {"s3"}

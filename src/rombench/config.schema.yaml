@@ -1054,13 +1054,15 @@ $defs:
             type: array
             minItems: 1
             items: {type: number, minimum: 0}
-            default: [0.0, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
+            default: [0.0, 1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2, 1.0, 100.0]
           epsilon:
-            description: Gaussian shape candidates (inputs scaled to the unit box).
+            description: >-
+              Gaussian shape candidates (inputs scaled to the unit box). A choice at an end
+              of the grid is reported as such (tables/comparison_selection).
             type: array
             minItems: 1
             items: {$ref: "#/$defs/positive_number"}
-            default: [0.25, 0.5, 1.0, 2.0, 4.0]
+            default: [0.03125, 0.0625, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0]
           max_condition:
             description: A candidate whose system has a larger condition number is skipped.
             $ref: "#/$defs/positive_number"
@@ -1088,16 +1090,78 @@ $defs:
         default: {}
         properties:
           sharing:
+            description: >-
+              Candidates: shared (one kernel for every coefficient, their marginal
+              likelihoods summed) and per_coefficient (one process per POD coefficient: L
+              optimisations a fit, so at paper size with restarts it is cluster work).
             type: array
             minItems: 1
             uniqueItems: true
             items: {enum: [per_coefficient, shared]}
-            default: [per_coefficient, shared]
+            default: [shared]
+          normalize_y:
+            description: >-
+              Candidates: false (the coefficients divided by one overall scale, so the
+              first ones dominate a shared kernel) and true (each coefficient centred and
+              standardised, scikit-learn's normalize_y); chosen by the inner split.
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: boolean}
+            default: [false, true]
           restarts:
-            description: Extra random starts of the marginal-likelihood optimiser.
+            description: Extra seeded random starts of the marginal-likelihood optimiser.
             type: integer
             minimum: 0
-            default: 0
+            default: 5
+          noise_bounds:
+            description: >-
+              Bounds of the white-noise variance, in units of the scaled coefficients'
+              variance: the snapshots are noise-free, so the upper bound must not let the
+              noise absorb a coefficient's signal.
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {$ref: "#/$defs/positive_number"}
+            default: [1.0e-12, 1.0e-4]
+      selection:
+        description: >-
+          How each fold chooses every method's configuration on its training rows only
+          (rombench.rom.selection): an inner split of the same kind as the outer one.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          inner_folds:
+            description: kfold's inner k-fold of an outer fold's training rows.
+            type: integer
+            minimum: 2
+            default: 5
+          validation_band:
+            description: >-
+              pressure_extrapolation's inner split: the fraction of the distinct training
+              loads (the highest) validated, trained on the loads below (the outer test
+              band is 10 of the paper's 30 loads).
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.3333333333333333
+          paper_recipe:
+            description: >-
+              The paper recipe keeps no validation rows, so its networks are not chosen in
+              the folds: the configuration reported is fixed a priori, the paper's (ML
+              LS x ND as its Fig. 9, POD-ML with l as its Table 2).
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              ml_architecture:
+                type: array
+                minItems: 2
+                maxItems: 2
+                items: {type: integer, minimum: 1}
+                default: [128, 2]
+              podml_basis_size: {type: integer, minimum: 1, default: 11}
       seed: {type: integer, default: 0}
       timing_repeats:
         description: Online time per snapshot, median of this many repeats after a warm-up.

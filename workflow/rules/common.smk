@@ -184,6 +184,9 @@ def network_files(scene):
     if splits:
         out["network_errors"] = [f"{base}/comparison/{s}/networks_errors.csv" for s in splits]
         out["network_costs"] = [f"{base}/comparison/{s}/networks_costs.csv" for s in splits]
+        out["network_selection"] = [
+            f"{base}/comparison/{s}/networks_selection.csv" for s in splits
+        ]
     return out
 
 

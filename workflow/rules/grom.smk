@@ -114,6 +114,7 @@ rule comparison_networks:
     output:
         errors=f"{RESULTS}/{{scene}}/comparison/{{split}}/networks_errors.csv",
         costs=f"{RESULTS}/{{scene}}/comparison/{{split}}/networks_costs.csv",
+        selection=f"{RESULTS}/{{scene}}/comparison/{{split}}/networks_selection.csv",
     wildcard_constraints:
         split="kfold|leave_one_set_out|pressure_extrapolation",
     params:
@@ -166,6 +167,7 @@ rule comparison_baselines:
     output:
         errors=f"{RESULTS}/{{scene}}/comparison/{{split}}/errors.csv",
         costs=f"{RESULTS}/{{scene}}/comparison/{{split}}/costs.csv",
+        selection=f"{RESULTS}/{{scene}}/comparison/{{split}}/selection.csv",
     wildcard_constraints:
         split="kfold|leave_one_set_out|pressure_extrapolation",
     params:
@@ -259,6 +261,7 @@ for _scene in STATIC:
         f"comparison_{_scene}", "comparison_report",
         input={"baseline_errors": [f"{_base}/comparison/{s}/errors.csv" for s in _splits],
                "baseline_costs": [f"{_base}/comparison/{s}/costs.csv" for s in _splits],
+               "baseline_selection": [f"{_base}/comparison/{s}/selection.csv" for s in _splits],
                **({"grom_errors": f"{_base}/grom/errors.csv"}
                   if "grom" in _cfg["methods"] else {}),
                **galerkin_files(_scene),
@@ -266,6 +269,8 @@ for _scene in STATIC:
         output={"table": f"{_base}/tables/comparison.csv",
                 "metrics": paths.comparison_metrics(RESULTS, _scene),
                 "full": f"{_base}/tables/comparison_full.csv",
+                "selection": f"{_base}/tables/comparison_selection.csv",
+                "choices": f"{_base}/tables/comparison_choices.csv",
                 "by_load": f"{_base}/tables/comparison_by_load.csv",
                 **({"galerkin": f"{_base}/tables/comparison_galerkin.csv"}
                    if galerkin_files(_scene) else {}),

@@ -2,14 +2,20 @@
 from the scenes' metrics.csv files alone (the README shows both; a test checks the README's
 table is this module's output for results/paper).
 
-Each row is the lowest error a method reached on a scene, with what it cost and, plainly,
+Each row is a method's error on a scene, with what it cost and, plainly,
 whether the model saw the answer: *reconstructs* (the G-ROM forms its load from the FOM's
 own solution and tangent; a NIROM case trained on the run it rolls out) or *predicts* (an
 ML or POD-ML fold model on the snapshots it did not see; NIROM case 2c on an unseen
-explosive pressure). A static scene's fair comparison adds a row per method and split
-(its ``cv`` rows: every test row predicted by the fold model that held it out), so the
-table says which surrogate wins where: on shuffled folds, an unseen parameter set, loads
-beyond the trained ones.
+explosive pressure). Outside the comparison a row is the method's lowest error (the
+papers' own figures: the Table 2 sweep, the NIROM cases). A static scene's fair comparison
+adds a row per method and split, its ``selected`` rows: E over every test row, each
+predicted by the fold model that held it out, of the configuration that fold chose on its
+training rows (rombench.report.comparison); ranked by that E, the measure the comparison
+ranks by, so the table says which surrogate wins where: on shuffled folds, an unseen
+parameter set, loads beyond the trained ones. Of a method's several selected units the
+headline shows the one the study tunes most carefully, fixed before any result: the
+converged recipe's networks, the unreduced POD-Galerkin ROM (its ECSW variants, cost points
+of the same ROM, are in the comparison's tables).
 """
 
 from __future__ import annotations
@@ -59,7 +65,7 @@ SPLIT_TASK = {
 def _task(method: str, split: str, cv_split: str = "") -> str:
     if method == "grom":
         return "reconstructs (load from the FOM solution)"
-    if split == "cv":
+    if split == "selected":
         return SPLIT_TASK.get(cv_split, f"predicts ({cv_split})")
     if split == "heldout":
         return "predicts (unseen snapshots)" if method != "nirom" else "predicts (unseen run)"
@@ -81,22 +87,49 @@ def _configuration(r) -> str:
     return f"{l}, {r.variant}" if r.variant else l
 
 
+#: The comparison's error measure, over a split's test rows: what it ranks by.
+COMPARISON_MEASURE = "E_total"
+
+
+def _headline_units(sel: pd.DataFrame) -> pd.DataFrame:
+    """Of the comparison's selected rows, one per (scene, split, method): the converged
+    recipe's networks where present, the unreduced POD-Galerkin ROM where present."""
+    recipe = [
+        v.split(" ")[-1] if m in ("ml", "podml") else "" for m, v in zip(sel.method, sel.variant)
+    ]
+    sel = sel.assign(recipe=recipe)
+    keep = []
+    for _, g in sel.groupby(["scene", "cv_split", "method"], sort=False):
+        if g.method.iloc[0] in ("ml", "podml") and (g.recipe == "converged").any():
+            g = g[g.recipe == "converged"]
+        if g.method.iloc[0] == "galerkin" and (g.variant == "unreduced").any():
+            g = g[g.variant == "unreduced"]
+        if len(g) != 1:
+            raise ValueError(
+                f"headline: {len(g)} selected rows for {g.iloc[0][['method', 'cv_split']].to_dict()}"
+            )
+        keep.append(g)
+    return pd.concat(keep).drop(columns="recipe") if keep else sel.drop(columns="recipe")
+
+
 def _models(m: pd.DataFrame) -> pd.DataFrame:
     """One row per model (fold models averaged) of the headline measure: G-ROM with the
     consistent load, ML and POD-ML on their held-out folds, NIROM cases as they ran, and
-    the comparison's models over their split (its ``cv`` rows)."""
+    the comparison's selected models over their split (its ``selected`` rows)."""
     unknown = sorted(set(m.method) - set(MEASURE))
     if unknown:
         raise ValueError(f"headline: no error measure for the method(s) {unknown} (MEASURE)")
     m = m.assign(variant=m.variant.fillna(""), cv_split=m.cv_split.fillna(""))
+    selected = m[(m.split == "selected") & (m.error_kind == COMPARISON_MEASURE)]
     m = m[m.error_kind == m.method.map(MEASURE)]
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
-    # the comparison's rows (a variant naming kernel, sharing or recipe): its cv rows only
+    # the comparison's rows (a variant naming kernel, sharing or recipe): only its
+    # selected rows, the others are candidates
     comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin", "pod_load"]) | (
         m.method.isin(["ml", "podml"]) & (m.variant != "")
     )
-    m = m[~comparison | (m.split == "cv")]
-    m = m[~(m.method.isin(["ml", "podml"]) & ~m.split.isin(["heldout", "cv"]))]
+    m = pd.concat([m[~comparison & (m.split != "selected")], _headline_units(selected)])
+    m = m[~(m.method.isin(["ml", "podml"]) & ~m.split.isin(["heldout", "selected"]))]
     keys = [
         "scene",
         "method",
@@ -122,11 +155,11 @@ def headline_table(metrics: list[pd.DataFrame]) -> pd.DataFrame:
     models = _models(pd.concat(metrics, ignore_index=True))
     # a row per NIROM case and per comparison split
     models["case"] = models.variant.where(models.method == "nirom", "")
-    models["case"] = models.case.where(models.split != "cv", models.cv_split)
+    models["case"] = models.case.where(models.split != "selected", models.cv_split)
     rows = []
     for _, block in models.groupby(["scene", "split", "case"], sort=False):
         best = [g.loc[g.error.idxmin()] for _, g in block.groupby("method", sort=False)]
-        if block.split.iloc[0] == "cv":  # a comparison split: its winner first
+        if block.split.iloc[0] == "selected":  # a comparison split: its winner first
             best.sort(key=lambda r: r.error)
         rows += [
             {
@@ -149,12 +182,12 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
     """Error against online CPU time of every model: open markers reconstruct, filled ones
     predict; the static scene left, the fluid scenes right."""
     models = _models(pd.concat(metrics, ignore_index=True))
-    cv = models.split == "cv"
+    cv = models.split == "selected"
     static = models[(models.method != "nirom") & ~cv]
     fluid = models[models.method == "nirom"]
     panels = [
         (static, "static scenes: median relative L2 error per snapshot"),
-        (models[cv], "the fair comparison: each method's best per split"),
+        (models[cv], "the fair comparison: each method as chosen in the folds"),
         (fluid, "fluid scenes: E_total of the pressure over the run"),
     ]
     panels = [(d, t) for d, t in panels if len(d)]
@@ -162,7 +195,7 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
         1, len(panels), figsize=(6.2 * len(panels), 4.4), layout="constrained", squeeze=False
     )
     for ax, (data, title) in zip(axes[0], panels, strict=True):
-        if (data.split == "cv").all():
+        if (data.split == "selected").all():
             _comparison_panel(ax, data)
             ax.set_title(title, fontsize=10)
             continue
@@ -196,8 +229,8 @@ def pareto_figure(metrics: list[pd.DataFrame], path) -> None:
 
 
 def _comparison_panel(ax, data: pd.DataFrame) -> None:
-    """Each method's lowest-error configuration per comparison split: colour the
-    method, marker the split (every point predicts)."""
+    """Each method's selected configuration per comparison split: colour the method,
+    marker the split (every point predicts)."""
     markers = dict(zip(SPLIT_TASK, "o^s"))
     colors = {m: plt.get_cmap("tab10")(i) for i, m in enumerate(LABEL)}
     for (scene, split, method), g in data.groupby(["scene", "cv_split", "method"], sort=False):
@@ -208,7 +241,7 @@ def _comparison_panel(ax, data: pd.DataFrame) -> None:
     for split in data.cv_split.unique():
         ax.plot([], [], markers.get(split, "D"), c="grey", mfc="none", label=split)
     ax.set_xlabel("online CPU time per snapshot (s, one thread)")
-    ax.set_ylabel("median relative L2 error, held-out rows")
+    ax.set_ylabel("E over the split's test rows (selected in the folds)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
 

@@ -236,17 +236,29 @@ def train(
     settings: TrainSettings,
     seeds: list[int] | None = None,
     scaled: bool = True,
+    validation: np.ndarray | None = None,
 ) -> TrainedModel:
     """Train one network per target array (n, n_out_k) on the same inputs x (n, n_in).
 
-    ``scaled=False`` feeds the raw inputs and outputs (the stability study's comparison);
-    the study always scales."""
+    ``validation``: the positions (rows of ``x``) held back for early stopping, in place of
+    a seeded random ``settings.validation_fraction`` of them (a grouped split holds back a
+    group: rombench.rom.selection.validation_rows). ``scaled=False`` feeds the raw inputs
+    and outputs (the stability study's comparison); the study always scales."""
     if not np.all(np.isfinite(x)) or not all(np.all(np.isfinite(t)) for t in targets):
         raise ValueError("training data contain NaN or inf")
     dtype = settings.torch_dtype
     seeds = [settings.seed] * len(targets) if seeds is None else seeds
-    validation = None
-    if settings.validation_fraction > 0:
+    if validation is not None:
+        validation = np.unique(np.asarray(validation, int))
+        if settings.validation_fraction == 0 or not 1 <= validation.size < x.shape[0]:
+            raise ValueError(
+                f"validation rows: {validation.size} of {x.shape[0]} given, for a recipe with "
+                f"validation_fraction {settings.validation_fraction}"
+            )
+        keep = np.setdiff1d(np.arange(x.shape[0]), validation)
+        x_val, targets_val = x[validation], [t[validation] for t in targets]
+        x, targets = x[keep], [t[keep] for t in targets]
+    elif settings.validation_fraction > 0:
         n_val = round(settings.validation_fraction * x.shape[0])
         if not 1 <= n_val < x.shape[0]:
             raise ValueError(

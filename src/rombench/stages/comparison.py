@@ -28,7 +28,7 @@ import pandas as pd
 from rombench import io
 from rombench.errors import ConfigError
 from rombench.io.tables import network_variant
-from rombench.rom import metrics, pod_gpr, pod_load, pod_rbf, splits
+from rombench.rom import metrics, pod_gpr, pod_load, pod_rbf, selection, splits
 from rombench.rom.pod import pod
 from rombench.stages.grom import problems_per_set, read_fom, scene_folds
 from rombench.util.timing import Stopwatch, time_call
@@ -94,9 +94,19 @@ def _fits(
     if "pod_gpr" in c["methods"]:
         g = c["gpr"]
         for sharing in g["sharing"]:
-            with Stopwatch(threads=1) as sw:
-                fit = pod_gpr.PodGpr.fit(x, zeta, sizes, sharing, g["restarts"], c["seed"])
-            out[("pod_gpr", sharing)] = (fit, sw.cpu_s)
+            for normalize in g["normalize_y"]:
+                with Stopwatch(threads=1) as sw:
+                    fit = pod_gpr.PodGpr.fit(
+                        x,
+                        zeta,
+                        sizes,
+                        sharing,
+                        g["restarts"],
+                        c["seed"],
+                        normalize,
+                        g["noise_bounds"],
+                    )
+                out[("pod_gpr", pod_gpr.variant_name(sharing, normalize))] = (fit, sw.cpu_s)
     return out
 
 
@@ -157,12 +167,65 @@ def training_basis(scene_cfg: dict, U_train: np.ndarray, n_modes: int, key: str)
     return basis
 
 
+def inner_scores(
+    scene_cfg: dict, snaps, outer: splits.Fold, sizes: list[int], loads, loads_cpu: float
+) -> pd.DataFrame:
+    """Every baseline candidate (method, variant, basis size) of the outer fold ``outer``
+    scored on its inner split (rombench.rom.selection.inner_folds: training rows only):
+    basis and fit on each inner training part, ``E_inner`` over all inner validation rows,
+    infinite where a fit failed. Sizes above an inner part's rows are no candidates."""
+    c = scene_cfg["comparison"]
+    s = c["selection"]
+    x, U = snaps.params, snaps.fields["displacement"]
+    inner = selection.inner_folds(
+        outer,
+        x,
+        snaps.run,
+        n_inner=s["inner_folds"],
+        seed=c["seed"],
+        validation_band=s["validation_band"],
+        group_names=list(scene_cfg["parameter_sets"]),
+    )
+    usable = [l for l in sizes if l <= min(f.train.size for f in inner)]
+    if not usable:
+        raise ConfigError(
+            f"comparison.basis_sizes: split {outer.split} fold {outer.index} ({outer.label}): "
+            f"no size fits its inner folds' {min(f.train.size for f in inner)} training rows"
+        )
+    sums: dict[tuple[str, str, int], list[np.ndarray]] = {}
+    for f in inner:
+        where = f"split {outer.split} fold {outer.index} {f.label}: "
+        basis, _, fits = fit_fold(scene_cfg, x, U, f, usable, where, snaps.run, loads, loads_cpu)
+        truth = U[f.test]
+        for (method, variant), (fit, _) in fits.items():
+            for l in usable:
+                modes = basis.modes[:, :l]
+                failed = l in getattr(fit, "failed", {})
+                e = (
+                    np.full(f.test.size, np.nan)
+                    if failed
+                    else metrics.relative_squared_errors(fit.predict(x[f.test], l) @ modes.T, truth)
+                )
+                sums.setdefault((method, variant, l), []).append(e)
+    how = f"inner {outer.split}: {len(inner)} fold(s) of the training rows"
+    rows = [
+        {"split": outer.split, "fold": outer.index, "unit": method, "method": method}
+        | {"variant": variant, "basis_size": l, "E_inner": selection.inner_error(np.concatenate(e))}
+        | {"n_inner": int(sum(v.size for v in e)), "how": how}
+        for (method, variant, l), e in sums.items()
+    ]
+    return selection.choose(pd.DataFrame(rows))
+
+
 def baselines_stage(
-    scene_cfg: dict, snapshots_path, split: str, errors_csv, costs_csv
-) -> tuple[Path, Path]:
-    """Per fold of ``split``: POD of the training rows, every baseline fitted on them,
-    and each scored on the fold's test rows. Writes the per-snapshot errors (test rows
-    only) and per (method, variant, size, fold) the offline and online CPU times."""
+    scene_cfg: dict, snapshots_path, split: str, errors_csv, costs_csv, selection_csv
+) -> tuple[Path, Path, Path]:
+    """Per fold of ``split``: every baseline candidate scored on the fold's inner split and
+    the least chosen (:func:`inner_scores`), then the POD of all training rows, every
+    baseline fitted on them and each scored on the fold's test rows. Writes the
+    per-snapshot errors (test rows only, every candidate: the oracle's bound needs them),
+    per (method, variant, size, fold) the offline and online CPU times, and the inner
+    scores with each fold's choice."""
     snaps = read_fom(snapshots_path, scene_cfg)
     x, U = snaps.params, snaps.fields["displacement"]
     folds = scene_folds(scene_cfg, snaps, split)
@@ -173,16 +236,30 @@ def baselines_stage(
         with Stopwatch(threads=1) as sw:
             loads = external_loads(scene_cfg, snaps)
         loads_cpu = sw.cpu_s / snaps.n_snapshots  # per snapshot, charged to POD-load offline
-    errors, costs = [], []
+    errors, costs, chosen = [], [], []
     for f in folds:
         where = f"split {split} fold {f.index} ({f.label}): "
+        with Stopwatch(threads=1) as sw:
+            chosen.append(inner_scores(scene_cfg, snaps, f, sizes, loads, loads_cpu))
+        log.info("%sinner selection in %.1f s of CPU", where, sw.cpu_s)
+        selection_cpu = sw.cpu_s
         basis, pod_cpu, fits = fit_fold(
             scene_cfg, x, U, f, sizes, where, snaps.run, loads, loads_cpu
         )
         truth = U[f.test]
 
         def score(
-            method, variant, l, pred, offline, online, choice="", failed=False, f=f, truth=truth
+            method,
+            variant,
+            l,
+            pred,
+            offline,
+            online,
+            choice="",
+            failed=False,
+            f=f,
+            truth=truth,
+            selection_cpu=selection_cpu,
         ):
             # a size the fit failed at (POD-load: fit.failed, named in its choice) scores
             # NaN: no error
@@ -199,7 +276,11 @@ def baselines_stage(
                     | {"snapshot": f.test, "run": snaps.run[f.test], "load": x[f.test, -1], "e": e}
                 )
             )
-            costs.append(key | {"offline_cpu_s": offline, "online_cpu_s": online, "choice": choice})
+            costs.append(
+                key
+                | {"offline_cpu_s": offline, "online_cpu_s": online, "choice": choice}
+                | {"selection_cpu_s": selection_cpu}
+            )
 
         for l in sizes:
             modes = np.ascontiguousarray(basis.modes[:, :l])
@@ -218,21 +299,25 @@ def baselines_stage(
         log.info("%sdone (%d training rows, %d test rows)", where, f.train.size, f.test.size)
     errors_frame = pd.concat(errors, ignore_index=True)
     costs_frame = pd.DataFrame(costs)
+    chosen_frame = pd.concat(chosen, ignore_index=True)
     io.atomic_write_text(errors_csv, errors_frame.to_csv(index=False))
     io.atomic_write_text(costs_csv, costs_frame.to_csv(index=False))
-    return Path(errors_csv), Path(costs_csv)
+    io.atomic_write_text(selection_csv, chosen_frame.to_csv(index=False))
+    return Path(errors_csv), Path(costs_csv), Path(selection_csv)
 
 
 def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
-    """The test rows and costs of network fold files (``rombench.stages.grom.ml_fold_stage``,
-    ``podml_fold_stage``: ML or POD-ML, any split and recipe, both read from the file),
-    for the basis sizes of ``basis_sizes`` a POD-ML file trained (ML: size 0)."""
+    """The test rows, costs and selection scores of network fold files
+    (``rombench.stages.grom.ml_fold_stage``, ``podml_fold_stage``: ML or POD-ML, any split
+    and recipe, both read from the file), for the basis sizes of ``basis_sizes`` a POD-ML
+    file trained (ML: size 0). A file with validation rows (the converged recipe) scores
+    each candidate there (``E_inner``, rombench.rom.selection): the rows it stopped on."""
     names = list(snaps.config["parameter_sets"])
-    errors, costs = [], []
+    errors, costs, scores = [], [], []
     for path in paths:
         a, attrs = io.read_arrays_h5(path)
         split, method = attrs.get("split", "kfold"), "podml" if a["e"].ndim == 2 else "ml"
-        test = a["heldout"]
+        test, validation = a["heldout"], a.get("validation", np.array([], int))
         held = names[int(snaps.run[test[0]])] if split == "leave_one_set_out" else ""
         variant = network_variant(attrs["width"], attrs["depth"], attrs.get("recipe", "paper"))
         e = a["e"] if method == "podml" else a["e"][None]
@@ -257,18 +342,34 @@ def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
                 | {"epochs": a["loss"].size, "epoch_kept": int(kept) + 1}
                 | {"final_loss": float(a["loss"][-1])}
             )
-    return pd.concat(errors, ignore_index=True), pd.DataFrame(costs)
+            if validation.size:
+                recipe = attrs.get("recipe", "paper")
+                scores.append(
+                    row
+                    | {"unit": selection.network_unit(method, recipe)}
+                    | {"E_inner": selection.inner_error(e[member, validation])}
+                    | {"n_inner": int(validation.size), "how": f"validation rows of {split}"}
+                )
+    if scores:
+        chosen = selection.choose(pd.DataFrame(scores))
+    else:
+        chosen = pd.DataFrame(columns=selection.COLUMNS)
+    return pd.concat(errors, ignore_index=True), pd.DataFrame(costs), chosen
 
 
-def networks_stage(scene_cfg: dict, snapshots_path, fold_files: list, errors_csv, costs_csv):
+def networks_stage(
+    scene_cfg: dict, snapshots_path, fold_files: list, errors_csv, costs_csv, selection_csv
+):
     """The split networks' part of the comparison: :func:`network_folds` of one split's
     fold files, written as the baselines' are (per-snapshot test errors, per-fold costs
-    with the training record), so that the comparison report reads CSVs only and its
-    table can be redrawn from the stored results without the fold files."""
+    with the training record, the selection scores on the validation rows and each fold's
+    choice), so that the comparison report reads CSVs only and its table can be redrawn
+    from the stored results without the fold files."""
     if not fold_files:
         raise ConfigError("comparison networks: no fold files given (comparison.networks)")
     snaps = read_fom(snapshots_path, scene_cfg)
-    errors, costs = network_folds(fold_files, snaps, scene_cfg["comparison"]["basis_sizes"])
+    errors, costs, chosen = network_folds(fold_files, snaps, scene_cfg["comparison"]["basis_sizes"])
     io.atomic_write_text(errors_csv, errors.to_csv(index=False))
     io.atomic_write_text(costs_csv, costs.to_csv(index=False))
-    return Path(errors_csv), Path(costs_csv)
+    io.atomic_write_text(selection_csv, chosen.to_csv(index=False))
+    return Path(errors_csv), Path(costs_csv), Path(selection_csv)

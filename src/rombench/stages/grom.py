@@ -23,7 +23,7 @@ from rombench.config import config_hash
 from rombench.errors import ConfigError, ResultFileError
 from rombench.fom import fom_module
 from rombench.io.tables import MetricRow, metric_rows, metrics_frame, write_metrics
-from rombench.rom import grom, metrics, splits
+from rombench.rom import grom, metrics, selection, splits
 from rombench.rom.pod import RIC_READINGS, pod, size_for_ric
 from rombench.util.timing import Stopwatch, fixed_threads, time_call
 
@@ -249,6 +249,27 @@ def _training_record(model) -> dict[str, np.ndarray]:
     return out
 
 
+def validation_rows(scene_cfg: dict, snaps: io.Snapshots, fold: splits.Fold, settings):
+    """The snapshots a network of ``settings`` holds back from ``fold``'s training rows for
+    early stopping and for choosing its configuration (rombench.rom.selection): None for a
+    recipe without validation rows (the paper's)."""
+    if settings.validation_fraction == 0:
+        return None
+    return selection.validation_rows(
+        fold,
+        snaps.params,
+        snaps.run,
+        fraction=settings.validation_fraction,
+        seed=settings.seed,
+        validation_band=scene_cfg["comparison"]["selection"]["validation_band"],
+    )
+
+
+def _positions(rows: np.ndarray, subset: np.ndarray | None) -> np.ndarray | None:
+    """The positions of ``subset`` in the sorted ``rows`` (None stays None)."""
+    return None if subset is None else np.searchsorted(rows, subset)
+
+
 def scene_folds(scene_cfg: dict, snaps: io.Snapshots, split: str = "kfold") -> list[splits.Fold]:
     """The folds of ``split`` (rombench.rom.splits) for this scene's snapshots and config:
     ``kfold`` is the networks' [GROM] 10-fold cross validation."""
@@ -298,8 +319,16 @@ def ml_fold_stage(
     from rombench.rom import ml as mlmod  # torch: 2.6 s to import, so only in the ML stages
 
     arch = mlmod.Architecture(width, depth)
+    settings = train_settings(scene_cfg, recipe)
+    validation = validation_rows(scene_cfg, snaps, f, settings)
     with Stopwatch(threads=threads) as sw:
-        model = mlmod.train(x[train_idx], [U[train_idx]], arch, train_settings(scene_cfg, recipe))
+        model = mlmod.train(
+            x[train_idx],
+            [U[train_idx]],
+            arch,
+            settings,
+            validation=_positions(train_idx, validation),
+        )
     with fixed_threads(threads):
         pred = model.predict(x)
         _, t = time_call(
@@ -311,6 +340,7 @@ def ml_fold_stage(
         {
             "e": e,
             "heldout": heldout,
+            "validation": np.array([], int) if validation is None else validation,
             **_training_record(model),
             "offline_cpu_s": np.array(sw.cpu_s),
             "offline_wall_s": np.array(sw.wall_s),
@@ -354,6 +384,8 @@ def podml_fold_stage(
     from rombench.rom import ml as mlmod
 
     arch = mlmod.Architecture(*mc["podml_architecture"])
+    settings = train_settings(scene_cfg, recipe, "podml")
+    validation = validation_rows(scene_cfg, snaps, f, settings)
     with Stopwatch(threads=threads) as sw:
         basis = pod(
             U[train_idx], "nomean", scene_cfg["pod"]["method"], max_modes=mc["podml_max_basis"]
@@ -370,7 +402,8 @@ def podml_fold_stage(
             x[train_idx],
             [zeta[:, :l] for l in sizes],
             arch,
-            train_settings(scene_cfg, recipe, "podml"),
+            settings,
+            validation=_positions(train_idx, validation),
         )
     e = np.empty((len(sizes), snaps.n_snapshots))
     online_cpu = np.empty(len(sizes))
@@ -395,6 +428,7 @@ def podml_fold_stage(
         {
             "e": e,
             "heldout": heldout,
+            "validation": np.array([], int) if validation is None else validation,
             **_training_record(model),
             "offline_cpu_s": np.array(sw.cpu_s),
             "offline_wall_s": np.array(sw.wall_s),
