@@ -341,3 +341,18 @@ def test_comparison_metrics_rows_follow_the_metrics_contract(tmp_path):
     old = m.drop(columns="cv_split").assign(fold=[0] * (len(m) - 1) + [-1])
     old.to_csv(tmp_path / "old.csv", index=False)
     assert list(read_metrics(tmp_path / "old.csv").cv_split) == ["kfold"] * (len(m) - 1) + [""]
+
+
+def test_a_choice_at_an_end_of_the_rbf_grid_is_reported_as_such():
+    """A smooth field wants the widest Gaussian of a grid that stops short of it: the
+    choice names the shape as at an end of the grid; an interior choice says nothing."""
+    rng = np.random.default_rng(5)
+    x = rng.uniform(size=(40, 2))
+    z = np.stack([x[:, 0] + 0.1 * x[:, 1] ** 2, np.sin(x.sum(axis=1))], axis=1)
+    narrow = pod_rbf.PodRbf.fit(x, z, [2], "gaussian", [0.0], [8.0, 16.0, 32.0])
+    assert narrow.chosen[2].epsilon == 8.0
+    assert narrow.choice(x, 2).endswith("(shape at an end of the grid)")
+    tps = pod_rbf.PodRbf.fit(x, z, [2], "thin_plate_spline", [0.0, 1e-8], [1.0])
+    # 0 (interpolation) is no edge; the largest smoothing is
+    at_end = "smoothing at an end of the grid" in tps.choice(x, 2)
+    assert at_end == (tps.chosen[2].smoothing == 1e-8)

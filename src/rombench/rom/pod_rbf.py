@@ -39,6 +39,8 @@ import numpy as np
 from scipy.interpolate import RBFInterpolator
 from scipy.spatial.distance import cdist
 
+from rombench.rom.selection import on_edge
+
 log = logging.getLogger(__name__)
 
 KERNELS = ("thin_plate_spline", "gaussian")
@@ -138,6 +140,7 @@ class PodRbf:
     loo_error: dict[int, float]  # basis size -> sum of squared LOO (or LOGO) residuals
     interpolants: dict[Candidate, RBFInterpolator] = field(repr=False)
     selection: str = "leave_one_out"  # or leave_one_group_out
+    grid: tuple[tuple[float, ...], tuple[float, ...]] = ((), ())  # smoothing, epsilon candidates
 
     @staticmethod
     def _in_span(xs: np.ndarray, span: np.ndarray | None) -> np.ndarray:
@@ -148,7 +151,16 @@ class PodRbf:
 
     def choice(self, x: np.ndarray, size: int) -> str:
         """What a comparison row says of this fit at ``size``: the candidate kept and how."""
-        return f"{self.chosen[size].name}, by {self.selection}"
+        c = self.chosen[size]
+        smoothing, shapes = self.grid
+        edges = []
+        # the smoothing's low end is interpolation (0) where the grid has it: no edge there
+        if len(smoothing) > 1 and c.smoothing in (max(smoothing), min(smoothing) or None):
+            edges.append("smoothing")
+        if c.kernel == "gaussian" and on_edge(c.epsilon, list(shapes)):
+            edges.append("shape")
+        edge = f" ({' and '.join(edges)} at an end of the grid)" if edges else ""
+        return f"{c.name}, by {self.selection}{edge}"
 
     @classmethod
     def fit(
@@ -214,7 +226,8 @@ class PodRbf:
             for c in set(chosen.values())
         }
         loo = {l: e for l, (e, _) in best.items()}
-        return cls(box, span, chosen, loo, interpolants, selection)
+        grid = (tuple(map(float, smoothing)), tuple(map(float, epsilon)))
+        return cls(box, span, chosen, loo, interpolants, selection, grid)
 
     def predict(self, x: np.ndarray, size: int) -> np.ndarray:
         """Coefficients (m, size) of the first ``size`` modes at inputs ``x``."""
