@@ -356,3 +356,15 @@ def test_a_choice_at_an_end_of_the_rbf_grid_is_reported_as_such():
     # 0 (interpolation) is no edge; the largest smoothing is
     at_end = "smoothing at an end of the grid" in tps.choice(x, 2)
     assert at_end == (tps.chosen[2].smoothing == 1e-8)
+
+
+def test_gpr_length_scales_stay_above_each_inputs_resolution():
+    """An input with two training values (a fibre angle) cannot take a length scale below
+    their gap: one so short decorrelates every pair of distinct rows (a kernel that
+    memorises); the pressure's bound is its load step."""
+    x = np.array([[a, p] for a in (25.0, 35.0) for p in 2.5 * np.arange(1, 11)])
+    gp = pod_gpr.PodGpr.fit(x, np.stack([np.sin(x[:, 1] / 10) * x[:, 0]], axis=1), [1])
+    xs = gp.box(x)
+    np.testing.assert_allclose(pod_gpr.length_bounds(xs)[:, 0], [1.0, 1 / 9])
+    ell = gp.processes[0].kernel_.k1.k2.length_scale
+    assert ell[0] >= 1.0 - 1e-12 and ell[1] >= 1 / 9 - 1e-12

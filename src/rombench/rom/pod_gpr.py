@@ -6,7 +6,8 @@ kernel plus white noise
 
     k(x, x') = sigma^2 exp(-1/2 sum_d (x_d - x'_d)^2 / ell_d^2) + sigma_n^2 delta(x, x'),
 
-hyperparameters ``(sigma, ell_1..ell_d, sigma_n)`` by maximum marginal likelihood
+hyperparameters ``(sigma, ell_1..ell_d, sigma_n)``, each ``ell_d`` at least the resolution
+of its input (:func:`length_bounds`), by maximum marginal likelihood
 (Rasmussen and Williams 2006, eqs. 2.30, 5.8; scikit-learn's ``GaussianProcessRegressor``,
 its optimiser restarted from ``restarts`` seeded random points); the prediction is the
 posterior mean (eq. 2.25), ``u = Psi_l zeta(x)``.
@@ -46,11 +47,31 @@ def variant_name(sharing: str, normalize_y: bool) -> str:
     return f"{sharing} normalized" if normalize_y else sharing
 
 
+#: The length scales' upper bound, on the unit box (far past any input's range).
+LENGTH_MAX = 1e3
+
+
+def length_bounds(xs: np.ndarray) -> np.ndarray:
+    """Per input (d, 2): the length scale's bounds on the unit-box inputs ``xs``, from below
+    the input's resolution, the least gap between its distinct training values (1e-2 for
+    an input with one value). A shorter length scale decorrelates every pair of distinct
+    training inputs, a kernel that memorises the rows and predicts the mean between them;
+    on noise-free snapshots its marginal likelihood can still be the largest (measured:
+    a restart landed there on the fibre angles, which take two values each)."""
+    low = []
+    for column in xs.T:
+        gaps = np.diff(np.unique(column))
+        low.append(float(gaps.min()) if gaps.size else 1e-2)
+    return np.array([[lo, LENGTH_MAX] for lo in low])
+
+
 def _process(
-    d: int, restarts: int, seed: int, normalize_y: bool, noise_bounds: tuple[float, float]
+    xs: np.ndarray, restarts: int, seed: int, normalize_y: bool, noise_bounds: tuple[float, float]
 ) -> GaussianProcessRegressor:
     lo, hi = noise_bounds
-    kernel = ConstantKernel(1.0, (1e-6, 1e6)) * RBF(np.ones(d), (1e-2, 1e3)) + WhiteKernel(
+    bounds = length_bounds(xs)
+    start = np.maximum(1.0, bounds[:, 0])
+    kernel = ConstantKernel(1.0, (1e-6, 1e6)) * RBF(start, bounds) + WhiteKernel(
         np.sqrt(lo * hi), (lo, hi)
     )
     return GaussianProcessRegressor(
@@ -92,7 +113,7 @@ class PodGpr:
         y = y / scale
 
         def process():
-            return _process(x.shape[1], restarts, seed, normalize_y, tuple(noise_bounds))
+            return _process(xs, restarts, seed, normalize_y, tuple(noise_bounds))
 
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", ConvergenceWarning)
