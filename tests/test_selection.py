@@ -114,7 +114,7 @@ def test_the_reported_error_is_the_test_error_of_the_inner_choice():
     assert np.isclose(sel.E_oracle, np.sqrt(0.01 + 0.0 + 0.02 + 0.02))
     assert sel.gap > 1 and sel.oracle_basis_size == 2
     assert sel.chosen == "l = 1, gaussian (1 of 2); l = 2, gaussian (1 of 2)"
-    assert np.isclose(sel.offline_cpu_s, 3.0)  # the fit and its inner selection
+    assert np.isclose(sel.offline_cpu_s, 1.0) and np.isclose(sel.selection_cpu_s, 2.0)
     rows = rc.selected_metric_rows("toy", pd.DataFrame([sel]))
     assert {r.split for r in rows} == {"selected"}
     assert np.isclose(next(r.error for r in rows if r.error_kind == "E_total"), sel.E_cv)

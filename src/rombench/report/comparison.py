@@ -376,8 +376,10 @@ def selected_table(
 ) -> pd.DataFrame:
     """One row per (split, unit): the measures of the module over the test rows of each
     fold's chosen configuration, the choices, the oracle's E and the selection gap, and
-    the costs of the chosen configurations (offline: fit, plus the inner selection where
-    the fold made one, mean over folds; online: median over folds)."""
+    the costs of the chosen configurations (offline: the fit, mean over folds; online:
+    median over folds; selection: the CPU of the fold's inner split, refitting every
+    baseline together, mean over folds; the networks choose on rows they hold back
+    anyway, at no extra cost)."""
     sel = selected_errors(errors, choices)
     costs = costs.reindex(
         columns=list(dict.fromkeys([*costs.columns, "selection_cpu_s", *TRAINING]))
@@ -396,7 +398,6 @@ def selected_table(
         c = cost[(cost.split == split) & (cost.unit == unit)]
         o = best.loc[(split, unit)]
         mode = ch.groupby(["variant", "basis_size"], sort=False).size().idxmax()
-        offline = c.offline_cpu_s + c.selection_cpu_s.fillna(0.0)
         rows.append(
             {"split": split, "unit": unit, "method": ch.method.iloc[0]}
             | {"variant": mode[0], "basis_size": int(mode[1]), "chosen": _configuration(ch)}
@@ -407,7 +408,8 @@ def selected_table(
             | {"n_test": len(g), "folds": per_fold.size}
             | {"E_oracle": o.E_cv, "oracle_variant": o.variant}
             | {"oracle_basis_size": int(o.basis_size), "gap": m["E_total"] / o.E_cv}
-            | {"offline_cpu_s": offline.mean(), "online_cpu_s": c.online_cpu_s.median()}
+            | {"offline_cpu_s": c.offline_cpu_s.mean(), "online_cpu_s": c.online_cpu_s.median()}
+            | {"selection_cpu_s": c.selection_cpu_s.mean() if unit != "projection" else np.nan}
             | {"epochs": c.epochs.mean(), "epoch_kept": c.epoch_kept.mean()}
             | {"final_loss": c.final_loss.median()}
         )
@@ -456,6 +458,7 @@ def readable(table: pd.DataFrame) -> pd.DataFrame:
                 f"{a:.2%} / {b:.2%}" for a, b in zip(table.rel_median, table.rel_p95)
             ],
             "offline CPU s per fold": table.offline_cpu_s.map(_g),
+            "selection CPU s per fold (every baseline together)": table.selection_cpu_s.map(_g),
             "online CPU ms per snapshot": [_g(t, 1e3) for t in table.online_cpu_s],
             "epochs run / kept (fold mean)": [
                 "-" if not np.isfinite(a) else f"{a:.0f} / {b:.0f}"
