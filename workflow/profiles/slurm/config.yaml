@@ -90,7 +90,8 @@ set-resources:
     runtime: 30
     mem_mb: 2000
     cpus_per_task: 1
-  comparison_baselines:       # threads 1; measured 344 s (kfold), 280 s, 15 s
+  comparison_baselines:       # threads 1; measured 1743 s CPU (kfold), 1888 s, 94 s, with
+                              # the inner selection (docs/results.md)
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
