@@ -290,9 +290,10 @@ def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[M
 def fixed_choices(scene_cfg: dict, errors: pd.DataFrame, scored: set) -> pd.DataFrame:
     """Per (split, fold, unit) that no fold scored (``scored``: its (split, unit) pairs),
     the configuration fixed a priori from the candidates that were run, never from their
-    errors: a unit's only candidate; the paper recipe's networks the paper's (``comparison.selection.paper_recipe``;
-    the largest trained basis size up to it, the first trained architecture where the
-    paper's was not), POD-Galerkin and the projection floor their largest basis."""
+    errors: a unit's only candidate; the paper recipe's networks the paper's
+    (``comparison.selection.paper_recipe``; the largest trained basis size up to it, the
+    first trained architecture where the paper's was not); POD-Galerkin and the projection
+    floor their largest basis."""
     paper = scene_cfg["comparison"]["selection"]["paper_recipe"]
     rows = []
     configs = errors[KEY + ["fold"]].drop_duplicates()
