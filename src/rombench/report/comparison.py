@@ -521,7 +521,7 @@ def pareto(
     (b) every candidate's E on the test rows against the basis size (the oracle's view),
     the projection floor dashed (and on kfold the G-ROM, which reconstructs)."""
     t = table[table.split == split]
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.6), layout="constrained")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 6.4), layout="constrained")
     sel = selected[(selected.split == split) & (selected.method != "projection")]
     for i, r in enumerate(sel.itertuples()):
         a.plot(1e3 * r.online_cpu_s, r.E_cv, "o", c=TAB20(i % 20), label=unit_label(r.unit))
@@ -544,8 +544,8 @@ def pareto(
     b.set_title("every candidate on the test rows (the oracle's view)", fontsize=9)
     a.set_xlabel("online CPU time per snapshot (ms, one thread)")
     b.set_xlabel("POD basis size l")
-    a.legend(fontsize=7)
-    b.legend(fontsize=6)
+    for ax in (a, b):  # below the axes: the points and curves stay visible
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=2)
     fig.suptitle(f"split {split}")
     save_figure(fig, path)
 
