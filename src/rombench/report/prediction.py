@@ -89,7 +89,8 @@ def summarise(rows: pd.DataFrame) -> pd.DataFrame:
 
 def best(table: pd.DataFrame) -> pd.DataFrame:
     """Each method's configuration with the least fold-averaged final pressure error per
-    split and kind (a method none of whose configurations completed keeps its least
+    split and kind (an oracle: chosen on the held-out runs, a bound, labelled so in the
+    Markdown) (a method none of whose configurations completed keeps its least
     time-mean error, flagged by its statuses)."""
     t = table.copy()
     t["_key"] = t["error_final_pressure"].fillna(np.inf)
@@ -131,7 +132,10 @@ def markdown(chosen: pd.DataFrame, scene: str) -> str:
             "e_p, e_u: relative 2-norm error of pressure and velocity at a level; final: the "
             "last level (a configuration that did not reach it on every fold has none); mean: "
             "over the predicted levels. The projection floor needs the answer: a bound, not a "
-            "predictor."
+            "predictor. Each method's configuration here (transform, basis size) is the one "
+            "of least held-out error: an oracle, chosen on the runs it is scored on, so every "
+            "row is a bound on what that method reaches when it must choose without them "
+            "(the static comparison chooses inside the folds; this study does not yet)."
         ),
         "",
     ]
