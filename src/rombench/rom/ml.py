@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from rombench.rom.selection import random_rows
 from rombench.util.progress import progress
 
 
@@ -248,6 +249,8 @@ def train(
         raise ValueError("training data contain NaN or inf")
     dtype = settings.torch_dtype
     seeds = [settings.seed] * len(targets) if seeds is None else seeds
+    if validation is None and settings.validation_fraction > 0:
+        validation = random_rows(x.shape[0], settings.validation_fraction, settings.seed)
     if validation is not None:
         validation = np.unique(np.asarray(validation, int))
         if settings.validation_fraction == 0 or not 1 <= validation.size < x.shape[0]:
@@ -256,17 +259,6 @@ def train(
                 f"validation_fraction {settings.validation_fraction}"
             )
         keep = np.setdiff1d(np.arange(x.shape[0]), validation)
-        x_val, targets_val = x[validation], [t[validation] for t in targets]
-        x, targets = x[keep], [t[keep] for t in targets]
-    elif settings.validation_fraction > 0:
-        n_val = round(settings.validation_fraction * x.shape[0])
-        if not 1 <= n_val < x.shape[0]:
-            raise ValueError(
-                f"validation_fraction {settings.validation_fraction} of {x.shape[0]} training "
-                f"rows leaves {n_val} for validation"
-            )
-        order = np.random.default_rng(settings.seed).permutation(x.shape[0])
-        validation, keep = np.sort(order[:n_val]), np.sort(order[n_val:])
         x_val, targets_val = x[validation], [t[validation] for t in targets]
         x, targets = x[keep], [t[keep] for t in targets]
     if scaled:

@@ -111,6 +111,17 @@ def inner_folds(
     return out
 
 
+def random_rows(n: int, fraction: float, seed: int) -> np.ndarray:
+    """A seeded random ``fraction`` of the positions ``range(n)``, sorted: the validation
+    rows a network holds back by default (rombench.rom.ml.train) and on ``kfold``."""
+    n_val = round(fraction * n)
+    if not 1 <= n_val < n:
+        raise ValueError(
+            f"validation_fraction {fraction} of {n} training rows leaves {n_val} for validation"
+        )
+    return np.sort(np.random.default_rng(seed).permutation(n)[:n_val])
+
+
 def validation_rows(
     outer: Fold,
     params: np.ndarray,
@@ -127,13 +138,7 @@ def validation_rows(
     chosen for the question the test asks."""
     train = outer.train
     if outer.split == "kfold":
-        n_val = round(fraction * train.size)
-        if not 1 <= n_val < train.size:
-            raise ConfigError(
-                f"ml.converged.validation_fraction {fraction} of {train.size} training rows "
-                f"leaves {n_val} for validation"
-            )
-        return np.sort(np.random.default_rng(seed).permutation(train)[:n_val])
+        return train[random_rows(train.size, fraction, seed)]
     folds = inner_folds(outer, params, groups, validation_band=validation_band)
     if outer.split == "leave_one_set_out":
         return folds[int(np.random.default_rng(seed + outer.index).integers(len(folds)))].test
