@@ -289,9 +289,17 @@ def test_a_fold_scores_every_method_above_its_projection_floor(family):
     np.testing.assert_array_equal(data["fom/pressure_figures"], runs["p100"]["pressure"][lev])
     np.testing.assert_allclose(data["field_interpolation/none/0/pressure_figures"], p[lev])
     names = ("fig_time", "fig_modes", "fig_pareto", "fig_nearest", "fig_fields")
-    outputs = {k: d / f"{k}.png" for k in names} | {"table": d / "c.csv", "table_md": d / "c.md"}
+    tables = ("table", "table_md", "selection", "selection_md", "choices")
+    outputs = {k: d / f"{k}.png" for k in names} | {k: d / f"{k}.txt" for k in tables}
     report("immersed_wall", {"fold_0": str(out.with_suffix(".csv"))}, outputs, "p100")
-    assert all(outputs[k].stat().st_size > 0 for k in names)
+    assert all(outputs[k].stat().st_size > 0 for k in names + tables)
+    # every configured method chose inside the fold, on p116 from p080 and p150, but
+    # the GPR, which needs 3 runs: a priori (transform none, the largest basis)
+    chosen = pd.read_csv(outputs["choices"]).set_index("method")
+    assert set(chosen.loc[[*pr.MAPS, "pod_i_linear", "pod_ml"], "chosen_by"]) == {"inner fold"}
+    gpr = chosen.loc["pod_i_gpr"]
+    assert (gpr["chosen_by"], gpr["transform"], gpr["basis_size"]) == ("a priori", "none", 4)
+    assert (chosen["inner_fold"] == "p116 (mu = 116.5) from p080, p150").all()
 
 
 def test_the_time_split_scores_only_the_extrapolated_levels(family):
@@ -336,9 +344,13 @@ def test_the_nirom_case_split_scores_the_cases_run_from_its_training_runs(family
     folds = rp.read_folds([out.with_suffix(".csv")])
     key = ("nirom_case", 0)
     monkeypatch.setattr(rp, "_no_fields", lambda path, why: pytest.fail(why))
+    chosen = rp.select(folds)
+    # two training runs: no interior one to hold out, so the choice is a priori
+    assert set(chosen[chosen.method == "map"].chosen_by) == {"a priori"}
     rp.fields_figure(
         folds,
-        rp.best(rp.summarise(folds)),
+        rp.selected_summary(chosen),
+        chosen,
         {key: data},
         {key: attrs["grid_shape"]},
         d / "fields_case.png",
@@ -454,3 +466,92 @@ def test_pod_ml_in_time_and_parameter_learns_fields_smooth_in_both():
     assert model.extrapolates(4.5) and not model.extrapolates(2.5)
     with pytest.raises(ValueError, match="12 finite level times"):
         pod_i.fit_pod_ml(runs, [1, 2, 3, 4], times[:5], bases, [32, 2], settings)
+
+
+# ------------------------------------------------- selection inside a fold (issue 31)
+
+
+def _fold(split="leave_one_run_out", kind="interpolation", train=("a", "b", "c", "d"), **kw):
+    return splits.RunFold(split, 0, tuple(train), "t", "label", kind, **kw)
+
+
+def test_an_inner_fold_holds_no_test_run_and_asks_the_test_s_question():
+    mu = {"a": 1.0, "b": 2.0, "c": 4.0, "d": 5.0, "t": 3.2}
+    inner = splits.inner_fold(_fold(), mu, 0.5)
+    # interpolation: the interior training run nearest the test's parameter, inside
+    assert inner.test == "c" and set(inner.train) == {"a", "b", "d"}
+    assert inner.kind == "interpolation"
+    assert min(mu[r] for r in inner.train) < mu[inner.test] < max(mu[r] for r in inner.train)
+    # extrapolation beyond the top: the top training run, from the others
+    mu["t"] = 9.0
+    inner = splits.inner_fold(_fold(kind="extrapolation"), mu, 0.5)
+    assert inner.test == "d" and mu["d"] > max(mu[r] for r in inner.train)
+    mu["t"] = 0.0
+    assert splits.inner_fold(_fold(kind="extrapolation"), mu, 0.5).test == "a"
+    # no interior training run: no inner fold
+    assert splits.inner_fold(_fold(train=("a", "d")), mu, 0.5) is None
+    # in time: the first half of the training window, predicted to its end
+    f = _fold("time_extrapolation", "extrapolation", ("t",), train_levels=40)
+    inner = splits.inner_fold(f, mu, 0.5)
+    assert inner.train_levels == 20 and inner.test == "t"
+    for fold in (_fold(), _fold(kind="extrapolation")):
+        for m in (0.0, 3.2, 9.0):
+            i = splits.inner_fold(fold, {**mu, "t": m}, 0.5)
+            assert i is None or "t" not in (*i.train, i.test)
+
+
+def test_the_inner_scores_never_see_the_test_run(family):
+    """Multiplying the held-out run by 10 changes no inner error (so no choice)."""
+    scene, path, _ = family
+    runs, mu, times, _ = pr.read_runs("immersed_wall", scene, path)
+    cfg = {**scene, "prediction": {**scene["prediction"], "formulations": ["map", "pod_i_linear"]}}
+    fold = pr.folds(cfg, "leave_one_run_out", list(runs), mu, times.size)[1]
+    inner = splits.inner_fold(fold, mu, 0.5)
+    a = pr.inner_scores(cfg, fold, inner, runs, mu, times)
+    scaled = {**runs, fold.test: {v: 10 * x for v, x in runs[fold.test].items()}}
+    assert pr.inner_scores(cfg, fold, inner, scaled, mu, times) == a
+    # POD-I linear at l = 4, by hand: its basis and interpolant on p080 and p150 only
+    train = [runs[r] for r in inner.train]
+    model = pod_i.fit_pod_i(train, [mu[r] for r in inner.train], "mean", 4, "linear")
+    e = pr.level_errors(model.predict(mu[inner.test]), runs[inner.test])[0]
+    assert a[("pod_i_linear", "none", 4)][0] == pytest.approx(e[-1], rel=1e-10)
+
+
+def test_the_report_gives_the_inner_choice_s_test_error_not_the_oracle_s():
+    """Synthetic folds whose inner criterion prefers l = 2 while the test rows prefer
+    l = 4: the reported E is l = 2's test error; scaling the test errors changes nothing
+    chosen; the oracle column keeps l = 4 as a bound."""
+    from rombench.report import prediction as rp
+
+    rows = []
+    for fold in range(3):
+        for size, inner, test in ((2, 0.1, 0.5 + fold), (4, 0.3, 0.2)):
+            rows.append(
+                {
+                    "split": "leave_one_run_out",
+                    "fold": fold,
+                    "kind": "interpolation",
+                    "method": "map",
+                    "transform": "none",
+                    "basis_size": size,
+                    "status": "ok",
+                    "inner_error": inner,
+                    "inner_error_mean": inner,
+                    "error_final_pressure": test,
+                    "error_mean_pressure": test,
+                    "error_mean_velocity": test,
+                    "fom_cpu_s_per_level": 1.0,
+                }
+            )
+    rows = pd.DataFrame(rows)
+    chosen = rp.select(rows)
+    assert (chosen.basis_size == 2).all() and (chosen.chosen_by == "inner fold").all()
+    summary = rp.selected_summary(chosen)
+    assert summary.error_final_pressure.iloc[0] == pytest.approx(np.mean([0.5, 1.5, 2.5]))
+    oracle = rp.best(rp.summarise(rows.assign(fold=rows.fold)))
+    gap = rp.gap_table(summary, oracle)
+    assert gap.oracle_basis_size.iloc[0] == 4 and gap.gap.iloc[0] == pytest.approx(1.5 / 0.2)
+    ten = rows.assign(error_final_pressure=10 * rows.error_final_pressure)
+    pd.testing.assert_frame_equal(
+        rp.select(ten)[["fold", "basis_size"]], chosen[["fold", "basis_size"]]
+    )

@@ -264,6 +264,9 @@ def prediction_outputs(scene):
     base = f"{RESULTS}/{scene}"
     return {"table": f"{base}/tables/comparison.csv",
             "table_md": f"{base}/tables/comparison.md",
+            "selection": f"{base}/tables/prediction_selection.csv",
+            "selection_md": f"{base}/tables/prediction_selection.md",
+            "choices": f"{base}/tables/prediction_choices.csv",
             "fig_time": f"{base}/figures/prediction_error_time.png",
             "fig_modes": f"{base}/figures/prediction_error_modes.png",
             "fig_pareto": f"{base}/figures/prediction_pareto.png",

@@ -1,14 +1,21 @@
 """The prediction study of a fluid scene: tables and figures from its fold results.
 
 Reads every fold's rows (``prediction/{split}/fold{k}.csv``, :mod:`rombench.stages.
-prediction`) and per-level errors (the ``.h5`` beside it), and writes:
+prediction`) and per-level errors (the ``.h5`` beside it). Each fold chooses each method's
+configuration (transform, basis size) by its inner criterion, on the fold's training runs
+only (:func:`select`); the oracle (the configuration of least error on the held-out runs)
+is kept only as a labelled bound. It writes:
 
-- ``tables/comparison.{csv,md}``: per split, fold kind (interpolation, extrapolation),
-  method, transform and basis size, the fold-averaged errors (final-time and time-mean
-  pressure error, time-mean velocity error), how many folds completed, and the online and
-  offline CPU; the Markdown keeps each method's best configuration;
+- ``tables/comparison.csv``: per split, fold kind (interpolation, extrapolation), method,
+  transform and basis size, the fold-averaged errors (final-time and time-mean pressure
+  error, time-mean velocity error), how many folds completed, and the online and offline
+  CPU: every configuration;
+- ``tables/comparison.md``: each method's selected configurations and errors, ranked by
+  the final pressure error, beside its oracle;
+- ``tables/prediction_selection.{csv,md}``: the selection gap ``E_selected / E_oracle``
+  per split, kind and method, and (``prediction_choices.csv``) every fold's choice;
 - ``figures/prediction_error_time.png``: the pressure error against time of each method's
-  best configuration, median over the folds of a kind;
+  selected configurations, median over the folds of a kind;
 - ``figures/prediction_error_modes.png``: final pressure error against basis size;
 - ``figures/prediction_pareto.png``: final pressure error against online CPU per level,
   every configuration, with the FOM's CPU per level;
@@ -88,9 +95,9 @@ def summarise(rows: pd.DataFrame) -> pd.DataFrame:
 
 
 def best(table: pd.DataFrame) -> pd.DataFrame:
-    """Each method's configuration with the least fold-averaged final pressure error per
-    split and kind (an oracle: chosen on the held-out runs, a bound, labelled so in the
-    Markdown) (a method none of whose configurations completed keeps its least
+    """The oracle: each method's configuration with the least fold-averaged final
+    pressure error per split and kind, chosen on the held-out runs (a bound, never the
+    method's number) (a method none of whose configurations completed keeps its least
     time-mean error, flagged by its statuses)."""
     t = table.copy()
     t["_key"] = t["error_final_pressure"].fillna(np.inf)
@@ -104,26 +111,122 @@ def best(table: pd.DataFrame) -> pd.DataFrame:
     )
 
 
+def select(rows: pd.DataFrame) -> pd.DataFrame:
+    """Each fold's chosen configuration of each method, without its test run: the least
+    inner error (:func:`rombench.stages.prediction.inner_scores`; ties by its time mean,
+    then the smaller basis). ``chosen_by`` says how: ``inner fold``; ``a priori`` where
+    the fold has no inner fold (no interior training run) or no configuration reached the
+    end of it, which keeps transform ``none`` (or the first) at the largest basis; ``only candidate`` for the baselines;
+    ``bound`` for the projection floor, kept at its least over the configurations (it
+    needs the answer in any case)."""
+    out = []
+    for _, g in rows.groupby(["split", "fold", "method"], sort=False):
+        method = g["method"].iloc[0]
+        if len(g) == 1:
+            pick, how = g.iloc[0], "only candidate"
+        elif method in BOUNDS:
+            key = g["error_final_pressure"].fillna(np.inf)
+            pick, how = g.loc[key.idxmin()], "bound"
+        elif np.isfinite(g["inner_error"].fillna(np.inf)).any():
+            order = g.assign(
+                _a=g["inner_error"].fillna(np.inf),
+                _b=g["inner_error_mean"].fillna(np.inf),
+            ).sort_values(["_a", "_b", "basis_size"])
+            pick, how = order.iloc[0].drop(["_a", "_b"]), "inner fold"
+        else:
+            tf = "none" if (g["transform"] == "none").any() else g["transform"].iloc[0]
+            h = g[g["transform"] == tf]
+            pick, how = h.loc[h["basis_size"].idxmax()], "a priori"
+        out.append({**pick.to_dict(), "chosen_by": how})
+    return pd.DataFrame(out)
+
+
+def _choices(g: pd.DataFrame) -> str:
+    """The folds' choices of one method, e.g. ``log 6 (x3), none 12``."""
+    if (g["basis_size"] == 0).all():
+        return "-"
+    counts = (g["transform"] + " " + g["basis_size"].astype(int).astype(str)).value_counts()
+    return ", ".join(f"{c} (x{n})" if n > 1 else c for c, n in counts.items())
+
+
+def selected_summary(chosen: pd.DataFrame) -> pd.DataFrame:
+    """Fold-averaged measures of the folds' chosen configurations per split, kind and
+    method (the final error only where every fold's choice reached the last level)."""
+    c = chosen.copy()
+    for column in ("online_s", "selection_cpu_s"):
+        if column not in c:
+            c[column] = np.nan
+    c["completed"] = c["status"].isin(["ok", "extrapolates"])
+    rows = []
+    for (split, kind, method), g in c.groupby(["split", "kind", "method"], sort=False):
+        done = bool(g["completed"].all())
+        rows.append(
+            {
+                "split": split,
+                "kind": kind,
+                "method": method,
+                "choices": _choices(g),
+                "chosen_by": ", ".join(sorted(set(g["chosen_by"]))),
+                "folds": len(g),
+                "completed": int(g["completed"].sum()),
+                "error_final_pressure": g["error_final_pressure"].mean() if done else np.nan,
+                "error_final_pressure_max": g["error_final_pressure"].max() if done else np.nan,
+                "error_mean_pressure": g["error_mean_pressure"].mean(),
+                "error_mean_velocity": g["error_mean_velocity"].mean(),
+                "online_s": g["online_s"].median(),
+                "fom_cpu_s_per_level": g["fom_cpu_s_per_level"].median(),
+                "statuses": ", ".join(sorted(set(g["status"]))),
+            }
+        )
+    t = pd.DataFrame(rows)
+    t["_key"] = t["error_final_pressure"].fillna(np.inf)
+    return t.sort_values(["split", "kind", "_key"], kind="stable").drop(columns="_key")
+
+
+def gap_table(summary: pd.DataFrame, oracle: pd.DataFrame) -> pd.DataFrame:
+    """Selected against oracle final pressure error per split, kind and method: the
+    selection gap ``E_selected / E_oracle`` (1: the inner choice is the best on test)."""
+    o = oracle[["split", "kind", "method", "transform", "basis_size", "error_final_pressure"]]
+    o = o.rename(
+        columns={
+            "transform": "oracle_transform",
+            "basis_size": "oracle_basis_size",
+            "error_final_pressure": "error_oracle",
+        }
+    )
+    t = summary[["split", "kind", "method", "choices", "chosen_by", "error_final_pressure"]]
+    t = t.rename(columns={"error_final_pressure": "error_selected"}).merge(
+        o, on=["split", "kind", "method"], how="left"
+    )
+    t = t[~t["method"].isin(BOUNDS) & (t["chosen_by"] != "only candidate")]
+    with np.errstate(all="ignore"):
+        t["gap"] = t["error_selected"] / t["error_oracle"]
+    return t.reset_index(drop=True)
+
+
 def _g(x) -> str:
     return "-" if pd.isna(x) else f"{x:.3g}"
 
 
-def markdown(chosen: pd.DataFrame, scene: str) -> str:
+def markdown(summary: pd.DataFrame, oracle: pd.DataFrame, scene: str) -> str:
+    ora = oracle.set_index(["split", "kind", "method"])["error_final_pressure"]
     lines = [f"## {scene}: prediction on held-out runs and times", ""]
-    for (split, kind), part in chosen.groupby(["split", "kind"], sort=False):
+    for (split, kind), part in summary.groupby(["split", "kind"], sort=False):
         lines += [
             f"### {split}, {kind} folds",
             "",
-            "| method | transform | l | folds completed | final e_p (mean, max) | mean e_p "
-            + "| mean e_u | online CPU per level (s) | statuses |",
+            "| method | chosen (transform l per fold) | folds completed "
+            + "| final e_p (mean, max) | mean e_p | mean e_u | online CPU per level (s) "
+            + "| oracle final e_p (bound) | statuses |",
             "|---|---|---|---|---|---|---|---|---|",
         ]
         for r in part.itertuples():
             lines.append(
-                f"| {LABELS.get(r.method, r.method)} | {r.transform} | {r.basis_size or '-'} | "
-                f"{r.completed}/{r.folds} | {_g(r.error_final_pressure)}, "
-                f"{_g(r.error_final_pressure_max)} | {_g(r.error_mean_pressure)} | "
-                f"{_g(r.error_mean_velocity)} | {_g(r.online_s)} | {r.statuses} |"
+                f"| {LABELS.get(r.method, r.method)} | {r.choices} | {r.completed}/{r.folds} "
+                f"| {_g(r.error_final_pressure)}, {_g(r.error_final_pressure_max)} "
+                f"| {_g(r.error_mean_pressure)} | {_g(r.error_mean_velocity)} "
+                f"| {_g(r.online_s)} | {_g(ora.get((split, kind, r.method)))} "
+                f"| {r.statuses} |"
             )
         fom = part["fom_cpu_s_per_level"].median()
         lines += ["", f"FOM: {_g(fom)} s CPU per level (median over the folds' runs).", ""]
@@ -131,24 +234,62 @@ def markdown(chosen: pd.DataFrame, scene: str) -> str:
         (
             "e_p, e_u: relative 2-norm error of pressure and velocity at a level; final: the "
             "last level (a configuration that did not reach it on every fold has none); mean: "
-            "over the predicted levels. The projection floor needs the answer: a bound, not a "
-            "predictor. Each method's configuration here (transform, basis size) is the one "
-            "of least held-out error: an oracle, chosen on the runs it is scored on, so every "
-            "row is a bound on what that method reaches when it must choose without them "
-            "(the static comparison chooses inside the folds; this study does not yet)."
+            "over the predicted levels. Each fold chooses each method's transform and basis "
+            "size on its training runs only, by its inner fold (one training run predicted "
+            "from the others, of the test's kind; the end of the training window on the "
+            "time split); the rows are those choices' errors on the held-out runs. The "
+            "oracle column is the one configuration of least mean held-out error: chosen on "
+            "the runs it is scored on, a bound. The projection floor needs the answer: a "
+            "bound, not a predictor."
         ),
         "",
     ]
     return "\n".join(lines)
 
 
-def _curves(h5s: dict, rows: pd.DataFrame, config, what: str) -> np.ndarray | None:
-    """Median over the folds of ``config``'s split and kind of one per-level series."""
-    key = f"{config.method}/{config.transform}/{int(config.basis_size)}/{what}"
-    sel = rows[(rows.split == config.split) & (rows.kind == config.kind)]
+def selection_markdown(gap: pd.DataFrame, chosen: pd.DataFrame, scene: str) -> str:
+    lines = [
+        f"## {scene}: the selection gap of the prediction study",
+        "",
+        "| split | kind | method | chosen (per fold) | E selected | oracle (transform l) "
+        + "| E oracle | gap |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in gap.itertuples():
+        lines.append(
+            f"| {r.split} | {r.kind} | {LABELS.get(r.method, r.method)} | {r.choices} "
+            f"| {_g(r.error_selected)} | {r.oracle_transform} {int(r.oracle_basis_size)} "
+            f"| {_g(r.error_oracle)} | {_g(r.gap)} |"
+        )
+    cpu = chosen.drop_duplicates(["split", "fold"])["selection_cpu_s"].sum()
+    inner = chosen.drop_duplicates(["split", "fold"])[["split", "fold", "inner_fold"]]
+    lines += [
+        "",
+        (
+            "E: fold-averaged final pressure error on the held-out runs. Selected: each "
+            "fold's "
+            "configuration of least error on its inner fold, refitted on its training runs "
+            "(POD-ML: its network's held-back training run, the same run, no second training); "
+            "oracle: the one configuration of least held-out E (a bound); gap = selected / "
+            "oracle. '-': a choice that did not reach the last level on every fold. CPU of the "
+            f"inner folds: {cpu:.0f} s over the scene's folds."
+        ),
+        "",
+        "| split | fold | inner fold |",
+        "|---|---|---|",
+        *[f"| {r.split} | {r.fold} | {r.inner_fold} |" for r in inner.itertuples()],
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _curves(h5s: dict, picks: pd.DataFrame, what: str) -> np.ndarray | None:
+    """Median over folds of one per-level series, each fold's at its own configuration
+    (``picks``: one row per fold, :func:`select`)."""
     series = []
-    for fold in sorted(set(sel.fold)):
-        data = h5s.get((config.split, fold))
+    for r in picks.itertuples():
+        key = f"{r.method}/{r.transform}/{int(r.basis_size)}/{what}"
+        data = h5s.get((r.split, int(r.fold)))
         if data is not None and key in data:
             series.append(data[key])
     if not series:
@@ -184,15 +325,20 @@ def _panels(groups: list, draw, path, xlabel: str, ylabel: str) -> None:
     save_figure(fig, path)
 
 
-def figures(rows, table, chosen, h5s, outputs) -> None:
-    groups = list(chosen.groupby(["split", "kind"], sort=False))
+def figures(table, summary, chosen, h5s, outputs) -> None:
+    """The study's figures (module doc): the curves at each fold's chosen configuration,
+    the basis-size and Pareto panels over every configuration."""
+    groups = list(summary.groupby(["split", "kind"], sort=False))
     time = next(iter(h5s.values()))["time"]
     name = lambda m: LABELS.get(m, m)
     of = lambda t, split, kind: t[(t.split == split) & (t.kind == kind)]
 
+    def picks(split, kind, method):
+        return chosen[(chosen.split == split) & (chosen.kind == kind) & (chosen.method == method)]
+
     def error_time(ax, split, kind, part):
         for r in part.itertuples():
-            c = _curves(h5s, rows, r, "error_pressure")
+            c = _curves(h5s, picks(split, kind, r.method), "error_pressure")
             if c is not None:
                 ax.semilogy(
                     time[: c.size],
@@ -238,7 +384,7 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
 
     def nearest(ax, split, kind, part):
         for r in part.itertuples():  # the maps: the methods that store the series
-            c = _curves(h5s, rows, r, "nearest_centre")
+            c = _curves(h5s, picks(split, kind, r.method), "nearest_centre")
             if c is not None:
                 ax.semilogy(
                     time[: c.size],
@@ -253,7 +399,7 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
         error_time,
         outputs["fig_time"],
         "t",
-        "pressure error e_p (median over folds; best l, table)",
+        "pressure error e_p (median over folds; chosen l, table)",
     )
     _panels(
         groups,
@@ -282,13 +428,13 @@ def figures(rows, table, chosen, h5s, outputs) -> None:
 BASELINES = ("nearest_run", "field_interpolation", "persistence")
 
 
-def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
+def fields_figure(rows, summary, chosen, h5s, grid, path, figure_run=None) -> None:
     """The case 2c figure of [NIROM] (Figs. 19-23) with a formulation that predicts: the
     fold of split nirom_case (case 2c's own training runs) where there is one, else the
     held-out run ``figure_run`` (default: the interpolating fold's median parameter) of
     leave_one_run_out, at the scene's figure times: its FOM pressure, the paper's map and
-    the formulation with the least final error on that split and kind (each at its chosen
-    transform and basis size), and that formulation's error."""
+    the formulation whose selected configurations have the least final error on that split
+    and kind (each at the transform and basis size that fold chose), and its error."""
     split = "nirom_case" if (rows.split == "nirom_case").any() else "leave_one_run_out"
     part = rows[rows.split == split]
     if part.empty:
@@ -303,10 +449,11 @@ def fields_figure(rows, chosen, h5s, grid, path, figure_run=None) -> None:
     data = h5s.get((split, int(pick.fold)), {})
     if "fom/pressure_figures" not in data:
         return _no_fields(path, f"fold {pick.fold}: no fields stored (rerun its fold job)")
-    options = chosen[(chosen.split == split) & (chosen.kind == pick.kind)]
-    best_row = options[~options.method.isin(BOUNDS + BASELINES + ("map_paper",))]
-    shown = [options[options.method == "map_paper"].head(1), best_row.head(1)]
-    shown = [r.iloc[0] for r in shown if len(r)]
+    ranked = summary[(summary.split == split) & (summary.kind == pick.kind)]
+    ranked = ranked[~ranked.method.isin(BOUNDS + BASELINES + ("map_paper",))]
+    options = chosen[(chosen.split == split) & (chosen.fold == pick.fold)]
+    methods = ["map_paper", *ranked.method.head(1)]
+    shown = [options[options.method == m].iloc[0] for m in methods if (options.method == m).any()]
     ny, nx = (int(v) for v in grid[(split, int(pick.fold))])
     levels, fom = data["figure_levels"], data["fom/pressure_figures"]
     panels = [("FOM", fom)]
@@ -365,8 +512,27 @@ def report(scene: str, inputs: dict, outputs: dict, figure_run: str | None = Non
         h5s[(attrs["split"], int(attrs["fold"]))] = data
         grid[(attrs["split"], int(attrs["fold"]))] = attrs.get("grid_shape")
     table = summarise(rows)
-    chosen = best(table)
+    oracle = best(table)
+    chosen = select(rows)
+    summary = selected_summary(chosen)
+    gap = gap_table(summary, oracle)
     io.atomic_write_text(outputs["table"], table.to_csv(index=False))
-    io.atomic_write_text(outputs["table_md"], markdown(chosen, scene))
-    figures(rows, table, chosen, h5s, outputs)
-    fields_figure(rows, chosen, h5s, grid, outputs["fig_fields"], figure_run)
+    io.atomic_write_text(outputs["table_md"], markdown(summary, oracle, scene))
+    io.atomic_write_text(outputs["selection"], gap.to_csv(index=False))
+    io.atomic_write_text(outputs["selection_md"], selection_markdown(gap, chosen, scene))
+    columns = [
+        *GROUP[:2],
+        "fold",
+        "test_run",
+        "inner_fold",
+        "method",
+        "transform",
+        "basis_size",
+        "chosen_by",
+        "inner_error",
+        "error_final_pressure",
+        "status",
+    ]
+    io.atomic_write_text(outputs["choices"], chosen[columns].to_csv(index=False))
+    figures(table, summary, chosen, h5s, outputs)
+    fields_figure(rows, summary, chosen, h5s, grid, outputs["fig_fields"], figure_run)

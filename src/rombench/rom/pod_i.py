@@ -200,10 +200,14 @@ def fit_pod_ml(
     bases: dict[str, PODBasis],
     architecture: Sequence[int],
     settings,
+    validation_mu: float | None = None,
 ) -> PodML:
     """POD-ML in ``(t, mu)`` on the training runs: the inputs ``(t_n, mu_k)`` of every
     level of every run, the targets their coefficients on ``bases`` (concatenated over
-    the variables); ``settings``: a :class:`rombench.rom.ml.TrainSettings`."""
+    the variables); ``settings``: a :class:`rombench.rom.ml.TrainSettings`.
+    ``validation_mu``: the parameter of the training run whose levels are held back for
+    early stopping (a grouped validation: a whole run, as the prediction asks of a whole
+    run), in place of a random share of the levels."""
     from rombench.rom import ml
 
     pod_i = fit_pod_i(trajectories, params, "mean", None, "linear", bases=bases)
@@ -213,5 +217,13 @@ def fit_pod_ml(
         raise ValueError(f"times: expected {L} finite level times, got shape {times.shape}")
     x = np.column_stack([np.tile(times, R), np.repeat(pod_i.params, L)])
     y = pod_i.coefficients.reshape(R * L, -1)
-    network = ml.train(x, [y], ml.Architecture(*architecture), settings)
+    validation = None
+    if validation_mu is not None:
+        validation = np.flatnonzero(x[:, 1] == float(validation_mu))
+        if validation.size != L:
+            raise ValueError(
+                f"validation_mu {validation_mu:g} is not one of the training runs' parameters "
+                f"{pod_i.params.tolist()}"
+            )
+    network = ml.train(x, [y], ml.Architecture(*architecture), settings, validation=validation)
     return PodML(pod_i.bases, pod_i.params, pod_i.coefficients, "ml", times=times, network=network)

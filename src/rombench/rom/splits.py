@@ -184,3 +184,35 @@ def nirom_case(names: list[str], params: np.ndarray, cases: dict[str, dict]) -> 
             )
         )
     return out
+
+
+def inner_fold(fold: RunFold, mu: dict[str, float], fraction: float) -> RunFold | None:
+    """The inner fold that chooses a configuration inside ``fold``: of the same kind,
+    on ``fold``'s training runs and levels only (its test run is never in it).
+
+    - run splits, interpolation: the interior training run (neither end of the trained
+      parameters) nearest the test's parameter, predicted from the other training runs;
+    - run splits, extrapolation: the training run at the test's end of the range,
+      predicted from the others (extrapolating as the test does);
+    - ``time_extrapolation``: the run trained on the first ``fraction`` of its training
+      levels and predicted to the last of them.
+
+    None where no such fold exists (an interpolating fold with no interior training run,
+    a training window too short to cut)."""
+    if fold.split == "time_extrapolation":
+        k = int(np.floor(fraction * fold.train_levels))
+        if k < 2 or k >= fold.train_levels:
+            return None
+        label = f"{fold.test}, levels {k}..{fold.train_levels - 1} of its training window"
+        return RunFold(fold.split, fold.index, fold.train, fold.test, label, fold.kind, k)
+    train = sorted(fold.train, key=lambda r: mu[r])
+    if fold.kind == "interpolation":
+        interior = train[1:-1]
+        if not interior:
+            return None
+        held = min(interior, key=lambda r: abs(mu[r] - mu[fold.test]))
+    else:
+        held = train[-1] if mu[fold.test] > mu[train[-1]] else train[0]
+    rest = tuple(r for r in fold.train if r != held)
+    label = f"{held} (mu = {mu[held]:g}) from {', '.join(rest)}"
+    return RunFold(fold.split, fold.index, rest, held, label, fold.kind)

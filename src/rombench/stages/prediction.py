@@ -201,8 +201,9 @@ def _baselines(fold, runs, mu, n_levels, repeats):
     ]
 
 
-def _fit(name, scene_cfg, train, params, bases, times):
-    """Formulation ``name`` fitted on the (transformed) training runs and their bases."""
+def _fit(name, scene_cfg, train, params, bases, times, validation_mu=None):
+    """Formulation ``name`` fitted on the (transformed) training runs and their bases
+    (``validation_mu``: pod_ml's early-stopping run, :func:`rombench.rom.pod_i.fit_pod_ml`)."""
     c, s = scene_cfg["prediction"], scene_cfg["nirom"]
     if name == "pod_ml":
         from rombench.rom.ml import TrainSettings
@@ -217,7 +218,9 @@ def _fit(name, scene_cfg, train, params, bases, times):
             seed=n["seed"],
             output_scaling="per_output",
         )
-        return pod_i.fit_pod_ml(train, params, times, bases, n["architecture"], settings)
+        return pod_i.fit_pod_ml(
+            train, params, times, bases, n["architecture"], settings, validation_mu
+        )
     if name in POD_I:
         return pod_i.fit_pod_i(
             train, params, c["centering"], None, POD_I[name], c["gpr_restarts"], bases=bases
@@ -246,7 +249,8 @@ def _fit(name, scene_cfg, train, params, bases, times):
 
 def _roll_map(model, initial, n_levels, mu, repeats):
     """Roll a map out: fields, status, the nearest-centre distances of the states fed to f
-    (sigma units) and the online CPU per level (one step + reconstruction)."""
+    (sigma units) and the online CPU per level (one step + reconstruction; NaN, untimed,
+    when ``repeats`` is None)."""
     status = "ok"
     try:
         states = model.rollout(initial, n_levels, mu)
@@ -255,10 +259,126 @@ def _roll_map(model, initial, n_levels, mu, repeats):
     fed = model.map_input(states[:n_levels], mu)
     with np.errstate(over="ignore", invalid="ignore"):  # a diverged roll-out: cut by record
         nearest = model.hypersurfaces.nearest_centre(fed) if fed.size else np.zeros(0)
+    if repeats is None:
+        return model.reconstruct(states), status, nearest, np.nan
     x0 = states[0]
     step = time_call(model.interpolate_step, x0, mu, repeats=repeats, threads=1)[1].cpu_s
     rec = time_call(model.reconstruct, x0, repeats=repeats, threads=1)[1].cpu_s
     return model.reconstruct(states), status, nearest, step + rec
+
+
+def _predictions(scene_cfg, fold, runs, mu, times, repeats, validation_mu=None, floor=True):
+    """Every configuration of ``fold`` (transform x basis size x formulation of
+    ``prediction``), fitted on its training runs and levels only and predicting its test
+    run from its initial state: yields ``(method, transform, l, fields, status, extra,
+    model)``, ``fields`` untransformed (None where the fit fails, with the reason in
+    ``status``), ``extra`` the row's measured columns. ``floor``: also the projection floor
+    of each basis; ``repeats`` None: nothing timed (the inner folds);
+    ``validation_mu``: pod_ml's early-stopping run."""
+    c = scene_cfg["prediction"]
+    k = fold.train_levels or times.size
+    train = [{v: runs[r][v][:k] for v in nr.VARIABLES} for r in fold.train]
+    truth = runs[fold.test]
+    n_levels = truth["pressure"].shape[0] - 1
+    params = [mu[r] for r in fold.train]
+    # one training run in time: no parameter to interpolate (POD-I, the parametric map)
+    parametric = fold.split != "time_extrapolation"
+    wanted = [m for m in c["formulations"] if parametric or m in SINGLE_RUN]
+    sizes = sorted(c["basis_sizes"])
+    for tf in c["transforms"]:
+        tr = [transform(t, tf) for t in train]
+        with Stopwatch(threads=1) as sw:
+            full = nr.per_variable_pod(tr, c["centering"], sizes[-1], "snapshots", cap=True)
+        pod_s = sw.cpu_s
+        initial = transform({v: truth[v][0] for v in nr.VARIABLES}, tf)
+        exact = transform(truth, tf) if floor else None
+        for size in sizes:
+            bases = nr.truncate(full, size)
+            if floor:
+                fields = {v: bases[v].reconstruct(bases[v].project(exact[v])) for v in exact}
+                extra = {"online_s": np.nan, "offline_s": pod_s}
+                yield "projection_floor", tf, size, untransform(fields, tf), "ok", extra, None
+            for method in wanted:
+                extra = {"offline_s": np.nan, "online_s": np.nan}
+                try:
+                    with Stopwatch(threads=1) as sw:
+                        v_mu = validation_mu if method == "pod_ml" else None
+                        model = _fit(method, scene_cfg, tr, params, bases, times[:k], v_mu)
+                    extra["offline_s"] = sw.cpu_s + pod_s
+                except (RBFConditioningError, TooFewRunsError) as exc:
+                    log.warning("%s, %s, %s, l = %d: %s", fold.label, method, tf, size, exc)
+                    yield method, tf, size, None, str(exc), extra, None
+                    continue
+                if method in MAPS:
+                    m_arg = mu[fold.test] if method == "map_parametric" else None
+                    pred, status, nearest, online = _roll_map(
+                        model, initial, n_levels, m_arg, repeats
+                    )
+                    extra.update(
+                        nearest=nearest,
+                        online_s=online,
+                        sigma=model.hypersurfaces.sigma,
+                        ridge=model.hypersurfaces.ridge,
+                        condition=model.condition_number,
+                    )
+                else:
+                    pred = model.predict(mu[fold.test])
+                    status = "extrapolates" if model.extrapolates(mu[fold.test]) else "ok"
+                    if repeats is not None:
+                        extra["online_s"] = time_call(
+                            model.predict_level, mu[fold.test], 1, repeats=repeats, threads=1
+                        )[1].cpu_s
+                yield method, tf, size, untransform(pred, tf), status, extra, model
+
+
+def _cut(e_p, e_u, nearest=None):
+    """Errors up to the level before a roll-out diverged (a relative error above DIVERGED,
+    a non-finite prediction or nearest-centre distance), and whether it did."""
+    bad = ~np.isfinite(e_p) | (e_p > DIVERGED)
+    if nearest is not None:  # a state fed to f so far off that its distance overflows
+        bad[: nearest.size] |= ~np.isfinite(nearest)
+    if bad.any():
+        return e_p[: np.argmax(bad)], e_u[: np.argmax(bad)], True
+    return e_p, e_u, False
+
+
+def _inner_error(pred, truth, first: int) -> tuple[float, float]:
+    """The inner criterion of a configuration: its final pressure error on the inner
+    fold's held-out run (inf where the prediction did not reach the last level) and, to
+    break ties, its mean over the scored levels ``first..N``."""
+    e_p, e_u, _ = _cut(*level_errors(pred, truth))
+    n = truth["pressure"].shape[0] - 1
+    s = _summary(e_p, e_u, first, n)
+    final = s["error_final_pressure"]
+    return (np.inf if np.isnan(final) else final), s["error_mean_pressure"]
+
+
+def inner_scores(scene_cfg, fold, inner, runs, mu, times) -> dict:
+    """``(method, transform, l) -> (final, mean)``: every configuration's error on the
+    inner fold ``inner`` (:func:`rombench.rom.splits.inner_fold`), refitted on its training
+    runs (and levels) only, untimed; pod_ml is scored in the outer pass instead (its
+    network holds the inner run back for early stopping, so needs no second training)."""
+    if fold.split == "time_extrapolation":  # the outer fold's training window only
+        k = fold.train_levels
+        runs = {r: {v: a[:k] for v, a in runs[r].items()} for r in fold.train}
+        times = times[:k]
+    truth = runs[inner.test]
+    cfg = {
+        **scene_cfg,
+        "prediction": {
+            **scene_cfg["prediction"],
+            "formulations": [m for m in scene_cfg["prediction"]["formulations"] if m != "pod_ml"],
+        },
+    }
+    first = inner.train_levels or 1
+    out = {}
+    for method, tf, size, pred, _, _, _ in _predictions(
+        cfg, inner, runs, mu, times, None, floor=False
+    ):
+        out[(method, tf, size)] = (
+            (np.inf, np.inf) if pred is None else _inner_error(pred, truth, first)
+        )
+    return out
 
 
 def fold_stage(
@@ -268,7 +388,12 @@ def fold_stage(
     per variant the errors per level and the map's nearest-centre distances) and the
     summary rows beside it (``.csv``, one per variant). On the run splits (FIELD_SPLITS)
     it also stores the pressure at the levels nearest the scene's ``figure_times`` (the FOM's and
-    every variant's that reaches them), for the figure of the held-out run's fields."""
+    every variant's that reaches them), for the figure of the held-out run's fields.
+
+    Each row carries its inner criterion (``inner_error``, ``inner_error_mean``: the
+    configuration's error on the fold's inner fold, :func:`inner_scores`), from which the
+    report chooses each method's configuration without the test run; ``selection_cpu_s``
+    is the inner fold's CPU, shared by the fold's methods."""
     c = scene_cfg["prediction"]
     runs, mu, times, fom_s, grid = read_runs(scene, scene_cfg, snapshots_path, grid=True)
     names = scene_runs(scene, scene_cfg)
@@ -279,8 +404,7 @@ def fold_stage(
             f"prediction: split {split} has folds 0..{len(all_folds) - 1}, got {fold}"
         )
     f = all_folds[fold]
-    k = f.train_levels or times.size
-    train = [{v: runs[r][v][:k] for v in nr.VARIABLES} for r in f.train]
+    inner = splits.inner_fold(f, mu, c["time_fraction"])
     truth = runs[f.test]
     first = f.train_levels or 1
     reps = c["timing_repeats"]
@@ -293,6 +417,7 @@ def fold_stage(
         "test_run": f.test,
         "mu": mu[f.test],
         "fom_cpu_s_per_level": fom_s[f.test],
+        "inner_fold": inner.label if inner is not None else "none",
     }
     rows, data = [], {"time": times}
     fig_levels = np.zeros(0, int)
@@ -306,12 +431,9 @@ def fold_stage(
     def record(method, tf, size, pred, status="ok", nearest=None, **extra):
         """One configuration's row and series; a diverged roll-out is kept up to the level
         before it diverged (errors, and the nearest-centre distances of the states fed)."""
-        e_p, e_u = level_errors(pred, truth)
-        bad = ~np.isfinite(e_p) | (e_p > DIVERGED)
-        if nearest is not None:  # a state fed to f so far off that its distance overflows
-            bad[: nearest.size] |= ~np.isfinite(nearest)
-        if bad.any():
-            e_p, e_u, status = e_p[: np.argmax(bad)], e_u[: np.argmax(bad)], "diverges"
+        e_p, e_u, diverged = _cut(*level_errors(pred, truth), nearest)
+        if diverged:
+            status = "diverges"
         key = f"{method}/{tf}/{size}"
         data[f"{key}/error_pressure"], data[f"{key}/error_velocity"] = e_p, e_u
         if fig_levels.size and e_p.size > fig_levels.max():
@@ -335,71 +457,45 @@ def fold_stage(
 
     for name, fields, cost in _baselines(f, runs, mu, n_levels, reps):
         record(name, "none", 0, fields, online_s=cost, offline_s=0.0)
-    # one training run in time: no parameter to interpolate (POD-I, the parametric map)
-    parametric = split != "time_extrapolation"
-    wanted = [m for m in c["formulations"] if parametric or m in SINGLE_RUN]
-    sizes = sorted(c["basis_sizes"])
-    bar = progress(total=len(c["transforms"]) * len(sizes), desc=f"{scene} {split} fold {fold}")
-    for tf in c["transforms"]:
-        tr = [transform(t, tf) for t in train]
+    scores, selection_s = {}, 0.0
+    if inner is not None:
         with Stopwatch(threads=1) as sw:
-            full = nr.per_variable_pod(tr, c["centering"], sizes[-1], "snapshots", cap=True)
-        pod_s = sw.cpu_s
-        initial = transform({v: truth[v][0] for v in nr.VARIABLES}, tf)
-        exact = transform(truth, tf)
-        for size in sizes:
+            scores = inner_scores(scene_cfg, f, inner, runs, mu, times)
+        selection_s = sw.cpu_s
+    v_mu = mu[inner.test] if inner is not None and split != "time_extrapolation" else None
+    n_configs = len(c["transforms"]) * len(c["basis_sizes"])
+    bar = progress(total=n_configs, desc=f"{scene} {split} fold {fold}")
+    for method, tf, size, pred, status, extra, model in _predictions(
+        scene_cfg, f, runs, mu, times, reps, v_mu
+    ):
+        if method == "projection_floor":
             bar.update(1)
-            bases = nr.truncate(full, size)
-            floor = {v: bases[v].reconstruct(bases[v].project(exact[v])) for v in nr.VARIABLES}
-            record(
-                "projection_floor",
-                tf,
-                size,
-                untransform(floor, tf),
-                online_s=np.nan,
-                offline_s=pod_s,
+        if pred is None:
+            rows.append(
+                {
+                    **base,
+                    "method": method,
+                    "transform": tf,
+                    "basis_size": size,
+                    "status": "fails",
+                    "level_reached": -1,
+                    **extra,
+                }
             )
-            for method in wanted:
-                extra = {"offline_s": np.nan, "online_s": np.nan}
-                try:
-                    with Stopwatch(threads=1) as sw:
-                        model = _fit(method, scene_cfg, tr, [mu[r] for r in f.train], bases, times)
-                    extra["offline_s"] = sw.cpu_s + pod_s
-                except (RBFConditioningError, TooFewRunsError) as exc:
-                    log.warning("%s, %s, %s, l = %d: %s", f.label, method, tf, size, exc)
-                    rows.append(
-                        {
-                            **base,
-                            "method": method,
-                            "transform": tf,
-                            "basis_size": size,
-                            "status": "fails",
-                            "level_reached": -1,
-                            **extra,
-                        }
-                    )
-                    continue
-                if method in MAPS:
-                    m_arg = mu[f.test] if method == "map_parametric" else None
-                    pred, status, nearest, online = _roll_map(model, initial, n_levels, m_arg, reps)
-                    extra.update(
-                        nearest=nearest,
-                        online_s=online,
-                        sigma=model.hypersurfaces.sigma,
-                        ridge=model.hypersurfaces.ridge,
-                        condition=model.condition_number,
-                    )
-                else:
-                    pred = model.predict(mu[f.test])
-                    status = "extrapolates" if model.extrapolates(mu[f.test]) else "ok"
-                    extra["online_s"] = time_call(
-                        model.predict_level, mu[f.test], 1, repeats=reps, threads=1
-                    )[1].cpu_s
-                record(method, tf, size, untransform(pred, tf), status, **extra)
+            continue
+        if method == "pod_ml" and v_mu is not None:  # its held-back run: the inner criterion
+            held = untransform(model.predict(v_mu), tf)
+            scores[(method, tf, size)] = _inner_error(held, runs[inner.test], 1)
+        record(method, tf, size, pred, status, **extra)
     bar.close()
     table = pd.DataFrame(rows)
-    numeric = table.select_dtypes("number")
-    if not np.isfinite(numeric.fillna(0.0).to_numpy()).all():
+    key = zip(table["method"], table["transform"], table["basis_size"])
+    inner_cols = [scores.get(k, (np.nan, np.nan)) for k in key]
+    table["inner_error"] = [a for a, _ in inner_cols]
+    table["inner_error_mean"] = [b for _, b in inner_cols]
+    table["selection_cpu_s"] = selection_s
+    finite = table.drop(columns=["inner_error", "inner_error_mean"]).select_dtypes("number")
+    if not np.isfinite(finite.fillna(0.0).to_numpy()).all():
         raise ValueError(f"prediction fold {split}/{fold}: a summary value is infinite")
     out = Path(out)
     io.write_arrays_h5(
