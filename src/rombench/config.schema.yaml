@@ -449,10 +449,11 @@ $defs:
         description: >-
           pod_ml's network and recipe: the [GROM] sigmoid network (rombench.rom.ml) of the
           inputs (t, mu), trained as the converged recipe of the static comparison (Adam
-          from learning_rate decaying to final_learning_rate over at most epochs,
-          validation_fraction of the training levels held back, the weights of the least
-          validation loss kept, stopping after patience epochs without a new least), each
-          coefficient standardised on its own.
+          from learning_rate decaying to final_learning_rate over at most epochs, the
+          inner fold's training run held back (validation_fraction of the training levels
+          on a fold with no inner fold), the weights of the least validation loss kept,
+          stopping after patience epochs without a new least), each coefficient
+          standardised on its own.
         type: object
         additionalProperties: false
         default: {}

@@ -270,9 +270,11 @@ def selection_markdown(gap: pd.DataFrame, chosen: pd.DataFrame, scene: str) -> s
             "fold's "
             "configuration of least error on its inner fold, refitted on its training runs "
             "(POD-ML: its network's held-back training run, the same run, no second training); "
-            "oracle: the one configuration of least held-out E (a bound); gap = selected / "
-            "oracle. '-': a choice that did not reach the last level on every fold. CPU of the "
-            f"inner folds: {cpu:.0f} s over the scene's folds."
+            "oracle: the one configuration of least held-out E over the folds of a kind (a "
+            "bound on any one configuration; choices that differ between folds can fall "
+            "below it, a gap under 1); gap = selected / oracle. '-': a choice that did not "
+            "reach the last level on every fold. CPU of the "
+            f"inner folds: {cpu:.3g} s over the scene's folds."
         ),
         "",
         "| split | fold | inner fold |",
