@@ -360,3 +360,18 @@ def test_the_schema_is_a_valid_json_schema():
 
     schema = load_schema()
     jsonschema.validators.validator_for(schema).check_schema(schema)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_a_non_finite_number_is_refused_at_the_door_naming_its_key(bad, tmp_path):
+    """JSON Schema bounds let a NaN through (every comparison with it is false): a NaN
+    fibre angle used to reach the FOM and fail its Newton solve without naming either."""
+    cfg = minimal()
+    cfg["scenes"]["torn_spheroid"]["parameter_sets"] = {"mu1": [35.0, bad, 55.0]}
+    with pytest.raises(ConfigError, match=r"scenes\.torn_spheroid\.parameter_sets\.mu1\[1\]"):
+        validate_config(cfg)
+    # from a YAML file, as a user writes it
+    path = tmp_path / "c.yaml"
+    path.write_text("study: t\nscenes:\n  torn_spheroid:\n    mesh: {h_mm: .nan}\n")
+    with pytest.raises(ConfigError, match=r"(?s)c\.yaml: .*scenes\.torn_spheroid\.mesh\.h_mm: nan"):
+        load_and_validate(path)

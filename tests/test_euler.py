@@ -345,6 +345,13 @@ def test_hllc_hlle_keeps_a_strong_planar_riemann_problem_planar():
         spread[flux] = row_spread(out[-1], gas)
     assert spread["hllc"] > 1e-7  # the instability the switch cures is there
     assert spread["hllc_hlle"] < 1e-10
+    # the library without a config: its default flux is the stable one, the config's
+    from rombench.config import validate_config
+
+    out, _ = eu.run(U0, [0.02], gas, grid, WALLS, eu.Scheme(backend="numba"))
+    assert row_spread(out[-1], gas) < 1e-10
+    scene = validate_config({"study": "t", "scenes": {"immersed_wall": {}}})["scenes"]
+    assert eu.Scheme().flux == scene["immersed_wall"]["scheme"]["flux"]
 
 
 def test_hllc_hlle_passes_quirks_odd_even_decoupling_test():

@@ -348,6 +348,19 @@ SEMANTIC_CHECKS = {
 }
 
 
+def _not_finite(node: Any, path: str):
+    """A line per NaN or infinite number anywhere in ``node``, naming its key path (JSON
+    Schema's bounds do not refuse a NaN: every comparison with it is false)."""
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            yield from _not_finite(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, (list, tuple)):
+        for i, value in enumerate(node):
+            yield from _not_finite(value, f"{path}[{i}]")
+    elif isinstance(node, float) and not np.isfinite(node):
+        yield f"{path or '<root>'}: {node} is not a finite number"
+
+
 def validate_config(config: Mapping, schema_path: str | Path | None = None) -> dict:
     """Validate a study config and return a complete copy with the defaults filled in.
 
@@ -356,6 +369,9 @@ def validate_config(config: Mapping, schema_path: str | Path | None = None) -> d
     """
     if not isinstance(config, Mapping):
         raise ConfigError(f"<root>: config must be a mapping, got {type(config).__name__}")
+    not_finite = list(_not_finite(config, ""))
+    if not_finite:
+        raise ConfigError("invalid config:\n  " + "\n  ".join(not_finite))
     schema = load_schema(schema_path)
     filled = copy.deepcopy(dict(config))
     validator_class = _extend_with_defaults(validators.validator_for(schema))

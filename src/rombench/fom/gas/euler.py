@@ -132,13 +132,15 @@ SHOCK_PRESSURE_RATIO = 0.5
 class Scheme:
     """Numerical settings: limiter, Runge-Kutta order (1, 2 or 3), CFL number, and the
     backend of the right-hand side (``numpy``: the reference; ``numba``: the same fluxes
-    compiled, :mod:`rombench.fom.gas.kernels`)."""
+    compiled, :mod:`rombench.fom.gas.kernels`), and the flux (default ``hllc_hlle``, the
+    config's: HLLC with HLLE on the faces beside a strong shock; plain ``hllc`` decouples
+    odd and even rows there)."""
 
     limiter: str = "minmod"
     rk_order: int = 2
     cfl: float = 0.4
     backend: str = "numpy"
-    flux: str = "hllc"
+    flux: str = "hllc_hlle"
 
     def __post_init__(self) -> None:
         if self.limiter not in LIMITERS:
