@@ -65,3 +65,28 @@ def test_the_headline_has_a_measure_for_every_method_that_writes_metrics():
     from rombench.report.headline import LABEL, MEASURE
 
     assert set(MEASURE) == set(LABEL) == set(paths.METHODS_WITH_METRICS)
+
+
+def test_redrawing_the_headline_from_unchanged_results_writes_the_same_bytes(tmp_path):
+    """Figures carry no creation date and tables are deterministic, so a redraw from the
+    committed metrics leaves `git status` clean."""
+    from rombench.report.headline import write_headline
+
+    results, cfg = ROOT / "results/paper", load_and_validate(ROOT / "config/config.yaml")
+    files = paths.metrics_files(str(results), cfg)
+    drawn = []
+    for k in range(2):
+        d = tmp_path / str(k)
+        d.mkdir()
+        write_headline(files, d / "headline.csv", d / "headline_pareto.png")
+        drawn.append({f.name: f.read_bytes() for f in sorted(d.iterdir())})
+    assert set(drawn[0]) == {
+        "headline.csv",
+        "headline.md",
+        "headline_pareto.png",
+        "headline_pareto.pdf",
+    }
+    assert drawn[0] == drawn[1]
+    # two draws inside one second would agree even with a date: none is written
+    assert b"CreationDate" not in drawn[0]["headline_pareto.pdf"]
+    assert b"Matplotlib" not in drawn[0]["headline_pareto.png"]
