@@ -90,3 +90,25 @@ def test_redrawing_the_headline_from_unchanged_results_writes_the_same_bytes(tmp
     # two draws inside one second would agree even with a date: none is written
     assert b"CreationDate" not in drawn[0]["headline_pareto.pdf"]
     assert b"Matplotlib" not in drawn[0]["headline_pareto.png"]
+
+
+def test_every_link_of_the_front_door_and_the_docs_resolves():
+    """A relative link in README.md, config/README.md or docs/*.md names a file that is
+    in the repository (images included)."""
+    pages = [ROOT / "README.md", ROOT / "config/README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    broken = []
+    for page in pages:
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text(encoding="utf-8")):
+            if "://" not in target and not (page.parent / target).exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert not broken, broken
+
+
+def test_the_citation_file_names_the_licence_and_both_papers():
+    import yaml
+
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+    assert cff["cff-version"] == "1.2.0" and cff["license"] == "BSD-3-Clause"
+    assert (ROOT / "LICENSE").read_text().startswith("BSD 3-Clause License")
+    titles = " ".join(r["title"] for r in cff["references"])
+    assert "vaginal deformations" in titles and "application to blasting" in titles
