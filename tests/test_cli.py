@@ -77,3 +77,26 @@ def test_toy_scene_runs_fom_pod_and_grom_from_the_command_line(tmp_path, capsys)
     # the chain's snapshots given to a torn_spheroid config: named, exit 2
     assert main(["pod", SMOKE, snaps, basis]) == 2
     assert "snapshots of scene 'spring_chain'" in capsys.readouterr().err
+
+
+def test_every_stage_function_the_workflow_runs_has_a_cli_stage():
+    """Each stage function a workflow script calls is called by a CLI handler too (the
+    report jobs are Snakemake-only, and --help says so)."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    cli = (root / "src/rombench/cli.py").read_text()
+    called = set()
+    for script in (root / "workflow/scripts").glob("*.py"):
+        for module, name in re.findall(
+            r"^from rombench\.stages\.(\w+) import (\w+)", script.read_text(), re.MULTILINE
+        ):
+            called.add((module, name))
+    missing = [
+        f"{m}.{n}"
+        for m, n in sorted(called)
+        if not re.search(rf"(\b{m}\.{n}\(|from rombench\.stages\.{m} import [\w, ]*\b{n}\b)", cli)
+    ]
+    assert not missing, missing
+    assert "Snakemake-only: the report jobs" in cli

@@ -108,14 +108,63 @@ def _ml_fold(a) -> None:
     from rombench.stages import grom
 
     grom.ml_fold_stage(
-        _config_scene(a.config, a.scene), a.snapshots, a.width, a.depth, a.fold, a.out
+        _config_scene(a.config, a.scene),
+        a.snapshots,
+        a.width,
+        a.depth,
+        a.fold,
+        a.out,
+        split=a.split,
+        recipe=a.recipe,
     )
 
 
 def _podml_fold(a) -> None:
     from rombench.stages import grom
 
-    grom.podml_fold_stage(_config_scene(a.config, a.scene), a.snapshots, a.fold, a.out)
+    scene = _config_scene(a.config, a.scene)
+    # a comparison fold trains the basis sizes it compares; a Table 2 fold every size
+    sizes = (
+        scene["comparison"]["basis_sizes"] if a.split != "kfold" or a.recipe != "paper" else None
+    )
+    grom.podml_fold_stage(
+        scene, a.snapshots, a.fold, a.out, split=a.split, recipe=a.recipe, basis_sizes=sizes
+    )
+
+
+def _ml_gather(a) -> None:
+    from rombench.stages import grom
+
+    grom.ml_gather(
+        _config_scene(a.config, a.scene),
+        a.snapshots,
+        a.ml,
+        a.podml,
+        a.errors_ml,
+        a.errors_podml,
+        a.metrics,
+    )
+
+
+def _comparison_baselines(a) -> None:
+    from rombench.stages.comparison import baselines_stage
+
+    scene = _config_scene(a.config, a.scene)
+    baselines_stage(scene, a.snapshots, a.split, a.errors, a.costs, a.selection)
+
+
+def _comparison_networks(a) -> None:
+    from rombench.stages.comparison import networks_stage
+
+    scene = _config_scene(a.config, a.scene)
+    networks_stage(scene, a.snapshots, a.folds, a.errors, a.costs, a.selection)
+
+
+def _comparison_galerkin(a) -> None:
+    from rombench.stages.galerkin import galerkin_fold_stage
+
+    scene = _config_scene(a.config, a.scene)
+    galerkin_fold_stage(scene, a.snapshots, a.split, a.fold, a.errors, a.costs)
 
 
 def _nodal_error(a) -> None:
@@ -132,6 +181,27 @@ def _fom_immersed_wall(a) -> None:
     from rombench.stages.fluid import fom_immersed_wall_run
 
     fom_immersed_wall_run(_config_scene(a.config, "immersed_wall"), a.out)
+
+
+def _fom_family_run(a) -> None:
+    from rombench.stages.fluid import fom_immersed_wall_family_run
+
+    scene = _config_scene(a.config, "immersed_wall")
+    run = _named(a.run, scene["family"] or {}, f"{a.config}: scenes.immersed_wall.family", "run")
+    fom_immersed_wall_family_run(scene, run, a.out)
+
+
+def _fom_family_gather(a) -> None:
+    from rombench.stages.fluid import gather_immersed_wall_family
+
+    scene = _config_scene(a.config, "immersed_wall")
+    gather_immersed_wall_family(scene, _pairs(a.runs, "runs"), a.out)
+
+
+def _prediction_fold(a) -> None:
+    from rombench.stages.prediction import fold_stage
+
+    fold_stage(a.scene, _config_scene(a.config, a.scene), a.snapshots, a.split, a.fold, a.out)
 
 
 def _fom_blasting_run(a) -> None:
@@ -220,6 +290,23 @@ STATIC_SCENE = (
         "help": "the static scene (default torn_spheroid)",
     },
 )
+SPLIT = ("split", {"choices": ["kfold", "leave_one_set_out", "pressure_extrapolation"]})
+NETWORK_SPLIT = (
+    "--split",
+    {
+        "choices": ["kfold", "leave_one_set_out", "pressure_extrapolation"],
+        "default": "kfold",
+        "help": "the comparison split (default kfold, Table 2's folds)",
+    },
+)
+RECIPE = (
+    "--recipe",
+    {
+        "choices": ["paper", "converged"],
+        "default": "paper",
+        "help": "the training recipe (default paper, Table 2's)",
+    },
+)
 STAGES = [
     Stage("validate", "validate a config file and print it with defaults", (), _validate),
     Stage(
@@ -277,15 +364,56 @@ STAGES = [
             ("depth", {"type": int}),
             ("fold", {"type": int}),
             "out",
+            NETWORK_SPLIT,
+            RECIPE,
             STATIC_SCENE,
         ),
         _ml_fold,
     ),
     Stage(
         "podml-fold",
-        "static scene: POD-ML, all basis sizes, one fold",
-        ("snapshots", ("fold", {"type": int}), "out", STATIC_SCENE),
+        "static scene: POD-ML on one fold (Table 2: every basis size)",
+        ("snapshots", ("fold", {"type": int}), "out", NETWORK_SPLIT, RECIPE, STATIC_SCENE),
         _podml_fold,
+    ),
+    Stage(
+        "ml-gather",
+        "static scene: Table 2's ML and POD-ML metrics and errors from their fold files",
+        (
+            "snapshots",
+            "errors_ml",
+            "errors_podml",
+            "metrics",
+            ("--ml", {"nargs": "+", "required": True, "help": "every ml-fold file"}),
+            ("--podml", {"nargs": "+", "required": True, "help": "every podml-fold file"}),
+            STATIC_SCENE,
+        ),
+        _ml_gather,
+    ),
+    Stage(
+        "comparison-baselines",
+        "static scene: every baseline of the comparison on one split, chosen in its folds",
+        (SPLIT, "snapshots", "errors", "costs", "selection", STATIC_SCENE),
+        _comparison_baselines,
+    ),
+    Stage(
+        "comparison-networks",
+        "static scene: the comparison's networks of one split from their fold files",
+        (
+            "snapshots",
+            "errors",
+            "costs",
+            "selection",
+            ("folds", {"nargs": "+", "help": "the split's ml-fold and podml-fold files"}),
+            STATIC_SCENE,
+        ),
+        _comparison_networks,
+    ),
+    Stage(
+        "comparison-galerkin",
+        "static scene: the nonlinear POD-Galerkin ROM (and ECSW) on one fold of a split",
+        (SPLIT, ("fold", {"type": int}), "snapshots", "errors", "costs", STATIC_SCENE),
+        _comparison_galerkin,
     ),
     Stage(
         "nodal-error",
@@ -309,6 +437,30 @@ STAGES = [
         "immersed_wall ([NIROM] case 1): FOM snapshots",
         ("out",),
         _fom_immersed_wall,
+    ),
+    Stage(
+        "fom-family-run",
+        "immersed_wall: one run of the parametric family of the prediction study",
+        (("run", {"help": "a name of scenes.immersed_wall.family"}), "out"),
+        _fom_family_run,
+    ),
+    Stage(
+        "fom-family-gather",
+        "immersed_wall: gather the family's runs into family/snapshots.h5",
+        ("out", ("runs", {"nargs": "+", "help": "NAME=FILE for every run"})),
+        _fom_family_gather,
+    ),
+    Stage(
+        "prediction-fold",
+        "fluid scene: every prediction formulation on one fold, chosen in the fold",
+        (
+            FLUID_SCENE,
+            ("split", {"choices": ["leave_one_run_out", "time_extrapolation", "nirom_case"]}),
+            ("fold", {"type": int}),
+            "snapshots",
+            ("out", {"help": "the fold's HDF5; its .csv goes beside it"}),
+        ),
+        _prediction_fold,
     ),
     Stage(
         "fom-blasting-run",
@@ -367,8 +519,17 @@ STAGES = [
 ]
 
 
+EPILOG = (
+    "Snakemake-only: the report jobs (every table and figure, summary.md, stage_times; "
+    "`snakemake figures` redraws them), because each reads files the workflow names from "
+    "the config (every fold of every split); their functions are in rombench.report.draw."
+)
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m rombench", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(
+        prog="python -m rombench", description=__doc__.split("\n")[0], epilog=EPILOG
+    )
     sub = p.add_subparsers(dest="stage", required=True, metavar="STAGE")
     for stage in STAGES:
         s = sub.add_parser(stage.name, help=stage.help)

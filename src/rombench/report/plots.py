@@ -11,7 +11,6 @@ from rombench.io.files import atomic_target
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-
 #: Fixed metadata, so that redrawing unchanged results writes the same bytes (no
 #: creation date in the PDF, no version string in either).
 METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "Producer": None}}
