@@ -40,6 +40,7 @@ scenes:
       converged: {epochs: 400, patience: 50}   # the converged recipe of the comparison, short
 
     comparison:
+      methods: [pod_rbf, pod_gpr, pod_load, pod_nearest]   # pod_nearest: docs/extending.md's example
       train_max: 50.0                     # pressure_extrapolation: 12 training rows
       basis_sizes: [1, 2, 5, 8]           # kfold trains on 9 rows (2 folds of 18)
       ml_architectures: [[32, 2]]

@@ -13,6 +13,7 @@ scenes:
          epochs: 400, learning_rate: 0.01, folds: 3,
          converged: {epochs: 3000, patience: 300}}
     comparison: {basis_sizes: [1, 2, 4], train_max: 2.5, ml_architectures: [[16, 2]],
+                 methods: [pod_rbf, pod_gpr, pod_load, pod_nearest],
                  galerkin: {basis_sizes: [1, 2, 4], taus: [1.0e-2, 1.0e-4], sampling: [cells]},
                  # the chain's end load is the same vector for every set: Psi^T f cannot
                  # tell the sets apart, so POD-load interpolates nothing; smoothing averages

@@ -214,7 +214,7 @@ def test_no_fitted_baseline_sees_a_held_out_row(toy, split):
             cfg, x, poisoned, f, sizes, sets=snaps.run, loads=(free, poisoned_loads)
         )
         assert np.all(np.isfinite(basis.modes))
-        assert {m for m, _ in fits} == {"pod_rbf", "pod_gpr", "pod_load"}
+        assert {m for m, _ in fits} == {"pod_rbf", "pod_gpr", "pod_load", "pod_nearest"}
         # the hyperparameters by the split's own test: a row on kfold, a set elsewhere
         by = {"kfold": "leave_one_out"}.get(split, "leave_one_group_out")
         assert {fits["pod_rbf", k][0].selection for k in pod_rbf.KERNELS} == {by}
@@ -240,12 +240,14 @@ def test_toy_scene_runs_every_baseline_on_every_split(toy, split, tmp_path):
     e["variant"] = e.variant.fillna("")
     methods = {("projection", ""), ("pod_rbf", "thin_plate_spline"), ("pod_rbf", "gaussian")}
     methods |= {("pod_gpr", "shared"), ("pod_gpr", "shared normalized"), ("pod_load", "cubic")}
+    methods |= {("pod_nearest", "")}
     assert set(zip(c.method, c.variant.fillna(""))) == methods
     # one choice per fold and baseline, among the candidates the fold scored
     s = pd.read_csv(tmp_path / "s.csv")
     chosen = s[s.chosen]
     n_folds = len(cmp.scene_folds(cfg, io.read_snapshots(path), split))
-    assert len(chosen) == 3 * n_folds and set(chosen.unit) == {"pod_rbf", "pod_gpr", "pod_load"}
+    units = {"pod_rbf", "pod_gpr", "pod_load", "pod_nearest"}
+    assert len(chosen) == len(units) * n_folds and set(chosen.unit) == units
     assert (chosen.E_inner == s.groupby(["fold", "unit"]).E_inner.transform("min")[s.chosen]).all()
     assert np.isfinite(e.e).all() and (c.offline_cpu_s > 0).all()
     n_test = sum(f.test.size for f in cmp.scene_folds(cfg, io.read_snapshots(path), split))
@@ -368,3 +370,27 @@ def test_gpr_length_scales_stay_above_each_inputs_resolution():
     np.testing.assert_allclose(pod_gpr.length_bounds(xs)[:, 0], [1.0, 1 / 9])
     ell = gp.processes[0].kernel_.k1.k2.length_scale
     assert ell[0] >= 1.0 - 1e-12 and ell[1] >= 1 / 9 - 1e-12
+
+
+def test_pod_nearest_returns_the_nearest_training_snapshot_in_the_unit_box():
+    """Against a brute-force search: inputs of very different scales (degrees, kPa) weigh
+    alike once mapped onto the training rows' box; at a training input it returns that
+    row's coefficients, truncated to the size asked."""
+    from rombench.rom.pod_nearest import PodNearest
+
+    rng = np.random.default_rng(7)
+    x = np.column_stack([rng.uniform(25, 35, 40), rng.uniform(2.5, 75, 40)])
+    zeta = rng.normal(size=(40, 6))
+    fit = PodNearest.fit(x, zeta)
+    q = np.column_stack([rng.uniform(20, 40, 25), rng.uniform(0, 80, 25)])
+    scaled = lambda a: (a - x.min(0)) / (x.max(0) - x.min(0))
+    brute = np.argmin(((scaled(q)[:, None] - scaled(x)[None]) ** 2).sum(-1), axis=1)
+    np.testing.assert_array_equal(fit.predict(q, 6), zeta[brute])
+    np.testing.assert_array_equal(fit.predict(x[[3, 17]], 2), zeta[[3, 17], :2])
+    # in raw units the pressure would decide alone: the unit box changes the answer here
+    raw = np.argmin(((q[:, None] - x[None]) ** 2).sum(-1), axis=1)
+    assert (raw != brute).any()
+    with pytest.raises(ValueError, match="size 7 outside"):
+        fit.predict(q, 7)
+    with pytest.raises(ValueError, match="NaN"):
+        PodNearest.fit(np.where(x == x[0, 0], np.nan, x), zeta)

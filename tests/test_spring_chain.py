@@ -198,7 +198,7 @@ def test_toy_scene_runs_through_the_workflow(tmp_path):
     for split in set(c.split):
         networks = {"kfold": {"ml", "podml"}, "pressure_extrapolation": {"galerkin"}}
         networks = networks.get(split, set())
-        methods = {"projection", "pod_rbf", "pod_gpr", "pod_load", *networks}
+        methods = {"projection", "pod_rbf", "pod_gpr", "pod_load", "pod_nearest", *networks}
         assert set(c[c.split == split].method) == methods
     assert "G-ROM" in (out / "spring_chain/tables/comparison.md").read_text()
     # the nonlinear POD-Galerkin on the predictive splits, unreduced and with ECSW, none

@@ -990,10 +990,12 @@ $defs:
           The interpolation baselines: pod_rbf and pod_gpr (the coefficients in the
           inputs), pod_load ([GROM] Remark 2.2: the coefficients as a cubic RBF of the
           projected load, the unseen load interpolated linearly in the inputs;
-          rombench.rom.pod_load).
+          rombench.rom.pod_load), pod_nearest (the nearest training snapshot in the
+          unit-box inputs, rombench.rom.pod_nearest: the baseline a user tries first, and
+          docs/extending.md's example; not in the paper study's list yet).
         type: array
         uniqueItems: true
-        items: {enum: [pod_rbf, pod_gpr, pod_load]}
+        items: {enum: [pod_rbf, pod_gpr, pod_load, pod_nearest]}
         default: [pod_rbf, pod_gpr, pod_load]
       pod_load:
         description: POD-load ([GROM] Remark 2.2; rombench.rom.pod_load).

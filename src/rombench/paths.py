@@ -64,6 +64,7 @@ METHODS_WITH_METRICS = (
     "pod_rbf",
     "pod_gpr",
     "pod_load",
+    "pod_nearest",
     "galerkin",
 )
 

@@ -52,6 +52,7 @@ LABELS = {
     ("pod_gpr", "shared normalized"): "POD-GPR, one kernel, standardised coefficients",
     ("grom", "consistent"): "G-ROM (reconstructs: needs the FOM solution)",
     ("pod_load", "cubic"): "G-ROM by POD interpolation in the load ([GROM] Remark 2.2)",
+    ("pod_nearest", ""): "POD-nearest: the nearest training snapshot",
     ("galerkin", "unreduced"): "POD-Galerkin, nonlinear, unreduced",
 }
 
@@ -75,6 +76,7 @@ UNIT_LABELS = {
     "pod_rbf": "POD-RBF",
     "pod_gpr": "POD-GPR",
     "pod_load": "G-ROM by POD interpolation in the load ([GROM] Remark 2.2)",
+    "pod_nearest": "POD-nearest: the nearest training snapshot",
     "grom": "G-ROM (reconstructs: needs the FOM solution)",
 }
 

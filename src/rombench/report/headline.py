@@ -42,6 +42,7 @@ MEASURE = {
     "pod_gpr": "rel_l2_median",
     "galerkin": "rel_l2_median",
     "pod_load": "rel_l2_median",
+    "pod_nearest": "rel_l2_median",
     "nirom": "E_total_pressure",
 }
 LABEL = {
@@ -52,6 +53,7 @@ LABEL = {
     "pod_gpr": "POD-GPR",
     "galerkin": "POD-Galerkin",
     "pod_load": "POD-load",
+    "pod_nearest": "POD-nearest",
     "nirom": "NIROM",
 }
 #: What a comparison split asks of a model.
@@ -125,7 +127,7 @@ def _models(m: pd.DataFrame) -> pd.DataFrame:
     m = m[~((m.method == "grom") & (m.variant != "consistent"))]
     # the comparison's rows (a variant naming kernel, sharing or recipe): only its
     # selected rows, the others are candidates
-    comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin", "pod_load"]) | (
+    comparison = m.method.isin(["pod_rbf", "pod_gpr", "galerkin", "pod_load", "pod_nearest"]) | (
         m.method.isin(["ml", "podml"]) & (m.variant != "")
     )
     m = pd.concat([m[~comparison & (m.split != "selected")], _headline_units(selected)])

@@ -28,7 +28,7 @@ import pandas as pd
 from rombench import io
 from rombench.errors import ConfigError
 from rombench.io.tables import network_variant
-from rombench.rom import metrics, pod_gpr, pod_load, pod_rbf, selection, splits
+from rombench.rom import metrics, pod_gpr, pod_load, pod_nearest, pod_rbf, selection, splits
 from rombench.rom.pod import pod
 from rombench.stages.grom import problems_per_set, read_fom, scene_folds
 from rombench.util.timing import Stopwatch, time_call
@@ -68,6 +68,10 @@ def _fits(
     (the CPU time of assembling those loads, charged to its fit): for POD-load."""
     c = scene_cfg["comparison"]
     out = {}
+    if "pod_nearest" in c["methods"]:
+        with Stopwatch(threads=1) as sw:
+            fit = pod_nearest.PodNearest.fit(x, zeta)
+        out[("pod_nearest", "")] = (fit, sw.cpu_s)
     if "pod_load" in c["methods"]:
         with Stopwatch(threads=1) as sw:
             fit = pod_load.PodLoad.fit(
