@@ -289,7 +289,7 @@ def test_a_fold_scores_every_method_above_its_projection_floor(family):
     np.testing.assert_array_equal(data["fom/pressure_figures"], runs["p100"]["pressure"][lev])
     np.testing.assert_allclose(data["field_interpolation/none/0/pressure_figures"], p[lev])
     names = ("fig_time", "fig_modes", "fig_pareto", "fig_nearest", "fig_fields")
-    tables = ("table", "table_md", "selection", "selection_md", "choices")
+    tables = ("table", "table_md", "selected", "selection", "selection_md", "choices")
     outputs = {k: d / f"{k}.png" for k in names} | {k: d / f"{k}.txt" for k in tables}
     report("immersed_wall", {"fold_0": str(out.with_suffix(".csv"))}, outputs, "p100")
     assert all(outputs[k].stat().st_size > 0 for k in names + tables)

@@ -15,6 +15,7 @@ import argparse
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 from rombench.config import load_and_validate
 from rombench.errors import ConfigError, RombenchError
@@ -267,6 +268,17 @@ def _headline(a) -> None:
     print(md, end="")
 
 
+def _decision(a) -> None:
+    from rombench import paths
+    from rombench.report.draw import decision
+
+    cfg = load_and_validate(a.config)
+    results = paths.study(cfg["study"], a.results_root)
+    outputs = {"table": paths.decision_table(results), "png": paths.decision_figure(results)}
+    decision(paths.decision_inputs(results, cfg), outputs, {})
+    print(Path(outputs["table"]).with_suffix(".md").read_text(), end="")
+
+
 # ----------------------------------------------------------------------------- the stages
 
 
@@ -496,6 +508,12 @@ STAGES = [
         "the headline table and Pareto plot from the scenes' stored metrics.csv",
         (("--results-root", {"default": "results", "help": "folder of the studies"}),),
         _headline,
+    ),
+    Stage(
+        "decision",
+        "which surrogate for which job: the decision table and figure from the selected tables",
+        (("--results-root", {"default": "results", "help": "folder of the studies"}),),
+        _decision,
     ),
     Stage(
         "stability",

@@ -101,5 +101,38 @@ def headline_figure(results: str) -> str:
     return f"{results}/figures/headline_pareto.png"
 
 
+def comparison_table(results: str, scene_name: str) -> str:
+    """A static scene's selected comparison table (its Markdown twin beside it)."""
+    return f"{results}/{scene_name}/tables/comparison.csv"
+
+
+def prediction_selected(results: str, scene_name: str) -> str:
+    """A fluid scene's selected prediction table: each method's per-fold choices and errors."""
+    return f"{results}/{scene_name}/tables/prediction_selected.csv"
+
+
+def decision_inputs(results: str, config: dict) -> dict[str, str]:
+    """The selected tables the decision table reads: ``static_{scene}`` (a static scene's
+    comparison, as :func:`metrics_files` finds it) and ``fluid_{scene}`` (a fluid scene
+    with a prediction study), in the config's order."""
+    out = {}
+    for name, scene_cfg in config["scenes"].items():
+        if "comparison" in scene_cfg and "pod" in scene_cfg["methods"]:
+            out[f"static_{name}"] = comparison_table(results, name)
+        if "prediction" in scene_cfg["methods"]:
+            out[f"fluid_{name}"] = prediction_selected(results, name)
+    return out
+
+
+def decision_table(results: str) -> str:
+    """Which surrogate for which job (CSV; its Markdown twin beside it), in the README."""
+    return f"{results}/tables/decision.csv"
+
+
+def decision_figure(results: str) -> str:
+    """The decision table's figure: per question the best of each kind against its cost."""
+    return f"{results}/figures/decision.png"
+
+
 def stage_times(results: str) -> str:
     return f"{results}/tables/stage_times.csv"

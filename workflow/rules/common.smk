@@ -63,7 +63,14 @@ def all_outputs():
         out.append(f"{RESULTS}/stability/table.csv")
     if headline_metrics():
         out += [paths.headline_table(RESULTS), paths.headline_figure(RESULTS)]
+    if decision_inputs():
+        out += [paths.decision_table(RESULTS), paths.decision_figure(RESULTS)]
     return out
+
+
+def decision_inputs():
+    """The selected tables the decision table reads (rombench.paths.decision_inputs)."""
+    return paths.decision_inputs(RESULTS, config)
 
 
 def headline_metrics():
@@ -264,6 +271,7 @@ def prediction_outputs(scene):
     base = f"{RESULTS}/{scene}"
     return {"table": f"{base}/tables/comparison.csv",
             "table_md": f"{base}/tables/comparison.md",
+            "selected": paths.prediction_selected(RESULTS, scene),
             "selection": f"{base}/tables/prediction_selection.csv",
             "selection_md": f"{base}/tables/prediction_selection.md",
             "choices": f"{base}/tables/prediction_choices.csv",

@@ -93,6 +93,16 @@ def headline(inputs: dict, outputs: dict, params: dict) -> None:
     write_headline(list(inputs["metrics"]), outputs["table"], outputs["png"])
 
 
+def decision(inputs: dict, outputs: dict, params: dict) -> None:
+    """Which surrogate for which job: the decision table and figure (rombench.report.
+    decision) from the static comparisons' and fluid prediction studies' selected tables."""
+    from rombench.report.decision import write_decision
+
+    static = {k.removeprefix("static_"): v for k, v in inputs.items() if k.startswith("static_")}
+    fluid = {k.removeprefix("fluid_"): v for k, v in inputs.items() if k.startswith("fluid_")}
+    write_decision(static, fluid, outputs["table"], outputs["png"])
+
+
 def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     """How long every job took: one row per benchmark file (Snakemake's ``benchmark:``
     directive) under ``params["benchmarks"]``, wall and CPU seconds and peak memory."""
@@ -157,6 +167,7 @@ DRAW = {
         stability,
         summary,
         headline,
+        decision,
         stage_times,
     )
 }

@@ -10,8 +10,8 @@ is kept only as a labelled bound. It writes:
   transform and basis size, the fold-averaged errors (final-time and time-mean pressure
   error, time-mean velocity error), how many folds completed, and the online and offline
   CPU: every configuration;
-- ``tables/comparison.md``: each method's selected configurations and errors, ranked by
-  the final pressure error, beside its oracle;
+- ``tables/comparison.md`` (and ``prediction_selected.csv``): each method's selected
+  configurations and errors, ranked by the final pressure error, beside its oracle;
 - ``tables/prediction_selection.{csv,md}``: the selection gap ``E_selected / E_oracle``
   per split, kind and method, and (``prediction_choices.csv``) every fold's choice;
 - ``figures/prediction_error_time.png``: the pressure error against time of each method's
@@ -520,6 +520,7 @@ def report(scene: str, inputs: dict, outputs: dict, figure_run: str | None = Non
     gap = gap_table(summary, oracle)
     io.atomic_write_text(outputs["table"], table.to_csv(index=False))
     io.atomic_write_text(outputs["table_md"], markdown(summary, oracle, scene))
+    io.atomic_write_text(outputs["selected"], summary.to_csv(index=False))
     io.atomic_write_text(outputs["selection"], gap.to_csv(index=False))
     io.atomic_write_text(outputs["selection_md"], selection_markdown(gap, chosen, scene))
     columns = [
