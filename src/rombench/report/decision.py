@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from rombench import io
-from rombench.report.plots import plt, save_figure
+from rombench.report.plots import figure_legend, plt, save_figure
 from rombench.report.prediction import LABELS as FLUID_LABELS
 
 #: The question a split asks, per (split, fold kind); a static split has one kind.
@@ -222,18 +222,7 @@ def figure(candidates: pd.DataFrame, path) -> None:
         ax.grid(alpha=0.3)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
-    legend = {}
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            legend.setdefault(lab, h)
-    fig.legend(
-        legend.values(),
-        legend.keys(),
-        loc="lower center",
-        ncol=len(legend),
-        fontsize=7,
-        bbox_to_anchor=(0.5, -0.03),
-    )
+    figure_legend(fig, axes.flat)
     fig.tight_layout()
     save_figure(fig, path)
 

@@ -27,3 +27,22 @@ def save_figure(fig, path: str | Path) -> None:
                 fig.savefig(tmp, dpi=150, bbox_inches="tight", format=fmt, metadata=METADATA[fmt])
     finally:
         plt.close(fig)
+
+
+def figure_legend(fig, axes, ncol: int | None = None) -> None:
+    """One legend below the panels of ``fig`` with each label of ``axes`` once (``ncol``:
+    columns, default every label on one row), pushed down by its number of rows."""
+    legend = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, handle)
+    ncol = ncol or max(len(legend), 1)
+    rows = -(-len(legend) // ncol)
+    fig.legend(
+        legend.values(),
+        legend.keys(),
+        loc="lower center",
+        ncol=ncol,
+        fontsize=7,
+        bbox_to_anchor=(0.5, -0.035 * rows),
+    )

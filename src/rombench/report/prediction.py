@@ -33,7 +33,7 @@ import pandas as pd
 
 from rombench import io
 from rombench.io.tables import PREDICTION_NAN_SERIES
-from rombench.report.plots import plt, save_figure
+from rombench.report.plots import figure_legend, plt, save_figure
 
 GROUP = ["split", "kind", "method", "transform", "basis_size"]
 LABELS = {
@@ -311,18 +311,7 @@ def _panels(groups: list, draw, path, xlabel: str, ylabel: str) -> None:
         draw(ax, split, kind, part)
         ax.set(title=f"{split}, {kind}", xlabel=xlabel, ylabel=ylabel)
         ax.grid(alpha=0.3)
-    legend = {}
-    for ax in axes[0]:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            legend.setdefault(lab, h)
-    fig.legend(
-        legend.values(),
-        legend.keys(),
-        loc="lower center",
-        ncol=3,
-        fontsize=7,
-        bbox_to_anchor=(0.5, -0.02 - 0.035 * ((len(legend) + 2) // 3)),
-    )
+    figure_legend(fig, axes[0], ncol=3)
     fig.tight_layout()
     save_figure(fig, path)
 
