@@ -142,7 +142,12 @@ def decision_table(candidates: pd.DataFrame) -> pd.DataFrame:
                 "floor": float(floor.min()) if len(floor) else np.nan,
             }
         )
-    return pd.DataFrame(rows, columns=COLUMNS)
+    t = pd.DataFrame(rows, columns=COLUMNS)
+    order = {q: i for i, q in enumerate(QUESTIONS)}
+    t["_order"] = [order.get((r.split, r.kind), len(order)) for r in t.itertuples()]
+    scenes = {s: i for i, s in enumerate(dict.fromkeys(t["scene"]))}
+    t["_scene"] = t["scene"].map(scenes)
+    return t.sort_values(["_scene", "_order"], kind="stable").drop(columns=["_scene", "_order"])
 
 
 def _g(x) -> str:
@@ -175,7 +180,8 @@ def markdown(table: pd.DataFrame) -> str:
         (
             "Error: E = sqrt(sum_i e_i) over a static split's test rows; the final pressure "
             "error on a fluid split, mean over its folds. Every configuration chosen inside "
-            "the folds; the floor needs the answer (a bound)."
+            "the folds. The projection floor of the POD basis needs the answer: a bound for "
+            "every method in that basis (the FOM fields interpolated in mu are not in it)."
         ),
         "",
     ]
@@ -183,7 +189,8 @@ def markdown(table: pd.DataFrame) -> str:
 
 
 def figure(candidates: pd.DataFrame, path) -> None:
-    """Per question, the best method of each kind: error against online CPU, the
+    """Per question, the best method of each kind: error against online CPU (a method of
+    no measurable online cost, holding the last level, is left out of the log axis), the
     projection floor as a dashed line."""
     groups = list(candidates.groupby(["scene", "split", "kind"], sort=False))
     n = len(groups)
@@ -200,7 +207,7 @@ def figure(candidates: pd.DataFrame, path) -> None:
         "baseline": "C7",
     }
     for ax, ((scene, split, kind), g) in zip(axes.flat, groups):
-        p = g[g["family"].notna() & np.isfinite(g["error"]) & np.isfinite(g["online_ms"])]
+        p = g[g["family"].notna() & np.isfinite(g["error"]) & (g["online_ms"] > 0)]
         best = p.sort_values("error").groupby("family", sort=False).head(1)
         for r in best.itertuples():
             ax.loglog(r.online_ms, r.error, "o", color=colours.get(r.family, "k"), label=r.family)
