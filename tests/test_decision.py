@@ -68,7 +68,8 @@ def test_the_table_and_figure_are_written(tmp_path):
     static, fluid = tmp_path / "s.csv", tmp_path / "f.csv"
     static_table().to_csv(static, index=False)
     fluid_table().to_csv(fluid, index=False)
-    md = dc.write_decision({"s": static}, {"f": fluid}, tmp_path / "d.csv", tmp_path / "d.png")
+    inputs = {"static_s": static, "fluid_f": fluid}
+    md = dc.write_decision(inputs, tmp_path / "d.csv", tmp_path / "d.png")
     assert md == (tmp_path / "d.md").read_text()
     assert "| an unseen material" in md and "per level" in md and "0.0055" not in md
     assert (tmp_path / "d.png").stat().st_size > 0 and (tmp_path / "d.pdf").exists()

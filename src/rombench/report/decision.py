@@ -234,15 +234,25 @@ def figure(candidates: pd.DataFrame, path) -> None:
     save_figure(fig, path)
 
 
-def write_decision(static: dict, fluid: dict, table_csv, figure_path) -> str:
-    """The decision table (CSV and Markdown twin) and figure from ``static`` (scene ->
-    its comparison.csv) and ``fluid`` (scene -> its prediction_selected.csv); returns the
-    Markdown."""
-    parts = [static_candidates(s, pd.read_csv(p)) for s, p in static.items()]
-    parts += [fluid_candidates(s, pd.read_csv(p)) for s, p in fluid.items()]
+def read_candidates(inputs: dict) -> pd.DataFrame:
+    """Every selected row of ``inputs`` (rombench.paths.decision_inputs: ``static_{scene}``
+    -> its comparison.csv, ``fluid_{scene}`` -> its prediction_selected.csv)."""
+    parts = []
+    for key, path in inputs.items():
+        kind, scene = key.split("_", 1)
+        read = {"static": static_candidates, "fluid": fluid_candidates}.get(kind)
+        if read is None:
+            raise ValueError(f"decision table: input {key!r} is neither static_* nor fluid_*")
+        parts.append(read(scene, pd.read_csv(path)))
     if not parts:
         raise ValueError("decision table: no comparison or prediction table given")
-    candidates = pd.concat(parts, ignore_index=True)
+    return pd.concat(parts, ignore_index=True)
+
+
+def write_decision(inputs: dict, table_csv, figure_path) -> str:
+    """The decision table (CSV and Markdown twin) and figure from ``inputs``
+    (:func:`read_candidates`); returns the Markdown."""
+    candidates = read_candidates(inputs)
     table = decision_table(candidates)
     if not np.isfinite(table["winner_error"].to_numpy(float)).all():
         raise ValueError("decision table: a winner without a finite error")

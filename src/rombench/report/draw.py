@@ -98,9 +98,7 @@ def decision(inputs: dict, outputs: dict, params: dict) -> None:
     decision) from the static comparisons' and fluid prediction studies' selected tables."""
     from rombench.report.decision import write_decision
 
-    static = {k.removeprefix("static_"): v for k, v in inputs.items() if k.startswith("static_")}
-    fluid = {k.removeprefix("fluid_"): v for k, v in inputs.items() if k.startswith("fluid_")}
-    write_decision(static, fluid, outputs["table"], outputs["png"])
+    write_decision(inputs, outputs["table"], outputs["png"])
 
 
 def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
