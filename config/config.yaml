@@ -106,6 +106,7 @@ scenes:
       folds: 10                           # paper: 10-fold cross validation
       seed: 0                             # ours
       dtype: float32                      # ours: TensorFlow's default precision
+      device: cpu                         # ours: cpu, cuda or auto (cuda where present)
       timing_repeats: 5                   # ours: median of 5 timed predictions after a warm-up
       converged:                          # ours: the comparison's networks trained to convergence
         epochs: 8000                      # at most; Adam, learning rate 1e-3 decaying to ...

@@ -1,9 +1,17 @@
 """Networks of [GROM] sec. 2.3-2.4: folds, scalers, overfitting, batched = single training."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+import torch
+import yaml
 
+from rombench.config import validate_config
+from rombench.errors import ConfigError
 from rombench.rom import ml, splits
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_folds_partition_the_snapshots_and_are_seeded():
@@ -164,3 +172,82 @@ def test_lbfgs_fits_a_smooth_map_a_hundred_times_below_adam_in_as_many_iteration
     assert loss["lbfgs"] < 1e-2 * loss["adam"]
     with pytest.raises(ValueError, match="one network at a time"):
         ml.train(x, [y, y], ml.Architecture(4, 1), ml.TrainSettings(epochs=2, optimizer="lbfgs"))
+
+
+def _device_runs(device: str) -> list[np.ndarray]:
+    """Two batched members with early stopping and a decaying rate: every weight, the
+    loss and validation histories and the kept epochs, as bytes to compare."""
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(60, 4))
+    ys = [np.sin(x @ rng.normal(size=(4, k))) for k in (3, 5)]
+    s = ml.TrainSettings(
+        epochs=80,
+        validation_fraction=0.2,
+        patience=10,
+        final_learning_rate=1e-4,
+        output_scaling="per_output",
+        device=device,
+    )
+    m = ml.train(x, ys, ml.Architecture(16, 2), s, seeds=[0, 1])
+    assert m.trained_on == "cpu"
+    weights = [p.detach().numpy() for p in m.net.parameters()]
+    return weights + [m.loss_history, m.validation_history, m.best_epoch, m.predict(x, 1)]
+
+
+def test_device_auto_without_a_gpu_trains_on_the_cpu_with_the_same_bytes(monkeypatch):
+    """ml.device auto on a machine without CUDA is the CPU path, byte for byte (the device
+    path also gave the same bytes as the code before it existed: docs/results.md)."""
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    for a, b in zip(_device_runs("cpu"), _device_runs("auto"), strict=True):
+        assert a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
+def test_device_cuda_without_a_gpu_is_refused_naming_the_key(monkeypatch):
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    with pytest.raises(ConfigError, match="ml.device: cuda"):
+        ml.train(
+            np.zeros((4, 1)),
+            [np.zeros((4, 1))],
+            ml.Architecture(2, 1),
+            ml.TrainSettings(epochs=1, device="cuda"),
+        )
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    assert ml.resolve_device("auto").type == "cuda"  # auto takes a GPU where torch has one
+    assert ml.resolve_device("cpu").type == "cpu"
+
+
+def test_device_outside_the_schema_is_refused_naming_the_key():
+    cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
+    cfg["scenes"]["torn_spheroid"]["ml"]["device"] = "gpu"
+    with pytest.raises(ConfigError, match="device"):
+        validate_config(cfg)
+
+
+def test_the_gpu_overlay_changes_the_device_and_nothing_else():
+    """config/gpu.yaml given after config/config.yaml (Snakemake merges configfiles in
+    order, recursively) sets ml.device and leaves the study as it was."""
+    from snakemake.utils import update_config
+
+    paper = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    merged = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(merged, yaml.safe_load((ROOT / "config/gpu.yaml").read_text()))
+    merged, paper = validate_config(merged), validate_config(paper)
+    assert merged["scenes"]["torn_spheroid"]["ml"].pop("device") == "cuda"
+    assert paper["scenes"]["torn_spheroid"]["ml"].pop("device") == "cpu"
+    assert merged == paper
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA GPU")
+def test_float32_on_the_gpu_within_1e_4_of_the_cpu():
+    """The same fold on either device: float32 kernels differ in summation order, so
+    the predictions agree to a tolerance (issue 36: 1e-4 relative), not bytewise."""
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(200, 4))
+    y = np.sin(x @ rng.normal(size=(4, 6)))
+    preds = {}
+    for device in ("cpu", "cuda"):
+        s = ml.TrainSettings(epochs=200, device=device)
+        m = ml.train(x, [y], ml.Architecture(128, 2), s)
+        preds[device] = m.predict(x)
+    scale = np.linalg.norm(preds["cpu"])
+    assert np.linalg.norm(preds["cuda"] - preds["cpu"]) <= 1e-4 * scale

@@ -67,8 +67,9 @@ def test_toy_scene_runs_through_pod_grom_ml_and_podml(scene, tmp_path):
     assert np.all(np.diff(E.to_numpy()) <= 1e-12) and E.loc[6] < 1e-10 < E.loc[1]
     ml_fold_stage(scene, snaps_path, 16, 2, 0, tmp_path / "ml.h5")
     podml_fold_stage(scene, snaps_path, 0, tmp_path / "podml.h5")
-    ml, _ = io.read_arrays_h5(tmp_path / "ml.h5")
-    podml, _ = io.read_arrays_h5(tmp_path / "podml.h5")
+    ml, ml_attrs = io.read_arrays_h5(tmp_path / "ml.h5")
+    podml, podml_attrs = io.read_arrays_h5(tmp_path / "podml.h5")
+    assert ml_attrs["device"] == podml_attrs["device"] == "cpu"  # ml.device: the default
     # predicting zero gives e = 1 per snapshot; both learn far better than that, held out too
     for e in (ml["e"], podml["e"][-1]):
         assert np.median(np.sqrt(e[ml["heldout"]])) < 0.05

@@ -1277,6 +1277,14 @@ $defs:
       dtype:
         enum: [float32, float64]
         default: float32
+      device:
+        description: >-
+          Where the networks train (rombench.rom.ml.resolve_device): cpu; cuda (refused
+          where torch.cuda.is_available() is False); auto, cuda where available, else cpu.
+          The trained network predicts on the CPU either way, so online times stay CPU
+          times; fold files and metrics.csv record the device (cuda: with the GPU's name).
+        enum: [cpu, cuda, auto]
+        default: cpu
       converged:
         description: >-
           The converged recipe of the fair comparison (ours, beyond [GROM];

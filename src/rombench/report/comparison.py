@@ -121,9 +121,10 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
             costs.append(pd.read_csv(c_csv))
     cols_e = KEY + ["fold", "held_out", "snapshot", "load", "e"]
     cols_c = KEY + ["fold", "offline_cpu_s", "online_cpu_s", "selection_cpu_s", "choice"]
-    cols_c += TRAINING + GALERKIN
+    cols_c += TRAINING + GALERKIN + ["device"]
     errors = pd.concat([f.reindex(columns=cols_e) for f in errors], ignore_index=True)
     costs = pd.concat([f.reindex(columns=cols_c) for f in costs], ignore_index=True)
+    costs["device"] = costs.device.fillna("cpu")  # the baselines and G-ROM run on the CPU
     scores = [f.reindex(columns=selection.COLUMNS) for f in scores if len(f)]
     scores = (
         pd.concat(scores, ignore_index=True) if scores else pd.DataFrame(columns=selection.COLUMNS)
@@ -265,11 +266,12 @@ def metric_rows(scene: str, errors: pd.DataFrame, costs: pd.DataFrame) -> list[M
         width, depth, _ = network_parts(variant) if method in ("ml", "podml") else (0, 0, "")
         model = {"scene": scene, "method": method, "variant": variant, "basis_size": int(l)}
         model |= {"width": width, "depth": depth, "online_kind": "per_snapshot"}
-        model |= {"threads": 1, "device": "cpu", "cv_split": split}
+        model |= {"threads": 1, "cv_split": split}
         per_fold = {}
         for fold, h in g.groupby("fold"):
             c = cost.loc[(*key, fold)]
             c = c.iloc[0] if isinstance(c, pd.DataFrame) else c
+            model["device"] = c.get("device", "cpu")
             timing = {"offline_s": float(c.offline_cpu_s), "online_s": float(c.online_cpu_s)}
             measures = _measures(h.e.to_numpy())
             per_fold[fold] = (measures["E_total"], timing)
@@ -415,6 +417,7 @@ def selected_table(
             | {"selection_cpu_s": c.selection_cpu_s.mean() if unit != "projection" else np.nan}
             | {"epochs": c.epochs.mean(), "epoch_kept": c.epoch_kept.mean()}
             | {"final_loss": c.final_loss.median()}
+            | {"device": ", ".join(sorted(set(c.get("device", pd.Series(["cpu"])))))}
         )
     return pd.DataFrame(rows).sort_values(["split", "E_cv"], kind="stable").reset_index(drop=True)
 
@@ -432,8 +435,8 @@ def selected_metric_rows(scene: str, selected: pd.DataFrame) -> list[MetricRow]:
         model = {"scene": scene, "method": r.method, "variant": r.variant}
         model |= {"basis_size": int(r.basis_size), "width": width, "depth": depth, "fold": -1}
         model |= {"offline_s": float(r.offline_cpu_s), "online_s": float(r.online_cpu_s)}
-        model |= {"online_kind": "per_snapshot", "threads": 1, "device": "cpu"}
-        model |= {"cv_split": r.split}
+        model |= {"online_kind": "per_snapshot", "threads": 1}
+        model |= {"device": getattr(r, "device", "cpu"), "cv_split": r.split}
         measures = {"E_total": r.E_cv, "rel_l2_median": r.rel_median, "rel_l2_p95": r.rel_p95}
         rows += tables.metric_rows(model, measures, "selected", r.n_test)
     return rows

@@ -18,6 +18,15 @@ POD-ML trains every basis size of a fold together. Member k has ``n_out[k]`` out
 output layer is zero-padded to the largest size and masked in the loss, so its padding
 never receives a gradient and stays zero, and Adam (elementwise) keeps the members
 independent: a member trains exactly as the same network alone (tested).
+
+Device (``TrainSettings.device``, config ``ml.device``): the scaled data and the batched
+members are moved to the device once; the losses of every epoch stay there (the one value
+that crosses to the host per epoch is early stopping's decision, a boolean); the trained
+model comes back to the CPU, where it predicts (online times stay CPU times). On the CPU
+the device path gives the same bytes as the code before it (compared when it was written,
+docs/results.md); ``auto`` without a GPU is that path (tested). On a GPU the float32
+matrix products run at PyTorch's default "highest" precision (no TF32), so the results
+differ from the CPU's by summation order only (tested, where a GPU is present, to 1e-4).
 """
 
 from __future__ import annotations
@@ -28,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from rombench.errors import ConfigError
 from rombench.rom.selection import random_rows
 from rombench.util.progress import progress
 
@@ -48,6 +58,32 @@ class Architecture:
 
 #: L-BFGS iterations per epoch (per call of its step, each with its own line searches).
 LBFGS_ITERATIONS = 20
+
+
+#: Where a network trains (config ``ml.device``).
+DEVICES = ("cpu", "cuda", "auto")
+
+
+def resolve_device(name: str) -> torch.device:
+    """The torch device of ``ml.device``: ``cpu``; ``cuda`` (refused, naming the key, on a
+    machine where ``torch.cuda.is_available()`` is False); ``auto``: cuda where available,
+    else cpu."""
+    if name not in DEVICES:
+        raise ConfigError(f"ml.device: {name!r} is not one of {list(DEVICES)}")
+    cuda = torch.cuda.is_available()
+    if name == "cuda" and not cuda:
+        raise ConfigError(
+            "ml.device: cuda asked for, but torch.cuda.is_available() is False on this "
+            "machine (no GPU, or a CPU build of torch); use cpu or auto"
+        )
+    return torch.device("cuda" if name == "cuda" or (name == "auto" and cuda) else "cpu")
+
+
+def device_name(device: torch.device) -> str:
+    """What a fold file and metrics.csv record: ``cpu``, or ``cuda:`` and the GPU's name."""
+    if device.type == "cuda":
+        return f"cuda:{torch.cuda.get_device_name(device)}"
+    return device.type
 
 
 @dataclass(frozen=True)
@@ -77,8 +113,11 @@ class TrainSettings:
     patience: int | None = None
     final_learning_rate: float | None = None
     optimizer: str = "adam"  # or "lbfgs"
+    device: str = "cpu"  # or "cuda", "auto" (cuda where available): resolve_device
 
     def __post_init__(self) -> None:
+        if self.device not in DEVICES:
+            raise ValueError(f"device must be one of {DEVICES}, not {self.device!r}")
         if self.optimizer not in ("adam", "lbfgs"):
             raise ValueError(f"optimizer must be adam or lbfgs, not {self.optimizer!r}")
         if self.optimizer == "lbfgs" and self.final_learning_rate is not None:
@@ -204,6 +243,7 @@ class TrainedModel:
     loss_history: np.ndarray  # (epochs run,) total training loss (scaled units)
     validation_history: np.ndarray | None = None  # (epochs run, B) per member, if any
     best_epoch: np.ndarray | None = None  # (B,) epoch whose weights each member kept
+    trained_on: str = "cpu"  # device_name of the device it trained on; it predicts on the CPU
 
     def predict(self, x: np.ndarray, member: int = 0) -> np.ndarray:
         """Outputs of one member network: only its own weights are used (as if alone)."""
@@ -274,11 +314,12 @@ def train(
         Y = np.zeros((len(targets), x.shape[0], max(n_out)))
         for k, (t, sc) in enumerate(zip(targets, y_scalers)):
             Y[k, :, : t.shape[1]] = sc.transform(t)
-        xt = torch.as_tensor(x_scaler.transform(x), dtype=dtype)
-        return xt.expand(len(targets), *xt.shape), torch.as_tensor(Y, dtype=dtype)
+        xt = torch.as_tensor(x_scaler.transform(x), dtype=dtype, device=device)
+        return xt.expand(len(targets), *xt.shape), torch.as_tensor(Y, dtype=dtype, device=device)
 
+    device = resolve_device(settings.device)
     xb, yt = tensors(x, targets)
-    net = BatchedMLP(arch, x.shape[1], n_out, seeds, dtype)
+    net = BatchedMLP(arch, x.shape[1], n_out, seeds, dtype).to(device)
     if settings.optimizer == "lbfgs":
         if len(targets) > 1:
             raise ValueError("optimizer lbfgs trains one network at a time: one target array")
@@ -303,7 +344,7 @@ def train(
     decay = 1.0
     if settings.final_learning_rate is not None:
         decay = (settings.final_learning_rate / settings.learning_rate) ** (1 / settings.epochs)
-    history = np.empty(settings.epochs)
+    history = torch.empty(settings.epochs, dtype=torch.float64, device=device)
     stopper = None if validation is None else _EarlyStopping(net, *tensors(x_val, targets_val))
     epoch = 0
     with progress(total=settings.epochs, desc=f"training {arch}", unit="epoch") as bar:
@@ -311,50 +352,63 @@ def train(
             loss = opt.step(closure)  # Adam: one step; L-BFGS: LBFGS_ITERATIONS iterations
             for group in opt.param_groups:
                 group["lr"] *= decay
-            history[epoch] = loss.item()
+            history[epoch] = loss.detach()
             bar.update()
             if stopper is not None and stopper.update(epoch, settings.patience):
                 break
-    history = history[: epoch + 1]
+    history = history[: epoch + 1].cpu().numpy()
     if not np.all(np.isfinite(history)):
         raise FloatingPointError("training loss became non-finite")
     if stopper is None:
-        return TrainedModel(net, x_scaler, y_scalers, n_out, dtype, history)
+        return TrainedModel(
+            net.cpu(), x_scaler, y_scalers, n_out, dtype, history, trained_on=device_name(device)
+        )
     stopper.restore()
     return TrainedModel(
-        net, x_scaler, y_scalers, n_out, dtype, history, stopper.history(), stopper.best_epoch
+        net.cpu(),
+        x_scaler,
+        y_scalers,
+        n_out,
+        dtype,
+        history,
+        *stopper.history(),
+        trained_on=device_name(device),
     )
 
 
 class _EarlyStopping:
-    """Each member's validation MSE after every epoch, and its weights at its least one."""
+    """Each member's validation MSE after every epoch, and its weights at its least one,
+    kept on the network's device."""
 
     def __init__(self, net: BatchedMLP, x_val: torch.Tensor, y_val: torch.Tensor) -> None:
         self.net, self.x, self.y = net, x_val, y_val
-        B = net.mask.shape[0]
-        self.best = np.full(B, np.inf)
-        self.best_epoch = np.zeros(B, int)
+        B, device = net.mask.shape[0], net.mask.device
+        self.best = torch.full((B,), torch.inf, dtype=torch.float64, device=device)
+        self.best_epoch = torch.zeros(B, dtype=torch.int64, device=device)
         self.saved = [p.detach().clone() for p in net.parameters()]
-        self._history: list[np.ndarray] = []
+        self._history: list[torch.Tensor] = []
 
     def update(self, epoch: int, patience: int | None) -> bool:
         """Record this epoch; True when every member has waited ``patience`` epochs
         (never with ``patience=None``: then the least epoch is kept, training runs on)."""
         with torch.no_grad():
-            # a copy: a kept view of the tensor holds about 0.5 MB per epoch (measured)
-            loss = self.net.member_losses(self.x, self.y).double().numpy().copy()
-        self._history.append(loss)
-        better = loss < self.best
-        if better.any():
-            self.best[better], self.best_epoch[better] = loss[better], epoch
+            loss = self.net.member_losses(self.x, self.y).double().clone()
+            self._history.append(loss)
+            better = loss < self.best
+            self.best = torch.where(better, loss, self.best)
+            self.best_epoch = torch.where(better, epoch, self.best_epoch)
             for saved, p in zip(self.saved, self.net.parameters()):
-                saved[better] = p.detach()[better]
-        return patience is not None and bool(np.all(epoch - self.best_epoch >= patience))
+                keep = better.view(-1, *([1] * (p.dim() - 1)))
+                saved.copy_(torch.where(keep, p.detach(), saved))
+        if patience is None:
+            return False
+        return bool(torch.all(epoch - self.best_epoch >= patience))  # the host's one sync
 
     def restore(self) -> None:
         with torch.no_grad():
             for saved, p in zip(self.saved, self.net.parameters()):
                 p.copy_(saved)
 
-    def history(self) -> np.ndarray:
-        return np.array(self._history)
+    def history(self) -> tuple[np.ndarray, np.ndarray]:
+        """(epochs, B) validation losses and (B,) the epoch whose weights each member kept."""
+        return torch.stack(self._history).cpu().numpy(), self.best_epoch.cpu().numpy()

@@ -225,6 +225,7 @@ def train_settings(scene_cfg: dict, recipe: str = "paper", method: str = "ml"):
 
     mc = scene_cfg["ml"]
     common = {"learning_rate": mc["learning_rate"], "seed": mc["seed"], "dtype": mc["dtype"]}
+    common["device"] = mc["device"]
     if recipe == "paper":
         return mlmod.TrainSettings(epochs=mc["epochs"], **common)
     if recipe != "converged":
@@ -355,6 +356,7 @@ def ml_fold_stage(
             "split": split,
             "recipe": recipe,
             "threads": threads,
+            "device": model.trained_on,
             "config_hash": config_hash(scene_cfg),
         },
     )
@@ -444,6 +446,7 @@ def podml_fold_stage(
             "split": split,
             "recipe": recipe,
             "threads": threads,
+            "device": model.trained_on,
             "config_hash": config_hash(scene_cfg),
         },
     )
@@ -475,7 +478,7 @@ def ml_gather(
             "online_s": float(a["online_cpu_s"].item()),
             "online_kind": "per_snapshot",
             "threads": attrs["threads"],
-            "device": "cpu",
+            "device": attrs.get("device", "cpu"),
             "cv_split": attrs.get("split", "kfold"),
         }
         mrows += _split_rows(a["e"], a["heldout"], base)
@@ -509,7 +512,7 @@ def ml_gather(
                 "online_s": float(a["online_cpu_s"][k]),
                 "online_kind": "per_snapshot",
                 "threads": attrs["threads"],
-                "device": "cpu",
+                "device": attrs.get("device", "cpu"),
                 "cv_split": attrs.get("split", "kfold"),
             }
             mrows += _split_rows(a["e"][k], a["heldout"], base)

@@ -39,6 +39,15 @@ default-resources:
 # rules declare threads only). runtime in minutes, mem_mb in MB. "measured" is the largest elapsed time and
 # max RSS over the committed benchmark files (results/paper/benchmarks, paper study, one
 # core each); the requests leave a wide margin over them.
+# Networks on GPUs: ml_fold, podml_fold, ml_split_fold and podml_split_fold train on a GPU
+# with the overlay config/gpu.yaml (ml.device: cuda) given after the study's config,
+#   --configfile config/config.yaml config/gpu.yaml
+# and their `# gpu: 1` lines below uncommented: the plugin then submits them with
+# --gpus=1 (add gpu_model: NAME for --gpus=NAME:1, or write gres: "gpu:1" for
+# --gres=gpu:1 instead, never both), and slurm_partition: NAME where the GPUs have a
+# partition of their own. Their runtimes below are CPU measurements, an upper bound; the
+# GPU path is tested for equality on the CPU only so far (docs/results.md, "Measured
+# performance"), so no GPU time is quoted here.
 set-resources:
   # --- torn_spheroid FOM (workflow/rules/fom.smk) ---
   fom_torn_spheroid_run:      # threads 1; measured 157 s, 790 MB
@@ -74,10 +83,12 @@ set-resources:
     runtime: 120
     mem_mb: 4000
     cpus_per_task: 1
+    # gpu: 1                  # the GPU variant: see 'Networks on GPUs' above
   podml_fold:                 # threads 1; measured 117 s, 675 MB
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
+    # gpu: 1                  # the GPU variant: see 'Networks on GPUs' above
   ml_gather:                  # threads (none) = 1
     runtime: 30
     mem_mb: 2000
@@ -108,10 +119,12 @@ set-resources:
                               # converged 2048x2: about 1.9 h estimated
     mem_mb: 4000
     cpus_per_task: 1
+    # gpu: 1                  # the GPU variant: see 'Networks on GPUs' above
   podml_split_fold:           # threads 1; measured 135 s (paper recipe), 129 s, 1849 MB (converged)
     runtime: 60
     mem_mb: 4000
     cpus_per_task: 1
+    # gpu: 1                  # the GPU variant: see 'Networks on GPUs' above
   comparison_torn_spheroid:   # threads (none) = 1; tables and figures
     runtime: 30
     mem_mb: 2000
@@ -210,6 +223,10 @@ set-resources:
     mem_mb: 1000
     cpus_per_task: 1
   headline:                   # threads (none) = 1; a table and a figure from metrics.csv
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
+  decision:                   # threads (none) = 1; a table and a figure from the selected tables
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1
