@@ -1,6 +1,6 @@
+from rombench.io.provenance import start_job
 from rombench.stages.fluid import fom_immersed_wall_family_run
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 fom_immersed_wall_family_run(sm.params.scene, sm.params.run, sm.output[0])

@@ -1,6 +1,6 @@
+from rombench.io.provenance import start_job
 from rombench.stages.spring_chain import snapshots_stage
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 snapshots_stage(sm.params.scene, sm.output[0])

@@ -1,6 +1,6 @@
+from rombench.io.provenance import start_job
 from rombench.stages.fluid import gather_immersed_wall_family
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 gather_immersed_wall_family(sm.params.scene, dict(sm.input.items()), sm.output[0])

@@ -1,6 +1,6 @@
+from rombench.io.provenance import start_job
 from rombench.stages.nirom import case_stage
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 case_stage(sm.params.scene, sm.input[0], sm.params.case, sm.output.h5)

@@ -1,8 +1,8 @@
+from rombench.io.provenance import start_job
 from rombench.stages.grom import nodal_error_stage
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 nodal_error_stage(
     sm.params.scene,
     sm.input.snapshots,

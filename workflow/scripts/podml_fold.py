@@ -1,8 +1,8 @@
+from rombench.io.provenance import start_job
 from rombench.stages.grom import podml_fold_stage
-from rombench.util.logs import setup_logging
 
 sm = snakemake  # noqa: F821
-setup_logging(sm.log)
+start_job(sm.log, sm.output, sm.threads, sm.params)
 w = sm.wildcards
 # a comparison job trains the basis sizes it compares; a Table 2 job every size
 comparison = hasattr(w, "split")

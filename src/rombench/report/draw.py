@@ -101,24 +101,46 @@ def decision(inputs: dict, outputs: dict, params: dict) -> None:
     write_decision(inputs, outputs["table"], outputs["png"])
 
 
+def _provenance_columns(record: dict | None) -> dict:
+    """The stage-times columns of a job's provenance record."""
+    if record is None:
+        return {"date": "not recorded", "commit": "", "machine": "", "threads": ""}
+    commit = (record.get("git_commit") or "unknown")[:10]
+    if record.get("tree") == "modified":
+        commit += "+modified"
+    return {
+        "date": record["started"][:10],
+        "commit": commit,
+        "machine": record.get("machine", ""),
+        "threads": record.get("threads", ""),
+    }
+
+
 def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     """How long every job took: one row per benchmark file (Snakemake's ``benchmark:``
-    directive) under ``params["benchmarks"]``, wall and CPU seconds and peak memory."""
+    directive) under ``params["benchmarks"]``, wall and CPU seconds and peak memory, with
+    the job's provenance record beside it (rombench.io.provenance: the day it ran, the
+    commit, ``+modified`` where its tree had uncommitted changes, the machine and its
+    threads; ``not recorded`` for a job run before the records existed)."""
     import pandas as pd
 
+    from rombench.io.provenance import read_job_record
     from rombench.report.tables import write_table
 
     root = Path(params["benchmarks"])
     rows = []
     for f in sorted(root.rglob("*.tsv")):
         b = pd.read_csv(f, sep="\t").iloc[-1]  # the last of repeated measurements
+        job = f.relative_to(root).with_suffix("")
+        record = read_job_record(root.parent / "provenance" / job.with_suffix(".json"))
         rows.append(
             {
-                "job": f.relative_to(root).with_suffix("").as_posix(),
+                "job": job.as_posix(),
                 "wall_s": float(b["s"]),
                 "cpu_s": float(b["cpu_time"]),
                 "max_rss_mb": float(b["max_rss"]) if b["max_rss"] != "-" else float("nan"),
             }
+            | _provenance_columns(record)
         )
     if not rows:
         raise FileNotFoundError(f"no benchmark files under {root}")
@@ -128,7 +150,7 @@ def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
         "wall_s": table.wall_s.sum(),
         "cpu_s": table.cpu_s.sum(),
         "max_rss_mb": table.max_rss_mb.max(),
-    }
+    } | {"date": "", "commit": "", "machine": "", "threads": ""}
     write_table(
         pd.concat([table, pd.DataFrame([total])], ignore_index=True).round(2), outputs["table"]
     )
