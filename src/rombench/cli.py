@@ -279,6 +279,23 @@ def _decision(a) -> None:
     print(Path(outputs["table"]).with_suffix(".md").read_text(), end="")
 
 
+def _provenance(a) -> None:
+    from rombench import paths
+    from rombench.io.provenance import staleness
+
+    cfg = load_and_validate(a.config)
+    rows = staleness(paths.study(cfg["study"], a.results_root))
+    counts: dict[str, int] = {}
+    for r in rows:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+        if r["status"] != "current" or a.all:
+            detail = f" ({r['detail']})" if r["detail"] else ""
+            print(f"{r['status']:>12}  {r['job']}  {r['started'][:10]} {r['commit']}{detail}")
+    print(", ".join(f"{n} {k}" for k, n in sorted(counts.items())) or "no compute jobs")
+    if a.strict and any(r["status"] != "current" for r in rows):
+        raise SystemExit(1)
+
+
 # ----------------------------------------------------------------------------- the stages
 
 
@@ -514,6 +531,16 @@ STAGES = [
         "which surrogate for which job: the decision table and figure from the selected tables",
         (("--results-root", {"default": "results", "help": "folder of the studies"}),),
         _decision,
+    ),
+    Stage(
+        "provenance",
+        "which compute jobs' results are stale: the code they ran changed since their commit",
+        (
+            ("--results-root", {"default": "results", "help": "folder of the studies"}),
+            ("--strict", {"action": "store_true", "help": "exit 1 unless every job is current"}),
+            ("--all", {"action": "store_true", "help": "list the current jobs too"}),
+        ),
+        _provenance,
     ),
     Stage(
         "stability",
