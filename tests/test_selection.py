@@ -161,7 +161,8 @@ def test_scaling_the_test_rows_by_ten_changes_no_choice(toy, split):
         a = cmp.inner_scores(cfg, snaps, f, sizes, loads, 0.0)
         b = cmp.inner_scores(cfg, poisoned, f, sizes, (loads[0], f_loads), 0.0)
         pd.testing.assert_frame_equal(a, b)
-        assert a.chosen.sum() == 3
+        assert (a.groupby("unit").chosen.sum() == 1).all()  # one choice per method
+        assert a.unit.nunique() >= 3
 
 
 def test_gpr_recovers_a_smooth_noise_free_function_of_four_inputs():
