@@ -66,6 +66,8 @@ def main() -> None:
         device = ml.resolve_device(name)
         torch.set_num_threads(1)
         peak = matmul_peak_gflops(device)
+        warm = np.zeros((8, n_in))  # first use of the device (CUDA context, kernels)
+        ml.train(warm, [np.zeros((8, 3))], ml.Architecture(8, 2), ml.TrainSettings(2, device=name))
         scene = copy.deepcopy(base)
         scene["ml"]["device"] = name
         if args.epochs is not None:
