@@ -31,6 +31,21 @@ def test_the_readme_headline_table_is_the_generated_one():
     assert (ROOT / "results/paper/tables/headline.md").read_text() == generated_headline()
 
 
+def test_the_readme_decision_table_is_the_generated_one():
+    """The README's "which surrogate" table is generated from the committed selected
+    tables (every number it quotes equals theirs at the printed precision), as
+    `python -m rombench decision config/config.yaml` writes it."""
+    from rombench.report import decision as dc
+
+    cfg = load_and_validate(ROOT / "config" / "config.yaml")
+    inputs = paths.decision_inputs(str(ROOT / paths.study(cfg["study"])), cfg)
+    md = dc.markdown(dc.decision_table(dc.read_candidates(inputs)))
+    block = re.search(r"<!-- decision:start -->\n(.*?)<!-- decision:end -->", README, re.DOTALL)
+    assert block, "README.md has no <!-- decision:start --> ... <!-- decision:end --> block"
+    assert block.group(1) == md
+    assert (ROOT / "results/paper/tables/decision.md").read_text() == md
+
+
 def test_the_readme_starts_with_the_install_and_test_lines():
     head = README.split("\n## ", 1)[0]
     assert "pip install -r environment.txt && snakemake --cores 2" in head
