@@ -127,3 +127,7 @@ def test_the_citation_file_names_the_licence_and_both_papers():
     assert (ROOT / "LICENSE").read_text().startswith("BSD 3-Clause License")
     titles = " ".join(r["title"] for r in cff["references"])
     assert "vaginal deformations" in titles and "application to blasting" in titles
+
+
+def test_the_readme_is_a_front_door_of_at_most_200_lines():
+    assert len(README.splitlines()) <= 200
