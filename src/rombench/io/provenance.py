@@ -4,9 +4,11 @@ A workflow job's log is ``results/{study}/logs/X.log`` and its Snakemake benchma
 ``results/{study}/benchmarks/X.tsv``; its record is ``results/{study}/provenance/X.json``:
 when it started (UTC), the commit of the code it ran and whether that tree had
 uncommitted changes, the machine, its threads, the versions of the numerical libraries,
-a hash of its parameters (its config section) and its outputs. Drawing jobs write none:
-a figure or table is a deterministic function of the stored results it reads, so a redraw
-leaves the tree clean (its provenance is that of its inputs).
+a hash of its parameters (its config section), its outputs and the code it can run
+(:func:`code_of`). Drawing jobs write none: a figure or table is a deterministic function
+of the stored results it reads, so a redraw leaves the tree clean (its provenance is that
+of its inputs). :func:`staleness` says which recorded jobs' code has changed since
+(``python -m rombench provenance``).
 """
 
 from __future__ import annotations
