@@ -167,16 +167,18 @@ def test_scaling_the_test_rows_by_ten_changes_no_choice(toy, split):
 
 def test_gpr_recovers_a_smooth_noise_free_function_of_four_inputs():
     """The default noise bound (at most 1e-4 of the scaled variance) leaves the signal to
-    the kernel: a smooth function of 4 inputs on 100 random points, recovered to 1e-5
-    relative at 300 others (measured 6.2e-6: the nugget's lower bound, 1e-12, and the
-    conditioning set the floor), inputs of very different scales (the unit box makes them
-    alike)."""
+    the kernel: a smooth function of 4 inputs on 500 random points, recovered to 1e-6
+    relative at 300 others (measured 9.1e-7; 6.2e-6 on 100 points, 1.2e-6 on 400: the
+    error keeps falling with the data, where a nugget that absorbed signal would hold it
+    near the square root of its variance, 1e-2), inputs of very different scales (the unit
+    box makes them alike). Its floor is the conditioning of the Gaussian kernel near its
+    flat limit, with the nugget at its lower bound, 1e-12."""
     rng = np.random.default_rng(0)
     scale = np.array([1.0, 10.0, 100.0, 1000.0])
     f = lambda x: (1 + x[:, 0] + 0.5 * x[:, 1] * x[:, 2] - 0.3 * x[:, 3] ** 2)[:, None]
-    x, xq = rng.uniform(size=(100, 4)), rng.uniform(0.05, 0.95, size=(300, 4))
-    gp = pod_gpr.PodGpr.fit(x * scale, f(x), [1], "shared", restarts=2)
+    x, xq = rng.uniform(size=(500, 4)), rng.uniform(0.05, 0.95, size=(300, 4))
+    gp = pod_gpr.PodGpr.fit(x * scale, f(x), [1], "shared", restarts=0)
     err = np.linalg.norm(gp.predict(xq * scale, 1) - f(xq)) / np.linalg.norm(f(xq))
-    assert err < 1e-5
+    assert err < 1e-6
     assert gp.processes[0].kernel_.k2.noise_level <= 1e-4
     assert "convergence warning" in gp.choice(xq, 1)
