@@ -54,6 +54,7 @@ rule all:
     input:
         all_outputs(),
         paths.stage_times(RESULTS),
+        paths.provenance_table(RESULTS),
     default_target: True
 
 

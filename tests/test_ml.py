@@ -1,5 +1,6 @@
 """Networks of [GROM] sec. 2.3-2.4: folds, scalers, overfitting, batched = single training."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -91,6 +92,34 @@ def test_batched_members_stop_early_exactly_like_single_networks():
         np.testing.assert_allclose(batched.predict(x, k), single.predict(x), atol=1e-12)
         best = batched.validation_history[:, k].min()
         assert batched.validation_history[batched.best_epoch[k], k] == best
+
+
+def test_a_cap_past_the_decay_trains_the_decay_epochs_alike_then_holds_the_final_rate():
+    """decay_epochs decouples the schedule from the cap: the first decay_epochs epochs are
+    bit for bit those of a run whose cap is decay_epochs (so a network that stops before
+    them trains the same under any cap), and past them the rate stays at its final value
+    (the loss keeps falling, where a rate decayed on would have frozen it)."""
+    rng = np.random.default_rng(1)
+    x = rng.random((30, 2))
+    y = np.sin(3 * x[:, :1]) * np.cos(2 * x[:, 1:])
+    s = ml.TrainSettings(epochs=200, learning_rate=1e-2, dtype="float64")
+    s = replace(s, final_learning_rate=1e-3)
+    short = ml.train(x, [y], ml.Architecture(8, 2), s)
+    long = ml.train(x, [y], ml.Architecture(8, 2), replace(s, epochs=600, decay_epochs=200))
+    np.testing.assert_array_equal(long.loss_history[:200], short.loss_history)
+    assert long.loss_history.size == 600
+    assert long.loss_history[-1] < 0.9 * long.loss_history[199]
+    with pytest.raises(ValueError, match="decay_epochs"):
+        replace(s, decay_epochs=201)
+    with pytest.raises(ValueError, match="decay_epochs"):
+        ml.TrainSettings(epochs=200, decay_epochs=100)  # no final_learning_rate
+
+
+def test_config_refuses_a_decay_longer_than_its_cap(tmp_path):
+    cfg = yaml.safe_load(Path("config/smoke.yaml").read_text())
+    cfg["scenes"]["torn_spheroid"]["ml"]["converged"]["decay_epochs"] = 10_000
+    with pytest.raises(ConfigError, match=r"ml\.converged\.decay_epochs: 10000 exceeds"):
+        validate_config(cfg)
 
 
 def test_per_output_scaling_learns_an_output_ten_thousand_times_smaller():

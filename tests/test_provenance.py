@@ -67,13 +67,15 @@ def _git(repo: Path, *args: str) -> str:
     ).stdout.strip()
 
 
-def _record(study: Path, job: str, commit: str, code: list[str], tree: str = "clean") -> None:
+def _record(
+    study: Path, job: str, commit: str, code: list[str], tree: str = "clean", **more
+) -> None:
     (study / "benchmarks" / job).with_suffix(".tsv").parent.mkdir(parents=True, exist_ok=True)
     (study / "benchmarks" / job).with_suffix(".tsv").write_text(BENCHMARK)
     path = (study / "provenance" / job).with_suffix(".json")
     path.parent.mkdir(parents=True, exist_ok=True)
     record = {"started": "2026-01-01T00:00:00+00:00", "git_commit": commit, "tree": tree}
-    path.write_text(json.dumps(record | {"code": code}))
+    path.write_text(json.dumps(record | {"code": code} | more))
 
 
 def test_the_staleness_check_names_exactly_the_jobs_whose_code_changed(tmp_path):
@@ -120,3 +122,93 @@ def test_a_job_records_the_code_it_can_run_lazy_imports_included():
     code = provenance.code_of(["rombench.stages.prediction"])
     assert "src/rombench/rom/ml.py" in code and "src/rombench/stages/prediction.py" in code
     assert "src/rombench/report/draw.py" not in code
+
+
+def test_a_record_says_which_config_sections_its_params_copy_and_a_change_names_them():
+    """The params of a rule are its scene's sections (workflow/rules/common.smk): each is
+    located in the study config when recorded; a later change of that section is named,
+    a change of a section the job does not read is not, and a derived section (not a
+    copy) is counted as unchecked."""
+    config = {"scenes": {"ts": {"ml": {"epochs": 8}, "pod": {"l": 5}, "other": 1}}}
+    params = {"scene": {"ml": {"epochs": 8}, "pod": {"l": 5}, "nirom": {"cases": 1}}}
+    record = {"config": provenance.config_sections(params, config)}
+    assert record["config"]["scene"]["ml"]["scene"] == "ts"
+    assert record["config"]["scene"]["nirom"]["scene"] is None
+    assert provenance.config_changes(record, config) == ([], 1)
+    config["scenes"]["ts"]["other"] = 2
+    assert provenance.config_changes(record, config) == ([], 1)
+    config["scenes"]["ts"]["ml"] = {"epochs": 8, "decay_epochs": None}  # a new key counts
+    assert provenance.config_changes(record, config) == (["scenes.ts.ml"], 1)
+
+
+def _toy_study(tmp_path):
+    """A toy repository (two stage modules, a drawing module) and a study: two compute
+    jobs, one drawing job reading one of their outputs, one job run before records."""
+    repo = tmp_path / "repo"
+    (repo / "src").mkdir(parents=True)
+    for name in ("a", "b", "draw"):
+        (repo / "src" / f"{name}.py").write_text(f"{name.upper()} = 1\n")
+    _git(repo, "init", "-q")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "add", ".")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "one")
+    commit = _git(repo, "rev-parse", "HEAD")
+    study = tmp_path / "study"
+    config = {"scenes": {"ts": {"ml": {"epochs": 8}, "pod": {"l": 5}}}}
+    sections = provenance.config_sections({"scene": {"pod": {"l": 5}}}, config)
+    _record(study, "pod", commit, ["src/a.py"], outputs=[f"{study}/pod.h5"], config=sections)
+    sections = provenance.config_sections({"scene": config["scenes"]["ts"]}, config)
+    fold_out = [f"{study}/fold/x.csv"]
+    _record(study, "fold/x", commit, ["src/b.py"], outputs=fold_out, config=sections)
+    (study / "benchmarks" / "old.tsv").write_text(BENCHMARK)
+    drawn = {
+        "draw": "table",
+        "inputs": fold_out + [f"{study}/old.csv"],
+        "outputs": [f"{study}/tables/t.csv"],
+        "params_hash": "abc",
+        "code": provenance.file_hashes(["src/draw.py"], repo),
+    }
+    (study / "provenance" / "table.json").write_text(json.dumps(drawn))
+    return repo, study, config, commit
+
+
+def test_the_check_names_exactly_the_results_that_depend_on_a_changed_stage(tmp_path):
+    """Change nothing: no job is stale. Change a config section: the jobs that copied it
+    and the table drawn from one of them. Change a stage's code: its job and what is drawn
+    from it. Change the drawing code: the table alone."""
+    repo, study, config, _ = _toy_study(tmp_path)
+
+    def stale():
+        rows = provenance.staleness(study, repo, config)
+        return {r["job"]: r["detail"] for r in rows if r["status"] == "stale"}
+
+    assert stale() == {}
+    config["scenes"]["ts"]["ml"]["epochs"] = 9
+    assert stale() == {"fold/x": "config scenes.ts.ml", "table": "inputs of 1 stale jobs"}
+    config["scenes"]["ts"]["ml"]["epochs"] = 8
+    (repo / "src" / "a.py").write_text("A = 2\n")
+    assert stale() == {"pod": "src/a.py"}  # nothing is drawn from it
+    (repo / "src" / "a.py").write_text("A = 1\n")
+    (repo / "src" / "b.py").write_text("B = 2\n")
+    assert stale() == {"fold/x": "src/b.py", "table": "inputs of 1 stale jobs"}
+    (repo / "src" / "b.py").write_text("B = 1\n")
+    (repo / "src" / "draw.py").write_text("DRAW = 2\n")
+    assert stale() == {"table": "src/draw.py"}
+    rows = {r["job"]: r for r in provenance.staleness(study, repo, config)}
+    assert rows["table"]["outputs"] == [f"{study}/tables/t.csv"]
+
+
+def test_every_result_file_is_traced_to_the_compute_it_came_from(tmp_path):
+    """A computed file: its job's commit and config hash; a drawn file: the drawing job,
+    its parameters' hash and the commits of its sources, one of which wrote no record; a
+    benchmark or record file: the job it times; anything else: unknown."""
+    _, study, _, commit = _toy_study(tmp_path)
+    files = [f"{study}/{f}" for f in ("fold/x.csv", "tables/t.csv", "benchmarks/pod.tsv")]
+    files += [f"{study}/notes.txt"]
+    rows = {Path(r["file"]).name: r for r in provenance.file_provenance(study, files)}
+    assert rows["x.csv"]["kind"] == "compute" and rows["x.csv"]["job"] == "fold/x"
+    assert rows["x.csv"]["commit"] == commit[:10]
+    assert rows["t.csv"]["kind"] == "drawn" and rows["t.csv"]["job"] == "table"
+    assert rows["t.csv"]["commit"] == f"{commit[:10]} 1 not recorded"
+    assert rows["t.csv"]["config_hash"] == "abc"
+    assert rows["pod.tsv"]["kind"] == "compute" and rows["pod.tsv"]["job"] == "pod"
+    assert rows["notes.txt"]["kind"] == "unknown"

@@ -182,3 +182,29 @@ def test_gpr_recovers_a_smooth_noise_free_function_of_four_inputs():
     assert err < 1e-6
     assert gp.processes[0].kernel_.k2.noise_level <= 1e-4
     assert "convergence warning" in gp.choice(xq, 1)
+
+
+def test_a_network_fold_is_ended_by_its_cap_only_when_its_patience_had_not_run_out():
+    """at_cap: the training ran every epoch of its cap and kept an epoch within the
+    patience of the last (its validation loss still falling); a cap recorded in the fold
+    file wins over the configured one; the paper recipe (no early stopping) always ends at
+    its cap; a baseline has none."""
+    from rombench.config import load_and_validate
+    from rombench.report import comparison as rc
+
+    scene = load_and_validate("config/smoke.yaml")["scenes"]["torn_spheroid"]
+    conv = scene["ml"]["converged"]  # the smoke recipe: cap 400, patience 50
+    cap, patience = conv["epochs"], conv["patience"]
+    rows = [  # method, variant, epochs, kept, recorded cap
+        ("ml", "32x2 converged", cap, cap, np.nan),  # still falling at the cap
+        ("ml", "32x2 converged", cap, cap - patience, np.nan),  # had just waited out
+        ("ml", "32x2 converged", 120, 70, np.nan),  # stopped by its patience
+        ("podml", "128x2 converged", cap, cap, 4 * cap),  # recorded cap: not reached
+        ("ml", "32x2 paper", scene["ml"]["epochs"], scene["ml"]["epochs"], np.nan),
+        ("pod_gpr", "shared", np.nan, np.nan, np.nan),
+    ]
+    costs = pd.DataFrame(rows, columns=["method", "variant", "epochs", "epoch_kept", "epoch_cap"])
+    out = rc.with_epoch_caps(costs, scene)
+    assert out.at_cap.tolist()[:5] == [True, False, False, False, True]
+    assert np.isnan(out.at_cap.iloc[5]) and np.isnan(out.epoch_cap.iloc[5])
+    assert out.epoch_cap.tolist()[:5] == [cap, cap, cap, 4 * cap, scene["ml"]["epochs"]]

@@ -284,14 +284,17 @@ def _provenance(a) -> None:
     from rombench.io.provenance import staleness
 
     cfg = load_and_validate(a.config)
-    rows = staleness(paths.study(cfg["study"], a.results_root))
+    rows = staleness(paths.study(cfg["study"], a.results_root), config=cfg)
     counts: dict[str, int] = {}
     for r in rows:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
         if r["status"] != "current" or a.all:
             detail = f" ({r['detail']})" if r["detail"] else ""
-            print(f"{r['status']:>12}  {r['job']}  {r['started'][:10]} {r['commit']}{detail}")
-    print(", ".join(f"{n} {k}" for k, n in sorted(counts.items())) or "no compute jobs")
+            when = f"{r['started'][:10]} {r['commit']}" if r["kind"] == "compute" else "drawn"
+            print(f"{r['status']:>12}  {r['job']}  {when}{detail}")
+            if a.files and r["status"] != "current":
+                print("".join(f"{'':>14}{f}\n" for f in r["outputs"]), end="")
+    print(", ".join(f"{n} {k}" for k, n in sorted(counts.items())) or "no jobs")
     if a.strict and any(r["status"] != "current" for r in rows):
         raise SystemExit(1)
 
@@ -534,11 +537,12 @@ STAGES = [
     ),
     Stage(
         "provenance",
-        "which compute jobs' results are stale: the code they ran changed since their commit",
+        "which jobs' results are stale: the code or config section they ran changed since",
         (
             ("--results-root", {"default": "results", "help": "folder of the studies"}),
             ("--strict", {"action": "store_true", "help": "exit 1 unless every job is current"}),
             ("--all", {"action": "store_true", "help": "list the current jobs too"}),
+            ("--files", {"action": "store_true", "help": "name each job's result files"}),
         ),
         _provenance,
     ),

@@ -229,6 +229,12 @@ def _static_scene_errors(scene: dict, where: str, loads_key: str) -> list[str]:
             errors.append(
                 f"{where}.table2.{key}: {max(sizes)} exceeds {section}.{limit_key} = {limit}"
             )
+    conv = scene["ml"]["converged"]
+    if conv["decay_epochs"] is not None and conv["decay_epochs"] > conv["epochs"]:
+        errors.append(
+            f"{where}.ml.converged.decay_epochs: {conv['decay_epochs']} exceeds the cap "
+            f"ml.converged.epochs = {conv['epochs']}"
+        )
     grom_methods = {"grom", "ml", "podml"}
     partial = set(scene["methods"]) & grom_methods
     if partial and partial != grom_methods:

@@ -1289,15 +1289,17 @@ $defs:
         description: >-
           The converged recipe of the fair comparison (ours, beyond [GROM];
           rombench.rom.ml.TrainSettings): Adam from ml.learning_rate decaying
-          geometrically to final_learning_rate over at most epochs, validation_fraction
-          of the training rows held back and the weights of the least validation loss
-          kept, stopping after patience epochs without a new least.
+          geometrically to final_learning_rate over decay_epochs (null: over epochs) and
+          held there, validation_fraction of the training rows held back and the weights
+          of the least validation loss kept, stopping after patience epochs without a new
+          least or at the cap, epochs.
         type: object
         additionalProperties: false
         default: {}
         properties:
           epochs: {type: integer, minimum: 1, default: 8000}
           final_learning_rate: {$ref: "#/$defs/positive_number", default: 1.0e-5}
+          decay_epochs: {type: [integer, "null"], minimum: 1, default: null}
           validation_fraction:
             type: number
             exclusiveMinimum: 0

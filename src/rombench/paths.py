@@ -136,3 +136,8 @@ def decision_figure(results: str) -> str:
 
 def stage_times(results: str) -> str:
     return f"{results}/tables/stage_times.csv"
+
+
+def provenance_table(results: str) -> str:
+    """Per result file of the study, what made it (rombench.io.provenance.file_provenance)."""
+    return f"{results}/provenance.csv"

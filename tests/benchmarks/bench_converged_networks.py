@@ -9,7 +9,7 @@ made by the study), for each fold asked for: ML 128 x 2 and POD-ML 128 x 2 (basi
 - ``paper``: [GROM]'s recipe, as the study trains them (1024 epochs of Adam at 1e-3, one
   output scale);
 - ``converged``: up to ``--max-epochs`` epochs, the learning rate decaying geometrically
-  from 1e-3 to 1e-5, 10 % of the training rows held back for early stopping (patience
+  from 1e-3 to 1e-5 (over ``--decay-epochs``, then held; over all of them by default), 10 % of the training rows held back for early stopping (patience
   ``--patience`` epochs, the weights of the least validation loss kept), and for POD-ML
   each coefficient standardised on its own (rombench.rom.ml.TrainSettings);
 - ``lbfgs``: as ``converged`` but full-batch L-BFGS in float64 (``--max-epochs`` / 10
@@ -55,13 +55,17 @@ ARCH = mlmod.Architecture(128, 2)
 
 
 def recipes(
-    scene: dict, max_epochs: int, patience: int
+    scene: dict, max_epochs: int, patience: int, decay_epochs: int | None = None
 ) -> dict[str, dict[str, mlmod.TrainSettings]]:
     """recipe -> {"ml": settings, "podml": settings}: the pipeline's paper and converged
-    recipes (rombench.stages.grom.train_settings, the converged one with ``max_epochs``
-    and ``patience``), and the two variants of this benchmark built on the converged one."""
+    recipes (rombench.stages.grom.train_settings, the converged one with ``max_epochs``,
+    ``patience`` and ``decay_epochs``), and the two variants of this benchmark built on the converged one."""
     scene = copy.deepcopy(scene)
-    scene["ml"]["converged"] |= {"epochs": max_epochs, "patience": patience}
+    scene["ml"]["converged"] |= {
+        "epochs": max_epochs,
+        "patience": patience,
+        "decay_epochs": decay_epochs,
+    }
     out = {r: {m: train_settings(scene, r, m) for m in ("ml", "podml")} for r in RECIPES}
     lbfgs = {
         "epochs": max_epochs // (10 * mlmod.LBFGS_ITERATIONS),
@@ -69,6 +73,7 @@ def recipes(
         "patience": patience // (10 * mlmod.LBFGS_ITERATIONS),
         "optimizer": "lbfgs",
         "final_learning_rate": None,
+        "decay_epochs": None,
     }
     out["lbfgs"] = {m: replace(s, **lbfgs) for m, s in out["converged"].items()}
     out["per_coefficient"] = {"podml": out["converged"]["podml"]}
@@ -96,7 +101,13 @@ def row(split, fold, method, recipe, l, E, model, cpu, member=0) -> dict:
 
 
 def one_fold(
-    scene: dict, snaps, split: str, fold: int, settings: dict, chosen: list[str]
+    scene: dict,
+    snaps,
+    split: str,
+    fold: int,
+    settings: dict,
+    chosen: list[str],
+    methods=("ml", "podml"),
 ) -> list[dict]:
     f = scene_folds(scene, snaps, split)[fold]
     x, U = snaps.params, snaps.fields["displacement"]
@@ -122,12 +133,15 @@ def one_fold(
                 rows.append(row(split, fold, "podml", recipe, l, E, net, cpu, member=l - 1))
             print(pd.DataFrame(rows).to_string(), flush=True)
             continue
-        start = time.process_time()
-        net = mlmod.train(x[f.train], [U[f.train]], ARCH, s["ml"])
-        cpu = time.process_time() - start
-        E = held_out_error(net.predict(x[f.test]), U[f.test])
-        rows.append(row(split, fold, "ml", recipe, None, E, net, cpu))
-        if s["podml"].optimizer == "lbfgs":  # one network per basis size
+        if "ml" in methods:
+            start = time.process_time()
+            net = mlmod.train(x[f.train], [U[f.train]], ARCH, s["ml"])
+            cpu = time.process_time() - start
+            E = held_out_error(net.predict(x[f.test]), U[f.test])
+            rows.append(row(split, fold, "ml", recipe, None, E, net, cpu))
+        if "podml" not in methods:
+            pass
+        elif s["podml"].optimizer == "lbfgs":  # one network per basis size
             for l in SIZES:
                 start = time.process_time()
                 net = mlmod.train(x[f.train], [zeta[:, :l]], ARCH, s["podml"])
@@ -152,23 +166,34 @@ def main() -> None:
     parser.add_argument("--folds", type=int, nargs="+", default=[0])
     parser.add_argument("--max-epochs", type=int, default=8000)
     parser.add_argument("--patience", type=int, default=400)
+    parser.add_argument("--decay-epochs", type=int, default=None)
+    parser.add_argument("--methods", nargs="+", default=["ml", "podml"], choices=["ml", "podml"])
     parser.add_argument("--recipes", nargs="+", default=["paper", "converged", "lbfgs"])
     args = parser.parse_args()
     scene = load_and_validate("config/config.yaml")["scenes"]["torn_spheroid"]
     snaps = read_fom(SNAPSHOTS, scene)
-    settings = recipes(scene, args.max_epochs, args.patience)
+    settings = recipes(scene, args.max_epochs, args.patience, args.decay_epochs)
     machine = f"{platform.node()} {platform.processor() or platform.machine()}"
     with fixed_threads(1):
         rows = [
             r
             for k in args.folds
-            for r in one_fold(scene, snaps, args.split, k, settings, args.recipes)
+            for r in one_fold(scene, snaps, args.split, k, settings, args.recipes, args.methods)
         ]
-    frame = pd.DataFrame(rows).assign(threads=1, machine=machine, date=time.strftime("%Y-%m-%d"))
+    frame = pd.DataFrame(rows).assign(
+        max_epochs=args.max_epochs,
+        decay_epochs=args.decay_epochs or args.max_epochs,
+        threads=1,
+        machine=machine,
+        date=time.strftime("%Y-%m-%d"),
+    )
+    keys = ["split", "fold", "method", "recipe", "max_epochs", "decay_epochs"]
     if OUT.exists():
         old = pd.read_csv(OUT)
-        done = set(zip(frame.split, frame.fold, frame.recipe))
-        old = old[[key not in done for key in zip(old.split, old.fold, old.recipe)]]
+        for key in ("max_epochs", "decay_epochs"):  # rows from before the cap was a column
+            old[key] = old[key].fillna(8000) if key in old else 8000
+        done = set(map(tuple, frame[keys].to_numpy().tolist()))
+        old = old[[key not in done for key in map(tuple, old[keys].to_numpy().tolist())]]
         frame = pd.concat([old, frame], ignore_index=True)
     io.atomic_write_text(OUT, frame.to_csv(index=False))
 

@@ -369,7 +369,8 @@ def figure_job(name, draw, input, output, params=None, report_files=None, when=T
     if when:
         FIGURE_JOBS[name] = {"draw": draw, "input": input, "output": output,
                              "params": params or {}, "report": report_files or {},
-                             "after": list(after)}
+                             "after": list(after),
+                             "record": f"{RESULTS}/provenance/{name}.json"}
 
 
 def reported(job):
@@ -382,14 +383,14 @@ def reported(job):
 
 
 def draw_all(jobs, log=()):
-    """Every drawing job, summary.md last; those whose stored results are missing are
+    """Every drawing job, summary.md and then provenance.csv last; those whose stored results are missing are
     skipped and named in the error at the end."""
     from rombench.report.draw import draw
     from rombench.util.logs import setup_logging
 
     setup_logging(log)
     missing = []
-    for name in sorted(jobs, key=lambda n: n == "summary"):
+    for name in sorted(jobs, key=lambda n: (n == "provenance", n == "summary")):
         try:
             draw(jobs[name])
         except FileNotFoundError as exc:  # draw the others, then say what was missing

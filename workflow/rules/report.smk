@@ -17,6 +17,9 @@ figure_job("stage_times", "stage_times", input={},  # reads the benchmark files 
            params={"benchmarks": f"{RESULTS}/benchmarks"},
            report_files={"table": ("stage_times.rst", "Run time", "jobs")},
            after=all_outputs())  # last: after every job whose benchmark it reads
+figure_job("provenance", "provenance", input={},  # reads the provenance records only
+           output={"table": paths.provenance_table(RESULTS)},  # at the study's root
+           after=[*all_outputs(), *(p for j in FIGURE_JOBS.values() for p in j["output"].values())])
 
 
 for _name, _job in FIGURE_JOBS.items():

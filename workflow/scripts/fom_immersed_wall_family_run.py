@@ -2,5 +2,5 @@ from rombench.io.provenance import start_job
 from rombench.stages.fluid import fom_immersed_wall_family_run
 
 sm = snakemake  # noqa: F821
-start_job(sm.log, sm.output, sm.threads, sm.params)
+start_job(sm.log, sm.output, sm.threads, sm.params, sm.config)
 fom_immersed_wall_family_run(sm.params.scene, sm.params.run, sm.output[0])

@@ -2,5 +2,5 @@ from rombench.io.provenance import start_job
 from rombench.stages.nirom import pod_stage
 
 sm = snakemake  # noqa: F821
-start_job(sm.log, sm.output, sm.threads, sm.params)
+start_job(sm.log, sm.output, sm.threads, sm.params, sm.config)
 pod_stage(sm.params.scene, sm.input[0], sm.output.h5)

@@ -138,12 +138,37 @@ def gather(inputs: dict, splits: list[str], basis_sizes: list[int], paper_epochs
 #: What the cost table records of a network's training, per fold: the epochs run, the
 #: epoch whose weights were kept (the last without early stopping) and the final training
 #: loss (scaled units; POD-ML: summed over its batched basis sizes).
-TRAINING = ["epochs", "epoch_kept", "final_loss"]
+TRAINING = ["epochs", "epoch_kept", "epoch_cap", "final_loss"]
 
 #: What the cost table records of a POD-Galerkin fold (rombench.stages.galerkin): its load
 #: paths, those that failed, their Newton iterations, the largest condition number of the
 #: reduced tangent at a path's last load, and ECSW's sampled cells and faces.
 GALERKIN = ["paths", "failed_paths", "iterations", "condition", "cells", "faces"]
+
+
+def with_epoch_caps(costs: pd.DataFrame, scene_cfg: dict) -> pd.DataFrame:
+    """``costs`` with, per network fold, its epoch cap (as its fold file recorded it, else
+    the configured cap of its recipe, the ``ml`` keys rombench.stages.grom.train_settings
+    reads) and ``at_cap``: whether the cap, not the patience, ended the training of the
+    configuration (it ran every epoch and its kept epoch is within the patience of the
+    last, so its validation loss was still falling; the paper's recipe, with no early
+    stopping, always ends there). Other methods get NaN."""
+    ml = scene_cfg["ml"]
+    limits = {  # recipe -> (configured cap, patience)
+        "paper": (ml["epochs"], ml["epochs"]),
+        "converged": (ml["converged"]["epochs"], ml["converged"]["patience"]),
+    }
+    costs = costs.copy()
+    net = costs.method.isin(["ml", "podml"])
+    recipe = costs.variant.where(net, "").map(lambda v: network_parts(v)[2] if v else "")
+    configured = recipe.map(lambda r: limits.get(r, (np.nan, np.nan)))
+    cap = costs.get("epoch_cap", pd.Series(np.nan, index=costs.index)).astype(float)
+    cap = cap.fillna(configured.map(lambda t: t[0]).astype(float))
+    patience = configured.map(lambda t: t[1]).astype(float)
+    costs["epoch_cap"] = cap.where(net)
+    ran_out = (costs.epochs >= cap) & (cap - costs.epoch_kept < patience)
+    costs["at_cap"] = ran_out.where(net)
+    return costs
 
 
 def kfold_networks(inputs: dict, basis_sizes: list[int], epochs: int):
@@ -387,7 +412,7 @@ def selected_table(
     anyway, at no extra cost)."""
     sel = selected_errors(errors, choices)
     costs = costs.reindex(
-        columns=list(dict.fromkeys([*costs.columns, "selection_cpu_s", *TRAINING]))
+        columns=list(dict.fromkeys([*costs.columns, "selection_cpu_s", *TRAINING, "at_cap"]))
     )
     cost = costs.merge(
         choices[["split", "fold", "method", "variant", "basis_size"]],
@@ -416,6 +441,7 @@ def selected_table(
             | {"offline_cpu_s": c.offline_cpu_s.mean(), "online_cpu_s": c.online_cpu_s.median()}
             | {"selection_cpu_s": c.selection_cpu_s.mean() if unit != "projection" else np.nan}
             | {"epochs": c.epochs.mean(), "epoch_kept": c.epoch_kept.mean()}
+            | {"epoch_cap": c.epoch_cap.max(), "folds_at_cap": c.at_cap.sum(min_count=1)}
             | {"final_loss": c.final_loss.median()}
             | {"device": ", ".join(sorted(set(c.get("device", pd.Series(["cpu"])))))}
         )
@@ -466,9 +492,13 @@ def readable(table: pd.DataFrame) -> pd.DataFrame:
             "offline CPU s per fold": table.offline_cpu_s.map(_g),
             "selection CPU s per fold (every baseline together)": table.selection_cpu_s.map(_g),
             "online CPU ms per snapshot": [_g(t, 1e3) for t in table.online_cpu_s],
-            "epochs run / kept (fold mean)": [
-                "-" if not np.isfinite(a) else f"{a:.0f} / {b:.0f}"
-                for a, b in zip(table.epochs, table.epoch_kept)
+            "epochs run / kept (fold mean), cap": [
+                "-" if not np.isfinite(a) else f"{a:.0f} / {b:.0f}, {c:.0f}"
+                for a, b, c in zip(table.epochs, table.epoch_kept, table.epoch_cap)
+            ],
+            "folds ended by the cap": [
+                "-" if not np.isfinite(n) else f"{n:.0f} of {k}"
+                for n, k in zip(table.folds_at_cap, table.folds)
             ],
         }
     )
@@ -497,8 +527,12 @@ def gap_table(selected: pd.DataFrame) -> pd.DataFrame:
 
 def choices_table(choices: pd.DataFrame, costs: pd.DataFrame) -> pd.DataFrame:
     """Every fold's choice per unit with its inner error and what the fit says of itself
-    (the RBF's smoothing and shape, the GP's fitted kernel and warnings)."""
-    said = costs[["split", "fold", "method", "variant", "basis_size", "choice"]]
+    (the RBF's smoothing and shape, the GP's fitted kernel and warnings; a network's
+    epochs run and kept, its cap and whether the cap ended it)."""
+    said = costs.reindex(
+        columns=["split", "fold", "method", "variant", "basis_size", "choice"]
+        + ["epochs", "epoch_kept", "epoch_cap", "at_cap"]
+    )
     t = choices.merge(said, on=["split", "fold", "method", "variant", "basis_size"], how="left")
     return t.assign(choice=t.choice.fillna("")).sort_values(["split", "unit", "fold"])
 
@@ -618,6 +652,7 @@ def grom_reference(inputs: dict) -> tuple[pd.DataFrame, dict] | None:
 def report(scene: str, scene_cfg: dict, inputs: dict, outputs: dict) -> None:
     c = scene_cfg["comparison"]
     errors, costs, scores = gather(inputs, c["splits"], c["basis_sizes"], scene_cfg["ml"]["epochs"])
+    costs = with_epoch_caps(costs, scene_cfg)
     table = summarise(errors, costs)
     choices = fold_choices(scene_cfg, errors, scores)
     counts = choices.groupby(KEY).size().rename("chosen_folds")

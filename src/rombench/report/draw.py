@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from rombench.io import atomic_write_text
+from rombench.io.provenance import write_drawing_record
 
 
 def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
@@ -156,9 +157,25 @@ def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     )
 
 
+def provenance(inputs: dict, outputs: dict, params: dict) -> None:
+    """Per result file of the study (those git would commit), the job that wrote it and
+    the commit, date, machine, threads and config hash of the compute it came from
+    (rombench.io.provenance.file_provenance)."""
+    import pandas as pd
+
+    from rombench.io.provenance import file_provenance, study_files
+
+    study = Path(outputs["table"]).parent  # provenance.csv lies at the study's root
+    files = sorted(set(study_files(study)) | {str(Path(outputs["table"]))})
+    table = pd.DataFrame(file_provenance(study, files)).fillna("")
+    atomic_write_text(outputs["table"], table.to_csv(index=False))
+
+
 def draw(job: dict) -> None:
     """Run one drawing job ``{"draw": name, "input": ..., "output": ..., "params": ...}``
-    (``name`` a function of this module), after checking its stored inputs exist."""
+    (``name`` a function of this module), after checking its stored inputs exist; with a
+    ``"record"`` path, its provenance record is written there
+    (rombench.io.provenance.write_drawing_record)."""
     missing = [
         str(p)
         for v in job["input"].values()
@@ -170,6 +187,7 @@ def draw(job: dict) -> None:
             f"figure job {job['draw']!r}: stored result(s) missing, run the study first: "
             + ", ".join(missing)
         )
+    write_drawing_record(job)  # first: its content does not depend on the drawing
     DRAW[job["draw"]](dict(job["input"]), dict(job["output"]), dict(job["params"]))
 
 
@@ -189,5 +207,6 @@ DRAW = {
         headline,
         decision,
         stage_times,
+        provenance,
     )
 }

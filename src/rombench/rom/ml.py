@@ -96,8 +96,10 @@ class TrainSettings:
     the epoch with the least validation loss kept, training stopping once ``patience``
     epochs have passed without a new least (per network: a batched member keeps its own
     best epoch); and a learning rate decaying geometrically from ``learning_rate`` to
-    ``final_learning_rate`` over ``epochs`` (a fixed schedule, so batched members still
-    train exactly as alone). ``optimizer="lbfgs"``: full-batch L-BFGS (PyTorch's, strong
+    ``final_learning_rate`` over ``decay_epochs`` (``epochs`` when None) and held there
+    up to the cap ``epochs`` (a fixed schedule, so batched members still train exactly as
+    alone, and a network that stops before ``decay_epochs`` trains the same under any
+    cap). ``optimizer="lbfgs"``: full-batch L-BFGS (PyTorch's, strong
     Wolfe line search) in place of Adam, an epoch being :data:`LBFGS_ITERATIONS`
     iterations (one iteration per call restarts its line search badly: measured, a
     40-point fit stalls at 0.95 of its initial loss, where 20 per call reach 1e-5), one
@@ -112,6 +114,7 @@ class TrainSettings:
     validation_fraction: float = 0.0
     patience: int | None = None
     final_learning_rate: float | None = None
+    decay_epochs: int | None = None
     optimizer: str = "adam"  # or "lbfgs"
     device: str = "cpu"  # or "cuda", "auto" (cuda where available): resolve_device
 
@@ -122,6 +125,13 @@ class TrainSettings:
             raise ValueError(f"optimizer must be adam or lbfgs, not {self.optimizer!r}")
         if self.optimizer == "lbfgs" and self.final_learning_rate is not None:
             raise ValueError("final_learning_rate is Adam's schedule; L-BFGS takes none")
+        if self.decay_epochs is not None and (
+            self.final_learning_rate is None or not 1 <= self.decay_epochs <= self.epochs
+        ):
+            raise ValueError(
+                f"decay_epochs ({self.decay_epochs}) needs a final_learning_rate and must "
+                f"lie in [1, epochs = {self.epochs}]"
+            )
         if self.output_scaling not in ("global", "per_output"):
             raise ValueError(
                 f"output_scaling must be global or per_output, not {self.output_scaling!r}"
@@ -341,17 +351,18 @@ def train(
         loss.backward()
         return loss
 
-    decay = 1.0
+    decay, decay_epochs = 1.0, settings.decay_epochs or settings.epochs
     if settings.final_learning_rate is not None:
-        decay = (settings.final_learning_rate / settings.learning_rate) ** (1 / settings.epochs)
+        decay = (settings.final_learning_rate / settings.learning_rate) ** (1 / decay_epochs)
     history = torch.empty(settings.epochs, dtype=torch.float64, device=device)
     stopper = None if validation is None else _EarlyStopping(net, *tensors(x_val, targets_val))
     epoch = 0
     with progress(total=settings.epochs, desc=f"training {arch}", unit="epoch") as bar:
         for epoch in range(settings.epochs):
             loss = opt.step(closure)  # Adam: one step; L-BFGS: LBFGS_ITERATIONS iterations
-            for group in opt.param_groups:
-                group["lr"] *= decay
+            if epoch < decay_epochs:
+                for group in opt.param_groups:
+                    group["lr"] *= decay
             history[epoch] = loss.detach()
             bar.update()
             if stopper is not None and stopper.update(epoch, settings.patience):

@@ -344,6 +344,7 @@ def network_folds(paths: list, snaps: io.Snapshots, basis_sizes: list[int]):
                 | {"offline_cpu_s": a["offline_cpu_s"].item()}
                 | {"online_cpu_s": float(a["online_cpu_s"].ravel()[member])}
                 | {"epochs": a["loss"].size, "epoch_kept": int(kept) + 1}
+                | {"epoch_cap": attrs.get("epoch_cap", np.nan)}
                 | {"final_loss": float(a["loss"][-1]), "device": attrs.get("device", "cpu")}
             )
             if validation.size:

@@ -234,6 +234,7 @@ def train_settings(scene_cfg: dict, recipe: str = "paper", method: str = "ml"):
     return mlmod.TrainSettings(
         epochs=c["epochs"],
         final_learning_rate=c["final_learning_rate"],
+        decay_epochs=c["decay_epochs"],
         validation_fraction=c["validation_fraction"],
         patience=c["patience"],
         output_scaling=c[f"{method}_output_scaling"],
@@ -355,6 +356,7 @@ def ml_fold_stage(
             "fold": fold,
             "split": split,
             "recipe": recipe,
+            "epoch_cap": settings.epochs,
             "threads": threads,
             "device": model.trained_on,
             "config_hash": config_hash(scene_cfg),
@@ -445,6 +447,7 @@ def podml_fold_stage(
             "fold": fold,
             "split": split,
             "recipe": recipe,
+            "epoch_cap": settings.epochs,
             "threads": threads,
             "device": model.trained_on,
             "config_hash": config_hash(scene_cfg),

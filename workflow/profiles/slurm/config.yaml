@@ -234,4 +234,8 @@ set-resources:
     runtime: 10
     mem_mb: 1000
     cpus_per_task: 1
+  provenance:                 # threads (none) = 1; a table of the provenance records
+    runtime: 10
+    mem_mb: 1000
+    cpus_per_task: 1
 # Not here: `all` (no job) and `figures` (localrule: runs where snakemake runs).
