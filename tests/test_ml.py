@@ -266,6 +266,21 @@ def test_the_gpu_overlay_changes_the_device_and_nothing_else():
     assert merged == paper
 
 
+def test_the_validation_minimum_overlay_changes_the_cap_and_the_decay_and_nothing_else():
+    """config/validation_minimum.yaml after config/config.yaml: a cap past the decay, which
+    the config accepts, and the rest of the study as it was."""
+    from snakemake.utils import update_config
+
+    paper = validate_config(yaml.safe_load((ROOT / "config/config.yaml").read_text()))
+    merged = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(merged, yaml.safe_load((ROOT / "config/validation_minimum.yaml").read_text()))
+    merged = validate_config(merged)
+    long, short = (c["scenes"]["torn_spheroid"]["ml"]["converged"] for c in (merged, paper))
+    assert (long.pop("epochs"), long.pop("decay_epochs")) == (200_000, short.pop("epochs"))
+    assert short.pop("decay_epochs") is None
+    assert merged == paper
+
+
 @pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA GPU")
 def test_float32_on_the_gpu_within_1e_4_of_the_cpu():
     """The same fold on either device: float32 kernels differ in summation order, so

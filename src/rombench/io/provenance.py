@@ -481,7 +481,7 @@ def file_provenance(study_dir, files) -> list[dict]:
             row["config_hash"] = (drawn[job].get("params_hash") or "")[:12]
         elif kind == "compute":
             record = compute[job]
-            row |= _summary([record] if record else [], record is None)
+            row |= _summary([record] if record else [], int(record is None))
             row["config_hash"] = ((record or {}).get("params_hash") or "")[:12]
         rows.append(row)
     return rows

@@ -497,7 +497,7 @@ def readable(table: pd.DataFrame) -> pd.DataFrame:
                 for a, b, c in zip(table.epochs, table.epoch_kept, table.epoch_cap)
             ],
             "folds ended by the cap": [
-                "-" if not np.isfinite(n) else f"{n:.0f} of {k}"
+                "-" if not np.isfinite(n) else f"{n:.0f} of {k:.0f}"
                 for n, k in zip(table.folds_at_cap, table.folds)
             ],
         }

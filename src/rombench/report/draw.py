@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 
 from rombench.io import atomic_write_text
-from rombench.io.provenance import write_drawing_record
 
 
 def fluid_fields(inputs: dict, outputs: dict, params: dict) -> None:
@@ -187,6 +186,8 @@ def draw(job: dict) -> None:
             f"figure job {job['draw']!r}: stored result(s) missing, run the study first: "
             + ", ".join(missing)
         )
+    from rombench.io.provenance import write_drawing_record  # here: not a drawing's code
+
     write_drawing_record(job)  # first: its content does not depend on the drawing
     DRAW[job["draw"]](dict(job["input"]), dict(job["output"]), dict(job["params"]))
 
