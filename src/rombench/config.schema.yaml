@@ -19,6 +19,36 @@ properties:
     description: Name of the study; outputs go to results/{study}/.
     type: string
     pattern: "^[a-z0-9_]+$"
+  reproduce:
+    description: >-
+      The reproduction sample (config/reproduce.yaml; rombench.report.reproduce): the
+      files this study reruns and compares with the committed study `of`, each row by row
+      on its keys, its values within the relative tolerance rtol; `snakemake reproduce`
+      writes results/{of}/reproduce.md.
+    type: object
+    additionalProperties: false
+    required: [of, sample]
+    properties:
+      of:
+        description: The committed study compared against (results/{of}/).
+        type: string
+        pattern: "^[a-z0-9_]+$"
+      sample:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [quantity, file, keys, values, rtol]
+          properties:
+            quantity: {type: string, minLength: 1}
+            file:
+              description: A CSV file, relative to the study's folder.
+              type: string
+              pattern: "^[A-Za-z0-9_./-]+[.]csv$"
+            keys: {type: array, minItems: 1, items: {type: string}}
+            values: {type: array, minItems: 1, items: {type: string}}
+            rtol: {type: number, minimum: 0}
   scenes:
     description: One entry per scene to run; a scene not listed is not run.
     type: object

@@ -38,3 +38,24 @@ for _name, _job in FIGURE_JOBS.items():
             f"{RESULTS}/logs/{_name}.log",
         run:
             draw_job(rule, log)
+
+
+# The reproduction sample (config/reproduce.yaml): rerun here, compared with the committed
+# study; its table goes beside that study's results.
+if "reproduce" in config:
+
+    rule reproduce:
+        input:
+            [f"{RESULTS}/{item['file']}" for item in config["reproduce"]["sample"]],
+        output:
+            md=f"{paths.study(config['reproduce']['of'])}/reproduce.md",
+            csv=f"{paths.study(config['reproduce']['of'])}/reproduce.csv",
+        params:
+            sample=config["reproduce"]["sample"],
+        threads: 1
+        log:
+            f"{RESULTS}/logs/reproduce.log",
+        conda:
+            "../envs/rombench.yaml"
+        script:
+            "../scripts/reproduce.py"

@@ -1,0 +1,70 @@
+"""The reproduction sample (rombench.report.reproduce, config/reproduce.yaml)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from rombench.config import validate_config
+from rombench.errors import ConfigError
+from rombench.report import reproduce
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _write(tmp_path, name, frame) -> Path:
+    path = tmp_path / f"{name}.csv"
+    frame.to_csv(path, index=False)
+    return path
+
+
+def test_a_rerun_is_within_its_tolerance_only_where_every_row_matches(tmp_path):
+    """Relative differences per value against a hand count: 1e-12 passes 1e-10, 1e-6 does
+    not; NaN on both sides is equal, on one side it is not; a row on one side only fails
+    the item; timings (columns not named) are never compared."""
+    committed = pd.DataFrame({"k": [1, 2, 3], "e": [1.0, 2.0, np.nan], "cpu_s": [1.0, 1.0, 1.0]})
+    a = _write(tmp_path, "a", committed)
+    close = committed.assign(e=[1.0 + 1e-12, 2.0, np.nan], cpu_s=[5.0, 6.0, 7.0])
+    r = reproduce.compare(a, _write(tmp_path, "b", close), ["k"], ["e"], 1e-10)
+    assert r["verdict"] == "within" and r["rows"] == 3 and r["unmatched_rows"] == 0
+    assert r["max_rel_diff"] == pytest.approx(1e-12, rel=1e-3)
+    far = committed.assign(e=[1.0, 2.0 * (1 + 1e-6), np.nan])
+    r = reproduce.compare(a, _write(tmp_path, "c", far), ["k"], ["e"], 1e-10)
+    assert r["verdict"] == "outside" and r["max_rel_diff"] == pytest.approx(1e-6, rel=1e-3)
+    one_nan = committed.assign(e=[1.0, np.nan, np.nan])
+    r = reproduce.compare(a, _write(tmp_path, "d", one_nan), ["k"], ["e"], 1e-10)
+    assert r["verdict"] == "outside" and r["max_rel_diff"] == np.inf
+    fewer = committed.iloc[:2]
+    r = reproduce.compare(a, _write(tmp_path, "f", fewer), ["k"], ["e"], 1e-10)
+    assert r["verdict"] == "outside" and r["unmatched_rows"] == 1
+
+
+def test_bad_sample_items_are_refused_naming_the_file_and_the_column(tmp_path):
+    a = _write(tmp_path, "a", pd.DataFrame({"k": [1, 1], "e": [1.0, 2.0]}))
+    with pytest.raises(ConfigError, match="do not identify its rows"):
+        reproduce.compare(a, a, ["k"], ["e"], 1e-10)
+    b = _write(tmp_path, "b", pd.DataFrame({"k": [1, 2], "e": [1.0, 2.0]}))
+    with pytest.raises(ConfigError, match=r"b\.csv has no column\(s\) \['x'\]"):
+        reproduce.compare(b, b, ["k"], ["x"], 1e-10)
+    with pytest.raises(FileNotFoundError, match="nothing.csv"):
+        reproduce.compare(b, tmp_path / "nothing.csv", ["k"], ["e"], 1e-10)
+
+
+def test_the_declared_sample_names_committed_files_whose_keys_identify_their_rows():
+    """config/reproduce.yaml after config/config.yaml validates, is a scratch study, and
+    each item's committed file has its key and value columns, the keys unique: the
+    committed study compared with itself is within every tolerance."""
+    from snakemake.utils import update_config
+
+    merged = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(merged, yaml.safe_load((ROOT / "config/reproduce.yaml").read_text()))
+    cfg = validate_config(merged)
+    assert cfg["study"] == "reproduce" and cfg["reproduce"]["of"] == "paper"
+    for item in cfg["reproduce"]["sample"]:
+        path = ROOT / "results" / "paper" / item["file"]
+        r = reproduce.compare(path, path, item["keys"], item["values"], item["rtol"])
+        assert r["verdict"] == "within" and r["max_rel_diff"] == 0.0, item["file"]
