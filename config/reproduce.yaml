@@ -16,6 +16,7 @@ reproduce:
       keys: [variant, basis_size, snapshot]
       values: [e, condition_number]
       rtol: 1.0e-10
+      atol: 1.0e-15   # e is a squared relative error: at l = 100 it is 2e-11, near round-off
     - quantity: the G-ROM against its projections, E per basis size (the POD basis's floor)
       file: torn_spheroid/grom/projections.csv
       keys: [solution, variant, basis_size]

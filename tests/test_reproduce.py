@@ -38,6 +38,11 @@ def test_a_rerun_is_within_its_tolerance_only_where_every_row_matches(tmp_path):
     one_nan = committed.assign(e=[1.0, np.nan, np.nan])
     r = reproduce.compare(a, _write(tmp_path, "d", one_nan), ["k"], ["e"], 1e-10)
     assert r["verdict"] == "outside" and r["max_rel_diff"] == np.inf
+    tiny = pd.DataFrame({"k": [1], "e": [2e-11]})  # at the round-off floor: atol decides
+    b, c = _write(tmp_path, "t0", tiny), _write(tmp_path, "t1", tiny.assign(e=2e-11 + 1e-17))
+    assert reproduce.compare(b, c, ["k"], ["e"], 1e-10)["verdict"] == "outside"
+    r = reproduce.compare(b, c, ["k"], ["e"], 1e-10, atol=1e-15)
+    assert r["verdict"] == "within" and r["max_diff_over_tolerance"] == pytest.approx(0.01, 1e-3)
     fewer = committed.iloc[:2]
     r = reproduce.compare(a, _write(tmp_path, "f", fewer), ["k"], ["e"], 1e-10)
     assert r["verdict"] == "outside" and r["unmatched_rows"] == 1
@@ -66,5 +71,5 @@ def test_the_declared_sample_names_committed_files_whose_keys_identify_their_row
     assert cfg["study"] == "reproduce" and cfg["reproduce"]["of"] == "paper"
     for item in cfg["reproduce"]["sample"]:
         path = ROOT / "results" / "paper" / item["file"]
-        r = reproduce.compare(path, path, item["keys"], item["values"], item["rtol"])
+        r = reproduce.compare(path, path, item["keys"], item["values"], item["rtol"], item["atol"])
         assert r["verdict"] == "within" and r["max_rel_diff"] == 0.0, item["file"]

@@ -49,6 +49,7 @@ properties:
             keys: {type: array, minItems: 1, items: {type: string}}
             values: {type: array, minItems: 1, items: {type: string}}
             rtol: {type: number, minimum: 0}
+            atol: {type: number, minimum: 0, default: 0}
   scenes:
     description: One entry per scene to run; a scene not listed is not run.
     type: object

@@ -4,9 +4,10 @@
 a scratch study (``study: reproduce``), the jobs that write the files of the config's
 ``reproduce.sample``; each file is compared with the committed one of the study
 ``reproduce.of``, row by row on its ``keys``, on its ``values`` columns, within its
-relative tolerance ``rtol``: ``|rerun - committed| <= rtol * max(|committed|, |rerun|)``
-(both NaN counts as equal). Timings are never compared (they are the only columns a
-rerun may change freely).
+tolerance: ``|rerun - committed| <= rtol * max(|committed|, |rerun|) + atol`` (both NaN
+counts as equal; ``atol``, default 0, for values at the round-off floor, where a relative
+difference means nothing). Timings are never compared (they are the only columns a rerun
+may change freely).
 """
 
 from __future__ import annotations
@@ -31,33 +32,39 @@ def _read(path: Path, columns: list[str], keys: list[str]) -> pd.DataFrame:
     return frame[columns]
 
 
-def compare(committed, rerun, keys: list[str], values: list[str], rtol: float) -> dict:
-    """One sample item: rows matched on ``keys``, rows on one side only, and the largest
-    absolute and relative difference over the ``values`` columns (see the module)."""
+def compare(
+    committed, rerun, keys: list[str], values: list[str], rtol: float, atol: float = 0.0
+) -> dict:
+    """One sample item: rows matched on ``keys``, rows on one side only, the largest
+    absolute and relative difference over the ``values`` columns, and the largest ratio
+    of a difference to its tolerance (at most 1: within; see the module)."""
     a = _read(Path(committed), keys + values, keys)
     b = _read(Path(rerun), keys + values, keys)
     m = a.merge(b, on=keys, how="outer", suffixes=("_committed", "_rerun"), indicator=True)
     both = m[m._merge == "both"]
-    worst_abs, worst_rel = 0.0, 0.0
+    worst = {"abs": 0.0, "rel": 0.0, "ratio": 0.0}
     for v in values:
         x = both[f"{v}_committed"].to_numpy(float)
         y = both[f"{v}_rerun"].to_numpy(float)
-        same_nan = np.isnan(x) & np.isnan(y)
-        diff = np.where(same_nan, 0.0, np.abs(x - y))
-        scale = np.maximum(np.abs(x), np.abs(y))
-        rel = np.where(diff == 0, 0.0, diff / np.where(scale > 0, scale, 1.0))
-        rel = np.where(np.isnan(rel), np.inf, rel)  # NaN on one side only
-        if diff.size:
-            worst_abs = max(worst_abs, float(np.nanmax(np.where(np.isnan(diff), np.inf, diff))))
-            worst_rel = max(worst_rel, float(rel.max()))
+        diff = np.abs(x - y)
+        diff = np.where(np.isnan(x) & np.isnan(y), 0.0, np.where(np.isnan(diff), np.inf, diff))
+        scale = np.maximum(np.abs(np.nan_to_num(x)), np.abs(np.nan_to_num(y)))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rel = np.where(diff == 0, 0.0, diff / scale)
+            ratio = np.where(diff == 0, 0.0, diff / (rtol * scale + atol))
+        for key, arr in (("abs", diff), ("rel", rel), ("ratio", ratio)):
+            if arr.size:
+                worst[key] = max(worst[key], float(np.where(np.isnan(arr), np.inf, arr).max()))
     unmatched = int((m._merge != "both").sum())
-    within = unmatched == 0 and len(both) > 0 and worst_rel <= rtol
+    within = unmatched == 0 and len(both) > 0 and worst["ratio"] <= 1.0
     return {
         "rows": len(both),
         "unmatched_rows": unmatched,
-        "max_abs_diff": worst_abs,
-        "max_rel_diff": worst_rel,
+        "max_abs_diff": worst["abs"],
+        "max_rel_diff": worst["rel"],
         "rtol": rtol,
+        "atol": atol,
+        "max_diff_over_tolerance": worst["ratio"],
         "verdict": "within" if within else "outside",
     }
 
@@ -87,6 +94,7 @@ def report(sample: list[dict], committed_dir, rerun_dir, out_md, out_csv, contex
             list(item["keys"]),
             list(item["values"]),
             float(item["rtol"]),
+            float(item.get("atol", 0.0)),
         )
         rows.append({"quantity": item["quantity"], "file": item["file"]} | r)
     table = pd.DataFrame(rows)
@@ -96,6 +104,8 @@ def report(sample: list[dict], committed_dir, rerun_dir, out_md, out_csv, contex
         max_abs_diff=table.max_abs_diff.map(lambda v: f"{v:.3g}"),
         max_rel_diff=table.max_rel_diff.map(lambda v: f"{v:.3g}"),
         rtol=table.rtol.map(lambda v: f"{v:.0e}"),
+        atol=table.atol.map(lambda v: f"{v:.0e}" if v else "0"),
+        max_diff_over_tolerance=table.max_diff_over_tolerance.map(lambda v: f"{v:.3g}"),
     )
     within = int((table.verdict == "within").sum())
     head = [
