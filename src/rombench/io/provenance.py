@@ -397,11 +397,10 @@ def staleness(study_dir, root: Path = ROOT, config: dict | None = None) -> list[
     commit is unknown here, or a drawn job's inputs came from a job that is not current).
 
     A compute job (a benchmark file under ``study_dir/benchmarks``, or a record without
-    one) is stale when a code
-    file it can run differs from its commit, or, given the study ``config``, when a config
-    section its params copied differs now. A drawing job is stale when a code file it runs
-    differs from the one it drew with, or when a compute job its inputs came from is
-    stale. What it cannot see: a config section a rule derives rather than copies (counted
+    one) is stale when a code file it can run differs from its commit, or, given the study
+    ``config``, when a config section its params copied differs now. A drawing job is stale
+    when a code file it runs differs from the one it drew with, or when a compute job its
+    inputs came from is stale. What it cannot see: a config section a rule derives rather than copies (counted
     as unchecked), a rule file, a library version (the record names those it ran with)."""
     study_dir = Path(study_dir)
     compute, drawn, producer = _jobs(study_dir)
