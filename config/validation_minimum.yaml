@@ -5,11 +5,11 @@
 # The learning rate decays from 1e-3 to 1e-5 over the first 8000 epochs, as in the committed
 # study, then holds at 1e-5 until patience (400 epochs without a new least validation loss)
 # ends the training, or the cap does. A network that stopped before 8000 epochs trains bit
-# for bit as in the committed study. Measured on kfold folds 0 and 1 (docs/results.md, "Why
-# the networks fall short"): POD-ML stops by patience at 118380 epochs, ML after 21174 on
-# fold 0 and was still improving at 40000 on fold 1; 0.037 s of CPU per ML epoch, so a
-# kfold fold of ML costs up to 2 h of CPU at this cap: cluster or GPU work
-# (config/gpu.yaml combines with it).
+# for bit as in the committed study. Measured on kfold folds 0 to 3 (docs/results.md, "Why
+# the networks fall short"): POD-ML stops by patience at 118380 epochs on fold 0, ML after
+# 21174 and 36536 epochs on folds 0 and 2 and was still improving at 40000 on folds 1 and
+# 3; at 0.037 s of CPU per ML epoch a kfold fold of ML costs up to 2 h of CPU at this cap:
+# cluster or GPU work (config/gpu.yaml combines with it).
 scenes:
   torn_spheroid:
     ml:
