@@ -139,16 +139,14 @@ def one_fold(
             cpu = time.process_time() - start
             E = held_out_error(net.predict(x[f.test]), U[f.test])
             rows.append(row(split, fold, "ml", recipe, None, E, net, cpu))
-        if "podml" not in methods:
-            pass
-        elif s["podml"].optimizer == "lbfgs":  # one network per basis size
+        if "podml" in methods and s["podml"].optimizer == "lbfgs":  # one network per basis size
             for l in SIZES:
                 start = time.process_time()
                 net = mlmod.train(x[f.train], [zeta[:, :l]], ARCH, s["podml"])
                 cpu = time.process_time() - start
                 E = held_out_error(net.predict(x[f.test]) @ basis.modes[:, :l].T, U[f.test])
                 rows.append(row(split, fold, "podml", recipe, l, E, net, cpu, member=0))
-        else:  # one batched model, every basis size a member
+        elif "podml" in methods:  # one batched model, every basis size a member
             start = time.process_time()
             net = mlmod.train(x[f.train], [zeta[:, :l] for l in SIZES], ARCH, s["podml"])
             cpu = time.process_time() - start

@@ -43,6 +43,21 @@ def git_commit() -> str | None:
     return commit if out.returncode == 0 and commit else None
 
 
+def read_benchmark(path: str | Path) -> dict[str, float]:
+    """The last measurement of a Snakemake ``benchmark:`` file (a TSV): wall and CPU
+    seconds and peak resident memory in MB (NaN where Snakemake wrote ``-``)."""
+    lines = Path(path).read_text().splitlines()
+    if len(lines) < 2:
+        raise ResultFileError(f"{path}: a benchmark file without a measurement")
+    row = dict(zip(lines[0].split("\t"), lines[-1].split("\t"), strict=True))
+    rss = row["max_rss"]
+    return {
+        "wall_s": float(row["s"]),
+        "cpu_s": float(row["cpu_time"]),
+        "max_rss_mb": float(rss) if rss != "-" else float("nan"),
+    }
+
+
 @lru_cache(maxsize=1)
 def _umask() -> int:
     mask = os.umask(0o022)

@@ -58,15 +58,20 @@ def _module_file(name: str) -> Path | None:
     return None
 
 
-def _imports(path: Path) -> set[str]:
-    """Every rombench module named by an import in ``path``, at the top or in a function."""
+def _imported(nodes) -> set[str]:
+    """Every rombench module named by an import anywhere under the AST ``nodes``."""
     out = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in (m for n in nodes for m in ast.walk(n)):
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             out |= {node.module} | {f"{node.module}.{a.name}" for a in node.names}
     return {m for m in out if m.split(".")[0] == "rombench"}
+
+
+def _imports(path: Path) -> set[str]:
+    """Every rombench module named by an import in ``path``, at the top or in a function."""
+    return _imported([ast.parse(path.read_text(encoding="utf-8"))])
 
 
 def code_of(modules) -> list[str]:
@@ -95,14 +100,7 @@ def code_of_function(module: str, function: str) -> list[str]:
     tree = ast.parse(path.read_text(encoding="utf-8"))
     nodes = [n for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)]
     nodes += [n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == function]
-    names = set()
-    for node in (m for n in nodes for m in ast.walk(n)):
-        if isinstance(node, ast.Import):
-            names |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names |= {node.module} | {f"{node.module}.{a.name}" for a in node.names}
-    names = {m for m in names if m.split(".")[0] == "rombench"}
-    return sorted(set(code_of(names)) | {path.relative_to(ROOT).as_posix()})
+    return sorted(set(code_of(_imported(nodes))) | {path.relative_to(ROOT).as_posix()})
 
 
 def file_hashes(files, root: Path = ROOT) -> dict[str, str]:
@@ -400,8 +398,9 @@ def staleness(study_dir, root: Path = ROOT, config: dict | None = None) -> list[
     one) is stale when a code file it can run differs from its commit, or, given the study
     ``config``, when a config section its params copied differs now. A drawing job is stale
     when a code file it runs differs from the one it drew with, or when a compute job its
-    inputs came from is stale. What it cannot see: a config section a rule derives rather than copies (counted
-    as unchecked), a rule file, a library version (the record names those it ran with)."""
+    inputs came from is stale. What it cannot see: a config section a rule derives rather
+    than copies (counted as unchecked), a rule file, a library version (the record names
+    those it ran with)."""
     study_dir = Path(study_dir)
     compute, drawn, producer = _jobs(study_dir)
     rows, status = [], {}

@@ -124,24 +124,16 @@ def stage_times(inputs: dict, outputs: dict, params: dict) -> None:
     threads; ``not recorded`` for a job run before the records existed)."""
     import pandas as pd
 
+    from rombench.io.files import read_benchmark
     from rombench.io.provenance import read_job_record
     from rombench.report.tables import write_table
 
     root = Path(params["benchmarks"])
     rows = []
     for f in sorted(root.rglob("*.tsv")):
-        b = pd.read_csv(f, sep="\t").iloc[-1]  # the last of repeated measurements
         job = f.relative_to(root).with_suffix("")
         record = read_job_record(root.parent / "provenance" / job.with_suffix(".json"))
-        rows.append(
-            {
-                "job": job.as_posix(),
-                "wall_s": float(b["s"]),
-                "cpu_s": float(b["cpu_time"]),
-                "max_rss_mb": float(b["max_rss"]) if b["max_rss"] != "-" else float("nan"),
-            }
-            | _provenance_columns(record)
-        )
+        rows.append({"job": job.as_posix()} | read_benchmark(f) | _provenance_columns(record))
     if not rows:
         raise FileNotFoundError(f"no benchmark files under {root}")
     table = pd.DataFrame(rows)

@@ -71,12 +71,14 @@ def compare(
 
 def run_time(study_dir) -> dict:
     """The CPU and wall seconds of every job the rerun ran (its benchmark files)."""
-    cpu = wall = 0.0
-    jobs = 0
-    for f in sorted((Path(study_dir) / "benchmarks").rglob("*.tsv")):
-        b = pd.read_csv(f, sep="\t").iloc[-1]
-        cpu, wall, jobs = cpu + float(b["cpu_time"]), wall + float(b["s"]), jobs + 1
-    return {"jobs": jobs, "cpu_s": cpu, "wall_s": wall}
+    from rombench.io.files import read_benchmark
+
+    runs = [read_benchmark(f) for f in sorted((Path(study_dir) / "benchmarks").rglob("*.tsv"))]
+    return {
+        "jobs": len(runs),
+        "cpu_s": sum(r["cpu_s"] for r in runs),
+        "wall_s": sum(r["wall_s"] for r in runs),
+    }
 
 
 def report(sample: list[dict], committed_dir, rerun_dir, out_md, out_csv, context: dict) -> None:
