@@ -94,7 +94,7 @@ def test_ecsw_with_every_element_at_unit_weight_is_the_unreduced_rom(spheroid):
     r, k, _ = reduced.residual_and_tangent(q, 50.0)
     r_hr, k_hr, _ = every.residual_and_tangent(q, 50.0)
     np.testing.assert_allclose(r_hr, r, rtol=1e-10, atol=1e-12 * np.abs(r).max())
-    np.testing.assert_allclose(k_hr.toarray(), k.toarray(), rtol=1e-10, atol=1e-12 * abs(k).max())
+    np.testing.assert_allclose(k_hr, k, rtol=1e-10, atol=1e-12 * abs(k).max())
 
 
 def test_ecsw_trained_on_the_path_samples_few_elements_and_keeps_the_solution(spheroid):
@@ -123,13 +123,19 @@ def test_ecsw_trained_on_the_path_samples_few_elements_and_keeps_the_solution(sp
         assert np.linalg.norm(u_rom - u_fom) <= 1e-3 * np.linalg.norm(u_fom)
 
 
-def test_ecsw_on_quadrature_points_every_point_at_unit_weight_is_the_unreduced_rom(spheroid):
+@pytest.mark.parametrize("kernel", ["compiled", "numpy"])
+def test_ecsw_on_quadrature_points_every_point_at_unit_weight_is_the_unreduced_rom(
+    spheroid, kernel
+):
     """PointHyperReducedSystem with every quadrature point and face at weight 1: the
-    unreduced residual and tangent to round-off; its tangent is the finite difference of
-    its residual."""
+    unreduced residual and tangent to round-off, with either kernel of the reduced point
+    and face terms; its tangent is the finite difference of its residual."""
+    from dataclasses import replace
+
     from rombench.rom.galerkin import PointHyperReducedSystem
 
     problem, fom = spheroid
+    problem = replace(problem, kernel=kernel)
     U, basis = _spanning(problem, fom)
     n_points, n_faces = problem.point_volumes.size, problem.disc.pressure_cells.size
     every = PointHyperReducedSystem(
@@ -139,7 +145,7 @@ def test_ecsw_on_quadrature_points_every_point_at_unit_weight_is_the_unreduced_r
     r, k, _ = ReducedSystem(problem, basis).residual_and_tangent(q, 50.0)
     r_pt, k_pt, _ = every.residual_and_tangent(q, 50.0)
     np.testing.assert_allclose(r_pt, r, rtol=1e-10, atol=1e-12 * np.abs(r).max())
-    np.testing.assert_allclose(k_pt.toarray(), k.toarray(), rtol=1e-10, atol=1e-12 * abs(k).max())
+    np.testing.assert_allclose(k_pt, k, rtol=1e-10, atol=1e-12 * abs(k).max())
     d, eps = np.array([1.0, -0.5, 0.25]) * 1e-2 * np.abs(q).max(), 1e-4
     fd = (
         every.residual_and_tangent(q + eps * d, 50.0)[0]

@@ -35,6 +35,11 @@ def test_a_rerun_is_within_its_tolerance_only_where_every_row_matches(tmp_path):
     far = committed.assign(e=[1.0, 2.0 * (1 + 1e-6), np.nan])
     r = reproduce.compare(a, _write(tmp_path, "c", far), ["k"], ["e"], 1e-10)
     assert r["verdict"] == "outside" and r["max_rel_diff"] == pytest.approx(1e-6, rel=1e-3)
+    infinite = pd.DataFrame({"k": [1, 2], "e": [np.inf, 1.0]})  # a diverged candidate's score
+    b = _write(tmp_path, "i0", infinite)
+    assert reproduce.compare(b, b, ["k"], ["e"], 1e-10)["max_abs_diff"] == 0.0
+    r = reproduce.compare(b, _write(tmp_path, "i1", infinite.assign(e=[1.0, 1.0])), ["k"], ["e"], 1)
+    assert r["verdict"] == "outside" and r["max_abs_diff"] == np.inf
     one_nan = committed.assign(e=[1.0, np.nan, np.nan])
     r = reproduce.compare(a, _write(tmp_path, "d", one_nan), ["k"], ["e"], 1e-10)
     assert r["verdict"] == "outside" and r["max_rel_diff"] == np.inf
@@ -57,6 +62,20 @@ def test_bad_sample_items_are_refused_naming_the_file_and_the_column(tmp_path):
         reproduce.compare(b, b, ["k"], ["x"], 1e-10)
     with pytest.raises(FileNotFoundError, match="nothing.csv"):
         reproduce.compare(b, tmp_path / "nothing.csv", ["k"], ["e"], 1e-10)
+    with pytest.raises(ConfigError, match=r"no rows with \{'k': 3\}"):
+        reproduce.compare(b, b, ["k"], ["e"], 1e-10, rows={"k": 3})
+
+
+def test_a_sample_of_part_of_a_file_compares_only_that_part(tmp_path):
+    """``rows`` picks the part of the committed file the rerun makes: the rows of the
+    other part, absent from the rerun, are not counted as unmatched."""
+    committed = pd.DataFrame({"arch": ["a", "a", "b"], "k": [1, 2, 1], "e": [1.0, 2.0, 3.0]})
+    rerun = committed.iloc[:2]
+    a, b = _write(tmp_path, "a", committed), _write(tmp_path, "b", rerun)
+    keys = ["arch", "k"]
+    assert reproduce.compare(a, b, keys, ["e"], 1e-10)["unmatched_rows"] == 1
+    r = reproduce.compare(a, b, keys, ["e"], 1e-10, rows={"arch": "a"})
+    assert r["verdict"] == "within" and r["rows"] == 2 and r["unmatched_rows"] == 0
 
 
 def test_the_declared_sample_names_committed_files_whose_keys_identify_their_rows():
@@ -71,5 +90,7 @@ def test_the_declared_sample_names_committed_files_whose_keys_identify_their_row
     assert cfg["study"] == "reproduce" and cfg["reproduce"]["of"] == "paper"
     for item in cfg["reproduce"]["sample"]:
         path = ROOT / "results" / "paper" / item["file"]
-        r = reproduce.compare(path, path, item["keys"], item["values"], item["rtol"], item["atol"])
+        r = reproduce.compare(
+            path, path, item["keys"], item["values"], item["rtol"], item["atol"], item.get("rows")
+        )
         assert r["verdict"] == "within" and r["max_rel_diff"] == 0.0, item["file"]

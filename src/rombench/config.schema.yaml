@@ -50,6 +50,13 @@ properties:
             values: {type: array, minItems: 1, items: {type: string}}
             rtol: {type: number, minimum: 0}
             atol: {type: number, minimum: 0, default: 0}
+            rows:
+              description: >-
+                Compare only the rows whose columns equal these values (a file of which
+                the sample reruns a part, e.g. one architecture's networks).
+              type: object
+              minProperties: 1
+              additionalProperties: {type: [string, number, boolean]}
   scenes:
     description: One entry per scene to run; a scene not listed is not run.
     type: object

@@ -3,11 +3,12 @@
 ``snakemake reproduce --configfile config/config.yaml config/reproduce.yaml`` reruns, in
 a scratch study (``study: reproduce``), the jobs that write the files of the config's
 ``reproduce.sample``; each file is compared with the committed one of the study
-``reproduce.of``, row by row on its ``keys``, on its ``values`` columns, within its
-tolerance: ``|rerun - committed| <= rtol * max(|committed|, |rerun|) + atol`` (both NaN
-counts as equal; ``atol``, default 0, for values at the round-off floor, where a relative
-difference means nothing). Timings are never compared (they are the only columns a rerun
-may change freely).
+``reproduce.of``, row by row on its ``keys``, on its ``values`` columns (of the rows
+whose columns equal its ``rows``, where it names a subset the rerun makes), within its
+tolerance: ``|rerun - committed| <= rtol * max(|committed|, |rerun|) + atol`` (both NaN,
+or both the same infinity, counts as equal; ``atol``, default 0, for values at the
+round-off floor, where a relative difference means nothing). Timings are never compared
+(they are the only columns a rerun may change freely).
 """
 
 from __future__ import annotations
@@ -20,34 +21,47 @@ import pandas as pd
 from rombench.errors import ConfigError
 
 
-def _read(path: Path, columns: list[str], keys: list[str]) -> pd.DataFrame:
+def _read(path: Path, columns: list[str], keys: list[str], rows: dict) -> pd.DataFrame:
     if not path.is_file():
         raise FileNotFoundError(f"reproduce: {path} does not exist")
     frame = pd.read_csv(path, keep_default_na=False, na_values=[""])
-    missing = [c for c in columns if c not in frame.columns]
+    missing = [c for c in [*columns, *rows] if c not in frame.columns]
     if missing:
         raise ConfigError(f"reproduce: {path} has no column(s) {missing}")
+    for column, value in rows.items():
+        frame = frame[frame[column] == value]
+    if frame.empty:
+        raise ConfigError(f"reproduce: {path} has no rows with {rows}")
     if frame.duplicated(keys).any():
         raise ConfigError(f"reproduce: {path}: the keys {keys} do not identify its rows")
     return frame[columns]
 
 
 def compare(
-    committed, rerun, keys: list[str], values: list[str], rtol: float, atol: float = 0.0
+    committed,
+    rerun,
+    keys: list[str],
+    values: list[str],
+    rtol: float,
+    atol: float = 0.0,
+    rows: dict | None = None,
 ) -> dict:
-    """One sample item: rows matched on ``keys``, rows on one side only, the largest
-    absolute and relative difference over the ``values`` columns, and the largest ratio
-    of a difference to its tolerance (at most 1: within; see the module)."""
-    a = _read(Path(committed), keys + values, keys)
-    b = _read(Path(rerun), keys + values, keys)
+    """One sample item: rows (of those equal to ``rows`` on its columns, all when None)
+    matched on ``keys``, rows on one side only, the largest absolute and relative
+    difference over the ``values`` columns, and the largest ratio of a difference to its
+    tolerance (at most 1: within; see the module)."""
+    a = _read(Path(committed), keys + values, keys, rows or {})
+    b = _read(Path(rerun), keys + values, keys, rows or {})
     m = a.merge(b, on=keys, how="outer", suffixes=("_committed", "_rerun"), indicator=True)
     both = m[m._merge == "both"]
     worst = {"abs": 0.0, "rel": 0.0, "ratio": 0.0}
     for v in values:
         x = both[f"{v}_committed"].to_numpy(float)
         y = both[f"{v}_rerun"].to_numpy(float)
-        diff = np.abs(x - y)
-        diff = np.where(np.isnan(x) & np.isnan(y), 0.0, np.where(np.isnan(diff), np.inf, diff))
+        same = (x == y) | (np.isnan(x) & np.isnan(y))  # an infinite score on both sides too
+        with np.errstate(invalid="ignore"):
+            diff = np.where(same, 0.0, np.abs(x - y))
+        diff = np.where(np.isnan(diff), np.inf, diff)
         scale = np.maximum(np.abs(np.nan_to_num(x)), np.abs(np.nan_to_num(y)))
         with np.errstate(divide="ignore", invalid="ignore"):
             rel = np.where(diff == 0, 0.0, diff / scale)
@@ -97,6 +111,7 @@ def report(sample: list[dict], committed_dir, rerun_dir, out_md, out_csv, contex
             list(item["values"]),
             float(item["rtol"]),
             float(item.get("atol", 0.0)),
+            item.get("rows"),
         )
         rows.append({"quantity": item["quantity"], "file": item["file"]} | r)
     table = pd.DataFrame(rows)

@@ -25,7 +25,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 
 def check_basis(full, basis: np.ndarray) -> None:
@@ -114,7 +113,7 @@ class ReducedSystem:
     def residual_and_tangent(self, q: np.ndarray, load: float):
         R, K, ref = self.full.residual_and_tangent(self.displacement(q), load)
         KPsi = K @ self.basis
-        return self.basis.T @ R, sp.csr_matrix(self.basis.T @ KPsi), ref
+        return self.basis.T @ R, self.basis.T @ KPsi, ref
 
 
 @dataclass
@@ -165,11 +164,19 @@ class HyperReducedSystem:
         r_int, k_int = _weighted_projection(self._cell_basis, fe, Ke, self.cell_weights)
         r_p, k_p = _weighted_projection(self._face_basis, fp, Kp, self.face_weights)
         r_ext = r_p + load * self._dead
-        return r_int - r_ext, sp.csr_matrix(k_int - k_p), float(np.linalg.norm(r_ext))
+        return r_int - r_ext, k_int - k_p, float(np.linalg.norm(r_ext))
 
 
 #: What a scene's problem gives for ECSW on quadrature points (:class:`PointHyperReducedSystem`).
-POINT_INTERFACE = ("point_volumes", "point_gradients", "point_stress", "face_parts")
+POINT_INTERFACE = (
+    "point_volumes",
+    "point_gradients",
+    "point_stress",
+    "face_parts",
+    "reduced_point_terms",
+    "face_point_basis",
+    "reduced_face_terms",
+)
 
 
 def point_contributions(
@@ -211,7 +218,10 @@ class PointHyperReducedSystem:
 
     so an evaluation costs the material law at the sampled points and no element matrix;
     unit weights on every point are the unreduced ROM (tested). The pressure faces are
-    sampled as in :class:`HyperReducedSystem`."""
+    sampled as in :class:`HyperReducedSystem`, their integrals evaluated in reduced
+    coordinates at their quadrature points (``full.reduced_face_terms``): online, nothing
+    of the full size is formed (the displacement ``Psi q`` only when it is asked for,
+    :meth:`ReducedSystem.displacement`)."""
 
     full: object
     basis: np.ndarray  # (n_free, l)
@@ -228,25 +238,17 @@ class PointHyperReducedSystem:
         _check_weights(face_weights=(self.faces, self.face_weights))
         on_all = on_all_dofs(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
-        self._G = self.full.point_gradients(on_all, self.points)  # (n_p, l, 3, 3)
+        self._G = np.ascontiguousarray(self.full.point_gradients(on_all, self.points))
         scale = self.point_weights * self.full.point_volumes[self.points]
-        self._wG = self._G * scale[:, None, None, None]
-        self._face_basis = on_all[self.full.face_dofs[self.faces]]
-        self._face_dofs = np.unique(self.full.face_dofs[self.faces])
-        self._basis_at_faces = on_all[self._face_dofs]
+        self._wG = self._G * scale[:, None, None, None]  # (n_p, l, 3, 3)
+        self._faces = self.full.face_point_basis(on_all, self.faces, self.face_weights)
         self._dead = on_all.T @ self.full.dead_load_per_unit_load
 
     def residual_and_tangent(self, q: np.ndarray, load: float):
-        F = np.eye(3) + np.einsum("gliJ,l->giJ", self._G, q)
-        P, AA = self.full.point_stress(F, self.points)
-        r_int = np.einsum("gliJ,giJ->l", self._wG, P)
-        k = np.einsum("gliJ,giJkL,gmkL->lm", self._wG, AA, self._G, optimize=True)
-        u = np.zeros(self.full.n_dofs)
-        u[self._face_dofs] = self._basis_at_faces @ q
-        fp, Kp = self.full.face_parts(u, load, self.faces)
-        r_p, k_p = _weighted_projection(self._face_basis, fp, Kp, self.face_weights)
+        r_int, k = self.full.reduced_point_terms(q, self._G, self._wG, self.points)
+        r_p, k_p = self.full.reduced_face_terms(q, self._faces, load)
         r_ext = r_p + load * self._dead
-        return r_int - r_ext, sp.csr_matrix(k - k_p), float(np.linalg.norm(r_ext))
+        return r_int - r_ext, k - k_p, float(np.linalg.norm(r_ext))
 
 
 @dataclass

@@ -169,7 +169,7 @@ def _scores(path: LoadPath, test: np.ndarray, x: np.ndarray, U: np.ndarray) -> d
 def tangent_condition(system, path: LoadPath) -> float:
     """2-norm condition number of the reduced tangent at the last load reached."""
     _, k, _ = system.residual_and_tangent(path.coefficients[-1], float(path.loads[-1]))
-    return float(np.linalg.cond(k.toarray()))
+    return float(np.linalg.cond(k))
 
 
 def galerkin_fold_stage(
@@ -197,6 +197,8 @@ def galerkin_fold_stage(
     sizes = check_galerkin_sizes(g, f, where)
     problems = problems_per_set(scene_cfg, snaps)
     for p in problems.values():
+        if hasattr(p, "compile_kernels"):  # numba's compilation is no model's cost
+            p.compile_kernels()
         check_element_interface(p, f"scene {snaps.scene}: ")
         if "points" in g["sampling"]:
             check_point_interface(p, f"comparison.galerkin.sampling: scene {snaps.scene}: ")

@@ -31,9 +31,12 @@ def _flat_histories(records) -> tuple[np.ndarray, np.ndarray]:
 
 def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) -> Path:
     """Solve one parameter set over the load path; write displacements and Newton history."""
-    with Stopwatch(threads=1) as sw:
+    with Stopwatch(threads=1) as build:
         problem = ts.build_from_config(scene_cfg, parameter_set)
+    problem.compile_kernels()  # numba's compilation (or cache load) is not the FOM's cost
+    with Stopwatch(threads=1) as sw:
         result = ts.solve(problem, scene_cfg["pressures_kpa"], ts.newton_from_config(scene_cfg))
+    cpu_s, wall_s = build.cpu_s + sw.cpu_s, build.wall_s + sw.wall_s
     hist, offsets = _flat_histories(result.records)
     reactions = np.array(
         [
@@ -46,7 +49,7 @@ def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) 
         parameter_set,
         len(result.records),
         sum(r.iterations for r in result.records),
-        sw.cpu_s,
+        cpu_s,
     )
     return io.write_arrays_h5(
         out,
@@ -60,8 +63,8 @@ def fom_torn_spheroid_run(scene_cfg: dict, parameter_set: str, out: str | Path) 
             "newton/residuals": hist,
             "newton/offsets": offsets,
             "reaction_resultant": reactions,
-            "cpu_s": np.array(sw.cpu_s),
-            "wall_s": np.array(sw.wall_s),
+            "cpu_s": np.array(cpu_s),
+            "wall_s": np.array(wall_s),
         },
         {
             "parameter_set": parameter_set,

@@ -31,12 +31,17 @@ import numpy as np
 import scipy.sparse as sp
 
 from rombench.fom.solid import assembly as solid
+from rombench.fom.solid import kernels
 from rombench.fom.solid.hexahedra import HEX_REFERENCE_NODES, shape_functions
 from rombench.fom.solid.hgo import HGOParameters, first_elasticity, second_piola_kirchhoff
 from rombench.fom.solid.newton import LevelRecord, NewtonSettings, solve_load_path
 from rombench.fom.solid.spheroid_mesh import SpheroidGeometry, SpheroidMesh, spheroid_mesh
 
 KPA_TO_MPA = 1e-3
+
+#: How the element and point integrals are evaluated: ``compiled`` (rombench.fom.solid.kernels,
+#: the default) or ``numpy`` (the einsum reference of rombench.fom.solid.hgo and assembly).
+KERNELS = ("compiled", "numpy")
 
 #: The part of the scene config that determines the FOM snapshots (and only that part is
 #: hashed into them, so changing a ROM or ML setting does not invalidate the FOM).
@@ -164,6 +169,12 @@ class TornSpheroid:
     fixed: np.ndarray
     endcap_per_mpa: np.ndarray  # nodal forces of the end cap per unit pressure (MPa)
     pattern: solid.SparsityPattern  # restricted to the free dofs
+    kernel: str = "compiled"  # one of KERNELS
+
+    def __post_init__(self) -> None:
+        if self.kernel not in KERNELS:
+            raise ValueError(f"torn_spheroid: kernel must be one of {KERNELS}, got {self.kernel!r}")
+        self._material = kernels.material_vector(self.material)
 
     @property
     def n_dofs(self) -> int:
@@ -199,6 +210,9 @@ class TornSpheroid:
         follower-pressure forces and their stiffness (tangents None without
         ``with_tangent``). ``R = sum_e f_e - sum_f f_p,f - p f_endcap``."""
         d = self.disc
+        if self.kernel == "compiled":
+            fe, Ke = self._compiled_elements(u, cells, with_tangent)
+            return (fe, Ke, *self.face_parts(u, pressure_kpa, faces, with_tangent))
         sub, fibres = d, self.fibres
         if cells is not None:
             sub = replace(
@@ -218,14 +232,32 @@ class TornSpheroid:
         fe = solid.internal_force_elements(sub, P)
         return (fe, Ke, *self.face_parts(u, pressure_kpa, faces, with_tangent))
 
+    def _compiled_elements(self, u, cells, with_tangent: bool):
+        """``f_e`` and ``K_e`` of :meth:`element_parts` by the compiled kernel."""
+        d = self.disc
+        parts = (d.cells, d.dNdX, d.wdetJ, self.fibres)
+        if cells is not None:
+            parts = tuple(np.ascontiguousarray(a[cells]) for a in parts)
+        fe, Ke, status, J, E = kernels.element_forces_and_tangents(
+            u, *parts, self._material, with_tangent
+        )
+        kernels.raise_on_status(status, J, E, self.material.k2)
+        return fe, (Ke if with_tangent else None)
+
     def face_parts(self, u, pressure_kpa: float, faces=None, with_tangent: bool = True):
         """The follower-pressure forces (n, 60) and their stiffness (n, 60, 60) of the
         pressure faces ``faces`` (indices into ``disc.pressure_cells``; all when None)."""
         d = self.disc
         face_disc = d if faces is None else replace(d, pressure_cells=d.pressure_cells[faces])
-        return solid.follower_pressure_elements(
-            face_disc, u, pressure_kpa * KPA_TO_MPA, with_tangent
+        p = pressure_kpa * KPA_TO_MPA
+        if self.kernel == "numpy":
+            return solid.follower_pressure_elements(face_disc, u, p, with_tangent)
+        cells = d.cells[face_disc.pressure_cells]
+        x = d.points[cells] + u.reshape(-1, 3)[cells]
+        force, K = kernels.follower_pressure(
+            x, d.face_values, d.face_dxi, p * d.face_weights, with_tangent
         )
+        return force, (K if with_tangent else None)
 
     # The quadrature-point interface (rombench.rom.galerkin.PointHyperReducedSystem): the
     # internal virtual work is a sum over the mesh's quadrature points g (cell e, point
@@ -252,25 +284,96 @@ class TornSpheroid:
         (n, 3, 3, 3, 3) at deformation gradients ``F`` (n, 3, 3) of ``points``."""
         fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])
         fibres = fibres if points is None else fibres[np.asarray(points)]
+        if self.kernel == "compiled":
+            P, AA, status, J, E = kernels.first_elasticity(
+                np.ascontiguousarray(F), np.ascontiguousarray(fibres), self._material, with_tangent
+            )
+            kernels.raise_on_status(status, J, E, self.material.k2)
+            return P, (AA if with_tangent else None)
         if with_tangent:
             return first_elasticity(F, fibres, self.material)
         return F @ second_piola_kirchhoff(F, fibres, self.material), None
 
+    def reduced_point_terms(self, q: np.ndarray, G: np.ndarray, wG: np.ndarray, points):
+        """The sampled points' internal work in reduced coordinates, ``F_g = I + G_g q``:
+        ``r = sum_g wG_g : P(F_g)`` (l,) and ``k = sum_g wG_g : AA(F_g) : G_g`` (l, l)
+        (``wG`` is ``G`` times the points' weights and volumes)."""
+        fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])[np.asarray(points)]
+        if self.kernel == "compiled":
+            G, wG = np.ascontiguousarray(G), np.ascontiguousarray(wG)  # no copy in the ROM
+            r, k, status, J, E = kernels.reduced_point_terms(q, G, wG, fibres, self._material)
+            kernels.raise_on_status(status, J, E, self.material.k2)
+            return r, k
+        F = np.eye(3) + np.einsum("gliJ,l->giJ", G, q)
+        P, AA = first_elasticity(F, fibres, self.material)
+        r = np.einsum("gliJ,giJ->l", wG, P)
+        return r, np.einsum("gliJ,giJkL,gmkL->lm", wG, AA, G, optimize=True)
+
+    def face_point_basis(self, basis_all: np.ndarray, faces, face_weights) -> tuple:
+        """The pressure faces ``faces`` (weights ``face_weights``) at their quadrature
+        points, in reduced coordinates for :meth:`reduced_face_terms`: the reference
+        tangents ``X_xi``, ``X_eta`` (n, 3), their derivatives ``B_xi``, ``B_eta`` and the
+        basis ``B`` there (n, 3, l), and the face rule's weights times the faces' (n,);
+        ``basis_all`` (n_dofs, l), the points of a face consecutive."""
+        d = self.disc
+        cells = d.pressure_cells[np.asarray(faces)]
+        nf, nn = cells.size, d.cells.shape[1]
+        X = d.points[d.cells[cells]]
+        Pe = basis_all[d.edofs[cells]].reshape(nf, nn, 3, -1)
+        l = Pe.shape[-1]
+        dxi, deta = d.face_dxi[:, :, 0], d.face_dxi[:, :, 1]
+        X_xi = np.einsum("qa,fai->fqi", dxi, X).reshape(-1, 3)
+        X_eta = np.einsum("qa,fai->fqi", deta, X).reshape(-1, 3)
+        B_xi, B_eta, B = (
+            np.einsum("qa,fail->fqil", N, Pe).reshape(-1, 3, l) for N in (dxi, deta, d.face_values)
+        )
+        w = (np.asarray(face_weights)[:, None] * d.face_weights[None, :]).ravel()
+        return X_xi, X_eta, B_xi, B_eta, B, w
+
+    def reduced_face_terms(self, q: np.ndarray, face_basis: tuple, pressure_kpa: float):
+        """The follower pressure on the faces of ``face_basis`` (:meth:`face_point_basis`)
+        in reduced coordinates, ``r_p = Psi_f^T f_p`` and ``k_p = Psi_f^T K_p Psi_f`` summed
+        over the faces with their weights (``assembly.follower_pressure_elements``)."""
+        X_xi, X_eta, B_xi, B_eta, B, w = face_basis
+        w = w * (pressure_kpa * KPA_TO_MPA)
+        if self.kernel == "compiled":
+            return kernels.reduced_follower_terms(q, X_xi, X_eta, B_xi, B_eta, B, w)
+        t1, t2 = X_xi + B_xi @ q, X_eta + B_eta @ q
+        r = np.einsum("gil,gi->l", B, np.cross(t1, t2) * w[:, None])
+        A = np.cross(t1[:, :, None], B_eta, axis=1) - np.cross(t2[:, :, None], B_xi, axis=1)
+        return r, np.einsum("gil,gim,g->lm", B, A, w)
+
+    def compile_kernels(self) -> None:
+        """Compile (or load from numba's cache) every kernel the FOM and the ROMs call, on
+        this problem's arrays at rest, so that a timed region measures the model and not
+        the compiler."""
+        if self.kernel != "compiled":
+            return
+        u, q, one = np.zeros(self.n_dofs), np.zeros(1), np.array([0])
+        self.residual_and_tangent(u, 1.0)
+        self.element_parts(u, 1.0, one, one)
+        G = self.point_gradients(u[:, None], one)
+        self.point_stress(np.eye(3)[None], one)
+        self.reduced_point_terms(q, G, G, one)
+        self.reduced_face_terms(q, self.face_point_basis(u[:, None], one, np.ones(1)), 1.0)
+
     def _parts(self, u: np.ndarray, pressure_kpa: float, with_tangent: bool):
-        """Assembled ``f_int``, ``f_ext`` (all dofs) and the element tangents of ``R``."""
+        """Assembled ``f_int``, ``f_ext`` (all dofs) and the free-dof tangent
+        ``K = d(f_int - f_ext)/du`` (None without the tangent)."""
         fe, Ke, fp, Kp = self.element_parts(u, pressure_kpa, with_tangent=with_tangent)
         f_int = solid.scatter_vector(self.disc, fe)
         f_ext = solid.scatter_vector(self.disc, fp, self.disc.pressure_cells)
         f_ext += (pressure_kpa * KPA_TO_MPA) * self.endcap_per_mpa
-        if with_tangent:
-            Ke[self.disc.pressure_cells] -= Kp  # K = d(f_int - f_ext)/du
-        return f_int, f_ext, Ke
+        if not with_tangent:
+            return f_int, f_ext, None
+        Ke[self.disc.pressure_cells] -= Kp
+        return f_int, f_ext, self.pattern.assemble(Ke)
 
     def residual_and_tangent(self, u: np.ndarray, load: float):
         """R_free, K_free, ||f_ext,free|| at displacement u and pressure ``load`` (kPa)."""
-        f_int, f_ext, Ke = self._parts(u, load, True)
+        f_int, f_ext, K = self._parts(u, load, True)
         R = (f_int - f_ext)[self.free]
-        return R, self.pattern.assemble(Ke), float(np.linalg.norm(f_ext[self.free]))
+        return R, K, float(np.linalg.norm(f_ext[self.free]))
 
     def forces(self, u: np.ndarray, pressure_kpa: float) -> tuple[np.ndarray, np.ndarray]:
         """Full internal and external force vectors (N) at (u, p)."""
@@ -279,8 +382,8 @@ class TornSpheroid:
 
     def tangent_and_load(self, u: np.ndarray, pressure_kpa: float):
         """Rebuild the free-dof tangent K and external load f at (u, p) (the G-ROM's K_i, f_i)."""
-        _, f_ext, Ke = self._parts(u, pressure_kpa, True)
-        return self.pattern.assemble(Ke), f_ext[self.free]
+        _, f_ext, K = self._parts(u, pressure_kpa, True)
+        return K, f_ext[self.free]
 
 
 def build(

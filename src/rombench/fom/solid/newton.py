@@ -32,8 +32,9 @@ class NonlinearSystem(Protocol):
 
     def residual_and_tangent(
         self, u: np.ndarray, load: float
-    ) -> tuple[np.ndarray, sp.csr_matrix, float]:
-        """Return R_free, K_free (dR/du) and the reference norm ||f_ext,free||."""
+    ) -> tuple[np.ndarray, sp.csr_matrix | np.ndarray, float]:
+        """Return R_free, K_free (dR/du; sparse, or dense for a small reduced system) and
+        the reference norm ||f_ext,free||."""
         ...
 
 
@@ -67,7 +68,7 @@ class LevelRecord:
 class _State:
     u: np.ndarray
     R: np.ndarray | None = None
-    K: sp.csr_matrix | None = None
+    K: sp.csr_matrix | np.ndarray | None = None
     ref: float = np.nan
 
 
@@ -81,8 +82,19 @@ def _evaluate(system: NonlinearSystem, u: np.ndarray, load: float) -> _State | N
     return _State(u, R, K, ref)
 
 
-def linear_solve(K: sp.spmatrix, b: np.ndarray) -> np.ndarray:
-    """Sparse LU solve of K x = b (SuperLU).
+def lu_factor(K: sp.spmatrix):
+    """SuperLU's factors of a sparse tangent, with the options :func:`linear_solve` says."""
+    return spla.splu(
+        K.tocsc(),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=0.1,
+        options={"SymmetricMode": True},
+    )
+
+
+def linear_solve(K: sp.spmatrix | np.ndarray, b: np.ndarray) -> np.ndarray:
+    """LU solve of K x = b: LAPACK's for a dense K (a reduced system's tangent), SuperLU's
+    for a sparse one, a singular K a RuntimeError either way.
 
     The tangent is structurally symmetric and nearly symmetric (only the follower-pressure
     part is not), so a minimum-degree ordering of K + K^T with preference for diagonal
@@ -90,13 +102,12 @@ def linear_solve(K: sp.spmatrix, b: np.ndarray) -> np.ndarray:
     gives several times less fill than the default column ordering: 0.24 s instead of
     1.4 s for the 10908-dof mesh at h = 1 mm on one core.
     """
-    lu = spla.splu(
-        K.tocsc(),
-        permc_spec="MMD_AT_PLUS_A",
-        diag_pivot_thresh=0.1,
-        options={"SymmetricMode": True},
-    )
-    return lu.solve(b)
+    if isinstance(K, np.ndarray):
+        try:
+            return np.linalg.solve(K, b)
+        except np.linalg.LinAlgError as err:
+            raise RuntimeError(f"singular tangent: {err}") from err
+    return lu_factor(K).solve(b)
 
 
 def _newton(
