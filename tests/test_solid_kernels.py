@@ -119,3 +119,19 @@ def test_sampled_cells_faces_and_points_are_the_same_with_either_kernel(spheroid
         assert _relative(a, b) < TOL
     P, AA = compiled.point_stress(F, points, with_tangent=False)
     assert AA is None and _relative(P, reference.point_stress(F, points, False)[0]) < TOL
+
+
+def test_the_reduced_point_terms_are_the_same_with_either_kernel(spheroid):
+    """The point-sampled ROM's r = sum wG^T P and k = sum wG^T AA G, at a random basis
+    scaled so that Psi q is the loaded state's displacement plus a perturbation."""
+    compiled, reference, u = spheroid
+    rng = np.random.default_rng(3)
+    points = rng.choice(compiled.point_volumes.size, 60, replace=False)
+    basis = np.column_stack([u, 0.05 * np.abs(u).max() * rng.standard_normal((u.size, 7))])
+    G = compiled.point_gradients(basis, points).reshape(points.size, 8, 9).transpose(0, 2, 1)
+    G = np.ascontiguousarray(G)
+    wG = G * rng.uniform(0.5, 2.0, points.size)[:, None, None]
+    q = np.r_[1.0, 0.3 * rng.standard_normal(7)]
+    (r1, k1), (r0, k0) = (s.reduced_point_terms(q, G, wG, points) for s in (compiled, reference))
+    assert np.abs(r1 - r0).max() < TOL * np.abs(r0).max()
+    assert np.abs(k1 - k0).max() < TOL * np.abs(k0).max()

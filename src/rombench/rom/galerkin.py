@@ -238,9 +238,11 @@ class PointHyperReducedSystem:
         _check_weights(face_weights=(self.faces, self.face_weights))
         on_all = on_all_dofs(self.full, self.basis)
         self.free = np.arange(self.basis.shape[1])
-        self._G = np.ascontiguousarray(self.full.point_gradients(on_all, self.points))
+        G = self.full.point_gradients(on_all, self.points)  # (n_p, l, 3, 3)
+        # (n_p, 9, l): the mode index innermost, as full.reduced_point_terms reads it
+        self._G = np.ascontiguousarray(G.reshape(len(G), -1, 9).transpose(0, 2, 1))
         scale = self.point_weights * self.full.point_volumes[self.points]
-        self._wG = self._G * scale[:, None, None, None]  # (n_p, l, 3, 3)
+        self._wG = self._G * scale[:, None, None]
         self._faces = self.full.face_point_basis(on_all, self.faces, self.face_weights)
         self._dead = on_all.T @ self.full.dead_load_per_unit_load
 

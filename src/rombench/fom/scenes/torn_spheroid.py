@@ -296,18 +296,20 @@ class TornSpheroid:
 
     def reduced_point_terms(self, q: np.ndarray, G: np.ndarray, wG: np.ndarray, points):
         """The sampled points' internal work in reduced coordinates, ``F_g = I + G_g q``:
-        ``r = sum_g wG_g : P(F_g)`` (l,) and ``k = sum_g wG_g : AA(F_g) : G_g`` (l, l)
-        (``wG`` is ``G`` times the points' weights and volumes)."""
+        ``r = sum_g wG_g^T P(F_g)`` (l,) and ``k = sum_g wG_g^T AA(F_g) G_g`` (l, l), with
+        ``G`` (n, 9, l) the :meth:`point_gradients` of ``points`` with ``(i, J)`` as one
+        row ``3 i + J`` before the mode index, contiguous, and ``wG`` the same times the
+        points' weights and volumes."""
         fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])[np.asarray(points)]
         if self.kernel == "compiled":
-            G, wG = np.ascontiguousarray(G), np.ascontiguousarray(wG)  # no copy in the ROM
             r, k, status, J, E = kernels.reduced_point_terms(q, G, wG, fibres, self._material)
             kernels.raise_on_status(status, J, E, self.material.k2)
             return r, k
-        F = np.eye(3) + np.einsum("gliJ,l->giJ", G, q)
+        F = np.eye(3) + (G @ q).reshape(-1, 3, 3)
         P, AA = first_elasticity(F, fibres, self.material)
-        r = np.einsum("gliJ,giJ->l", wG, P)
-        return r, np.einsum("gliJ,giJkL,gmkL->lm", wG, AA, G, optimize=True)
+        n = len(F)
+        r = np.einsum("gIl,gI->l", wG, P.reshape(n, 9))
+        return r, np.einsum("gIl,gIK,gKm->lm", wG, AA.reshape(n, 9, 9), G, optimize=True)
 
     def face_point_basis(self, basis_all: np.ndarray, faces, face_weights) -> tuple:
         """The pressure faces ``faces`` (weights ``face_weights``) at their quadrature
@@ -325,7 +327,8 @@ class TornSpheroid:
         X_xi = np.einsum("qa,fai->fqi", dxi, X).reshape(-1, 3)
         X_eta = np.einsum("qa,fai->fqi", deta, X).reshape(-1, 3)
         B_xi, B_eta, B = (
-            np.einsum("qa,fail->fqil", N, Pe).reshape(-1, 3, l) for N in (dxi, deta, d.face_values)
+            np.ascontiguousarray(np.einsum("qa,fail->fqil", N, Pe).reshape(-1, 3, l))
+            for N in (dxi, deta, d.face_values)
         )
         w = (np.asarray(face_weights)[:, None] * d.face_weights[None, :]).ravel()
         return X_xi, X_eta, B_xi, B_eta, B, w
@@ -352,8 +355,8 @@ class TornSpheroid:
         u, q, one = np.zeros(self.n_dofs), np.zeros(1), np.array([0])
         self.residual_and_tangent(u, 1.0)
         self.element_parts(u, 1.0, one, one)
-        G = self.point_gradients(u[:, None], one)
         self.point_stress(np.eye(3)[None], one)
+        G = np.zeros((1, 9, 1))
         self.reduced_point_terms(q, G, G, one)
         self.reduced_face_terms(q, self.face_point_basis(u[:, None], one, np.ones(1)), 1.0)
 

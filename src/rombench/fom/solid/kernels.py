@@ -16,13 +16,16 @@ with ``B = psi1 I + sum_a psi4_a A_a`` and ``I_B = psi1 I1 + sum_a psi4_a I4_a``
          + [4/3 J^(-2/3) I_B - 2 J U'] C^-1 (.) C^-1,
 
 (``g_a``, ``f''``, ``(.)`` as in :mod:`rombench.fom.solid.hgo`), then ``P = F S`` and
-``AA_iJkL = d_ik S_JL + F_iI CC_IJKL F_kK``. The element integrals are those of
+``AA_iJkL = d_ik S_JL + F_iI CC_IJKL F_kK``, formed without ``CC``: pushed forward, each
+term of ``CC`` is a product of 3 x 3 tensors (``F C^-1 = F^-T``, ``F B``, ``F g_a``;
+``_hgo_point``). The element integrals are those of
 :func:`~rombench.fom.solid.assembly.internal_force_elements`,
 :func:`~rombench.fom.solid.assembly.material_stiffness_elements` (a cell's stiffness is
 one matrix product over its points, ``X[b, (q, L)] T[(q, L), (a, i, k)]``) and
 :func:`~rombench.fom.solid.assembly.follower_pressure_elements`; the reduced ones, at the
 sampled points of ``rombench.rom.galerkin.PointHyperReducedSystem``, project each
-point's contribution onto the basis as it is formed.
+point's contribution onto the basis as it is formed and sum the reduced tangent as one
+matrix product over the points.
 
 A state the material law refuses (``det F <= 0`` or not finite, ``k2 E^2`` past
 ``hgo.MAX_EXPONENT``) sets a status per point; :func:`raise_on_status` turns it into the
@@ -51,6 +54,8 @@ def material_vector(mat: HGOParameters) -> np.ndarray:
 def raise_on_status(status: np.ndarray, J: np.ndarray, E: np.ndarray, k2: float) -> None:
     """``NonPhysicalStateError`` as the numpy reference raises it, from the kernels'
     per-point status, ``det F`` and largest fibre strain (``k2`` the material's)."""
+    if not status.any():
+        return
     bad = np.flatnonzero(status.ravel() == BAD_JACOBIAN)
     if bad.size:
         raise NonPhysicalStateError(
@@ -74,18 +79,20 @@ def _scratch(n_fam):
         np.empty((3, 3)),  # C^-1
         np.empty((3, 3)),  # B
         np.empty((3, 3)),  # S
-        np.empty((3, 3, 3, 3)),  # CC
-        np.empty((3, 3, 3, 3)),  # F_iI CC_IJKL
-        np.empty((n_fam, 3, 3)),  # g_a
+        np.empty((3, 3)),  # H = F C^-1
+        np.empty((3, 3)),  # F B
+        np.empty((3, 3)),  # S + c2/2 C^-1
+        np.empty((3, 3)),  # g_a
+        np.empty((n_fam, 3, 3)),  # 2 sqrt(f''_a) F g_a
         np.empty((4, n_fam)),  # I4, E, f', f''
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _hgo_point(F, fibres, m, with_tangent, P, AA, work):
     """P (3, 3) and, with the tangent, AA (3, 3, 3, 3) at one point (module docstring),
     ``work`` from :func:`_scratch`. Returns (status, det F, largest fibre strain)."""
-    C, Ci, B, S, CC, X, g, scalars = work
+    C, Ci, B, S, H, FB, Sb, g, Fg, scalars = work
     I4, E, df, d2f = scalars[0], scalars[1], scalars[2], scalars[3]
     C10, k1, k2, D, kappa = m[0], m[1], m[2], m[3], m[4]
     J = (
@@ -157,47 +164,41 @@ def _hgo_point(F, fibres, m, with_tangent, P, AA, work):
     c1 = 4.0 / 9.0 * Jm * IB + (dU + J * d2U) * J
     c2 = 4.0 / 3.0 * Jm * IB - 2.0 * J * dU
     c3 = 4.0 / 3.0 * Jm
+    # CC pushed forward on its first and third index (module docstring), with
+    # H = F C^-1 = F^-T, so that F C^-1 F^T = I:
+    #   AA_iJkL = d_ik (S_JL + c2/2 C^-1_JL) + c2/2 H_iL H_kJ + c1 H_iJ H_kL
+    #             - c3 (FB_iJ H_kL + H_iJ FB_kL) + sum_a 4 f''(E_a) Fg_a,iJ Fg_a,kL
+    # (no fourth-order intermediate: 81 entries of a few products each)
+    for i in range(3):
+        for j in range(3):
+            H[i, j] = F[i, 0] * Ci[0, j] + F[i, 1] * Ci[1, j] + F[i, 2] * Ci[2, j]
+            FB[i, j] = F[i, 0] * B[0, j] + F[i, 1] * B[1, j] + F[i, 2] * B[2, j]
+            Sb[i, j] = S[i, j] + 0.5 * c2 * Ci[i, j]
     for a in range(n_fam):
         for i in range(3):
             for j in range(3):
                 delta = 1.0 if i == j else 0.0
                 fa = fibres[a, i] * fibres[a, j]
-                g[a, i, j] = Jm * (
+                g[i, j] = Jm * (
                     kappa * (delta - I1 / 3.0 * Ci[i, j])
                     + (1.0 - 3.0 * kappa) * (fa - I4[a] / 3.0 * Ci[i, j])
                 )
-    for p in range(6):  # CC has the minor and major symmetries: 21 of its 81 entries
-        i, j = _PAIRS[p]
-        for r in range(p, 6):
-            k, l = _PAIRS[r]
-            v = (
-                c1 * Ci[i, j] * Ci[k, l]
-                + 0.5 * c2 * (Ci[i, k] * Ci[j, l] + Ci[i, l] * Ci[j, k])
-                - c3 * (B[i, j] * Ci[k, l] + Ci[i, j] * B[k, l])
-            )
-            for a in range(n_fam):
-                v += 4.0 * d2f[a] * g[a, i, j] * g[a, k, l]
-            CC[i, j, k, l] = CC[j, i, k, l] = CC[i, j, l, k] = CC[j, i, l, k] = v
-            CC[k, l, i, j] = CC[l, k, i, j] = CC[k, l, j, i] = CC[l, k, j, i] = v
-    # AA_iJkL = d_ik S_JL + F_iI CC_IJKL F_kK, as two contractions of three terms each
-    # X[i, J, K, L] = F_iI CC_IJKL
+        # k1 > 0 (HGOParameters), so f'' >= 0 and 4 f'' g (x) g = (2 sqrt(f'') g)^(x)2
+        scale = 2.0 * math.sqrt(d2f[a])
+        for i in range(3):
+            for j in range(3):
+                Fg[a, i, j] = scale * (F[i, 0] * g[0, j] + F[i, 1] * g[1, j] + F[i, 2] * g[2, j])
     for i in range(3):
         for J_ in range(3):
-            for K in range(3):
-                for L in range(3):
-                    X[i, J_, K, L] = (
-                        F[i, 0] * CC[0, J_, K, L]
-                        + F[i, 1] * CC[1, J_, K, L]
-                        + F[i, 2] * CC[2, J_, K, L]
-                    )
-    for i in range(3):
-        for J_ in range(3):
+            hiJ, biJ = H[i, J_], FB[i, J_]
             for k in range(3):
                 for L in range(3):
-                    v = X[i, J_, 0, L] * F[k, 0] + X[i, J_, 1, L] * F[k, 1]
-                    v += X[i, J_, 2, L] * F[k, 2]
+                    v = c1 * hiJ * H[k, L] - c3 * (biJ * H[k, L] + hiJ * FB[k, L])
+                    v += 0.5 * c2 * H[i, L] * H[k, J_]
+                    for a in range(n_fam):
+                        v += Fg[a, i, J_] * Fg[a, k, L]
                     if i == k:
-                        v += S[J_, L]
+                        v += Sb[J_, L]
                     AA[i, J_, k, L] = v
     return OK, J, E_max
 
@@ -353,55 +354,44 @@ def reduced_point_terms(q, G, wG, fibres, m):
     """The internal virtual work of sampled quadrature points in reduced coordinates
     (``rombench.rom.galerkin.PointHyperReducedSystem``): with ``F_g = I + G_g q``,
 
-        r = sum_g wG_g : P(F_g)  (l,),    k = sum_g wG_g : AA(F_g) : G_g  (l, l),
+        r = sum_g wG_g^T P(F_g)  (l,),    k = sum_g wG_g^T AA(F_g) G_g  (l, l),
 
-    ``G`` (n, l, 3, 3) the points' ``dF/dq``, ``wG`` the same times their weights and
-    volumes, ``fibres`` (n, n_families, 3). Then the status, det F and largest fibre
-    strain per point (:func:`raise_on_status`). No full-size vector is formed."""
-    n, l = G.shape[0], G.shape[1]
+    ``G`` (n, 9, l) the points' ``dF/dq`` with the row ``3 i + J`` for ``F_iJ`` (the mode
+    index innermost, so that every loop over the modes runs along memory), ``wG`` the same
+    times their weights and volumes, ``fibres`` (n, n_families, 3). Then the status,
+    det F and largest fibre strain per point (:func:`raise_on_status`). ``F`` of all the
+    points is one matrix-vector product, ``k`` one matrix product ``Z^T G`` over the
+    stacked ``Z_g = AA_g^T wG_g`` (9, l); no full-size vector is formed."""
+    n, l = G.shape[0], G.shape[2]
+    Fall = (G.reshape(n * 9, l) @ q).reshape(n, 3, 3)
     r = np.zeros(l)
-    k = np.zeros((l, l))
+    Z = np.zeros((n, 9, l))
     status = np.zeros(n, dtype=np.int64)
     J = np.empty(n)
     E = np.empty(n)
     F = np.empty((3, 3))
     P = np.empty((3, 3))
     AA = np.empty((3, 3, 3, 3))
-    Y = np.empty((l, 9))  # Y[l, (k, L)] = wG[l, i, J] AA[i, J, k, L]
     work = _scratch(fibres.shape[1])
     for g in range(n):
         for i in range(3):
             for J_ in range(3):
-                s = 1.0 if i == J_ else 0.0
-                for c in range(l):
-                    s += G[g, c, i, J_] * q[c]
-                F[i, J_] = s
+                F[i, J_] = Fall[g, i, J_] + (1.0 if i == J_ else 0.0)
         status[g], J[g], E[g] = _hgo_point(F, fibres[g], m, True, P, AA, work)
         if status[g] != OK:
             continue
         AA9 = AA.reshape(9, 9)
-        wGg = wG[g].reshape(l, 9)
-        for c in range(l):
-            s = 0.0
-            for i in range(3):
-                for J_ in range(3):
-                    s += wG[g, c, i, J_] * P[i, J_]
-            r[c] += s
+        P9 = P.reshape(9)
+        for iJ in range(9):
+            p = P9[iJ]
+            for c in range(l):
+                r[c] += p * wG[g, iJ, c]
+        for iJ in range(9):
             for kL in range(9):
-                s = 0.0
-                for iJ in range(9):
-                    s += wGg[c, iJ] * AA9[iJ, kL]
-                Y[c, kL] = s
-        for c in range(l):  # k is symmetric (AA has the major symmetry): d >= c only
-            for d in range(c, l):
-                s = 0.0
-                for kk in range(3):
-                    for L in range(3):
-                        s += Y[c, 3 * kk + L] * G[g, d, kk, L]
-                k[c, d] += s
-    for c in range(l):
-        for d in range(c):
-            k[c, d] = k[d, c]
+                a = AA9[iJ, kL]
+                for c in range(l):
+                    Z[g, kL, c] += a * wG[g, iJ, c]
+    k = Z.reshape(n * 9, l).T @ G.reshape(n * 9, l)
     return r, k, status, J, E
 
 
@@ -418,10 +408,9 @@ def reduced_follower_terms(q, X_xi, X_eta, B_xi, B_eta, B, w):
     ``w`` (n,) the pressure times the face rule's and the sample's weights."""
     n, _, l = B.shape
     r = np.zeros(l)
-    k = np.zeros((l, l))
+    A = np.empty((n, 3, l))  # k = sum_g B_g^T A_g: one matrix product after the loop
     t1 = np.empty(3)
     t2 = np.empty(3)
-    A = np.empty((3, l))
     for g in range(n):
         for i in range(3):
             s1, s2 = X_xi[g, i], X_eta[g, i]
@@ -437,10 +426,8 @@ def reduced_follower_terms(q, X_xi, X_eta, B_xi, B_eta, B, w):
             r[c] += B[g, 0, c] * nda0 + B[g, 1, c] * nda1 + B[g, 2, c] * nda2
             e0, e1, e2 = B_eta[g, 0, c], B_eta[g, 1, c], B_eta[g, 2, c]
             x0, x1, x2 = B_xi[g, 0, c], B_xi[g, 1, c], B_xi[g, 2, c]
-            A[0, c] = wg * ((t1[1] * e2 - t1[2] * e1) - (t2[1] * x2 - t2[2] * x1))
-            A[1, c] = wg * ((t1[2] * e0 - t1[0] * e2) - (t2[2] * x0 - t2[0] * x2))
-            A[2, c] = wg * ((t1[0] * e1 - t1[1] * e0) - (t2[0] * x1 - t2[1] * x0))
-        for c in range(l):
-            for d in range(l):
-                k[c, d] += B[g, 0, c] * A[0, d] + B[g, 1, c] * A[1, d] + B[g, 2, c] * A[2, d]
+            A[g, 0, c] = wg * ((t1[1] * e2 - t1[2] * e1) - (t2[1] * x2 - t2[2] * x1))
+            A[g, 1, c] = wg * ((t1[2] * e0 - t1[0] * e2) - (t2[2] * x0 - t2[0] * x2))
+            A[g, 2, c] = wg * ((t1[0] * e1 - t1[1] * e0) - (t2[0] * x1 - t2[1] * x0))
+    k = B.reshape(n * 3, l).T @ A.reshape(n * 3, l)
     return r, k
