@@ -135,3 +135,37 @@ def test_the_reduced_point_terms_are_the_same_with_either_kernel(spheroid):
     (r1, k1), (r0, k0) = (s.reduced_point_terms(q, G, wG, points) for s in (compiled, reference))
     assert np.abs(r1 - r0).max() < TOL * np.abs(r0).max()
     assert np.abs(k1 - k0).max() < TOL * np.abs(k0).max()
+
+
+def test_the_reduced_face_tensors_equal_the_follower_pressure_at_the_points(spheroid):
+    """The follower pressure's quadratic form in q (three tensors summed once) against
+    the force and its derivative formed at the faces' quadrature points from the current
+    tangents x_xi = X_xi + B_xi q, x_eta = X_eta + B_eta q (a second method), and its
+    tangent against a central difference of its residual."""
+    problem, _, u = spheroid
+    rng = np.random.default_rng(5)
+    faces = rng.choice(problem.disc.pressure_cells.size, 12, replace=False)
+    weights = rng.uniform(0.5, 2.0, faces.size)
+    basis = np.column_stack([u, 0.05 * np.abs(u).max() * rng.standard_normal((u.size, 5))])
+    q, p = np.r_[1.0, 0.3 * rng.standard_normal(5)], 40.0
+    r, k = problem.reduced_face_terms(q, problem.reduced_face_tensors(basis, faces, weights), p)
+    X_xi, X_eta, B_xi, B_eta, B, w = problem.face_point_basis(basis, faces, weights)
+    w = w * p * ts.KPA_TO_MPA
+    t1, t2 = X_xi + B_xi @ q, X_eta + B_eta @ q
+    r0 = np.einsum("gil,gi->l", B, np.cross(t1, t2) * w[:, None])
+    A = np.cross(t1[:, :, None], B_eta, axis=1) - np.cross(t2[:, :, None], B_xi, axis=1)
+    k0 = np.einsum("gil,gim,g->lm", B, A, w)
+    assert np.abs(r - r0).max() < TOL * np.abs(r0).max()
+    assert np.abs(k - k0).max() < TOL * np.abs(k0).max()
+    tensors, h = problem.reduced_face_tensors(basis, faces, weights), 1e-4
+    fd = np.column_stack(
+        [
+            (
+                problem.reduced_face_terms(q + h * e, tensors, p)[0]
+                - problem.reduced_face_terms(q - h * e, tensors, p)[0]
+            )
+            / (2 * h)
+            for e in np.eye(q.size)
+        ]
+    )
+    assert np.abs(fd - k).max() < 1e-8 * np.abs(k).max()  # exact for a quadratic

@@ -174,7 +174,7 @@ POINT_INTERFACE = (
     "point_stress",
     "face_parts",
     "reduced_point_terms",
-    "face_point_basis",
+    "reduced_face_tensors",
     "reduced_face_terms",
 )
 
@@ -218,8 +218,9 @@ class PointHyperReducedSystem:
 
     so an evaluation costs the material law at the sampled points and no element matrix;
     unit weights on every point are the unreduced ROM (tested). The pressure faces are
-    sampled as in :class:`HyperReducedSystem`, their integrals evaluated in reduced
-    coordinates at their quadrature points (``full.reduced_face_terms``): online, nothing
+    sampled as in :class:`HyperReducedSystem`, their follower pressure, quadratic in
+    ``q``, summed once into three reduced tensors (``full.reduced_face_tensors``,
+    evaluated by ``full.reduced_face_terms`` in ``l^3`` products): online, nothing
     of the full size is formed (the displacement ``Psi q`` only when it is asked for,
     :meth:`ReducedSystem.displacement`)."""
 
@@ -243,7 +244,7 @@ class PointHyperReducedSystem:
         self._G = np.ascontiguousarray(G.reshape(len(G), -1, 9).transpose(0, 2, 1))
         scale = self.point_weights * self.full.point_volumes[self.points]
         self._wG = self._G * scale[:, None, None]
-        self._faces = self.full.face_point_basis(on_all, self.faces, self.face_weights)
+        self._faces = self.full.reduced_face_tensors(on_all, self.faces, self.face_weights)
         self._dead = on_all.T @ self.full.dead_load_per_unit_load
 
     def residual_and_tangent(self, q: np.ndarray, load: float):

@@ -313,10 +313,11 @@ class TornSpheroid:
 
     def face_point_basis(self, basis_all: np.ndarray, faces, face_weights) -> tuple:
         """The pressure faces ``faces`` (weights ``face_weights``) at their quadrature
-        points, in reduced coordinates for :meth:`reduced_face_terms`: the reference
-        tangents ``X_xi``, ``X_eta`` (n, 3), their derivatives ``B_xi``, ``B_eta`` and the
-        basis ``B`` there (n, 3, l), and the face rule's weights times the faces' (n,);
-        ``basis_all`` (n_dofs, l), the points of a face consecutive."""
+        points, in reduced coordinates: the reference tangents ``X_xi``, ``X_eta`` (n, 3),
+        their derivatives ``B_xi``, ``B_eta`` and the basis ``B`` there (n, 3, l), and the
+        face rule's weights times the faces' (n,); ``basis_all`` (n_dofs, l), the points
+        of a face consecutive. With ``u = Psi q`` the current tangents are
+        ``x_xi = X_xi + B_xi q`` and ``x_eta = X_eta + B_eta q``."""
         d = self.disc
         cells = d.pressure_cells[np.asarray(faces)]
         nf, nn = cells.size, d.cells.shape[1]
@@ -327,24 +328,49 @@ class TornSpheroid:
         X_xi = np.einsum("qa,fai->fqi", dxi, X).reshape(-1, 3)
         X_eta = np.einsum("qa,fai->fqi", deta, X).reshape(-1, 3)
         B_xi, B_eta, B = (
-            np.ascontiguousarray(np.einsum("qa,fail->fqil", N, Pe).reshape(-1, 3, l))
-            for N in (dxi, deta, d.face_values)
+            np.einsum("qa,fail->fqil", N, Pe).reshape(-1, 3, l) for N in (dxi, deta, d.face_values)
         )
         w = (np.asarray(face_weights)[:, None] * d.face_weights[None, :]).ravel()
         return X_xi, X_eta, B_xi, B_eta, B, w
 
-    def reduced_face_terms(self, q: np.ndarray, face_basis: tuple, pressure_kpa: float):
-        """The follower pressure on the faces of ``face_basis`` (:meth:`face_point_basis`)
-        in reduced coordinates, ``r_p = Psi_f^T f_p`` and ``k_p = Psi_f^T K_p Psi_f`` summed
-        over the faces with their weights (``assembly.follower_pressure_elements``)."""
-        X_xi, X_eta, B_xi, B_eta, B, w = face_basis
-        w = w * (pressure_kpa * KPA_TO_MPA)
-        if self.kernel == "compiled":
-            return kernels.reduced_follower_terms(q, X_xi, X_eta, B_xi, B_eta, B, w)
-        t1, t2 = X_xi + B_xi @ q, X_eta + B_eta @ q
-        r = np.einsum("gil,gi->l", B, np.cross(t1, t2) * w[:, None])
-        A = np.cross(t1[:, :, None], B_eta, axis=1) - np.cross(t2[:, :, None], B_xi, axis=1)
-        return r, np.einsum("gil,gim,g->lm", B, A, w)
+    def reduced_face_tensors(self, basis_all: np.ndarray, faces, face_weights) -> tuple:
+        """The follower pressure of ``faces`` (weights ``face_weights``) in reduced
+        coordinates, exactly, as three tensors per unit pressure (MPa). The force
+        ``f_a = int N_a (x_xi x x_eta)`` of ``assembly.follower_pressure_elements`` has
+        tangents linear in ``q`` (:meth:`face_point_basis`), so its projection is
+        quadratic in ``q``:
+
+            Psi_f^T f_p = p (c0 + C1 q + Q(q, q)),   c0_c = sum_g w_g B_gc . (X_xi x X_eta),
+            C1_cd = sum_g w_g B_gc . (B_xi,gd x X_eta + X_xi x B_eta,gd),
+            Q_cde = sum_g w_g B_gc . (B_xi,gd x B_eta,ge),
+
+        summed once over the faces' quadrature points ``g``; online an evaluation costs
+        ``l^3`` products (:meth:`reduced_face_terms`) whatever the number of faces."""
+        X_xi, X_eta, B_xi, B_eta, B, w = self.face_point_basis(basis_all, faces, face_weights)
+        wB = B * w[:, None, None]
+        c0 = np.einsum("gic,gi->c", wB, np.cross(X_xi, X_eta))
+        dX = np.cross(B_xi, X_eta[:, :, None], axis=1) + np.cross(X_xi[:, :, None], B_eta, axis=1)
+        C1 = np.einsum("gic,gid->cd", wB, dX)
+        Q = np.zeros((B.shape[2],) * 3)
+        for i, j, k, sign in (
+            (0, 1, 2, 1),
+            (1, 2, 0, 1),
+            (2, 0, 1, 1),
+            (0, 2, 1, -1),
+            (2, 1, 0, -1),
+            (1, 0, 2, -1),
+        ):
+            Q += sign * np.einsum("gc,gd,ge->cde", wB[:, i], B_xi[:, j], B_eta[:, k], optimize=True)
+        return c0, C1, Q
+
+    def reduced_face_terms(self, q: np.ndarray, tensors: tuple, pressure_kpa: float):
+        """The follower pressure in reduced coordinates from :meth:`reduced_face_tensors`:
+        ``r_p = p (c0 + C1 q + Q(q, q))`` and its derivative
+        ``k_p = p (C1 + Q_cde q_e + Q_ced q_e)`` (``Psi_f^T K_p Psi_f``)."""
+        c0, C1, Q = tensors
+        p = pressure_kpa * KPA_TO_MPA
+        Qq = Q @ q  # (c, d): sum_e Q_cde q_e
+        return p * (c0 + (C1 + Qq) @ q), p * (C1 + Qq + q @ Q)
 
     def compile_kernels(self) -> None:
         """Compile (or load from numba's cache) every kernel the FOM and the ROMs call, on
@@ -358,7 +384,6 @@ class TornSpheroid:
         self.point_stress(np.eye(3)[None], one)
         G = np.zeros((1, 9, 1))
         self.reduced_point_terms(q, G, G, one)
-        self.reduced_face_terms(q, self.face_point_basis(u[:, None], one, np.ones(1)), 1.0)
 
     def _parts(self, u: np.ndarray, pressure_kpa: float, with_tangent: bool):
         """Assembled ``f_int``, ``f_ext`` (all dofs) and the free-dof tangent
