@@ -351,16 +351,13 @@ class TornSpheroid:
         c0 = np.einsum("gic,gi->c", wB, np.cross(X_xi, X_eta))
         dX = np.cross(B_xi, X_eta[:, :, None], axis=1) + np.cross(X_xi[:, :, None], B_eta, axis=1)
         C1 = np.einsum("gic,gid->cd", wB, dX)
-        Q = np.zeros((B.shape[2],) * 3)
-        for i, j, k, sign in (
-            (0, 1, 2, 1),
-            (1, 2, 0, 1),
-            (2, 0, 1, 1),
-            (0, 2, 1, -1),
-            (2, 1, 0, -1),
-            (1, 0, 2, -1),
-        ):
-            Q += sign * np.einsum("gc,gd,ge->cde", wB[:, i], B_xi[:, j], B_eta[:, k], optimize=True)
+        Q = np.stack(
+            [
+                np.einsum("gic,gie->ce", wB, np.cross(B_xi[:, :, d, None], B_eta, axis=1))
+                for d in range(B.shape[2])
+            ],
+            axis=1,
+        )
         return c0, C1, Q
 
     def reduced_face_terms(self, q: np.ndarray, tensors: tuple, pressure_kpa: float):
