@@ -132,7 +132,9 @@ def test_the_reduced_point_terms_are_the_same_with_either_kernel(spheroid):
     G = np.ascontiguousarray(G)
     wG = G * rng.uniform(0.5, 2.0, points.size)[:, None, None]
     q = np.r_[1.0, 0.3 * rng.standard_normal(7)]
-    (r1, k1), (r0, k0) = (s.reduced_point_terms(q, G, wG, points) for s in (compiled, reference))
+    (r1, k1), (r0, k0) = (
+        s.reduced_point_terms(q, G, wG, s.point_fibres(points)) for s in (compiled, reference)
+    )
     assert np.abs(r1 - r0).max() < TOL * np.abs(r0).max()
     assert np.abs(k1 - k0).max() < TOL * np.abs(k0).max()
 

@@ -172,6 +172,7 @@ POINT_INTERFACE = (
     "point_volumes",
     "point_gradients",
     "point_stress",
+    "point_fibres",
     "face_parts",
     "reduced_point_terms",
     "reduced_face_tensors",
@@ -244,11 +245,12 @@ class PointHyperReducedSystem:
         self._G = np.ascontiguousarray(G.reshape(len(G), -1, 9).transpose(0, 2, 1))
         scale = self.point_weights * self.full.point_volumes[self.points]
         self._wG = self._G * scale[:, None, None]
+        self._fibres = self.full.point_fibres(self.points)
         self._faces = self.full.reduced_face_tensors(on_all, self.faces, self.face_weights)
         self._dead = on_all.T @ self.full.dead_load_per_unit_load
 
     def residual_and_tangent(self, q: np.ndarray, load: float):
-        r_int, k = self.full.reduced_point_terms(q, self._G, self._wG, self.points)
+        r_int, k = self.full.reduced_point_terms(q, self._G, self._wG, self._fibres)
         r_p, k_p = self.full.reduced_face_terms(q, self._faces, load)
         r_ext = r_p + load * self._dead
         return r_int - r_ext, k - k_p, float(np.linalg.norm(r_ext))

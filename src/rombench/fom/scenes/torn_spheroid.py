@@ -282,11 +282,10 @@ class TornSpheroid:
     def point_stress(self, F: np.ndarray, points=None, with_tangent: bool = True):
         """First Piola stress ``P`` (n, 3, 3) and, with the tangent, ``AA = dP/dF``
         (n, 3, 3, 3, 3) at deformation gradients ``F`` (n, 3, 3) of ``points``."""
-        fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])
-        fibres = fibres if points is None else fibres[np.asarray(points)]
+        fibres = self.point_fibres(points)
         if self.kernel == "compiled":
             P, AA, status, J, E = kernels.first_elasticity(
-                np.ascontiguousarray(F), np.ascontiguousarray(fibres), self._material, with_tangent
+                np.ascontiguousarray(F), fibres, self._material, with_tangent
             )
             kernels.raise_on_status(status, J, E, self.material.k2)
             return P, (AA if with_tangent else None)
@@ -294,13 +293,18 @@ class TornSpheroid:
             return first_elasticity(F, fibres, self.material)
         return F @ second_piola_kirchhoff(F, fibres, self.material), None
 
-    def reduced_point_terms(self, q: np.ndarray, G: np.ndarray, wG: np.ndarray, points):
+    def point_fibres(self, points=None) -> np.ndarray:
+        """The fibre directions (n, n_families, 3) at quadrature ``points`` (flat
+        indices; all when None), contiguous."""
+        fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])
+        return np.ascontiguousarray(fibres if points is None else fibres[np.asarray(points)])
+
+    def reduced_point_terms(self, q: np.ndarray, G: np.ndarray, wG: np.ndarray, fibres):
         """The sampled points' internal work in reduced coordinates, ``F_g = I + G_g q``:
         ``r = sum_g wG_g^T P(F_g)`` (l,) and ``k = sum_g wG_g^T AA(F_g) G_g`` (l, l), with
-        ``G`` (n, 9, l) the :meth:`point_gradients` of ``points`` with ``(i, J)`` as one
-        row ``3 i + J`` before the mode index, contiguous, and ``wG`` the same times the
-        points' weights and volumes."""
-        fibres = self.fibres.reshape(-1, *self.fibres.shape[2:])[np.asarray(points)]
+        ``G`` (n, 9, l) the :meth:`point_gradients` of the points with ``(i, J)`` as one
+        row ``3 i + J`` before the mode index, contiguous, ``wG`` the same times the
+        points' weights and volumes, and ``fibres`` their :meth:`point_fibres`."""
         if self.kernel == "compiled":
             r, k, status, J, E = kernels.reduced_point_terms(q, G, wG, fibres, self._material)
             kernels.raise_on_status(status, J, E, self.material.k2)
@@ -380,7 +384,7 @@ class TornSpheroid:
         self.element_parts(u, 1.0, one, one)
         self.point_stress(np.eye(3)[None], one)
         G = np.zeros((1, 9, 1))
-        self.reduced_point_terms(q, G, G, one)
+        self.reduced_point_terms(q, G, G, self.point_fibres(one))
 
     def _parts(self, u: np.ndarray, pressure_kpa: float, with_tangent: bool):
         """Assembled ``f_int``, ``f_ext`` (all dofs) and the free-dof tangent
