@@ -82,14 +82,12 @@ def test_undamped_vibration_conserves_energy():
     dt = fdem.stable_time_step(solid)
     energies = []
     for k in range(4000):
-        x_k, v_before = solid.x.copy(), solid.v.copy()
         fdem.step(solid, dt)
-        if k % 100 == 99:  # velocities live at half steps: use their mean at step k
-            v_k = 0.5 * (v_before + solid.v)
+        if k % 100 == 99:  # velocity Verlet: v at x
             energies.append(
-                fdem.strain_energy(solid, x_k)
-                + fdem.joint_energy(solid, x_k)
-                + 0.5 * float(np.sum(solid.mass[:, None] * v_k**2))
+                fdem.strain_energy(solid, solid.x)
+                + fdem.joint_energy(solid, solid.x)
+                + 0.5 * float(np.sum(solid.mass[:, None] * solid.v**2))
             )
     e = np.array(energies)
     assert e.min() > 0 and (e.max() - e.min()) / e.mean() < 2e-3

@@ -142,7 +142,7 @@ def run_box(solid, W, t_end, eta=1e-3, **coupling_options):
     coupling = im.Coupling(solid, grid, relaxation_time=eta, **coupling_options)
     U0 = eu.conservative(W(grid), gas)
     out, _ = eu.run(U0, [t_end], gas, grid, PERIODIC, eu.Scheme("minmod", 2, 0.4), source=coupling)
-    return grid, U0, out[-1]
+    return grid, U0, out[-1], coupling
 
 
 @pytest.mark.parametrize("options", [{}, {"seal": True, "margin": 0.25}])
@@ -155,10 +155,10 @@ def test_gas_plus_solid_momentum_conserved_to_round_off(options):
         r = np.hypot(X - 0.2, Y - 0.5)
         return np.stack([1 + 0 * X, 0.2 + 0 * X, 0 * X, 1 + 4 * (r < 0.1)])
 
-    grid, U0, U = run_box(solid, W, 0.15, **options)
+    grid, U0, U, coupling = run_box(solid, W, 0.15, **options)
     p_gas0 = U0[1:3].sum(axis=(1, 2)) * grid.cell_area
     p_gas = U[1:3].sum(axis=(1, 2)) * grid.cell_area
-    p_solid = (solid.mass[:, None] * solid.v).sum(axis=0)
+    p_solid = (solid.mass[:, None] * solid.v).sum(axis=0) + coupling.in_transit
     scale = np.abs(U0[1:3]).sum() * grid.cell_area
     np.testing.assert_allclose(p_gas + p_solid, p_gas0 + p0, atol=1e-13 * scale)
     assert np.linalg.norm(p_solid) > 1e-3 * scale  # the blast and the wind did push the block
@@ -184,9 +184,9 @@ def test_sealed_body_keeps_its_gas_out_of_the_flow():
     inner[1:-1, 1:-1] = (
         inner[1:-1, 1:-1] & inner[:-2, 1:-1] & inner[2:, 1:-1] & inner[1:-1, :-2] & inner[1:-1, 2:]
     )  # closed cells whose four faces are closed
-    _, U0, sealed = run_box(solid, W, 0.2, seal=True)
+    _, U0, sealed, _ = run_box(solid, W, 0.2, seal=True)
     np.testing.assert_array_equal(sealed[0][inner], U0[0][inner])  # no mass in or out
-    _, _, leaky = run_box(block(0.25, 0.75, 0.25, 0.75, 5, 5), W, 0.2)
+    _, _, leaky, _ = run_box(block(0.25, 0.75, 0.25, 0.75, 5, 5), W, 0.2)
     assert np.abs(leaky[0][inner] - U0[0][inner]).max() > 1e-3  # the wave goes through
 
 
@@ -198,12 +198,13 @@ def test_body_moving_with_uniform_flow_changes_nothing():
         X, _ = grid.centres()
         return np.stack([1.2 + 0 * X, 0.4 + 0 * X, 0.1 + 0 * X, 1.0 + 0 * X])
 
-    _, U0, U = run_box(solid, W, 0.1)
+    _, U0, U, coupling = run_box(solid, W, 0.1)
     np.testing.assert_allclose(U, U0, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(solid.v, np.broadcast_to([0.4, 0.1], solid.v.shape), atol=1e-12)
-    np.testing.assert_allclose(
-        solid.x - solid.X, np.broadcast_to([0.04, 0.01], solid.x.shape), atol=1e-12
-    )
+    # on its own clock, within half a solid step of the gas's
+    assert abs(coupling.solid_time - 0.1) <= 0.5 * coupling.dt_solid
+    shift = coupling.solid_time * np.array([0.4, 0.1])
+    np.testing.assert_allclose(solid.x - solid.X, np.broadcast_to(shift, solid.x.shape), atol=1e-12)
 
 
 def test_compiled_coverage_velocity_and_distribution_equal_numpy():
@@ -279,8 +280,8 @@ def test_gas_in_an_open_crack_conserves_momentum_and_energy_and_opens_it():
     for crack_gas in (None, gas):
         solid, _, right = cracked_block(0.01)
         e0 = 0.5 * np.sum(solid.mass[:, None] * solid.v**2) + fdem.strain_energy(solid, solid.x)
-        grid, U0, U = run_box(solid, W, 0.01, gas=crack_gas, reference_pressure=1.0)
-        p_solid = (solid.mass[:, None] * solid.v).sum(axis=0)
+        grid, U0, U, coupling = run_box(solid, W, 0.01, gas=crack_gas, reference_pressure=1.0)
+        p_solid = (solid.mass[:, None] * solid.v).sum(axis=0) + coupling.in_transit
         p_gas = U[1:3].sum(axis=(1, 2)) * grid.cell_area
         np.testing.assert_allclose(p_gas + p_solid, 0.0, atol=1e-13)
         e = (
@@ -298,3 +299,38 @@ def test_gas_in_an_open_crack_conserves_momentum_and_energy_and_opens_it():
     # enter and leave follows them, and the crack's gas cools as it opens)
     assert abs(moved[True]) < 1e-12
     assert moved[False] == pytest.approx(0.5 * 0.25 * 0.01**2, rel=0.1)
+
+
+def test_solid_keeps_its_own_clock_under_irregular_gas_steps():
+    """Gas steps from a tenth of a solid step to 2.7 of them: the solid takes whole steps
+    of ``dt_solid`` only, stays within half a step of the gas's time, and the impulses of
+    the steps too short to move it wait (``in_transit``) without breaking gas + solid
+    momentum (to round-off) or energy (the exchange pays the work exactly)."""
+    grid = eu.Grid(12, 12, 0, 1, 0, 1)
+    solid = block(0.3, 0.6, 0.3, 0.6, 3, 3)
+    coupling = im.Coupling(solid, grid, relaxation_time=1e-2, samples=4)
+    X, _ = grid.centres()
+    U = eu.conservative(np.stack([1 + 0 * X, 0.5 + 0 * X, 0 * X, 1 + 0 * X]), eu.Gas(1.4, 1.0))
+    A = grid.cell_area
+
+    def momentum(U):
+        return U[1:3].sum(axis=(1, 2)) * A + (solid.mass[:, None] * solid.v).sum(0)
+
+    def energy(U):
+        kinetic = 0.5 * np.sum(solid.mass[:, None] * solid.v**2)
+        elastic = fdem.strain_energy(solid, solid.x) + fdem.joint_energy(solid, solid.x)
+        return U[3].sum() * A + kinetic + elastic
+
+    p0, e0 = momentum(U), energy(U)
+    t, waited = 0.0, 0
+    for dt in coupling.dt_solid * np.tile([0.1, 0.3, 2.7, 0.2, 1.0, 0.45], 5):
+        U = coupling(U, t, dt)
+        t += dt
+        waited += bool(np.any(coupling.in_transit))
+        assert abs(coupling.solid_time - t) <= 0.5 * coupling.dt_solid * (1 + 1e-12)
+        np.testing.assert_allclose(momentum(U) + coupling.in_transit, p0, rtol=1e-13, atol=1e-15)
+    assert waited > 0 and np.abs(solid.v).max() > 1e-3  # some waited; the wind moved it
+    assert coupling.substeps * coupling.dt_solid == pytest.approx(coupling.solid_time)
+    # the exchange pays the work exactly; what is left is the solid's own time error
+    solid_energy = energy(U) - U[3].sum() * A
+    assert abs(energy(U) - e0) < 1e-3 * solid_energy

@@ -73,3 +73,26 @@ def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):
     with pytest.raises(eu.FlowStateError, match="cell"):
         fom_immersed_wall_run(tiny, out)
     assert not out.exists() and not list(tmp_path.iterdir())
+
+
+def test_solid_steps_of_one_size_keep_the_budget_at_larger_steps():
+    """The paper-size scene at the left pressure 200 with solid steps of 0.4 of the
+    explicit-limit estimate: sub-steps ``dt / ceil(dt / dt_solid)`` that changed with the
+    gas step pumped the beam's modes and made 3 times the initial energy by t = 0.44
+    (docs/results.md); the solid's own clock of fixed steps keeps the budget to 1e-4, and
+    every solid step is ``dt_solid`` (the solid's clock within half a step of the gas's)."""
+    from rombench.config import load_and_validate
+    from rombench.fom.coupling import budget as bu
+    from rombench.fom.scenes import immersed_wall as iw
+
+    cfg = load_and_validate("config/config.yaml")["scenes"]["immersed_wall"]
+    cfg["initial"]["high"]["pressure"] = 200.0
+    cfg["coupling"]["solid_safety"] = 0.4
+    cfg["time"]["t_end"] = 0.45
+    problem = iw.build_from_config(cfg)
+    result = fs.simulate(problem)
+    energy = bu.totals(result.budget)[0]
+    assert np.abs(energy / energy[0] - 1).max() < 1e-4
+    coupling = problem.coupling
+    assert abs(coupling.solid_time - 0.45) <= 0.5 * coupling.dt_solid
+    assert coupling.substeps * coupling.dt_solid == pytest.approx(coupling.solid_time, rel=1e-12)

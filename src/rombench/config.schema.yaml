@@ -848,18 +848,19 @@ $defs:
             default: true
           solid_safety:
             description: >-
-              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step).
-              At 0.3 the left pressures 150 to 200 of the family broke the energy budget
-              (1.19 to over 1.5 of the initial energy): the gas steps shortened to land on
-              each output time change the solid sub-step in a pattern repeating every output
-              interval, and the central-difference kick with the current step pumps the
-              solid's modes near omega dt_out = pi (a parametric resonance; 116.5 takes two
-              equal gas steps per output and was immune). 0.1 closes every family run to
-              2e-5; 0.15 still fails at 200.
+              Solid step as a fraction of the explicit-limit estimate (fdem.stable_time_step);
+              the solid keeps its own clock of steps of this one size
+              (rombench.fom.coupling.immersed.Coupling). The undamped central-difference
+              limit of this scene's beam is 0.52 of the estimate (its highest mode, the
+              joint penalty springs, by power iteration); 0.4 closes every family run's
+              budget to 2e-5, 0.5 inverts triangles. (Sub-steps that followed the gas steps,
+              dt / ceil(dt / dt_solid), needed 0.1: at 0.3 the left pressures 150 to 200
+              made 1.2 to 3 times the initial energy, the gas steps shortened to land on the
+              output times pumping the beam's modes near omega dt_out = pi; docs/results.md.)
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            default: 0.1
+            default: 0.4
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -1867,11 +1868,16 @@ $defs:
             default: true
           solid_safety:
             description: >-
-              Solid sub-step as a fraction of the explicit limit (fdem.stable_time_step); at 0.3 fast fragments near the borehole crossed a triangle in a few sub-steps and the contact inverted triangles on a reduced block.
+              Solid step as a fraction of the explicit-limit estimate (fdem.stable_time_step),
+              one size for the whole run (see immersed_wall). The undamped central-difference
+              limit of the reduced rock mesh is 0.68 of the estimate (power iteration); at
+              0.4 the 0.2 s runs close their budgets as at 0.1 (docs/results.md). (With
+              sub-steps that followed the gas steps, 0.3 let fast fragments near the
+              borehole invert triangles through the contact on a reduced block.)
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            default: 0.1
+            default: 0.4
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}

@@ -294,14 +294,55 @@ def crack_load(solid: fdem.FDEMSolid, cov: Coverage, grid: Grid, pressure: np.nd
     return CrackLoad(cell=cell, nodes=nodes, force=force)
 
 
+@dataclass(frozen=True)
+class _Waiting:
+    """What gas steps have given the solid and it has yet to receive (:class:`Coupling`):
+    nodal impulses, the cells' momentum changes ``dM`` (per unit volume) whose work the gas
+    pays when the solid moves, and the crack loads' impulses on their nodes."""
+
+    impulse: np.ndarray  # (n_nodes, 2)
+    dM: np.ndarray  # (2, ny, nx)
+    crack_cell: np.ndarray  # (k,)
+    crack_nodes: np.ndarray  # (k, 4)
+    crack_impulse: np.ndarray  # (k, 4, 2)
+
+    @classmethod
+    def of(cls, impulse, dM, crack: CrackLoad | None, dt: float) -> _Waiting:
+        impulse = impulse.copy()
+        if crack is None:
+            return cls(impulse, dM, np.zeros(0, int), np.zeros((0, 4), int), np.zeros((0, 4, 2)))
+        np.add.at(impulse, crack.nodes.ravel(), dt * crack.force.reshape(-1, 2))
+        return cls(impulse, dM, crack.cell, crack.nodes, dt * crack.force)
+
+    def plus(self, earlier: _Waiting | None) -> _Waiting:
+        if earlier is None:
+            return self
+        return _Waiting(
+            self.impulse + earlier.impulse,
+            self.dM + earlier.dM,
+            np.concatenate([earlier.crack_cell, self.crack_cell]),
+            np.concatenate([earlier.crack_nodes, self.crack_nodes]),
+            np.concatenate([earlier.crack_impulse, self.crack_impulse]),
+        )
+
+
 class Coupling:
     """The solid as a source of the gas: called by :func:`rombench.fom.gas.euler.advance`
     after every accepted gas step of size ``dt`` (Lie splitting).
 
     Each call relaxes the gas toward the solid velocity (with the coverage of the solid at
-    the start of the step), advances the solid over ``dt`` in ``ceil(dt / dt_solid)``
-    central-difference substeps under the reaction force, and updates the solid velocity
-    on the grid. With ``seal``, :attr:`sealed_faces` closes the faces between fully
+    the start of the step), advances the solid under the reaction force, and updates the
+    solid velocity on the grid. The solid keeps its own clock of fixed velocity-Verlet
+    steps ``dt_solid`` (:func:`rombench.fom.fdem.step`): a gas step to ``t + dt`` takes the
+    ``n`` of them that bring that clock nearest to ``t + dt`` (so it stays within
+    ``dt_solid / 2`` of the gas's), under the force that gives the solid the impulse the
+    gas gave up, ``impulse / (n dt_solid)``; where ``n`` is 0 (a gas step shorter than
+    half a solid step) the impulse waits for the next step that moves the solid
+    (:attr:`in_transit`). Steps of one size matter: sub-steps of ``dt / ceil(dt / dt_solid)``
+    change with the gas step, and where the gas steps, shortened to land on the output
+    times, repeated a pattern every output interval, that pumped the solid's modes near
+    ``omega dt_out = pi`` (a parametric resonance) and broke the energy budget at
+    sub-steps above 0.1 of the explicit limit (docs/results.md). With ``seal``, :attr:`sealed_faces` closes the faces between fully
     covered cells (module docstring); ``margin`` (in sample spacings) is the coverage's
     tolerance (:func:`coverage`), so that joints opened elastically by a fraction of a
     millimetre do not open a row of samples that happens to lie on them. The coverage itself is recomputed when a node has moved by more than
@@ -317,7 +358,7 @@ class Coupling:
         samples: int = 4,
         seal: bool = False,
         margin: float = 0.0,
-        solid_safety: float = 0.3,
+        solid_safety: float = 0.4,
         refresh_tolerance: float = 0.25,
         *,
         gas: eu.Gas | None = None,
@@ -331,6 +372,8 @@ class Coupling:
         self.dt_solid = fdem.stable_time_step(solid, solid_safety)
         self.tolerance = refresh_tolerance * min(grid.dx, grid.dy) / samples
         self.substeps = 0
+        self.solid_time: float | None = None  # the solid's clock (set by the first step)
+        self._waiting: _Waiting | None = None  # impulses of gas steps that moved no solid
         self.coverage_updates = 0
         self.escaped = np.zeros(solid.n_triangles, bool)
         self.retired_energy = 0.0  # kinetic energy of the retired triangles (J per unit depth)
@@ -358,6 +401,15 @@ class Coupling:
     def fraction(self) -> np.ndarray:
         return self.cov.fraction
 
+    @property
+    def in_transit(self) -> np.ndarray:
+        """(2,) momentum the gas has given up that the solid has not yet received (the
+        impulses of gas steps too short to move it; zero after any step that did)."""
+        w = self._waiting
+        if w is None:
+            return np.zeros(2)
+        return w.impulse.sum(axis=0)
+
     def __call__(self, U: np.ndarray, t: float, dt: float) -> np.ndarray:
         U_new, dM = brinkman(
             U, self.cov.fraction, self.us, dt, self.eta, self.solid.material.density
@@ -365,42 +417,30 @@ class Coupling:
         if self.seal and self.wall_momentum is not None:
             dM = dM + self.wall_momentum  # the sealed faces' pressure difference acts on it
             self.wall_momentum = None
-        reaction = -distribute(
+        impulse = -distribute(
             self.cov, dM * self.grid.cell_area, self.solid.x.shape[0], self.solid.backend
         )
-        n_sub = max(1, math.ceil(dt / self.dt_solid))
-        force = reaction / dt
         crack = None
         if self.crack_gas is not None and self.solid.breakable:
             gauge = eu.primitive(U, self.crack_gas)[3] - self.reference_pressure
             crack = crack_load(self.solid, self.cov, self.grid, gauge)
-            np.add.at(force, crack.nodes.ravel(), crack.force.reshape(-1, 2))
-        x_start = self.solid.x.copy()
-        for _ in range(n_sub):
-            fdem.step(self.solid, dt / n_sub, force)
-        self.substeps += n_sub
-        # the gas gives up the work its reaction did on the solid, cell by cell:
-        # ``force . (x_end - x_start)`` (exact for a force held over the substeps) through
-        # the same samples, i.e. ``dM`` times the cell's mean solid displacement over ``dt``
-        # (in place of the pair model's estimate in ``brinkman``); the rest of the gas's
-        # kinetic energy change stays in it as heat
-        moved = solid_velocity(
-            self.cov, (self.solid.x - x_start) / dt, self.grid, self.solid.backend
-        )
-        exact = U[3] + np.sum(dM * moved, axis=0)
-        internal = U_new[3] - 0.5 * np.sum(U_new[1:3] ** 2, axis=0) / U_new[0]  # pair model's
-        if crack is not None and crack.cell.size:
-            # the crack pressure's net force and its work come out of the cell that gave it
-            n, A = self.grid.nx * self.grid.ny, self.grid.cell_area
-            work = np.sum(crack.force * (self.solid.x - x_start)[crack.nodes], axis=(1, 2))
+            # the net force of the pair comes out of the cell that gave it, now
+            n_cells, A = self.grid.nx * self.grid.ny, self.grid.cell_area
             net = crack.force.sum(axis=1)
             for d in range(2):
-                given = np.bincount(crack.cell, weights=net[:, d], minlength=n)
+                given = np.bincount(crack.cell, weights=net[:, d], minlength=n_cells)
                 U_new[1 + d] -= (given * dt / A).reshape(U_new[0].shape)
-            exact = exact - (np.bincount(crack.cell, weights=work, minlength=n) / A).reshape(
-                exact.shape
-            )
-            self.crack_work += float(work.sum())
+        waiting = _Waiting.of(impulse, dM, crack, dt).plus(self._waiting)
+        if self.solid_time is None:
+            self.solid_time = t
+        n = math.floor((t + dt - self.solid_time) / self.dt_solid + 0.5)
+        if n <= 0:  # the solid stays: a later step gives it what this one took from the gas
+            self._waiting = waiting
+            exact = U[3].copy()  # no work done: the kinetic energy the pair lost is heat
+        else:
+            self._waiting = None
+            exact = U[3] + self._advance_solid(waiting, n)
+        internal = U_new[3] - 0.5 * np.sum(U_new[1:3] ** 2, axis=0) / U_new[0]  # pair model's
         # where that would leave less than half the internal energy the pair model leaves
         # (a solid surface that turned within the step under dense gas), keep the half:
         # the energy this adds is counted (:attr:`positivity_energy`, in the budget)
@@ -411,6 +451,33 @@ class Coupling:
         self._retire_escaped()
         self.refresh()
         return U_new
+
+    def _advance_solid(self, waiting: _Waiting, n: int) -> np.ndarray:
+        """``n`` solid steps under the waiting impulses held as forces over them; returns
+        the energy per unit area each cell's gas gives up: the work its reaction did on the
+        solid, ``force . (x_end - x_start)`` (exact for a force held over the steps)
+        through the same samples, i.e. ``dM`` times the cell's mean solid displacement over
+        the steps' duration (in place of the pair model's estimate in ``brinkman``; the
+        rest of the gas's kinetic energy change stays in it as heat), and the crack
+        loads' work on the faces of its open cracks."""
+        duration = n * self.dt_solid
+        force = waiting.impulse / duration
+        x_start = self.solid.x.copy()
+        for _ in range(n):
+            fdem.step(self.solid, self.dt_solid, force)
+        self.substeps += n
+        self.solid_time += duration
+        moved = self.solid.x - x_start
+        us = solid_velocity(self.cov, moved / duration, self.grid, self.solid.backend)
+        given = np.sum(waiting.dM * us, axis=0)
+        if waiting.crack_cell.size:
+            work = np.sum(waiting.crack_impulse * moved[waiting.crack_nodes], axis=(1, 2))
+            work /= duration
+            n_cells, A = self.grid.nx * self.grid.ny, self.grid.cell_area
+            cells = np.bincount(waiting.crack_cell, weights=work, minlength=n_cells) / A
+            given = given - cells.reshape(given.shape)
+            self.crack_work += float(work.sum())
+        return given
 
     def _retire_escaped(self) -> None:
         """Hold still the triangles whose centroid has left the gas box by a cell: no gas

@@ -175,7 +175,7 @@ class FDEMSolid:
 
     X: np.ndarray  # (3 nt, 2) reference positions of the exploded nodes
     x: np.ndarray  # current positions
-    v: np.ndarray  # velocities (at the last half step)
+    v: np.ndarray  # velocities (at x: :func:`step`)
     mass: np.ndarray  # (3 nt,) lumped nodal mass
     fixed: np.ndarray  # (3 nt,) bool: nodes held at zero velocity
     Dm_inv: np.ndarray  # (nt, 2, 2) inverse reference edge matrices
@@ -198,6 +198,7 @@ class FDEMSolid:
     contact_dissipated: float = 0.0
     released: np.ndarray | None = None  # (nj,) joints whose triangles may now contact
     damping_dissipated: float = 0.0  # by the element damping (accumulated by :func:`step`)
+    forces_cache: tuple | None = None  # (x, f, f_dash, f_damp) of the last evaluation (step)
 
     @property
     def element_viscosity(self) -> np.ndarray:
@@ -572,7 +573,10 @@ def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
     """Explicit limit: ``safety * h_min / c`` with ``c`` from the stiffer of E and the
     joint penalty, times ``sqrt(1 + xi^2) - xi`` for the largest damping ratio ``xi`` of
     an element's highest mode (the central-difference limit of a damped oscillator,
-    ``omega dt <= 2 (sqrt(1 + xi^2) - xi)``)."""
+    ``omega dt <= 2 (sqrt(1 + xi^2) - xi)``). An estimate: the highest undamped mode of
+    the joined triangles (power iteration on the stiffness) puts the limit at 0.52 of it
+    for the immersed_wall beam and 0.68 for the reduced blasting rock, so a run steps at a
+    fraction of it (``solid_safety``, 0.4 in the scenes)."""
     m = solid.material
     lam, mu = m.lame
     modulus = max(lam + 2 * mu, solid.law.penalty)
@@ -582,25 +586,53 @@ def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
     return float(safety * factor * h.min() / np.sqrt(modulus / m.density))
 
 
-def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
-    """One central-difference step: ``v += dt M^-1 f(x)``, ``x += dt v`` (in place); the
-    work the contact dashpots take over it, ``-dt f_dash . (v_old + v_new) / 2`` (their
-    force at ``x`` times the displacement centred on it, as in the central-difference
-    energy balance), is added to ``solid.contact_dissipated``, the element damping's to
-    ``solid.damping_dissipated``."""
-    f, f_dash, f_damp = internal_forces(solid, solid.x, solid.v)
-    if solid.contact and solid.breakable:
-        release_broken_pairs(solid)
+def _forces_at_x(solid: FDEMSolid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`internal_forces` at ``solid.x`` with ``solid.v``, kept on the solid until
+    ``solid.x`` is replaced (each evaluation updates the joints' damage, so the forces at
+    one position are evaluated once: the closing half kick of a step and the opening one
+    of the next share them)."""
+    cached = solid.forces_cache
+    if cached is None or cached[0] is not solid.x:
+        cached = (solid.x, *internal_forces(solid, solid.x, solid.v))
+        if solid.contact and solid.breakable:
+            release_broken_pairs(solid)
+        solid.forces_cache = cached
+    return cached[1:]
+
+
+def _kick(solid: FDEMSolid, h: float, f_external: np.ndarray | None) -> None:
+    """``v += h M^-1 (f(x) + f_external)`` (held nodes stay at rest), and the work the
+    contact dashpots and the element damping do over it, ``h f_dash . (v_old + v_new) / 2``,
+    taken from the solid into ``contact_dissipated`` and ``damping_dissipated``."""
+    f, f_dash, f_damp = _forces_at_x(solid)
     if f_external is not None:
         f = f + f_external
     a = f / solid.mass[:, None]
     a[solid.fixed] = 0.0
     v_old = solid.v
-    solid.v = solid.v + dt * a
+    solid.v = v_old + h * a
     solid.v[solid.fixed] = 0.0
     v_mid = 0.5 * (v_old + solid.v)
-    solid.contact_dissipated -= dt * float(np.sum(f_dash * v_mid))
-    solid.damping_dissipated -= dt * float(np.sum(f_damp * v_mid))
+    solid.contact_dissipated -= h * float(np.sum(f_dash * v_mid))
+    solid.damping_dissipated -= h * float(np.sum(f_damp * v_mid))
+
+
+def step(solid: FDEMSolid, dt: float, f_external: np.ndarray | None = None) -> None:
+    """One velocity-Verlet (kick-drift-kick) step, in place:
+    ``v += dt/2 M^-1 (f(x) + f_ext)``, ``x += dt v``, ``v += dt/2 M^-1 (f(x) + f_ext)``,
+    the velocity-dependent forces (contact dashpots, element damping) at each position
+    evaluated with the velocity of the half step that reached it; ``f_external`` is held
+    over the step, so the impulse it gives is ``dt f_ext`` exactly.
+
+    Over steps of changing size the kicks at a position add up to
+    ``(dt_before + dt_after) / 2`` times its force, the variable-step central difference.
+    (The symplectic Euler step ``v += dt M^-1 f``, ``x += dt v`` it replaces kicked with
+    the coming step alone: where the gas steps changed the solid sub-step in a pattern
+    repeating every output interval, that pumped the solid's modes near
+    ``omega dt_out = pi`` and broke the energy budget at sub-steps above 0.1 of the
+    explicit limit; docs/results.md.) ``solid.v`` is the velocity at ``solid.x``."""
+    _kick(solid, 0.5 * dt, f_external)
     solid.x = solid.x + dt * solid.v
     if not np.all(np.isfinite(solid.x)):
         raise SolidStateError("solid positions became non-finite")
+    _kick(solid, 0.5 * dt, f_external)
