@@ -150,7 +150,7 @@ scenes:
         friction_angle_deg: 30.0
         fracture_energy: 1.0
         softening: calibrated
-    coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell; solid_safety 0.4 (schema)
+    coupling: {relaxation_time: 1.0e-4, samples: 4}   # ours: Brinkman eta; 4 x 4 samples per cell; solid_safety 0.8 (schema)
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.8, output_interval: 0.001}        # paper: t in [0, 0.8], dt = 0.001 (801 snapshots)
     figure_times: [0.3, 0.8]              # paper Figs. 4-5
@@ -193,7 +193,7 @@ scenes:
         friction_angle_deg: 30.0          # ours
         fracture_energy: 20.0             # paper (our reading)
         softening: calibrated
-    coupling: {relaxation_time: 1.0e-4, samples: 9, seal: true, margin: 0.25, solid_safety: 0.4}  # ours
+    coupling: {relaxation_time: 1.0e-4, samples: 9, seal: true, margin: 0.25, solid_safety: 0.8}  # ours
                                           # (9 x 9 samples per cell: docs/results.md, fracture)
     scheme: {limiter: minmod, rk_order: 2, cfl: 0.4, backend: numba, flux: hllc_hlle}  # ours
     time: {t_end: 0.2, output_interval: 0.0008}   # paper: 250 snapshots every 8e-4 s

@@ -388,8 +388,7 @@ def test_damping_length_is_one_viscosity_whose_dissipation_rate_is_the_analytic_
     stress of :func:`fdem.damping_forces` dissipates ``-f . v = eta A^2 k^2 / 4`` (the
     integral of ``2 eta |D|^2``, ``D_xy = A k cos(k x) / 2``), with one viscosity
     ``eta = 2 xi L sqrt(E rho)`` on every mesh when ``damping_length = L`` is set; with
-    each element's own size instead, the viscosity falls with the mesh.
-    The time step shrinks by ``sqrt(1 + xi^2) - xi`` for the largest element ratio."""
+    each element's own size instead, the viscosity falls with the mesh."""
     L, xi, A, k = 0.2, 0.1, 2.0, np.pi
     mat = fdem.SolidMaterial(2340.0, 2.65e10, 0.25, damping_ratio=xi, damping_length=L)
     mesh = fdem.rectangle_mesh(0.0, 1.0, 0.0, 1.0, n, n)
@@ -402,7 +401,75 @@ def test_damping_length_is_one_viscosity_whose_dissipation_rate_is_the_analytic_
     own = fdem.build_solid(mesh, fdem.SolidMaterial(2340.0, 2.65e10, 0.25, xi), LAW, False)
     h = np.sqrt(2 * own.area0)
     np.testing.assert_allclose(own.element_viscosity, eta * h / L, rtol=1e-14)
-    undamped = fdem.build_solid(mesh, MAT, LAW, breakable=False)
-    ratio = fdem.stable_time_step(solid) / fdem.stable_time_step(undamped)
-    xi_max = xi * L / h.min()
-    np.testing.assert_allclose(ratio, np.sqrt(1 + xi_max**2) - xi_max, rtol=1e-12)
+
+
+def linearised_step(solid: fdem.FDEMSolid, dt: float) -> np.ndarray:
+    """Amplification matrix of :func:`fdem.step` linearised about the rest state, on the
+    free unknowns in mass-scaled coordinates: ``w' = w - dt (K x + C w)``, ``x' = x + dt w'``
+    (``w`` the half-step velocity), ``K`` and ``C`` assembled column by column from
+    central differences of the forces."""
+    free = np.flatnonzero(np.repeat(~solid.fixed, 2))
+    s = 1.0 / np.sqrt(np.repeat(solid.mass, 2)[free])
+    n, eps = free.size, 1e-9
+    K, C = np.zeros((n, n)), np.zeros((n, n))
+    for j in range(n):
+        u = np.zeros(solid.X.size)
+        u[free[j]] = s[j]
+        u = u.reshape(solid.X.shape)
+        elastic = [
+            fdem.element_forces(solid, solid.X + d * u) + fdem.joint_forces(solid, solid.X + d * u)
+            for d in (eps, -eps)
+        ]
+        K[:, j] = -s * (elastic[0] - elastic[1]).ravel()[free] / (2 * eps)
+        C[:, j] = -s * fdem.damping_forces(solid, solid.X, u).ravel()[free]
+    eye = np.eye(n)
+    return np.block([[eye - dt * dt * K, dt * (eye - dt * C)], [-dt * K, eye - dt * C]])
+
+
+def spectral_radius(A: np.ndarray) -> float:
+    return float(np.abs(np.linalg.eigvals(A)).max())
+
+
+@pytest.mark.parametrize("damping", ["none", "shared_modes", "mesh"])
+def test_stable_time_step_is_the_limit_of_the_linearised_step(damping):
+    """The linearised step's spectral radius (eigenvalues of the whole amplification
+    matrix, not the Lanczos estimate the function uses) at the computed limit: undamped,
+    and for one triangle of Poisson ratio 0 (whose damping matrix is a multiple of its
+    stiffness: the modes are shared), 1 just inside it and above 1 just beyond it; a
+    damped, jointed mesh (modes not shared) stays within 1 at the limit."""
+    mat = {
+        "none": MAT,
+        "shared_modes": fdem.SolidMaterial(2340.0, 2.65e10, 0.0, damping_ratio=0.4),
+        "mesh": fdem.SolidMaterial(2340.0, 2.65e10, 0.25, damping_ratio=0.3, damping_length=0.2),
+    }[damping]
+    if damping == "shared_modes":
+        mesh = fdem.TriMesh(np.array([[0.0, 0.0], [1.0, 0.1], [0.3, 0.8]]), np.array([[0, 1, 2]]))
+    else:
+        mesh = fdem.rectangle_mesh(0.0, 1.0, 0.0, 0.5, 4, 2)
+    solid = fdem.build_solid(mesh, mat, LAW, breakable=False, fixed=mesh.points[:, 0] < 1e-12)
+    limit = fdem.stable_time_step(solid, 1.0)
+    assert spectral_radius(linearised_step(solid, 0.999 * limit)) <= 1 + 1e-9
+    if damping == "mesh":
+        assert spectral_radius(linearised_step(solid, limit)) <= 1 + 1e-9
+    else:
+        assert spectral_radius(linearised_step(solid, 1.01 * limit)) > 1 + 1e-3
+    assert fdem.stable_time_step(solid, 0.5) == pytest.approx(0.5 * limit, rel=1e-12)
+
+
+def test_the_step_beyond_its_limit_grows_and_within_it_does_not():
+    """:func:`fdem.step` itself from a small random displacement of a jointed beam: 40
+    steps at 0.98 of the computed limit keep it within a few times its size, at 1.02
+    they multiply it a thousandfold (the highest mode's amplification is about 1.5 per
+    step there)."""
+    mesh = fdem.rectangle_mesh(0, 0.2, 0, 0.6, 3, 9)
+    grown = []
+    for factor in (0.98, 1.02):
+        solid = fdem.build_solid(mesh, MAT, LAW, breakable=False, fixed=mesh.points[:, 1] < 1e-12)
+        u0 = 1e-12 * np.random.default_rng(1).standard_normal(solid.X.shape)
+        u0[solid.fixed] = 0.0
+        solid.x = solid.X + u0
+        dt = fdem.stable_time_step(solid, factor)
+        for _ in range(40):
+            fdem.step(solid, dt)
+        grown.append(np.abs(solid.x - solid.X).max() / np.abs(u0).max())
+    assert grown[0] < 10 and grown[1] > 1e3

@@ -76,8 +76,8 @@ def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):
 
 
 def test_solid_steps_of_one_size_keep_the_budget_at_larger_steps():
-    """The paper-size scene at the left pressure 200 with solid steps of 0.4 of the
-    explicit-limit estimate: sub-steps ``dt / ceil(dt / dt_solid)`` that changed with the
+    """The paper-size scene at the left pressure 200 with solid steps of 0.8 of the
+    explicit limit (fdem.stable_time_step): sub-steps ``dt / ceil(dt / dt_solid)`` that changed with the
     gas step pumped the beam's modes and made 3 times the initial energy by t = 0.44
     (docs/results.md); the solid's own clock of fixed steps keeps the budget to 1e-4, and
     every solid step is ``dt_solid`` (the solid's clock within half a step of the gas's)."""
@@ -87,7 +87,7 @@ def test_solid_steps_of_one_size_keep_the_budget_at_larger_steps():
 
     cfg = load_and_validate("config/config.yaml")["scenes"]["immersed_wall"]
     cfg["initial"]["high"]["pressure"] = 200.0
-    cfg["coupling"]["solid_safety"] = 0.4
+    cfg["coupling"]["solid_safety"] = 0.8
     cfg["time"]["t_end"] = 0.45
     problem = iw.build_from_config(cfg)
     result = fs.simulate(problem)

@@ -848,19 +848,19 @@ $defs:
             default: true
           solid_safety:
             description: >-
-              Solid step as a fraction of the explicit-limit estimate (fdem.stable_time_step);
+              Solid step as a fraction of the solid's explicit limit (fdem.stable_time_step:
+              the largest stable step of its stiffest and most damped modes, computed);
               the solid keeps its own clock of steps of this one size
-              (rombench.fom.coupling.immersed.Coupling). The undamped central-difference
-              limit of this scene's beam is 0.52 of the estimate (its highest mode, the
-              joint penalty springs, by power iteration); 0.4 closes every family run's
-              budget to 2e-5, 0.5 inverts triangles. (Sub-steps that followed the gas steps,
-              dt / ceil(dt / dt_solid), needed 0.1: at 0.3 the left pressures 150 to 200
-              made 1.2 to 3 times the initial energy, the gas steps shortened to land on the
-              output times pumping the beam's modes near omega dt_out = pi; docs/results.md.)
+              (rombench.fom.coupling.immersed.Coupling). 0.8 (0.41 of the h_min / c
+              estimate used before) closes every family run's budget to 2e-5; 0.97 inverts
+              triangles. (Sub-steps that followed the gas steps, dt / ceil(dt / dt_solid),
+              needed a fifth of the limit: above it the left pressures 150 to 200 made 1.2
+              to 3 times the initial energy, the gas steps shortened to land on the output
+              times pumping the beam's modes near omega dt_out = pi; docs/results.md.)
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            default: 0.4
+            default: 0.8
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
@@ -1868,16 +1868,17 @@ $defs:
             default: true
           solid_safety:
             description: >-
-              Solid step as a fraction of the explicit-limit estimate (fdem.stable_time_step),
-              one size for the whole run (see immersed_wall). The undamped central-difference
-              limit of the reduced rock mesh is 0.68 of the estimate (power iteration); at
-              0.4 the 0.2 s runs close their budgets as at 0.1 (docs/results.md). (With
-              sub-steps that followed the gas steps, 0.3 let fast fragments near the
-              borehole invert triangles through the contact on a reduced block.)
+              Solid step as a fraction of the solid's explicit limit (fdem.stable_time_step),
+              one size for the whole run (see immersed_wall). The element damping sets the
+              limit of the rock near the borehole; at 0.8 the 0.2 s runs close their
+              budgets (docs/results.md), and a rock mesh refined twice in each direction
+              steps at 0.8 of its own, smaller limit. (A fixed fraction of the h_min / c
+              estimate used before, 0.4, was 1.01 of this limit on the reduced rock and
+              1.23 on the refined one, whose triangles then blew apart within 0.1 ms.)
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            default: 0.4
+            default: 0.8
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}

@@ -358,7 +358,7 @@ class Coupling:
         samples: int = 4,
         seal: bool = False,
         margin: float = 0.0,
-        solid_safety: float = 0.4,
+        solid_safety: float = 0.8,
         refresh_tolerance: float = 0.25,
         *,
         gas: eu.Gas | None = None,

@@ -569,21 +569,63 @@ def release_broken_pairs(solid: FDEMSolid) -> None:
     solid.contact_list = None  # the Verlet list is rebuilt without them
 
 
-def stable_time_step(solid: FDEMSolid, safety: float = 0.3) -> float:
-    """Explicit limit: ``safety * h_min / c`` with ``c`` from the stiffer of E and the
-    joint penalty, times ``sqrt(1 + xi^2) - xi`` for the largest damping ratio ``xi`` of
-    an element's highest mode (the central-difference limit of a damped oscillator,
-    ``omega dt <= 2 (sqrt(1 + xi^2) - xi)``). An estimate: the highest undamped mode of
-    the joined triangles (power iteration on the stiffness) puts the limit at 0.52 of it
-    for the immersed_wall beam and 0.68 for the reduced blasting rock, so a run steps at a
-    fraction of it (``solid_safety``, 0.4 in the scenes)."""
-    m = solid.material
-    lam, mu = m.lame
-    modulus = max(lam + 2 * mu, solid.law.penalty)
-    h = np.sqrt(2 * solid.area0)
-    xi = float(np.max(solid.element_viscosity / (2.0 * h * np.sqrt(m.youngs_modulus * m.density))))
-    factor = np.sqrt(1.0 + xi * xi) - xi
-    return float(safety * factor * h.min() / np.sqrt(modulus / m.density))
+def stable_time_step(solid: FDEMSolid, safety: float = 0.8) -> float:
+    """``safety`` times the explicit limit of :func:`step` for the intact solid at rest.
+
+    With the damping force evaluated at the velocity of the half step that reached the
+    position, one mode of frequency ``omega`` and damping rate ``gamma = 2 xi omega``
+    steps stably while ``omega^2 dt^2 + 2 gamma dt <= 4``, i.e. ``dt <= 4 / (gamma +
+    sqrt(gamma^2 + 4 omega^2))`` (``2 (sqrt(1 + xi^2) - xi) / omega``, the damped
+    central-difference limit). Here ``omega^2`` and ``gamma`` are the largest eigenvalues
+    of ``M^-1 K`` and ``M^-1 C`` (Lanczos, :func:`scipy.sparse.linalg.eigsh`, on the free
+    nodes), ``K`` the tangent of the element and joint forces (the joints' penalty
+    ``p / h``; central differences of :func:`element_forces` and :func:`joint_forces`),
+    ``C`` that of :func:`damping_forces`: the limit of a mode that had both. It is exact
+    without damping and where ``K`` and ``C`` share their modes, and held where they do
+    not (tests/test_fdem.py: the spectral radius of the linearised step on a damped mesh;
+    docs/results.md: the refined blasting rock inverts at 1.2 times it and closes at 0.9).
+    The contact between fragments, which arises later with the same penalty, is not in
+    it. (The estimate ``h_min / c`` it replaces was 1.9 to 3.1 times this limit on the
+    scenes' meshes, depending on the mesh and its damping.)"""
+    free = np.flatnonzero(np.repeat(~solid.fixed, 2))
+    if free.size == 0:
+        raise ValueError("stable_time_step: every node of the solid is held")
+    x0 = solid.X
+    scale = 1.0 / np.sqrt(np.repeat(solid.mass, 2)[free])
+    eps = 1e-7 * float(np.max(np.abs(x0 - x0.mean(axis=0))))
+
+    def spread(u: np.ndarray) -> np.ndarray:
+        w = np.zeros(x0.size)
+        w[free] = scale * u
+        return w.reshape(x0.shape)
+
+    def stiffness(u: np.ndarray) -> np.ndarray:
+        def f(x):
+            return element_forces(solid, x) + joint_forces(solid, x, update_damage=False)
+
+        du = eps * spread(u)
+        return -scale * ((f(x0 + du) - f(x0 - du)).ravel()[free] / (2 * eps))
+
+    def damping(u: np.ndarray) -> np.ndarray:
+        return -scale * damping_forces(solid, x0, spread(u)).ravel()[free]
+
+    omega2 = _largest_eigenvalue(stiffness, free.size)
+    damped = solid.material.damping_ratio > 0
+    gamma = max(_largest_eigenvalue(damping, free.size), 0.0) if damped else 0.0
+    return float(safety * 4.0 / (gamma + np.sqrt(gamma * gamma + 4.0 * omega2)))
+
+
+def _largest_eigenvalue(apply, n: int) -> float:
+    """Largest eigenvalue of the symmetric operator ``apply`` on R^n: dense for a few
+    unknowns, else Lanczos from a fixed start (the same value on every run)."""
+    if n <= 64:
+        A = np.stack([apply(e) for e in np.eye(n)], axis=1)
+        return float(np.linalg.eigvalsh(0.5 * (A + A.T))[-1])
+    from scipy.sparse.linalg import LinearOperator, eigsh
+
+    op = LinearOperator((n, n), matvec=apply, dtype=float)
+    v0 = np.cos(np.arange(n) * 0.7)
+    return float(eigsh(op, k=1, which="LA", v0=v0, tol=1e-8, return_eigenvectors=False)[0])
 
 
 def _forces_at_x(solid: FDEMSolid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
