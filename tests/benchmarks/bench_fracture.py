@@ -12,7 +12,8 @@ ones apart (edge direction within 45 degrees of the radius or not), and per radi
   points per cell (``coupling.samples``) and the element damping (ratio; one viscosity
   or each element's own size) varied; the rock mesh refined twice in each direction (4
   times the triangles), the gas grid refined twice (about the same sample spacing); 1 GPa
-  with the outer edge free.
+  with the outer edge free; at 30 MPa the solid's step halved and quartered
+  (``coupling.solid_safety``), with the rock alone under each run's load.
 - ``traction``: the FEMDEM rock alone, without gas, loaded by the borehole pressure of the
   coupled 30 MPa run (mean over the cells within 0.15 m of the centre, every 50 us) as a
   pressure on the borehole wall (a follower load on the wall's edges), damped and undamped:
@@ -51,7 +52,8 @@ HISTORY_INTERVAL = 5e-5  # outputs of the run whose borehole pressure drives ``t
 def scene(base: dict, pressure_mpa: float, **change) -> dict:
     """``base`` with the explosive pressure and the changes ``samples``, ``damping``,
     ``damping_length``, ``refine`` (rock mesh), ``grid_refine``, ``held``, ``crack`` (the gas
-    pressure on open cracks' faces) applied."""
+    pressure on open cracks' faces), ``safety`` (the solid's step, of its explicit limit)
+    applied."""
     cfg = copy.deepcopy(base)
     cfg["time"] = {"t_end": TIMES[-1], "output_interval": HISTORY_INTERVAL}
     cfg["runs"] = {"base": pressure_mpa}
@@ -63,6 +65,7 @@ def scene(base: dict, pressure_mpa: float, **change) -> dict:
     rock["n_radial"] *= change.get("refine", 1)
     cfg["coupling"]["samples"] = change.get("samples", cfg["coupling"]["samples"])
     cfg["coupling"]["crack_pressure"] = change.get("crack", cfg["coupling"]["crack_pressure"])
+    cfg["coupling"]["solid_safety"] = change.get("safety", cfg["coupling"]["solid_safety"])
     cfg["grid"]["nx"] *= change.get("grid_refine", 1)
     cfg["grid"]["ny"] *= change.get("grid_refine", 1)
     return cfg
@@ -101,6 +104,7 @@ def describe(cfg: dict, loading: str) -> dict:
         "damping_length_m": cfg["rock"]["damping_length"],
         "held_outer_edge": cfg["rock"]["held_outer_edge"],
         "gas_cells": cfg["grid"]["nx"] * cfg["grid"]["ny"],
+        "solid_safety": cfg["coupling"]["solid_safety"],
     }
 
 
@@ -152,9 +156,9 @@ def wall_pressure_forces(
     return f
 
 
-def traction(base: dict, pressure_mpa: float, history, damping: float):
+def traction(base: dict, pressure_mpa: float, history, damping: float, **change):
     """The rock alone under the borehole pressure ``history`` (times, Pa) on its wall."""
-    cfg = scene(base, pressure_mpa, damping=damping)
+    cfg = scene(base, pressure_mpa, damping=damping, **change)
     mesh = bl.rock_mesh(cfg)
     centre = np.array([cfg["domain"]["width"], cfg["domain"]["height"]]) / 2
     held = np.isclose(np.abs(mesh.points - centre).max(axis=1), cfg["rock"]["half_width"])
@@ -210,6 +214,7 @@ CASE_KEY = [
     "held_outer_edge",
     "gas_cells",
     "triangles",
+    "solid_safety",
 ]
 
 
@@ -241,17 +246,22 @@ def main(only: list[int] | None = None) -> None:
         (1000.0, before, None),
         (1000.0, {"refine": 2}, None),
         (1000.0, {"held": False}, None),
+        (30.0, {"safety": 0.4}, None),  # the solid's step halved, then quartered
+        (30.0, {"safety": 0.2}, None),
+        (30.0, {"crack": False, "safety": 0.4}, None),
+        (30.0, {"crack": False, "safety": 0.2}, None),
     ]
     rows, panels = [], {}
     for i, (pressure, change, title) in enumerate(cases):
         if only is not None and i not in only:
             continue
         new, drawn, history = coupled(base, pressure, **change)
-        if pressure == 30.0 and not change:
-            for damping in (0.1, 0.0):
-                alone, shown = traction(base, pressure, history, damping)
+        if pressure == 30.0 and set(change) <= {"safety"}:  # the rock alone under its load
+            for damping in (0.1, 0.0) if not change else (0.1,):
+                alone, shown = traction(base, pressure, history, damping, **change)
                 new += alone
-                panels[f"30 MPa run's wall pressure, rock alone, damping {damping}"] = shown
+                if not change:
+                    panels[f"30 MPa run's wall pressure, rock alone, damping {damping}"] = shown
         if title is not None:
             panels[title] = drawn
         rows += new
