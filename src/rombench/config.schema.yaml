@@ -1870,15 +1870,14 @@ $defs:
             description: >-
               Solid step as a fraction of the solid's explicit limit (fdem.stable_time_step),
               one size for the whole run (see immersed_wall). The element damping sets the
-              limit of the rock near the borehole; at 0.8 the 0.2 s runs close their
-              budgets (docs/results.md), and a rock mesh refined twice in each direction
-              steps at 0.8 of its own, smaller limit. (A fixed fraction of the h_min / c
-              estimate used before, 0.4, was 1.01 of this limit on the reduced rock and
-              1.23 on the refined one, whose triangles then blew apart within 0.1 ms.)
-            type: number
-            exclusiveMinimum: 0
-            maximum: 1
-            default: 0.8
+              limit of the rock near the borehole. Within it the penalty contact's error
+              grows as the step squared: the paper-size 1 GPa run loses 0.27 % of its energy
+              by 1.6 ms at 0.4 and 1.19 % at 0.8, hence 0.4 here (the paper's size); the
+              reduced scenes of config/config.yaml and smoke.yaml step at 0.8, where their
+              0.2 s runs close their budgets to 0.8 % (docs/results.md). (A fixed 0.4 of the
+              h_min / c estimate used before was 1.01 of this limit on the reduced rock and
+              1.23 on a rock refined twice, whose triangles then blew apart within 0.1 ms.)
+            default: 0.4
       scheme:
         $ref: "#/$defs/flow_scheme"
         default: {}
