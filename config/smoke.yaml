@@ -74,7 +74,6 @@ scenes:
   blasting:                               # [NIROM] case 2 on a 44 x 44 grid, first 16 ms
     grid: {nx: 44, ny: 44}
     rock: {n_around: 24, n_radial: 6}
-    coupling: {solid_safety: 0.8}        # as config/config.yaml's reduced block
     runs: {base: 1000.0, train_328: 328.0, train_723: 723.24, test_465: 464.95}
     training_runs: [train_328, train_723]
     test_runs: [test_465]

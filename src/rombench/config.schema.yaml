@@ -1872,9 +1872,10 @@ $defs:
               one size for the whole run (see immersed_wall). The element damping sets the
               limit of the rock near the borehole. Within it the penalty contact's error
               grows as the step squared: the paper-size 1 GPa run loses 0.27 % of its energy
-              by 1.6 ms at 0.4 and 1.19 % at 0.8, hence 0.4 here (the paper's size); the
-              reduced scenes of config/config.yaml and smoke.yaml step at 0.8, where their
-              0.2 s runs close their budgets to 0.8 % (docs/results.md). (A fixed 0.4 of the
+              by 1.6 ms at 0.4 and 1.19 % at 0.8, hence 0.4 here (the paper's size, and
+              smoke.yaml's coarser block, whose 723 MPa run inverts a triangle at 0.8);
+              config/config.yaml's reduced block steps at 0.8, where its six 0.2 s runs and
+              the fracture benchmark's variants close their budgets (docs/results.md). (A fixed 0.4 of the
               h_min / c estimate used before was 1.01 of this limit on the reduced rock and
               1.23 on a rock refined twice, whose triangles then blew apart within 0.1 ms.)
             default: 0.4
