@@ -77,10 +77,11 @@ def test_a_failing_run_writes_no_snapshot_file(tiny, tmp_path, monkeypatch):
 
 def test_solid_steps_of_one_size_keep_the_budget_at_larger_steps():
     """The paper-size scene at the left pressure 200 with solid steps of 0.8 of the
-    explicit limit (fdem.stable_time_step): sub-steps ``dt / ceil(dt / dt_solid)`` that changed with the
-    gas step pumped the beam's modes and made 3 times the initial energy by t = 0.44
-    (docs/results.md); the solid's own clock of fixed steps keeps the budget to 1e-4, and
-    every solid step is ``dt_solid`` (the solid's clock within half a step of the gas's)."""
+    explicit limit (fdem.stable_time_step): sub-steps ``dt / ceil(dt / dt_solid)`` that
+    changed with the gas step pumped the beam's modes and made 3 times the initial energy
+    by t = 0.44 (docs/results.md); the solid's own clock of fixed steps keeps the budget to
+    1e-4, and every solid step is ``dt_solid`` (the solid's clock within half a step of the
+    gas's)."""
     from rombench.config import load_and_validate
     from rombench.fom.coupling import budget as bu
     from rombench.fom.scenes import immersed_wall as iw
